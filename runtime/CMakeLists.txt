@@ -1,0 +1,38 @@
+# The runtime library: public API, geometry, graphs, weight format, model execution.
+configure_file(include/pushgn/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/pushgn/version.hpp @ONLY)
+
+add_library(pushgn
+  src/api/c_api.cpp
+  src/api/predictor.cpp
+  src/geometry/frame.cpp
+  src/graph/graph_batch.cpp
+  src/io/json_fields.cpp
+  src/io/json_locator.cpp
+  src/io/push_record_json.cpp
+  src/io/scene_json.cpp
+  src/io/validate.cpp
+  src/model/architecture.cpp
+  src/model/reference_forward.cpp
+  src/weights/crc32.cpp
+  src/weights/model_params.cpp
+  src/weights/pgnw_descriptor.cpp
+  src/weights/pgnw_layout.cpp
+  src/weights/pgnw_reader.cpp
+  src/weights/pgnw_writer.cpp
+  src/weights/random_params.cpp
+)
+add_library(pushgn::pushgn ALIAS pushgn)
+target_include_directories(pushgn
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# Header-only and private: not part of the installed interface.
+target_link_libraries(pushgn PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_compile_features(pushgn PUBLIC cxx_std_20)
+set_target_properties(pushgn PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+
+install(TARGETS pushgn EXPORT pushgnTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/pushgn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pushgn/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pushgn)

@@ -1,0 +1,13 @@
+// CRC-32 (IEEE 802.3, reflected, as zlib's crc32) used by the weight and dataset formats.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+namespace pushgn {
+
+// Continues a CRC-32 over `bytes`; start with crc = 0.
+std::uint32_t crc32(std::span<const std::byte> bytes, std::uint32_t crc = 0);
+
+}  // namespace pushgn

@@ -1,0 +1,51 @@
+// Scenes as graphs: one complete directed graph per (scene, push), batched without padding.
+//
+// Node features (15, push frame): [t(3), R row-major(9), s(3)].
+// Edge features (3, push frame): t_receiver - t_sender.
+// Edge order inside a graph of N nodes is receiver-major: for receiver r = 0..N-1, senders
+// s = 0..N-1 with s != r, ascending. The incoming edges of local node r are therefore the
+// contiguous run [r*(N-1), (r+1)*(N-1)), which makes the receiver sum a segmented reduction.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "pushgn/types.hpp"
+
+namespace pushgn {
+
+inline constexpr int kNodeFeatures = 15;
+inline constexpr int kEdgeFeatures = 3;
+
+// Graphs of different sizes packed back to back (struct of arrays).
+struct GraphBatch {
+  std::vector<std::int32_t> node_offset{0};  // [graphs + 1]; graph g owns nodes [off[g], off[g+1])
+  std::vector<std::int32_t> edge_offset{0};  // [graphs + 1]; graph g owns edges [off[g], off[g+1])
+  std::vector<float> nodes;                  // [total nodes x kNodeFeatures]
+  std::vector<float> edges;                  // [total edges x kEdgeFeatures]
+  std::vector<std::int32_t> senders;         // [total edges]; batch-global node index
+  std::vector<std::int32_t> receivers;       // [total edges]; batch-global node index
+
+  int graphs() const { return static_cast<int>(node_offset.size()) - 1; }
+  int total_nodes() const { return node_offset.back(); }
+  int total_edges() const { return edge_offset.back(); }
+  // Empties the batch, keeping capacity.
+  void clear();
+};
+
+// Writes the 15 node features of a frame-local object.
+void object_features(const Object& local, float out[kNodeFeatures]);
+
+// Reads an object back from 15 node features; the rotation is projected to the nearest
+// proper rotation.
+Object object_from_features(const float features[kNodeFeatures]);
+
+// Appends the graph of `world_scene` seen in the push frame of `push`. Throws Error on an
+// invalid push or an empty scene.
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push);
+
+// One graph per push, all of the same scene.
+GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes);
+
+}  // namespace pushgn

@@ -1,0 +1,52 @@
+// JSON scene files and JSON Lines push records (docs/json-formats.md).
+//
+// Every reader validates: missing fields, wrong lengths, non-finite numbers, rotations that are
+// not proper and orthonormal within 1e-3, sizes <= 0 and zero or non-horizontal push directions
+// are rejected with an Error naming the source, line and field.
+#pragma once
+
+#include <fstream>
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "pushgn/types.hpp"
+
+namespace pushgn {
+
+// Parses a scene document {"objects":[...]}; `source` names it in errors.
+Scene parse_scene(std::string_view text, const std::string& source = "<scene>");
+// Reads and parses a scene file.
+Scene load_scene(const std::string& path);
+// Serialises a scene document (names included where set).
+std::string scene_to_json(const Scene& scene);
+
+// Parses one push-record line; `line` is its 1-based line number for errors.
+PushRecord parse_push_record(std::string_view text, const std::string& source, long long line);
+// Serialises one push record as a single line (no trailing newline).
+std::string push_record_to_json(const PushRecord& record);
+
+// Streams a JSON Lines file of push records, one at a time; blank lines are skipped.
+class PushRecordReader {
+ public:
+  // Opens the file; throws Error if it cannot be read.
+  explicit PushRecordReader(const std::string& path);
+  // Reads the next record into `record`; false at end of file. Throws Error on a bad line.
+  bool next(PushRecord& record);
+  // Line number of the record last returned.
+  long long line() const { return line_; }
+
+ private:
+  std::string path_;
+  std::ifstream in_;
+  std::string buffer_;
+  long long line_ = 0;
+};
+
+// Validates one object (finite values, proper orthonormal rotation, positive size); `where`
+// prefixes the message.
+void validate_object(const Object& object, const std::string& where);
+// Validates a push (finite, horizontal non-zero direction); returns it with d normalised.
+Push validated_push(const Push& push, const std::string& where);
+
+}  // namespace pushgn

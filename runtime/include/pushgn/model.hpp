@@ -1,0 +1,159 @@
+// The learned model: architecture, parameters, the .pgnw weight file, and prediction.
+//
+// Model is immutable once loaded and may be shared by threads; Predictor owns the mutable
+// per-call workspace, one per thread.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "pushgn/graph.hpp"
+#include "pushgn/types.hpp"
+
+namespace pushgn {
+
+enum class Aggregation : std::uint32_t { sum = 0 };
+enum class Activation : std::uint32_t { relu = 0 };
+// absolute: the decoder predicts the after-push node features; delta: it predicts
+// after - before, added to the input features.
+enum class OutputMode : std::uint32_t { absolute = 0, delta = 1 };
+
+// The seven MLPs of encode-process-decode, in weight-file order.
+enum MlpId : int {
+  kEncoderNode = 0,
+  kEncoderEdge,
+  kCoreEdge,
+  kCoreNode,
+  kCoreGlobal,
+  kDecoderNode,
+  kDecoderEdge,
+  kMlpCount
+};
+
+// Name of an MLP as used in tensor names, e.g. "core.node".
+const char* mlp_name(MlpId id);
+
+struct MlpSpec {
+  int input = 0;                // input width
+  std::vector<int> layers;      // output width of every linear layer, last = MLP output
+  bool activate_final = false;  // ReLU after the last layer too
+};
+
+// Everything that fixes the shapes of a model (docs/model.md).
+struct Architecture {
+  int node_in = kNodeFeatures, edge_in = kEdgeFeatures;
+  int node_out = kNodeFeatures, edge_out = kEdgeFeatures;
+  int node_latent = 96, edge_latent = 96, global_latent = 64;
+  int steps = 10;  // core applications, weights shared
+  Aggregation aggregation = Aggregation::sum;
+  Activation activation = Activation::relu;
+  bool batch_norm = true;         // per-step batch norm after hidden layers
+  bool batch_norm_folded = true;  // folded into per-step scale/shift (required by v1)
+  bool residual = true;           // core updates add to the latents
+  OutputMode output = OutputMode::delta;
+  std::array<MlpSpec, kMlpCount> mlps;
+
+  // The paper's sizes (encoders [64,64], core edge [128,96], node [256,192,96], global [64,64]).
+  static Architecture paper();
+  // Throws Error naming the first inconsistency (widths that do not chain, zero sizes...).
+  void validate() const;
+  // Normalisation sets (scale/shift rows) a layer of this MLP stores: steps for core MLPs, else 1.
+  int norm_sets(MlpId id) const;
+  // Learnable linear parameters (weights + biases), counting shared core weights once.
+  long long parameter_count() const;
+};
+
+// One linear layer y = act(scale[s] * (W x) + shift[s]) for normalisation set s.
+struct LayerParams {
+  int in = 0, out = 0, sets = 1;
+  std::vector<float> weight;  // [out x in], row-major
+  std::vector<float> scale;   // [sets x out]
+  std::vector<float> shift;   // [sets x out]; holds the bias
+};
+
+// Per-feature affine normalisation: x_normalised = (x - mean) / std.
+struct FeatureNorm {
+  std::vector<float> mean, std;
+};
+
+// A complete model in memory; what a .pgnw file holds.
+struct ModelParams {
+  Architecture arch;
+  std::array<std::vector<LayerParams>, kMlpCount> mlps;
+  FeatureNorm node_in, edge_in, node_out, edge_out;
+  std::string metadata_json = "{}";  // free-form JSON object
+
+  // Parameters shaped for `arch` (validated): zero weights and shifts, unit scales, identity
+  // normalisation (mean 0, std 1). Trainers and exporters fill them in.
+  static ModelParams shaped(const Architecture& arch);
+  // Random parameters for `arch`, the same for the same seed on every platform; for tests and
+  // benchmarks (untrained: predictions are meaningless).
+  static ModelParams random(const Architecture& arch, std::uint64_t seed);
+  // Throws Error unless every tensor has the shape the architecture asks for and all values
+  // are finite (std > 0).
+  void validate() const;
+};
+
+// Serialises to the .pgnw format (docs/weight-format.md).
+std::vector<std::byte> serialize_weights(const ModelParams& params);
+// Writes a .pgnw file; throws Error on I/O failure.
+void write_weights(const std::string& path, const ModelParams& params);
+// Parses and validates .pgnw bytes; throws Error naming the problem. Never reads out of bounds.
+ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& source = "<memory>");
+
+// A loaded, validated, immutable model.
+class Model {
+ public:
+  // Loads a .pgnw file.
+  static Model load(const std::string& path);
+  // Takes validated parameters (validate() is called).
+  explicit Model(ModelParams params);
+
+  // The architecture descriptor.
+  const Architecture& architecture() const { return params_->arch; }
+  // All parameters.
+  const ModelParams& params() const { return *params_; }
+  // The free-form metadata JSON object.
+  const std::string& metadata_json() const { return params_->metadata_json; }
+
+ private:
+  std::shared_ptr<const ModelParams> params_;
+};
+
+// Raw network output for a graph batch, in the push frame, denormalised; absolute features
+// (delta outputs already added to the inputs), rotations not yet projected.
+struct GraphPrediction {
+  std::vector<float> nodes;  // [total nodes x node_out]
+  std::vector<float> edges;  // [total edges x edge_out]
+};
+
+// Runs a model; owns the reusable workspace. Not thread-safe: one Predictor per thread.
+class Predictor {
+ public:
+  // Binds a model (shared, not copied).
+  explicit Predictor(Model model);
+  ~Predictor();
+  Predictor(Predictor&&) noexcept;
+  Predictor& operator=(Predictor&&) noexcept;
+
+  // The world-frame scene after each push of the same scene: out[i] follows pushes[i].
+  void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out);
+  // The world-frame scene after pushes[i] applied to scenes[i] (equal lengths).
+  void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out);
+  // Network output for an already built batch.
+  void predict_graphs(const GraphBatch& batch, GraphPrediction& out);
+
+  const Model& model() const { return model_; }
+
+ private:
+  struct Workspace;
+  Model model_;
+  std::unique_ptr<Workspace> ws_;
+};
+
+}  // namespace pushgn

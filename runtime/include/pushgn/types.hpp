@@ -1,0 +1,49 @@
+// Scene, object and push: the plain value types every pushgn interface speaks.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pushgn {
+
+using Vec3 = std::array<double, 3>;
+using Mat3 = std::array<double, 9>;  // row-major
+
+// One box on the table. World frame: z up, table top at z = 0, metres.
+struct Object {
+  std::string name;    // optional; empty when unnamed
+  Vec3 position{};     // box centre
+  Mat3 rotation{1, 0, 0, 0, 1, 0, 0, 0, 1};  // world-from-object
+  Vec3 size{};         // full edge lengths along the object's own axes
+};
+
+// An ordered set of objects; the order is the node order of the graph.
+struct Scene {
+  std::vector<Object> objects;
+};
+
+// A straight push: the pusher moves along `direction` (unit, horizontal) and stops with
+// its centre at `endpoint`.
+struct Push {
+  Vec3 direction{1, 0, 0};
+  Vec3 endpoint{};
+};
+
+// One recorded push: the scene before, the push, and the scene after (same objects, same order).
+struct PushRecord {
+  Scene before;
+  Push push;
+  Scene after;
+  long long scene_id = -1;  // optional "scene" key; -1 when absent
+};
+
+// The single exception type of the C++ API; what() names the problem.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace pushgn

@@ -1,0 +1,101 @@
+// The C API: C++ exceptions become status codes plus a thread-local message.
+#include <cstring>
+#include <fstream>
+#include <new>
+#include <string>
+
+#include "pushgn/model.hpp"
+#include "pushgn/pushgn.h"
+
+struct pushgn_model {
+  pushgn::Model model;
+};
+
+struct pushgn_predictor {
+  pushgn::Predictor predictor;
+  std::vector<pushgn::Push> pushes;
+  std::vector<pushgn::Scene> out;
+  pushgn::Scene scene;
+};
+
+namespace {
+
+thread_local std::string last_error;
+
+pushgn_status fail(pushgn_status status, const std::string& message) {
+  last_error = message;
+  return status;
+}
+
+template <class F>
+pushgn_status guarded(pushgn_status on_error, F&& f) {
+  try {
+    f();
+    last_error.clear();
+    return PUSHGN_OK;
+  } catch (const pushgn::Error& e) {
+    return fail(on_error, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(PUSHGN_ERROR_INTERNAL, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(PUSHGN_ERROR_INTERNAL, e.what());
+  }
+}
+
+}  // namespace
+
+extern "C" {
+
+pushgn_status pushgn_model_load(const char* path, pushgn_model** out) {
+  if (out == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_model_load: out is NULL");
+  *out = nullptr;
+  if (path == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_model_load: path is NULL");
+  if (!std::ifstream(path, std::ios::binary)) return fail(PUSHGN_ERROR_IO, std::string(path) + ": cannot open weight file");
+  return guarded(PUSHGN_ERROR_FORMAT, [&] { *out = new pushgn_model{pushgn::Model::load(path)}; });
+}
+
+void pushgn_model_free(pushgn_model* model) { delete model; }
+
+pushgn_status pushgn_predictor_create(const pushgn_model* model, pushgn_predictor** out) {
+  if (out == nullptr || model == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predictor_create: NULL argument");
+  *out = nullptr;
+  return guarded(PUSHGN_ERROR_INTERNAL, [&] { *out = new pushgn_predictor{pushgn::Predictor(model->model), {}, {}, {}}; });
+}
+
+void pushgn_predictor_free(pushgn_predictor* predictor) { delete predictor; }
+
+pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, size_t n_objects, const pushgn_push* pushes,
+                             size_t n_pushes, pushgn_object* out) {
+  if (p == nullptr || objects == nullptr || pushes == nullptr || out == nullptr) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predict: NULL argument");
+  }
+  if (n_objects == 0) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predict: no objects");
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
+    p->scene.objects.resize(n_objects);
+    for (size_t i = 0; i < n_objects; ++i) {
+      pushgn::Object& o = p->scene.objects[i];
+      std::memcpy(o.position.data(), objects[i].position, sizeof o.position);
+      std::memcpy(o.rotation.data(), objects[i].rotation, sizeof o.rotation);
+      std::memcpy(o.size.data(), objects[i].size, sizeof o.size);
+    }
+    p->pushes.resize(n_pushes);
+    for (size_t k = 0; k < n_pushes; ++k) {
+      std::memcpy(p->pushes[k].direction.data(), pushes[k].direction, sizeof pushes[k].direction);
+      std::memcpy(p->pushes[k].endpoint.data(), pushes[k].endpoint, sizeof pushes[k].endpoint);
+    }
+    p->predictor.predict(p->scene, p->pushes, p->out);
+    for (size_t k = 0; k < n_pushes; ++k) {
+      for (size_t i = 0; i < n_objects; ++i) {
+        const pushgn::Object& o = p->out[k].objects[i];
+        pushgn_object& r = out[k * n_objects + i];
+        std::memcpy(r.position, o.position.data(), sizeof r.position);
+        std::memcpy(r.rotation, o.rotation.data(), sizeof r.rotation);
+        std::memcpy(r.size, o.size.data(), sizeof r.size);
+      }
+    }
+  });
+}
+
+const char* pushgn_last_error(void) { return last_error.c_str(); }
+
+}  // extern "C"

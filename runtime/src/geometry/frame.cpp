@@ -1,0 +1,67 @@
+// Push frame and rotation helpers.
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "geometry/eigen_view.hpp"
+#include "pushgn/geometry.hpp"
+#include "pushgn/io.hpp"
+
+namespace pushgn {
+
+using detail::RowMat3;
+using detail::view;
+
+Frame push_frame(const Push& push) {
+  const Push p = validated_push(push, "push");
+  Frame f;
+  const double dx = p.direction[0], dy = p.direction[1];
+  // Columns are the frame axes in world coordinates: x = d, y = z x d = (-dy, dx, 0), z = up.
+  f.rotation = {dx, -dy, 0, dy, dx, 0, 0, 0, 1};
+  f.origin = p.endpoint;
+  return f;
+}
+
+Object to_frame(const Frame& frame, const Object& world) {
+  Object local = world;
+  const auto r = view(frame.rotation);
+  view(local.position) = r.transpose() * (view(world.position) - view(frame.origin));
+  view(local.rotation) = r.transpose() * view(world.rotation);
+  return local;
+}
+
+Object from_frame(const Frame& frame, const Object& local) {
+  Object world = local;
+  const auto r = view(frame.rotation);
+  view(world.position) = r * view(local.position) + view(frame.origin);
+  view(world.rotation) = r * view(local.rotation);
+  return world;
+}
+
+Mat3 nearest_rotation(const Mat3& m) {
+  if (!view(m).allFinite()) throw Error("nearest_rotation: matrix has a non-finite entry");
+  const Eigen::JacobiSVD<RowMat3> svd(RowMat3(view(m)), Eigen::ComputeFullU | Eigen::ComputeFullV);
+  const RowMat3 u = svd.matrixU();
+  const RowMat3 v = svd.matrixV();
+  // Flip the axis of the smallest singular value if U V^T would be a reflection.
+  Eigen::Vector3d d(1, 1, (u * v.transpose()).determinant() < 0 ? -1 : 1);
+  Mat3 out;
+  view(out) = u * d.asDiagonal() * v.transpose();
+  return out;
+}
+
+double orthonormality_error(const Mat3& r) {
+  const RowMat3 m = view(r);
+  return (m.transpose() * m - RowMat3::Identity()).cwiseAbs().maxCoeff();
+}
+
+double rotation_angle(const Mat3& a, const Mat3& b) {
+  const double c = 0.5 * ((view(a).transpose() * view(b)).trace() - 1.0);
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
+double determinant(const Mat3& m) { return view(m).determinant(); }
+
+}  // namespace pushgn

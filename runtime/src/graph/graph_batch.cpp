@@ -1,0 +1,66 @@
+// Building complete directed graphs in the push frame (layout documented in pushgn/graph.hpp).
+#include <string>
+
+#include "pushgn/geometry.hpp"
+#include "pushgn/graph.hpp"
+
+namespace pushgn {
+
+void GraphBatch::clear() {
+  node_offset.assign(1, 0);
+  edge_offset.assign(1, 0);
+  nodes.clear();
+  edges.clear();
+  senders.clear();
+  receivers.clear();
+}
+
+void object_features(const Object& local, float out[kNodeFeatures]) {
+  for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(local.position[i]);
+  for (int i = 0; i < 9; ++i) out[3 + i] = static_cast<float>(local.rotation[i]);
+  for (int i = 0; i < 3; ++i) out[12 + i] = static_cast<float>(local.size[i]);
+}
+
+Object object_from_features(const float f[kNodeFeatures]) {
+  Object o;
+  Mat3 r;
+  for (int i = 0; i < 3; ++i) o.position[i] = f[i];
+  for (int i = 0; i < 9; ++i) r[i] = f[3 + i];
+  for (int i = 0; i < 3; ++i) o.size[i] = f[12 + i];
+  o.rotation = nearest_rotation(r);
+  return o;
+}
+
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push) {
+  const int n = static_cast<int>(world_scene.objects.size());
+  if (n == 0) throw Error("graph: scene has no objects");
+  const Frame frame = push_frame(push);
+  const int first = batch.total_nodes();
+
+  const std::size_t node_base = batch.nodes.size();
+  batch.nodes.resize(node_base + static_cast<std::size_t>(n) * kNodeFeatures);
+  for (int i = 0; i < n; ++i) {
+    object_features(to_frame(frame, world_scene.objects[i]), &batch.nodes[node_base + i * kNodeFeatures]);
+  }
+  const float* local = &batch.nodes[node_base];
+  for (int r = 0; r < n; ++r) {
+    for (int s = 0; s < n; ++s) {
+      if (s == r) continue;
+      for (int k = 0; k < kEdgeFeatures; ++k) {
+        batch.edges.push_back(local[r * kNodeFeatures + k] - local[s * kNodeFeatures + k]);
+      }
+      batch.senders.push_back(first + s);
+      batch.receivers.push_back(first + r);
+    }
+  }
+  batch.node_offset.push_back(first + n);
+  batch.edge_offset.push_back(batch.total_edges() + n * (n - 1));
+}
+
+GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes) {
+  GraphBatch batch;
+  for (const Push& p : pushes) append_push_graph(batch, world_scene, p);
+  return batch;
+}
+
+}  // namespace pushgn

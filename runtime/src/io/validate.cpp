@@ -1,0 +1,57 @@
+// Semantic checks on objects and pushes, shared by the JSON readers and the API.
+#include <cmath>
+#include <cstdio>
+#include <span>
+
+#include "pushgn/geometry.hpp"
+#include "pushgn/io.hpp"
+
+namespace pushgn {
+namespace {
+
+constexpr double kOrthonormalTolerance = 1e-3;
+constexpr double kHorizontalTolerance = 1e-6;
+
+bool finite(std::span<const double> v) {
+  for (double x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+std::string fixed(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+}  // namespace
+
+void validate_object(const Object& o, const std::string& where) {
+  if (!finite(o.position)) throw Error(where + ": position is not finite");
+  if (!finite(o.rotation)) throw Error(where + ": rotation is not finite");
+  if (!finite(o.size)) throw Error(where + ": size is not finite");
+  const double err = orthonormality_error(o.rotation);
+  if (err > kOrthonormalTolerance) {
+    throw Error(where + ": rotation is not orthonormal (max |R^T R - I| = " + fixed(err) + " > 1e-3)");
+  }
+  if (determinant(o.rotation) < 0) throw Error(where + ": rotation is a reflection (determinant -1)");
+  for (double s : o.size) {
+    if (!(s > 0)) throw Error(where + ": size must be positive (got " + fixed(s) + ")");
+  }
+}
+
+Push validated_push(const Push& push, const std::string& where) {
+  if (!finite(push.direction)) throw Error(where + ": direction is not finite");
+  if (!finite(push.endpoint)) throw Error(where + ": endpoint is not finite");
+  const double n = std::hypot(push.direction[0], push.direction[1], push.direction[2]);
+  if (!(n > 1e-12)) throw Error(where + ": direction is zero");
+  if (std::abs(push.direction[2]) > kHorizontalTolerance * n) {
+    throw Error(where + ": direction must be horizontal (d_z = " + fixed(push.direction[2]) + ")");
+  }
+  Push p = push;
+  p.direction = {push.direction[0] / n, push.direction[1] / n, 0.0};
+  return p;
+}
+
+}  // namespace pushgn

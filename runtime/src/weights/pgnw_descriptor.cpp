@@ -1,0 +1,86 @@
+// Descriptor: a sequence of little-endian u32 (docs/weight-format.md, "Architecture descriptor").
+#include "weights/pgnw_descriptor.hpp"
+
+#include <string>
+
+#include "weights/byte_io.hpp"
+
+namespace pushgn::pgnw {
+namespace {
+
+constexpr std::uint32_t kMaxLayers = 16;
+
+int as_int(std::uint32_t v, const char* field) {
+  if (v > 1u << 20) throw Error("weights: descriptor field " + std::string(field) + " = " + std::to_string(v) + " is out of range");
+  return static_cast<int>(v);
+}
+
+bool as_bool(std::uint32_t v, const char* field) {
+  if (v > 1) throw Error("weights: descriptor flag " + std::string(field) + " must be 0 or 1, got " + std::to_string(v));
+  return v == 1;
+}
+
+}  // namespace
+
+std::vector<std::byte> encode_descriptor(const Architecture& a) {
+  detail::ByteWriter w;
+  for (int v : {a.node_in, a.edge_in, a.node_out, a.edge_out, a.node_latent, a.edge_latent, a.global_latent, a.steps}) {
+    w.u32(static_cast<std::uint32_t>(v));
+  }
+  w.u32(static_cast<std::uint32_t>(a.aggregation));
+  w.u32(static_cast<std::uint32_t>(a.activation));
+  w.u32(a.batch_norm);
+  w.u32(a.batch_norm_folded);
+  w.u32(a.residual);
+  w.u32(static_cast<std::uint32_t>(a.output));
+  w.u32(kMlpCount);
+  for (const MlpSpec& m : a.mlps) {
+    w.u32(static_cast<std::uint32_t>(m.input));
+    w.u32(m.activate_final);
+    w.u32(static_cast<std::uint32_t>(m.layers.size()));
+    for (int width : m.layers) w.u32(static_cast<std::uint32_t>(width));
+  }
+  return std::move(w.bytes());
+}
+
+Architecture decode_descriptor(std::span<const std::byte> block) {
+  detail::ByteReader r(block, "weights: architecture descriptor");
+  Architecture a;
+  a.node_in = as_int(r.u32(), "node_in");
+  a.edge_in = as_int(r.u32(), "edge_in");
+  a.node_out = as_int(r.u32(), "node_out");
+  a.edge_out = as_int(r.u32(), "edge_out");
+  a.node_latent = as_int(r.u32(), "node_latent");
+  a.edge_latent = as_int(r.u32(), "edge_latent");
+  a.global_latent = as_int(r.u32(), "global_latent");
+  a.steps = as_int(r.u32(), "steps");
+  a.aggregation = static_cast<Aggregation>(r.u32());
+  a.activation = static_cast<Activation>(r.u32());
+  a.batch_norm = as_bool(r.u32(), "batch_norm");
+  a.batch_norm_folded = as_bool(r.u32(), "batch_norm_folded");
+  a.residual = as_bool(r.u32(), "residual");
+  a.output = static_cast<OutputMode>(r.u32());
+  const std::uint32_t mlps = r.u32();
+  if (mlps != kMlpCount) {
+    throw Error("weights: descriptor lists " + std::to_string(mlps) + " MLPs, expected " + std::to_string(kMlpCount));
+  }
+  for (MlpSpec& m : a.mlps) {
+    m.input = as_int(r.u32(), "mlp input");
+    m.activate_final = as_bool(r.u32(), "activate_final");
+    const std::uint32_t layers = r.u32();
+    if (layers == 0 || layers > kMaxLayers) {
+      throw Error("weights: descriptor MLP layer count " + std::to_string(layers) + " outside [1, 16]");
+    }
+    m.layers.resize(layers);
+    for (int& width : m.layers) width = as_int(r.u32(), "layer width");
+  }
+  if (r.remaining() != 0) throw Error("weights: descriptor has " + std::to_string(r.remaining()) + " trailing bytes");
+  try {
+    a.validate();
+  } catch (const Error& e) {
+    throw Error(std::string("weights: ") + e.what());
+  }
+  return a;
+}
+
+}  // namespace pushgn::pgnw

@@ -1,0 +1,13 @@
+# Command-line tools.
+add_executable(pushgn_cli
+  cli/args.cpp
+  cli/cmd_info.cpp
+  cli/cmd_predict.cpp
+  cli/cmd_random_weights.cpp
+  cli/commands.cpp
+  cli/main.cpp
+  cli/push_spec.cpp
+)
+set_target_properties(pushgn_cli PROPERTIES OUTPUT_NAME pushgn)
+target_link_libraries(pushgn_cli PRIVATE pushgn nlohmann_json::nlohmann_json)
+install(TARGETS pushgn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

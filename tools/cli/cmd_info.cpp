@@ -1,0 +1,45 @@
+// pushgn info: what a weight file holds.
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "pushgn/pushgn.hpp"
+
+namespace pushgn::cli {
+
+const char* const kInfoUsage =
+    "usage: pushgn info W.pgnw\n"
+    "\n"
+    "Prints the architecture (latent sizes, every MLP's layers, process steps, options), the\n"
+    "parameter count and the metadata JSON of a weight file, after validating it.\n";
+
+namespace {
+
+std::string layers_text(const MlpSpec& m) {
+  std::string s = std::to_string(m.input) + " ->";
+  for (int w : m.layers) s += " " + std::to_string(w);
+  return s + (m.activate_final ? " (ReLU on output)" : "");
+}
+
+}  // namespace
+
+int run_info(const std::vector<std::string>& argv) {
+  const Args args(argv, {});
+  if (args.positional().size() != 1) throw UsageError{"expects exactly one weight file"};
+  const Model model = Model::load(args.positional()[0]);
+  const Architecture& a = model.architecture();
+  std::printf("file:            %s\n", args.positional()[0].c_str());
+  std::printf("latent sizes:    node %d, edge %d, global %d\n", a.node_latent, a.edge_latent, a.global_latent);
+  std::printf("process steps:   %d (core weights shared, %s)\n", a.steps, a.residual ? "residual updates" : "latents replaced");
+  std::printf("aggregation:     sum; activation: ReLU\n");
+  std::printf("normalisation:   %s\n", a.batch_norm ? "batch norm per step, folded into per-step scale/shift" : "none");
+  std::printf("output:          %s\n", a.output == OutputMode::delta ? "delta (after - before, push frame)" : "absolute (push frame)");
+  for (int m = 0; m < kMlpCount; ++m) std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
+  std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());
+  std::printf("metadata:        %s\n", nlohmann::json::parse(model.metadata_json()).dump(2).c_str());
+  return 0;
+}
+
+}  // namespace pushgn::cli

@@ -1,0 +1,52 @@
+// pushgn predict: one push on a scene file, printed as a table or a JSON push record.
+#include <cmath>
+#include <cstdio>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "push_spec.hpp"
+#include "pushgn/pushgn.hpp"
+
+namespace pushgn::cli {
+
+const char* const kPredictUsage =
+    "usage: pushgn predict --weights W.pgnw --scene S.json --push \"dx,dy,dz;ex,ey,ez\" [--json]\n"
+    "\n"
+    "Predicts where every object of the scene ends up after one push.\n"
+    "  --weights W   model weight file (.pgnw)\n"
+    "  --scene S     scene file {\"objects\":[{\"name\",\"position\",\"rotation\",\"size\"},...]}\n"
+    "  --push P      push direction d (horizontal) and endpoint e, world frame, metres:\n"
+    "                \"dx,dy,dz;ex,ey,ez\"; e is where the pusher's centre stops\n"
+    "  --json        print a JSON push record (objects_before, push, objects_after)\n";
+
+int run_predict(const std::vector<std::string>& argv) {
+  const Args args(argv, {{"weights", true}, {"scene", true}, {"push", true}, {"json", false}});
+  if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
+  const Push push = validated_push(parse_push_spec(args.required("push")), "--push");
+  const Scene scene = load_scene(args.required("scene"));
+  Predictor predictor(Model::load(args.required("weights")));
+
+  std::vector<Scene> after;
+  predictor.predict(scene, std::span(&push, 1), after);
+
+  if (args.has("json")) {
+    PushRecord record{scene, push, after[0], -1};
+    std::printf("%s\n", push_record_to_json(record).c_str());
+    return 0;
+  }
+  std::printf("push: direction (%.3f, %.3f, %.3f), endpoint (%.3f, %.3f, %.3f) m\n\n", push.direction[0], push.direction[1],
+              push.direction[2], push.endpoint[0], push.endpoint[1], push.endpoint[2]);
+  std::printf("%-16s %-26s %-26s %10s %12s\n", "object", "before x y z (m)", "after x y z (m)", "moved (cm)", "turned (deg)");
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object& b = scene.objects[i];
+    const Object& a = after[0].objects[i];
+    const double moved = std::hypot(a.position[0] - b.position[0], a.position[1] - b.position[1], a.position[2] - b.position[2]);
+    const std::string name = b.name.empty() ? "#" + std::to_string(i) : b.name;
+    std::printf("%-16s %8.3f %8.3f %8.3f  %8.3f %8.3f %8.3f  %10.2f %12.2f\n", name.c_str(), b.position[0], b.position[1],
+                b.position[2], a.position[0], a.position[1], a.position[2], 100.0 * moved,
+                rotation_angle(b.rotation, a.rotation) * 180.0 / M_PI);
+  }
+  return 0;
+}
+
+}  // namespace pushgn::cli

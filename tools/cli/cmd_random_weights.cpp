@@ -1,0 +1,42 @@
+// pushgn random-weights: an untrained model for tests, benchmarks and the pre-training demo.
+#include <cstdio>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "pushgn/pushgn.hpp"
+
+namespace pushgn::cli {
+
+const char* const kRandomWeightsUsage =
+    "usage: pushgn random-weights --out W.pgnw [--seed S] [--width N] [--steps K]\n"
+    "\n"
+    "Writes a model of the paper's architecture with deterministic random weights. It is\n"
+    "untrained: its predictions are meaningless; use it to test and benchmark.\n"
+    "  --seed S    random seed (default 1)\n"
+    "  --width N   use N for every latent and hidden width instead of the paper's sizes\n"
+    "  --steps K   process steps (default 10)\n";
+
+int run_random_weights(const std::vector<std::string>& argv) {
+  const Args args(argv, {{"out", true}, {"seed", true}, {"width", true}, {"steps", true}});
+  Architecture a = Architecture::paper();
+  a.steps = static_cast<int>(args.integer("steps", a.steps));
+  if (args.has("width")) {
+    const long long w = args.integer("width", 0);
+    if (w < 1 || w > 4096) throw UsageError{"--width must be in [1, 4096]"};
+    const int n = static_cast<int>(w);
+    a.node_latent = a.edge_latent = a.global_latent = n;
+    a.mlps[kEncoderNode] = {a.node_in, {n, n}, true};
+    a.mlps[kEncoderEdge] = {a.edge_in, {n, n}, true};
+    a.mlps[kCoreEdge] = {4 * n, {n, n}, false};
+    a.mlps[kCoreNode] = {3 * n, {n, n}, false};
+    a.mlps[kCoreGlobal] = {3 * n, {n, n}, false};
+    a.mlps[kDecoderNode] = {n, {n, a.node_out}, false};
+    a.mlps[kDecoderEdge] = {n, {n, a.edge_out}, false};
+  }
+  const std::string out = args.required("out");
+  write_weights(out, ModelParams::random(a, static_cast<std::uint64_t>(args.integer("seed", 1))));
+  std::printf("wrote %s (untrained, %lld parameters)\n", out.c_str(), a.parameter_count());
+  return 0;
+}
+
+}  // namespace pushgn::cli

@@ -1,0 +1,28 @@
+// Subcommands of the pushgn CLI. Each takes the arguments after its name and returns the
+// process exit code; usage errors are thrown as UsageError, failures as pushgn::Error.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pushgn::cli {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  const char* usage;  // full --help text
+  int (*run)(const std::vector<std::string>& args);
+};
+
+// Every registered subcommand, in the order `pushgn --help` lists them.
+const std::vector<Command>& commands();
+
+int run_predict(const std::vector<std::string>& args);
+int run_info(const std::vector<std::string>& args);
+int run_random_weights(const std::vector<std::string>& args);
+
+extern const char* const kPredictUsage;
+extern const char* const kInfoUsage;
+extern const char* const kRandomWeightsUsage;
+
+}  // namespace pushgn::cli

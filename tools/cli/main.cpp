@@ -1,0 +1,49 @@
+// pushgn: command-line entry point dispatching to subcommands.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "pushgn/types.hpp"
+#include "pushgn/version.hpp"
+
+namespace {
+
+void print_help() {
+  std::printf("pushgn %s: predict and plan pushes of boxes with a learned graph network\n\n", pushgn::kVersion);
+  std::printf("usage: pushgn <command> [options]   (pushgn <command> --help for details)\n\ncommands:\n");
+  for (const auto& c : pushgn::cli::commands()) std::printf("  %-16s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> all(argv + 1, argv + argc);
+  if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
+    print_help();
+    return all.empty() ? 2 : 0;
+  }
+  if (all[0] == "--version") {
+    std::printf("pushgn %s\n", pushgn::kVersion);
+    return 0;
+  }
+  for (const auto& c : pushgn::cli::commands()) {
+    if (all[0] != c.name) continue;
+    try {
+      return c.run(std::vector<std::string>(all.begin() + 1, all.end()));
+    } catch (const pushgn::cli::HelpRequested&) {
+      std::fputs(c.usage, stdout);
+      return 0;
+    } catch (const pushgn::cli::UsageError& e) {
+      std::fprintf(stderr, "pushgn %s: %s (see pushgn %s --help)\n", c.name, e.message.c_str(), c.name);
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "pushgn %s: %s\n", c.name, e.what());
+      return 1;
+    }
+  }
+  std::fprintf(stderr, "pushgn: unknown command '%s' (see pushgn --help)\n", all[0].c_str());
+  return 2;
+}
