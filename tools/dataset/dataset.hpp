@@ -1,0 +1,74 @@
+// The binary push dataset (.pgnd): streaming writer and reader, and the split by scene.
+// Specified in docs/dataset-format.md.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "pushgn/types.hpp"
+
+namespace pushgn::data {
+
+// What the generator knows about a push beyond the interchange record.
+struct PushInfo {
+  std::uint64_t scene = 0;       // scene id, unique within a dataset
+  std::uint32_t push_index = 0;  // 0..pushes_per_scene-1, order of execution in the scene
+  std::uint32_t target = 0;      // index of the object the push aimed at
+  std::uint32_t steps = 0;       // simulation steps the push took (push + settling)
+  bool target_touched = false;   // the pusher touched the target
+  bool tipped = false;           // an object tipped over (non-planar motion)
+};
+
+// One push: the interchange record (world frame) plus generator information.
+struct Sample {
+  PushRecord record;  // record.scene_id == info.scene
+  PushInfo info;
+};
+
+enum class Split : std::uint8_t { train = 0, validation = 1, test = 2 };
+
+// The split a scene belongs to: a fixed hash of the scene id, 70 / 20 / 10 %.
+Split split_of_scene(std::uint64_t scene);
+// "train", "validation" or "test".
+const char* split_name(Split split);
+// Parses a split name; throws Error otherwise.
+Split parse_split(const std::string& name);
+
+// Writes a dataset; the file is valid only after close(). Throws Error on I/O failure.
+class Writer {
+ public:
+  // Creates `path`; `metadata_json` is a JSON object (generator version, seed, physics...).
+  Writer(const std::string& path, const std::string& metadata_json);
+  ~Writer();
+  // Appends one sample.
+  void write(const Sample& sample);
+  // Writes counts and checksum; the file is complete.
+  void close();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Streams a dataset, one sample at a time, in file order, with bounded memory.
+class Reader {
+ public:
+  // Opens and validates the header; throws Error naming the problem.
+  explicit Reader(const std::string& path);
+  ~Reader();
+  // The metadata JSON object stored by the writer.
+  const std::string& metadata_json() const;
+  // Number of pushes in the file.
+  std::uint64_t pushes() const;
+  // Reads the next sample; false at the end. Throws Error on a truncated or corrupt record.
+  bool next(Sample& sample);
+  // Restarts from the first sample.
+  void rewind();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace pushgn::data
