@@ -46,6 +46,10 @@ class PushRecordReader {
 // Validates one object (finite values, proper orthonormal rotation, positive size); `where`
 // prefixes the message.
 void validate_object(const Object& object, const std::string& where);
+// Validates a rotation: finite, orthonormal within 1e-3, determinant +1.
+void validate_rotation(const Mat3& rotation, const std::string& where);
+// Validates a box size: finite and every edge > 0.
+void validate_size(const Vec3& size, const std::string& where);
 // Validates a push (finite, horizontal non-zero direction); returns it with d normalised.
 Push validated_push(const Push& push, const std::string& where);
 

@@ -44,7 +44,8 @@ Object read_object(const json& j, const std::string& path, const Where& where) {
   o.position = read_numbers<3>(member(j, path, "position", where), child(path, "position"), where);
   o.rotation = read_numbers<9>(member(j, path, "rotation", where), child(path, "rotation"), where);
   o.size = read_numbers<3>(member(j, path, "size", where), child(path, "size"), where);
-  validate_object(o, where(path));
+  validate_rotation(o.rotation, where(child(path, "rotation")));
+  validate_size(o.size, where(child(path, "size")));
   return o;
 }
 

@@ -27,18 +27,24 @@ std::string fixed(double x) {
 
 }  // namespace
 
+void validate_rotation(const Mat3& r, const std::string& where) {
+  if (!finite(r)) throw Error(where + ": not finite");
+  const double err = orthonormality_error(r);
+  if (err > kOrthonormalTolerance) throw Error(where + ": not orthonormal (max |R^T R - I| = " + fixed(err) + " > 1e-3)");
+  if (determinant(r) < 0) throw Error(where + ": a reflection (determinant -1), not a rotation");
+}
+
+void validate_size(const Vec3& size, const std::string& where) {
+  if (!finite(size)) throw Error(where + ": not finite");
+  for (double s : size) {
+    if (!(s > 0)) throw Error(where + ": must be positive (got " + fixed(s) + ")");
+  }
+}
+
 void validate_object(const Object& o, const std::string& where) {
-  if (!finite(o.position)) throw Error(where + ": position is not finite");
-  if (!finite(o.rotation)) throw Error(where + ": rotation is not finite");
-  if (!finite(o.size)) throw Error(where + ": size is not finite");
-  const double err = orthonormality_error(o.rotation);
-  if (err > kOrthonormalTolerance) {
-    throw Error(where + ": rotation is not orthonormal (max |R^T R - I| = " + fixed(err) + " > 1e-3)");
-  }
-  if (determinant(o.rotation) < 0) throw Error(where + ": rotation is a reflection (determinant -1)");
-  for (double s : o.size) {
-    if (!(s > 0)) throw Error(where + ": size must be positive (got " + fixed(s) + ")");
-  }
+  if (!finite(o.position)) throw Error(where + " position: not finite");
+  validate_rotation(o.rotation, where + " rotation");
+  validate_size(o.size, where + " size");
 }
 
 Push validated_push(const Push& push, const std::string& where) {

@@ -1,0 +1,72 @@
+// The C API: status codes, messages, caller-owned output, agreement with the C++ API.
+#include <gtest/gtest.h>
+
+#include "pushgn/pushgn.h"
+#include "unit/test_support.hpp"
+
+namespace pushgn {
+namespace {
+
+TEST(CApi, LoadPredictAndErrors) {
+  const std::string path = testing::TempDir() + "/c_api.pgnw";
+  const ModelParams params = ModelParams::random(test::small_architecture(16, 3), 2);
+  write_weights(path, params);
+
+  pushgn_model* model = nullptr;
+  EXPECT_EQ(pushgn_model_load((path + ".missing").c_str(), &model), PUSHGN_ERROR_IO);
+  EXPECT_EQ(model, nullptr);
+  EXPECT_NE(std::string(pushgn_last_error()).find("cannot open"), std::string::npos);
+  ASSERT_EQ(pushgn_model_load(path.c_str(), &model), PUSHGN_OK) << pushgn_last_error();
+
+  pushgn_predictor* predictor = nullptr;
+  ASSERT_EQ(pushgn_predictor_create(model, &predictor), PUSHGN_OK);
+  pushgn_model_free(model);  // the predictor keeps the model alive
+
+  pushgn_object objects[2] = {{{0.5, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
+                              {{0.7, 0.1, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}}};
+  pushgn_push pushes[3] = {{{1, 0, 0}, {0.5, 0, 0.065}}, {{0, 1, 0}, {0.5, 0.02, 0.065}}, {{1, 1, 0}, {0.48, 0, 0.065}}};
+  pushgn_object out[6];
+  ASSERT_EQ(pushgn_predict(predictor, objects, 2, pushes, 3, out), PUSHGN_OK) << pushgn_last_error();
+
+  // Same answer through the C++ API.
+  Predictor cpp{Model(params)};
+  Scene scene;
+  for (const auto& o : objects) {
+    Object x;
+    std::copy(o.position, o.position + 3, x.position.begin());
+    std::copy(o.rotation, o.rotation + 9, x.rotation.begin());
+    std::copy(o.size, o.size + 3, x.size.begin());
+    scene.objects.push_back(x);
+  }
+  std::vector<Push> cpp_pushes;
+  for (const auto& p : pushes) cpp_pushes.push_back({{p.direction[0], p.direction[1], p.direction[2]}, {p.endpoint[0], p.endpoint[1], p.endpoint[2]}});
+  std::vector<Scene> expect;
+  cpp.predict(scene, cpp_pushes, expect);
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < 2; ++i) EXPECT_DOUBLE_EQ(out[k * 2 + i].position[0], expect[k].objects[i].position[0]);
+  }
+
+  pushes[1].direction[2] = 0.5;  // not horizontal
+  EXPECT_EQ(pushgn_predict(predictor, objects, 2, pushes, 3, out), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("horizontal"), std::string::npos);
+  EXPECT_EQ(pushgn_predict(predictor, nullptr, 2, pushes, 3, out), PUSHGN_ERROR_INVALID_ARGUMENT);
+  pushgn_predictor_free(predictor);
+  pushgn_predictor_free(nullptr);
+  pushgn_model_free(nullptr);
+}
+
+TEST(CApi, CorruptFileIsAFormatError) {
+  const std::string path = testing::TempDir() + "/corrupt.pgnw";
+  std::vector<std::byte> bytes = serialize_weights(ModelParams::random(test::small_architecture(4, 1), 2));
+  bytes[100] ^= std::byte{0xff};
+  {
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  }
+  pushgn_model* model = nullptr;
+  EXPECT_EQ(pushgn_model_load(path.c_str(), &model), PUSHGN_ERROR_FORMAT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("checksum"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace pushgn

@@ -1,0 +1,77 @@
+// The pushgn command line: exit codes, one-line errors, --help, predict and info end to end.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+// Runs the CLI (path from PUSHGN_CLI, set by CTest) with stderr merged into stdout.
+Result run(const std::string& args) {
+  const char* cli = std::getenv("PUSHGN_CLI");
+  EXPECT_NE(cli, nullptr);
+  const std::string cmd = std::string(cli ? cli : "pushgn") + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string temp(const std::string& name) { return testing::TempDir() + "/" + name; }
+
+TEST(Cli, HelpAndUnknownCommands) {
+  EXPECT_EQ(run("--help").code, 0);
+  EXPECT_NE(run("--help").out.find("predict"), std::string::npos);
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+  const Result r = run("predict --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--push"), std::string::npos);
+  EXPECT_EQ(run("predict --bogus 1").code, 2);
+}
+
+TEST(Cli, PredictAndInfo) {
+  const std::string w = temp("cli.pgnw"), s = temp("cli_scene.json");
+  ASSERT_EQ(run("random-weights --out " + w + " --seed 3").code, 0);
+  std::ofstream(s) << R"({"objects":[{"name":"a","position":[0.5,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]}]})";
+
+  Result r = run("predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065'");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("moved (cm)"), std::string::npos);
+  r = run("predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065' --json");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out.rfind("{\"names\":[\"a\"],\"objects_after\"", 0), 0u) << r.out;
+
+  r = run("info " + w);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("parameters:      255826"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ErrorsAreOneLineAndNonZero) {
+  const std::string w = temp("cli_err.pgnw"), s = temp("cli_err_scene.json");
+  ASSERT_EQ(run("random-weights --out " + w).code, 0);
+  std::ofstream(s) << R"({"objects":[{"position":[0.5,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1]}]})";
+  for (const std::string& args : {"predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065'",
+                                   "predict --weights " + w + " --scene " + s + " --push '1,0;0.48,0,0.065'",
+                                   "predict --weights " + w + " --scene " + s + " --push '0,0,1;0.48,0,0.065'",
+                                   "predict --weights " + s + " --scene " + s + " --push '1,0,0;0,0,0'", "info " + s,
+                                   "predict --scene " + s}) {
+    const Result r = run(args);
+    EXPECT_NE(r.code, 0) << args;
+    EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
+  }
+  EXPECT_NE(run("predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065'").out.find("objects[0].size"),
+            std::string::npos);
+}
+
+}  // namespace

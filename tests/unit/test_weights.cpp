@@ -1,0 +1,183 @@
+// .pgnw round trip and every class of corruption the loader must reject.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+
+#include "pushgn/checksum.hpp"
+#include "pushgn/model.hpp"
+#include "unit/test_support.hpp"
+#include "weights/pgnw_layout.hpp"
+
+namespace pushgn {
+namespace {
+
+std::vector<std::byte> valid_bytes() { return serialize_weights(ModelParams::random(test::small_architecture(8, 3), 5)); }
+
+void put_u32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + i] = std::byte(v >> (8 * i));
+}
+std::uint32_t get_u32(const std::vector<std::byte>& b, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= std::uint32_t(b[at + i]) << (8 * i);
+  return v;
+}
+std::uint64_t get_u64(const std::vector<std::byte>& b, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= std::uint64_t(b[at + i]) << (8 * i);
+  return v;
+}
+
+// Recomputes the checksum so a deliberate edit reaches the checks behind it.
+void fix_crc(std::vector<std::byte>& b) {
+  put_u32(b, pgnw::kOffCrc, 0);
+  put_u32(b, pgnw::kOffCrc, crc32(b));
+}
+
+std::string error_of(const std::vector<std::byte>& b) {
+  try {
+    parse_weights(b, "w.pgnw");
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Weights, Crc32MatchesZlib) {
+  const char* text = "123456789";
+  EXPECT_EQ(crc32(std::as_bytes(std::span(text, 9))), 0xCBF43926u);
+}
+
+TEST(Weights, RoundTripIsExact) {
+  const ModelParams p = ModelParams::random(Architecture::paper(), 11);
+  const std::vector<std::byte> bytes = serialize_weights(p);
+  EXPECT_EQ(bytes.size() % 64, 0u);
+  const ModelParams q = parse_weights(bytes);
+  EXPECT_EQ(q.metadata_json, p.metadata_json);
+  EXPECT_EQ(q.arch.steps, 10);
+  EXPECT_EQ(q.arch.mlps[kCoreNode].layers, (std::vector<int>{256, 192, 96}));
+  for (int m = 0; m < kMlpCount; ++m) {
+    ASSERT_EQ(q.mlps[m].size(), p.mlps[m].size());
+    for (std::size_t l = 0; l < p.mlps[m].size(); ++l) {
+      EXPECT_EQ(q.mlps[m][l].weight, p.mlps[m][l].weight);
+      EXPECT_EQ(q.mlps[m][l].scale, p.mlps[m][l].scale);
+      EXPECT_EQ(q.mlps[m][l].shift, p.mlps[m][l].shift);
+    }
+  }
+  EXPECT_EQ(q.node_out.std, p.node_out.std);
+  // Serialising again gives the same bytes.
+  EXPECT_EQ(serialize_weights(q), bytes);
+}
+
+TEST(Weights, TensorsAre64ByteAligned) {
+  const std::vector<std::byte> b = valid_bytes();
+  const std::uint32_t count = get_u32(b, pgnw::kOffTensorCount);
+  ASSERT_GT(count, 0u);
+  for (std::uint32_t i = 0; i < count; ++i) {
+    const std::size_t entry = pgnw::kHeaderSize + i * pgnw::kTableEntrySize;
+    EXPECT_EQ(get_u64(b, entry + 64 + 8 + 32) % 64, 0u);
+  }
+}
+
+TEST(Weights, PaperParameterCount) { EXPECT_EQ(Architecture::paper().parameter_count(), 255826); }
+
+TEST(Weights, EveryTruncationIsRejected) {
+  const std::vector<std::byte> b = valid_bytes();
+  for (std::size_t n = 0; n < b.size(); n += (n < 512 ? 1 : 61)) {
+    const std::vector<std::byte> cut(b.begin(), b.begin() + static_cast<std::ptrdiff_t>(n));
+    EXPECT_NE(error_of(cut), "") << "length " << n;
+  }
+  EXPECT_NE(error_of({b.begin(), b.end() - 1}).find("truncated"), std::string::npos);
+}
+
+TEST(Weights, EveryBitFlipIsRejected) {
+  const std::vector<std::byte> good = valid_bytes();
+  for (std::size_t at = 0; at < good.size(); at += 7) {
+    std::vector<std::byte> b = good;
+    b[at] ^= std::byte{0x10};
+    EXPECT_NE(error_of(b), "") << "byte " << at;
+  }
+}
+
+TEST(Weights, BadMagicVersionAndTrailingData) {
+  std::vector<std::byte> b = valid_bytes();
+  b[0] = std::byte{'X'};
+  EXPECT_NE(error_of(b).find("bad magic"), std::string::npos);
+
+  b = valid_bytes();
+  put_u32(b, pgnw::kOffVersion, 2);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("unsupported format version 2"), std::string::npos);
+
+  b = valid_bytes();
+  b.push_back(std::byte{0});
+  EXPECT_NE(error_of(b).find("trailing"), std::string::npos);
+
+  b = valid_bytes();
+  b[200] ^= std::byte{1};
+  EXPECT_NE(error_of(b).find("checksum"), std::string::npos);
+}
+
+TEST(Weights, DimensionallyInconsistentDescriptorIsRejected) {
+  std::vector<std::byte> b = valid_bytes();
+  const std::uint64_t desc = get_u64(b, pgnw::kOffDescOffset);
+  put_u32(b, desc + 4 * 4, 9);  // node_latent 8 -> 9: MLP widths no longer chain
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("architecture"), std::string::npos) << error_of(b);
+
+  b = valid_bytes();
+  put_u32(b, desc + 7 * 4, 4);  // steps 3 -> 4: per-step tensors have the wrong shape
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("shape"), std::string::npos) << error_of(b);
+}
+
+TEST(Weights, NonFiniteValuesAndBadStdAreRejected) {
+  ModelParams p = ModelParams::random(test::small_architecture(8, 3), 5);
+  p.mlps[kCoreNode][0].weight[3] = NAN;
+  EXPECT_THROW(serialize_weights(p), Error);
+
+  // The same problem written by a foreign writer is caught by the loader.
+  std::vector<std::byte> b = valid_bytes();
+  const std::size_t entry = pgnw::kHeaderSize;  // first tensor: encoder.node.0.weight
+  const std::uint64_t data = get_u64(b, entry + 64 + 8 + 32);
+  put_u32(b, data, 0x7fc00000u);  // quiet NaN
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("non-finite"), std::string::npos) << error_of(b);
+
+  p = ModelParams::random(test::small_architecture(8, 3), 5);
+  p.node_in.std[2] = 0;
+  EXPECT_THROW(serialize_weights(p), Error);
+}
+
+TEST(Weights, ImpossibleTableIsRejected) {
+  std::vector<std::byte> b = valid_bytes();
+  put_u32(b, pgnw::kOffTensorCount, 0x7fffffff);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("tensor count"), std::string::npos);
+
+  b = valid_bytes();
+  put_u32(b, pgnw::kHeaderSize + 64 + 8 + 32, 0x40);  // first tensor's offset into the header
+  fix_crc(b);
+  EXPECT_NE(error_of(b), "");
+}
+
+TEST(Weights, MetadataMustBeAJsonObject) {
+  ModelParams p = ModelParams::random(test::small_architecture(8, 2), 1);
+  p.metadata_json = "[1,2";
+  EXPECT_THROW(serialize_weights(p), Error);
+}
+
+TEST(Weights, LoadFromFileAndMissingFile) {
+  const std::string path = testing::TempDir() + "/roundtrip.pgnw";
+  write_weights(path, ModelParams::random(test::small_architecture(8, 2), 3));
+  EXPECT_EQ(Model::load(path).architecture().steps, 2);
+  try {
+    Model::load(testing::TempDir() + "/does-not-exist.pgnw");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace pushgn
