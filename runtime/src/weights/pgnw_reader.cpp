@@ -136,7 +136,8 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
     for (float& x : *slot.data) x = r.f32();
   }
   if (entries.size() != slots.size()) {
-    for (const auto& [name, e] : entries) {
+    for (const auto& entry : entries) {
+      const std::string& name = entry.first;
       if (std::none_of(slots.begin(), slots.end(), [&](const pgnw::TensorSlot& s) { return s.name == name; })) {
         fail(source, "unexpected tensor " + name);
       }
