@@ -28,6 +28,9 @@ struct Sample {
 
 enum class Split : std::uint8_t { train = 0, validation = 1, test = 2 };
 
+// Whether a Reader accepts a file whose writer never called close() (an interrupted generation).
+enum class OpenMode : std::uint8_t { finished_only, allow_unfinished };
+
 // The split a scene belongs to: a fixed hash of the scene id, 70 / 20 / 10 %.
 Split split_of_scene(std::uint64_t scene);
 // "train", "validation" or "test".
@@ -40,6 +43,9 @@ class Writer {
  public:
   // Creates `path`; `metadata_json` is a JSON object (generator version, seed, physics...).
   Writer(const std::string& path, const std::string& metadata_json);
+  // Reopens an existing dataset (finished or not) to append: keeps its metadata and its first
+  // `keep_bytes` bytes, which must end at a record boundary (a Reader's offset()), drops the rest.
+  Writer(const std::string& path, std::uint64_t keep_bytes);
   ~Writer();
   // Appends one sample.
   void write(const Sample& sample);
@@ -56,11 +62,20 @@ class Reader {
  public:
   // Opens and validates the header; throws Error naming the problem.
   explicit Reader(const std::string& path);
+  // As above; with OpenMode::allow_unfinished an unfinished file is read up to its first
+  // truncated or corrupt record, where next() returns false instead of throwing.
+  Reader(const std::string& path, OpenMode mode);
   ~Reader();
   // The metadata JSON object stored by the writer.
   const std::string& metadata_json() const;
-  // Number of pushes in the file.
+  // Number of pushes in the file (0 for an unfinished file: its header holds no counts).
   std::uint64_t pushes() const;
+  // Number of scenes (runs of consecutive samples with one scene id); 0 for an unfinished file.
+  std::uint64_t scenes() const;
+  // Whether the writer finished the file with close().
+  bool finished() const;
+  // Byte offset just past the last sample read (the start of the records before the first).
+  std::uint64_t offset() const;
   // Reads the next sample; false at the end. Throws Error on a truncated or corrupt record.
   bool next(Sample& sample);
   // Restarts from the first sample.
