@@ -28,6 +28,12 @@ pushgn_add_test(runtime_tests
 pushgn_add_test(cli_tests SOURCES unit/test_cli.cpp)
 add_dependencies(cli_tests pushgn_cli)
 
+# The push dataset format and tools, and the MuJoCo data generator (tests/datagen/).
+pushgn_add_test(dataset_tests
+  SOURCES
+    datagen/test_dataset_format.cpp
+  LIBS pushgn_dataset)
+
 if(PUSHGN_FUZZ)
   add_subdirectory(fuzz)
 endif()

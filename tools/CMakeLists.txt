@@ -1,4 +1,5 @@
 # Command-line tools.
+add_subdirectory(dataset)
 add_executable(pushgn_cli
   cli/args.cpp
   cli/cmd_info.cpp

@@ -1,0 +1,100 @@
+// Helpers for the dataset tests: synthetic samples, temporary files, whole-file bytes.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "dataset.hpp"
+#include "unit/test_support.hpp"
+
+namespace pushgn::test {
+
+// A fresh path in the test's temporary directory.
+inline std::string temp_path(const std::string& name) {
+  const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+  return testing::TempDir() + "/" + info->test_suite_name() + "_" + info->name() + "_" + name;
+}
+
+inline std::vector<char> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<char>(std::istreambuf_iterator<char>(in), {});
+}
+
+inline void write_bytes(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// A valid sample of n unnamed objects; the "after" scene is the "before" one moved a little.
+inline data::Sample synthetic_sample(std::uint64_t scene, std::uint32_t index, int n, std::mt19937_64& rng) {
+  data::Sample s;
+  s.record.before = random_scene(n, rng);
+  for (Object& o : s.record.before.objects) o.name.clear();
+  s.record.after = s.record.before;
+  std::uniform_real_distribution<double> step(-0.05, 0.05), ang(-1.0, 1.0);
+  for (Object& o : s.record.after.objects) {
+    o.position[0] += step(rng);
+    o.position[1] += step(rng);
+    o.rotation = rotation_ypr(ang(rng), 0.0, 0.0);
+  }
+  s.record.push = random_push(s.record.before, rng);
+  s.record.scene_id = static_cast<long long>(scene);
+  s.info = {scene, index, static_cast<std::uint32_t>(rng() % n), static_cast<std::uint32_t>(rng() % 1000), index % 2 == 0,
+            index % 3 == 0};
+  return s;
+}
+
+// Writes `scenes` scenes of `per_scene` pushes (1-5 objects) and returns what was written.
+inline std::vector<data::Sample> write_synthetic(const std::string& path, int scenes, int per_scene, std::uint64_t seed = 1) {
+  std::mt19937_64 rng(seed);
+  std::vector<data::Sample> written;
+  data::Writer w(path, R"({"generator":"test"})");
+  for (int sc = 0; sc < scenes; ++sc) {
+    const int n = 1 + sc % 5;
+    for (int i = 0; i < per_scene; ++i) {
+      written.push_back(synthetic_sample(10 + sc, i, n, rng));
+      w.write(written.back());
+    }
+  }
+  w.close();
+  return written;
+}
+
+inline void expect_same(const data::Sample& a, const data::Sample& b) {
+  EXPECT_EQ(a.info.scene, b.info.scene);
+  EXPECT_EQ(a.info.push_index, b.info.push_index);
+  EXPECT_EQ(a.info.target, b.info.target);
+  EXPECT_EQ(a.info.steps, b.info.steps);
+  EXPECT_EQ(a.info.target_touched, b.info.target_touched);
+  EXPECT_EQ(a.info.tipped, b.info.tipped);
+  EXPECT_EQ(a.record.scene_id, b.record.scene_id);
+  EXPECT_EQ(a.record.push.direction, b.record.push.direction);
+  EXPECT_EQ(a.record.push.endpoint, b.record.push.endpoint);
+  ASSERT_EQ(a.record.before.objects.size(), b.record.before.objects.size());
+  for (std::size_t i = 0; i < a.record.before.objects.size(); ++i) {
+    for (auto scene : {&PushRecord::before, &PushRecord::after}) {
+      const Object& x = (a.record.*scene).objects[i];
+      const Object& y = (b.record.*scene).objects[i];
+      EXPECT_EQ(x.position, y.position);
+      EXPECT_EQ(x.rotation, y.rotation);
+      EXPECT_EQ(x.size, y.size);
+    }
+  }
+}
+
+// Reads every sample; rethrows the reader's Error.
+inline std::vector<data::Sample> read_all(const std::string& path, data::OpenMode mode = data::OpenMode::finished_only) {
+  data::Reader r(path, mode);
+  std::vector<data::Sample> out;
+  data::Sample s;
+  while (r.next(s)) out.push_back(s);
+  return out;
+}
+
+}  // namespace pushgn::test

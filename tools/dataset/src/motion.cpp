@@ -1,0 +1,39 @@
+// Per-object motion measures used by the generator's flags and by the dataset statistics.
+#include "motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pushgn/geometry.hpp"
+
+namespace pushgn::data {
+
+double position_change(const Object& b, const Object& a) {
+  return std::hypot(a.position[0] - b.position[0], a.position[1] - b.position[1], a.position[2] - b.position[2]);
+}
+
+double orientation_change(const Object& b, const Object& a) { return rotation_angle(b.rotation, a.rotation); }
+
+double tilt_change(const Object& b, const Object& a) {
+  // Row 2 of a world-from-object rotation is world up in object coordinates; compare it before and after.
+  const double c = b.rotation[6] * a.rotation[6] + b.rotation[7] * a.rotation[7] + b.rotation[8] * a.rotation[8];
+  return std::acos(std::clamp(c, -1.0, 1.0));
+}
+
+bool moved_nothing(const PushRecord& r) {
+  for (std::size_t i = 0; i < r.before.objects.size(); ++i) {
+    const Object& b = r.before.objects[i];
+    const Object& a = r.after.objects[i];
+    if (position_change(b, a) >= kMovedDistance || orientation_change(b, a) >= kMovedAngle) return false;
+  }
+  return true;
+}
+
+bool any_tipped(const PushRecord& r) {
+  for (std::size_t i = 0; i < r.before.objects.size(); ++i) {
+    if (tilt_change(r.before.objects[i], r.after.objects[i]) > kTippedTilt) return true;
+  }
+  return false;
+}
+
+}  // namespace pushgn::data

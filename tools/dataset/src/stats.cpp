@@ -1,0 +1,97 @@
+// One pass over a dataset: displacement and rotation moments, moved-nothing and tipping shares.
+#include "stats.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "motion.hpp"
+
+namespace pushgn::data {
+
+void Moments::add(double x) {
+  ++n_;
+  const double delta = x - mean_;
+  mean_ += delta / static_cast<double>(n_);
+  m2_ += delta * (x - mean_);
+}
+
+double Moments::stddev() const { return n_ < 2 ? 0.0 : std::sqrt(m2_ / static_cast<double>(n_)); }
+
+namespace {
+
+constexpr double kDegreesPerRadian = 57.295779513082321;
+
+void add_to(MotionSummary& m, const Sample& s) {
+  ++m.pushes;
+  for (std::size_t i = 0; i < s.record.before.objects.size(); ++i) {
+    const Object& b = s.record.before.objects[i];
+    const Object& a = s.record.after.objects[i];
+    m.position_cm.add(100.0 * position_change(b, a));
+    m.orientation_deg.add(kDegreesPerRadian * orientation_change(b, a));
+  }
+  m.moved_nothing += moved_nothing(s.record) ? 1 : 0;
+  m.tipped += s.info.tipped ? 1 : 0;
+  m.target_touched += s.info.target_touched ? 1 : 0;
+  m.steps.add(static_cast<double>(s.info.steps));
+}
+
+double share(std::uint64_t part, std::uint64_t whole) { return whole == 0 ? 0.0 : static_cast<double>(part) / static_cast<double>(whole); }
+
+nlohmann::json summary_json(const MotionSummary& m) {
+  return {{"pushes", m.pushes},
+          {"objects", m.position_cm.count()},
+          {"position_change_cm", {{"mean", m.position_cm.mean()}, {"std", m.position_cm.stddev()}}},
+          {"orientation_change_deg", {{"mean", m.orientation_deg.mean()}, {"std", m.orientation_deg.stddev()}}},
+          {"share_moved_nothing", share(m.moved_nothing, m.pushes)},
+          {"share_tipped", share(m.tipped, m.pushes)},
+          {"share_target_touched", share(m.target_touched, m.pushes)},
+          {"steps_per_push", {{"mean", m.steps.mean()}, {"std", m.steps.stddev()}}}};
+}
+
+std::string summary_row(const std::string& label, const MotionSummary& m) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%-8s %10llu  %7.2f +/- %6.2f  %7.2f +/- %6.2f  %8.1f %%  %6.1f %%  %7.1f\n", label.c_str(),
+                static_cast<unsigned long long>(m.pushes), m.position_cm.mean(), m.position_cm.stddev(), m.orientation_deg.mean(),
+                m.orientation_deg.stddev(), 100.0 * share(m.moved_nothing, m.pushes), 100.0 * share(m.tipped, m.pushes),
+                m.steps.mean());
+  return line;
+}
+
+}  // namespace
+
+void accumulate(DatasetStats& stats, const Sample& s) {
+  add_to(stats.all, s);
+  add_to(stats.by_object_count[static_cast<std::uint32_t>(s.record.before.objects.size())], s);
+}
+
+DatasetStats dataset_stats(const std::string& path, const Split* only) {
+  Reader reader(path);
+  DatasetStats stats;
+  Sample s;
+  std::optional<std::uint64_t> last_scene;
+  while (reader.next(s)) {
+    if (only && split_of_scene(s.info.scene) != *only) continue;
+    if (last_scene != s.info.scene) ++stats.scenes;
+    last_scene = s.info.scene;
+    accumulate(stats, s);
+  }
+  return stats;
+}
+
+std::string stats_to_json(const DatasetStats& stats) {
+  nlohmann::json by_count = nlohmann::json::object();
+  for (const auto& [n, m] : stats.by_object_count) by_count[std::to_string(n)] = summary_json(m);
+  nlohmann::json j = {{"scenes", stats.scenes}, {"all", summary_json(stats.all)}, {"by_object_count", by_count}};
+  return j.dump(2);
+}
+
+std::string stats_to_table(const DatasetStats& stats) {
+  std::string out = "objects      pushes  position change (cm)  orientation change (deg)  moved nothing  tipped  steps\n";
+  for (const auto& [n, m] : stats.by_object_count) out += summary_row(std::to_string(n), m);
+  out += summary_row("all", stats.all);
+  return out;
+}
+
+}  // namespace pushgn::data

@@ -1,0 +1,54 @@
+// Dataset statistics, the analogue of the paper's Table II.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "dataset.hpp"
+
+namespace pushgn::data {
+
+// Running mean and standard deviation (Welford), so one pass over any size suffices.
+class Moments {
+ public:
+  // Adds one value.
+  void add(double x);
+  std::uint64_t count() const { return n_; }
+  double mean() const { return mean_; }
+  // Population standard deviation; 0 for fewer than two values.
+  double stddev() const;
+
+ private:
+  std::uint64_t n_ = 0;
+  double mean_ = 0, m2_ = 0;
+};
+
+// Statistics over a group of pushes: every object of every push counts once.
+struct MotionSummary {
+  std::uint64_t pushes = 0;
+  Moments position_cm;          // centre displacement per object
+  Moments orientation_deg;      // rotation angle per object
+  std::uint64_t moved_nothing = 0;
+  std::uint64_t tipped = 0;
+  std::uint64_t target_touched = 0;
+  Moments steps;                // simulation steps per push
+};
+
+// Table II: all pushes and pushes grouped by the scene's object count.
+struct DatasetStats {
+  std::uint64_t scenes = 0;
+  MotionSummary all;
+  std::map<std::uint32_t, MotionSummary> by_object_count;
+};
+
+// Adds one push to the statistics.
+void accumulate(DatasetStats& stats, const Sample& sample);
+// Streams a dataset; with `only` set, counts that split only.
+DatasetStats dataset_stats(const std::string& path, const Split* only = nullptr);
+// A JSON object with every figure (for reports).
+std::string stats_to_json(const DatasetStats& stats);
+// A plain-text table with a row per object count and a total row.
+std::string stats_to_table(const DatasetStats& stats);
+
+}  // namespace pushgn::data
