@@ -2,6 +2,7 @@
 add_subdirectory(dataset)
 add_executable(pushgn_cli
   cli/args.cpp
+  cli/cmd_eval.cpp
   cli/cmd_info.cpp
   cli/cmd_predict.cpp
   cli/cmd_random_weights.cpp
@@ -10,5 +11,8 @@ add_executable(pushgn_cli
   cli/push_spec.cpp
 )
 set_target_properties(pushgn_cli PROPERTIES OUTPUT_NAME pushgn)
-target_link_libraries(pushgn_cli PRIVATE pushgn nlohmann_json::nlohmann_json)
+target_link_libraries(pushgn_cli PRIVATE pushgn pushgn_accuracy nlohmann_json::nlohmann_json)
 install(TARGETS pushgn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# Accuracy evaluation and the optional LibTorch trainer.
+add_subdirectory(trainer)

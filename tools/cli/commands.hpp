@@ -18,10 +18,12 @@ struct Command {
 const std::vector<Command>& commands();
 
 int run_predict(const std::vector<std::string>& args);
+int run_eval(const std::vector<std::string>& args);
 int run_info(const std::vector<std::string>& args);
 int run_random_weights(const std::vector<std::string>& args);
 
 extern const char* const kPredictUsage;
+extern const char* const kEvalUsage;
 extern const char* const kInfoUsage;
 extern const char* const kRandomWeightsUsage;
 

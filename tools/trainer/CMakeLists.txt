@@ -1,0 +1,27 @@
+# Accuracy evaluation (no Torch; used by `pushgn eval`) and the LibTorch trainer (optional).
+add_library(pushgn_accuracy STATIC accuracy.cpp push_source.cpp)
+target_include_directories(pushgn_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_accuracy PUBLIC pushgn pushgn_dataset nlohmann_json::nlohmann_json)
+
+# The trainer is built whenever LibTorch is found (Debian: libtorch-dev). The runtime never links it.
+find_package(Torch QUIET PATHS /usr/lib/x86_64-linux-gnu/cmake/Torch)
+if(NOT Torch_FOUND)
+  message(STATUS "LibTorch not found: pushgn-train and its tests are not built")
+  return()
+endif()
+message(STATUS "LibTorch ${Torch_VERSION}: building pushgn-train")
+
+# The torch module of docs/model.md and its export to / import from ModelParams; also the
+# LibTorch benchmark peer (FoldedGraphNetwork).
+add_library(pushgn_torch_model STATIC torch_model.cpp)
+target_include_directories(pushgn_torch_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_torch_model PUBLIC pushgn ${TORCH_LIBRARIES})
+
+# Data preparation and the training loop, shared by pushgn-train and the tests.
+add_library(pushgn_trainer STATIC push_graphs.cpp trainer.cpp)
+target_link_libraries(pushgn_trainer PUBLIC pushgn_torch_model pushgn_accuracy nlohmann_json::nlohmann_json)
+
+add_executable(pushgn_train train_main.cpp ${PROJECT_SOURCE_DIR}/tools/cli/args.cpp)
+target_include_directories(pushgn_train PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
+target_link_libraries(pushgn_train PRIVATE pushgn_trainer)
+set_target_properties(pushgn_train PROPERTIES OUTPUT_NAME pushgn-train)

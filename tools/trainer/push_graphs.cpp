@@ -1,0 +1,115 @@
+// Pre-built push graphs and their batching.
+#include "push_graphs.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <string>
+
+#include "pushgn/checksum.hpp"
+
+namespace pushgn::train {
+namespace {
+
+// Features whose std is below this are constant in the data (e.g. size deltas): std 1 instead.
+constexpr double kMinStd = 1e-6;
+
+// Mean and std per column of `rows` rows of width `cols`; `minus` (same shape) is subtracted first.
+FeatureNorm column_stats(const std::vector<float>& x, const std::vector<float>* minus, int cols) {
+  const std::size_t rows = x.size() / cols;
+  std::vector<double> sum(cols, 0.0), sum_sq(cols, 0.0);
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const double v = double(x[r * cols + c]) - (minus ? double((*minus)[r * cols + c]) : 0.0);
+      sum[c] += v;
+      sum_sq[c] += v * v;
+    }
+  }
+  FeatureNorm n;
+  for (int c = 0; c < cols; ++c) {
+    const double mean = rows ? sum[c] / rows : 0.0;
+    const double var = rows ? std::max(0.0, sum_sq[c] / rows - mean * mean) : 0.0;
+    const double std = std::sqrt(var);
+    n.mean.push_back(static_cast<float>(mean));
+    n.std.push_back(static_cast<float>(std < kMinStd ? 1.0 : std));
+  }
+  return n;
+}
+
+}  // namespace
+
+void PushGraphs::add(const PushRecord& record) {
+  if (record.before.objects.size() != record.after.objects.size()) {
+    throw Error("push record: " + std::to_string(record.before.objects.size()) + " objects before but " +
+                std::to_string(record.after.objects.size()) + " after");
+  }
+  scratch_.clear();
+  append_push_graph(scratch_, record.after, record.push);
+  append_push_graph(before_, record.before, record.push);
+  after_nodes_.insert(after_nodes_.end(), scratch_.nodes.begin(), scratch_.nodes.end());
+  after_edges_.insert(after_edges_.end(), scratch_.edges.begin(), scratch_.edges.end());
+}
+
+TrainingBatch PushGraphs::batch(std::span<const std::int64_t> indices) const {
+  std::int64_t nodes = 0, edges = 0;
+  for (std::int64_t p : indices) {
+    nodes += before_.node_offset[p + 1] - before_.node_offset[p];
+    edges += before_.edge_offset[p + 1] - before_.edge_offset[p];
+  }
+  TrainingBatch b;
+  GraphTensors& g = b.input;
+  g.graphs = static_cast<std::int64_t>(indices.size());
+  g.nodes = torch::empty({nodes, kNodeFeatures});
+  g.edges = torch::empty({edges, kEdgeFeatures});
+  b.after_nodes = torch::empty({nodes, kNodeFeatures});
+  b.after_edges = torch::empty({edges, kEdgeFeatures});
+  g.senders = torch::empty({edges}, torch::kInt64);
+  g.receivers = torch::empty({edges}, torch::kInt64);
+  g.node_graph = torch::empty({nodes}, torch::kInt64);
+  g.edge_graph = torch::empty({edges}, torch::kInt64);
+  float *xn = g.nodes.data_ptr<float>(), *xe = g.edges.data_ptr<float>();
+  float *yn = b.after_nodes.data_ptr<float>(), *ye = b.after_edges.data_ptr<float>();
+  std::int64_t *snd = g.senders.data_ptr<std::int64_t>(), *rcv = g.receivers.data_ptr<std::int64_t>();
+  std::int64_t *ng = g.node_graph.data_ptr<std::int64_t>(), *eg = g.edge_graph.data_ptr<std::int64_t>();
+
+  std::int64_t node_base = 0, edge_base = 0;
+  for (std::size_t k = 0; k < indices.size(); ++k) {
+    const std::int64_t p = indices[k];
+    const std::int32_t n0 = before_.node_offset[p], n1 = before_.node_offset[p + 1];
+    const std::int32_t e0 = before_.edge_offset[p], e1 = before_.edge_offset[p + 1];
+    std::copy(&before_.nodes[n0 * kNodeFeatures], &before_.nodes[n1 * kNodeFeatures], xn + node_base * kNodeFeatures);
+    std::copy(&after_nodes_[n0 * kNodeFeatures], &after_nodes_[n1 * kNodeFeatures], yn + node_base * kNodeFeatures);
+    std::copy(&before_.edges[e0 * kEdgeFeatures], &before_.edges[e1 * kEdgeFeatures], xe + edge_base * kEdgeFeatures);
+    std::copy(&after_edges_[e0 * kEdgeFeatures], &after_edges_[e1 * kEdgeFeatures], ye + edge_base * kEdgeFeatures);
+    for (std::int32_t i = n0; i < n1; ++i) ng[node_base + i - n0] = static_cast<std::int64_t>(k);
+    for (std::int32_t j = e0; j < e1; ++j) {
+      snd[edge_base + j - e0] = before_.senders[j] - n0 + node_base;
+      rcv[edge_base + j - e0] = before_.receivers[j] - n0 + node_base;
+      eg[edge_base + j - e0] = static_cast<std::int64_t>(k);
+    }
+    node_base += n1 - n0;
+    edge_base += e1 - e0;
+  }
+  return b;
+}
+
+TrainingBatch PushGraphs::range(std::int64_t first, std::int64_t count) const {
+  std::vector<std::int64_t> indices(static_cast<std::size_t>(count));
+  std::iota(indices.begin(), indices.end(), first);
+  return batch(indices);
+}
+
+std::uint32_t PushGraphs::checksum() const {
+  auto bytes = [](const auto& v) { return std::as_bytes(std::span(v)); };
+  std::uint32_t crc = crc32(bytes(before_.node_offset));
+  for (const auto* v : {&before_.nodes, &before_.edges, &after_nodes_, &after_edges_}) crc = crc32(bytes(*v), crc);
+  return crc;
+}
+
+Normalisation PushGraphs::normalisation(OutputMode output) const {
+  const bool delta = output == OutputMode::delta;
+  return {column_stats(before_.nodes, nullptr, kNodeFeatures), column_stats(before_.edges, nullptr, kEdgeFeatures),
+          column_stats(after_nodes_, delta ? &before_.nodes : nullptr, kNodeFeatures),
+          column_stats(after_edges_, delta ? &before_.edges : nullptr, kEdgeFeatures)};
+}
+
+}  // namespace pushgn::train

@@ -1,0 +1,40 @@
+// Push records from a binary dataset (.pgnd) or a JSON Lines file (.jsonl), optionally one split.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "dataset.hpp"
+#include "pushgn/io.hpp"
+#include "pushgn/types.hpp"
+
+namespace pushgn::eval {
+
+// Streams the push records of one file, in file order, keeping those of the chosen split.
+// Files ending in .jsonl or .json are JSON Lines push records; anything else is read as .pgnd.
+class PushSource {
+ public:
+  // Opens `path`; with a split, only pushes of scenes in that split are returned (JSON Lines
+  // records then need their "scene" key). Throws Error if the file cannot be read.
+  PushSource(const std::string& path, std::optional<data::Split> split);
+  ~PushSource();
+  // Next record of the split into `record`; false at the end. Throws Error on a bad record.
+  bool next(PushRecord& record);
+  // The file's metadata JSON ("{}" for JSON Lines).
+  const std::string& metadata_json() const { return metadata_; }
+
+ private:
+  std::string path_;
+  std::optional<data::Split> split_;
+  std::unique_ptr<data::Reader> dataset_;
+  std::unique_ptr<PushRecordReader> jsonl_;
+  std::string metadata_ = "{}";
+  data::Sample sample_;
+};
+
+// Parses a --split value: "train", "validation", "test", or "all" (no filter).
+std::optional<data::Split> parse_split_option(const std::string& name);
+
+}  // namespace pushgn::eval

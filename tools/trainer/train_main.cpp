@@ -1,0 +1,119 @@
+// pushgn-train: trains the paper's model on .pgnd / .jsonl push data and exports a .pgnw file.
+#include <cstdio>
+#include <exception>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <ATen/Parallel.h>
+
+#include "args.hpp"
+#include "pushgn/types.hpp"
+#include "trainer.hpp"
+
+namespace {
+
+const char* const kUsage =
+    "usage: pushgn-train --data D[,D2...] --out W.pgnw [options]\n"
+    "\n"
+    "Trains the encode-process-decode graph network (docs/model.md) on push data, split by scene\n"
+    "70/20/10 (the test split is never read), and writes the model with the lowest validation loss.\n"
+    "  --data FILES            .pgnd datasets or .jsonl push records, comma-separated\n"
+    "  --out W                 weight file of the best model (written at every improvement)\n"
+    "  --checkpoint-dir DIR    checkpoints (model, optimizer, epoch/step) every --checkpoint-every s\n"
+    "  --resume                continue from DIR/checkpoint.pt if it exists\n"
+    "  --epochs N              passes over the training split (default 20)\n"
+    "  --batch N               graphs per step (default 256)\n"
+    "  --lr X                  Adam learning rate (default 1e-3)\n"
+    "  --schedule S            constant | cosine (to --lr-min over all epochs, default) | step\n"
+    "  --lr-min X              cosine floor (default 1e-5)\n"
+    "  --lr-decay X            step schedule factor (default 0.5) every --lr-step-epochs N (default 5)\n"
+    "  --seed N                initialisation and shuffling (default 1)\n"
+    "  --threads N             LibTorch / OpenBLAS threads (default 2)\n"
+    "  --time-budget S         stop cleanly after S seconds, validate and export (default: none)\n"
+    "  --checkpoint-every S    seconds between checkpoints (default 300)\n"
+    "  --validate-every N      also validate every N steps (default: once per epoch)\n"
+    "  --max-train N           use at most N training pushes (default: all)\n"
+    "  --max-validation N      validate on at most N pushes (default 20000)\n"
+    "  --objects MIN-MAX       keep only pushes with MIN..MAX objects (Table IV: 2-3)\n"
+    "  --process-steps N       core applications (default 10)\n"
+    "  --output MODE           delta (default) | absolute\n"
+    "  --progress-every S      seconds between progress lines (default 30)\n";
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
+  using pushgn::cli::UsageError;
+  const pushgn::cli::Args a(argv, {{"data", true},           {"out", true},          {"checkpoint-dir", true},
+                                   {"resume", false},        {"epochs", true},       {"batch", true},
+                                   {"lr", true},             {"schedule", true},     {"lr-min", true},
+                                   {"lr-decay", true},       {"lr-step-epochs", true}, {"seed", true},
+                                   {"threads", true},        {"time-budget", true},  {"checkpoint-every", true},
+                                   {"validate-every", true}, {"max-train", true},    {"max-validation", true},
+                                   {"objects", true},        {"process-steps", true}, {"output", true},
+                                   {"progress-every", true}});
+  if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
+  pushgn::train::TrainSettings s;
+  s.data = split_list(a.required("data"));
+  s.out = a.required("out");
+  s.checkpoint_dir = a.get("checkpoint-dir", "");
+  s.resume = a.has("resume");
+  s.epochs = static_cast<int>(a.integer("epochs", s.epochs));
+  s.batch = static_cast<int>(a.integer("batch", s.batch));
+  s.lr = a.number("lr", s.lr);
+  s.schedule = a.get("schedule", s.schedule);
+  s.lr_min = a.number("lr-min", s.lr_min);
+  s.lr_decay = a.number("lr-decay", s.lr_decay);
+  s.lr_step_epochs = static_cast<int>(a.integer("lr-step-epochs", s.lr_step_epochs));
+  s.seed = static_cast<std::uint64_t>(a.integer("seed", static_cast<long long>(s.seed)));
+  s.threads = static_cast<int>(a.integer("threads", s.threads));
+  s.time_budget_s = a.number("time-budget", s.time_budget_s);
+  s.checkpoint_every_s = a.number("checkpoint-every", s.checkpoint_every_s);
+  s.validate_every_steps = a.integer("validate-every", s.validate_every_steps);
+  s.max_train_pushes = a.integer("max-train", s.max_train_pushes);
+  s.max_validation_pushes = a.integer("max-validation", s.max_validation_pushes);
+  s.progress_every_s = a.number("progress-every", s.progress_every_s);
+  if (a.has("objects")) {
+    const std::string o = a.get("objects", "");
+    int lo = 0, hi = 0;
+    char dash = 0, rest = 0;
+    if (std::sscanf(o.c_str(), "%d%c%d%c", &lo, &dash, &hi, &rest) != 3 || dash != '-' || lo < 1 || hi < lo) {
+      throw UsageError{"--objects expects MIN-MAX, e.g. 2-3, got '" + o + "'"};
+    }
+    s.min_objects = lo;
+    s.max_objects = hi;
+  }
+  s.arch.steps = static_cast<int>(a.integer("process-steps", s.arch.steps));
+  const std::string output = a.get("output", "delta");
+  if (output != "delta" && output != "absolute") throw UsageError{"--output expects delta or absolute"};
+  s.arch.output = output == "delta" ? pushgn::OutputMode::delta : pushgn::OutputMode::absolute;
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const pushgn::train::TrainSettings s = parse(std::vector<std::string>(argv + 1, argv + argc));
+    at::set_num_threads(s.threads);
+    std::fprintf(stderr, "%s", at::get_parallel_info().c_str());
+    pushgn::train::train(s, stderr);
+    return 0;
+  } catch (const pushgn::cli::HelpRequested&) {
+    std::fputs(kUsage, stdout);
+    return 0;
+  } catch (const pushgn::cli::UsageError& e) {
+    std::fprintf(stderr, "pushgn-train: %s (see pushgn-train --help)\n", e.message.c_str());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pushgn-train: %s\n", e.what());
+    return 1;
+  }
+}
