@@ -34,6 +34,23 @@ pushgn_add_test(dataset_tests
     datagen/test_dataset_format.cpp
   LIBS pushgn_dataset)
 
+# Accuracy evaluation (`pushgn eval`, Table III) and the regression check of the shipped weights.
+pushgn_add_test(accuracy_tests
+  SOURCES
+    trainer/test_accuracy.cpp
+    trainer/test_regression_accuracy.cpp
+  LIBS pushgn_accuracy nlohmann_json::nlohmann_json)
+add_dependencies(accuracy_tests pushgn_cli)
+
+# The LibTorch trainer and exporter, built only where LibTorch was found.
+if(TARGET pushgn_trainer)
+  pushgn_add_test(trainer_tests
+    SOURCES
+      trainer/test_torch_export.cpp
+      trainer/test_training.cpp
+    LIBS pushgn_trainer)
+endif()
+
 if(PUSHGN_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -4,7 +4,8 @@ target_include_directories(pushgn_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushgn_accuracy PUBLIC pushgn pushgn_dataset nlohmann_json::nlohmann_json)
 
 # The trainer is built whenever LibTorch is found (Debian: libtorch-dev). The runtime never links it.
-find_package(Torch QUIET PATHS /usr/lib/x86_64-linux-gnu/cmake/Torch)
+# GLOBAL: the tests (a sibling directory) link the imported torch targets too.
+find_package(Torch QUIET GLOBAL PATHS /usr/lib/x86_64-linux-gnu/cmake/Torch)
 if(NOT Torch_FOUND)
   message(STATUS "LibTorch not found: pushgn-train and its tests are not built")
   return()

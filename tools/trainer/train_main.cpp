@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <ATen/Parallel.h>
+#include <ATen/Version.h>
 
 #include "args.hpp"
 #include "pushgn/types.hpp"
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
   try {
     const pushgn::train::TrainSettings s = parse(std::vector<std::string>(argv + 1, argv + argc));
     at::set_num_threads(s.threads);
-    std::fprintf(stderr, "%s", at::get_parallel_info().c_str());
+    std::fprintf(stderr, "%s%s", at::show_config().c_str(), at::get_parallel_info().c_str());
     pushgn::train::train(s, stderr);
     return 0;
   } catch (const pushgn::cli::HelpRequested&) {
