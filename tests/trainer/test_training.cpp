@@ -32,6 +32,7 @@ struct TrainingTest : ::testing::Test {
     s.epochs = 3;
     s.seed = 3;
     s.progress_every_s = 1e9;
+    s.threads = 1;  // ctest runs suites side by side; one thread each avoids OpenMP oversubscription
     return s;
   }
 };
