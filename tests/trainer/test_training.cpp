@@ -27,7 +27,8 @@ struct TrainingTest : ::testing::Test {
     TrainSettings s;
     s.data = {(dir / "pushes.jsonl").string()};
     s.out = (dir / "model.pgnw").string();
-    s.arch = test::small_architecture(32, 3);
+    s.arch = test::small_architecture(16, 2);
+    s.max_validation_pushes = 300;
     s.batch = 32;
     s.epochs = 3;
     s.seed = 3;
@@ -54,6 +55,7 @@ TEST_F(TrainingTest, ResumesFromCheckpoint) {
   TrainSettings s = settings();
   s.checkpoint_dir = (dir / "ckpt").string();
   s.epochs = 1;
+  s.max_train_pushes = 320;  // 10 steps per epoch
   std::FILE* log = std::tmpfile();
   const TrainResult first = train(s, log);
   s.epochs = 2;
@@ -62,6 +64,20 @@ TEST_F(TrainingTest, ResumesFromCheckpoint) {
   std::fclose(log);
   EXPECT_TRUE(fs::exists(dir / "ckpt" / "checkpoint.pt"));
   EXPECT_EQ(second.steps, 2 * first.steps);
+}
+
+TEST_F(TrainingTest, TimeBudgetStopsCleanlyAndExports) {
+  TrainSettings s = settings();
+  s.epochs = 1000;
+  s.time_budget_s = 1;
+  s.checkpoint_dir = (dir / "ckpt").string();
+  std::FILE* log = std::tmpfile();
+  const TrainResult r = train(s, log);
+  std::fclose(log);
+  EXPECT_FALSE(r.finished);
+  EXPECT_GT(r.steps, 0);
+  EXPECT_TRUE(fs::exists(s.out));
+  EXPECT_TRUE(fs::exists(dir / "ckpt" / "checkpoint.pt"));
 }
 
 TEST_F(TrainingTest, RejectsBadSettings) {
