@@ -12,11 +12,12 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 
 }  // namespace
 
-PushSource::PushSource(const std::string& path, std::optional<data::Split> split) : path_(path), split_(split) {
+PushSource::PushSource(const std::string& path, std::optional<data::Split> split, data::OpenMode mode)
+    : path_(path), split_(split) {
   if (ends_with(path, ".jsonl") || ends_with(path, ".json")) {
     jsonl_ = std::make_unique<PushRecordReader>(path);
   } else {
-    dataset_ = std::make_unique<data::Reader>(path);
+    dataset_ = std::make_unique<data::Reader>(path, mode);
     metadata_ = dataset_->metadata_json();
   }
 }

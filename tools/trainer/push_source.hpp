@@ -17,11 +17,16 @@ namespace pushgn::eval {
 class PushSource {
  public:
   // Opens `path`; with a split, only pushes of scenes in that split are returned (JSON Lines
-  // records then need their "scene" key). Throws Error if the file cannot be read.
-  PushSource(const std::string& path, std::optional<data::Split> split);
+  // records then need their "scene" key). With data::OpenMode::allow_unfinished a dataset whose
+  // generation is still running (or was interrupted) is read up to its last complete record.
+  // Throws Error if the file cannot be read.
+  PushSource(const std::string& path, std::optional<data::Split> split,
+             data::OpenMode mode = data::OpenMode::finished_only);
   ~PushSource();
   // Next record of the split into `record`; false at the end. Throws Error on a bad record.
   bool next(PushRecord& record);
+  // False for a dataset whose writer has not finished it.
+  bool finished() const { return !dataset_ || dataset_->finished(); }
   // The file's metadata JSON ("{}" for JSON Lines).
   const std::string& metadata_json() const { return metadata_; }
 

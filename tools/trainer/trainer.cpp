@@ -45,7 +45,7 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
   PushRecord record;
   std::int64_t skipped = 0;
   for (const std::string& path : s.data) {
-    eval::PushSource source(path, std::nullopt);
+    eval::PushSource source(path, std::nullopt, data::OpenMode::allow_unfinished);
     std::int64_t train = 0, validation = 0, test = 0;
     while (source.next(record)) {
       if (record.scene_id < 0) throw Error(path + ": push record without a \"scene\" id; training needs it for the split");
@@ -72,7 +72,9 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
           break;
       }
     }
+    if (!source.finished()) std::fprintf(log, "data %s: unfinished file (generation running?): read its complete records\n", path.c_str());
     d.description.push_back({{"file", std::filesystem::path(path).filename().string()},
+                             {"finished", source.finished()},
                              {"train_pushes_used", train},
                              {"validation_pushes_used", validation},
                              {"test_pushes_seen", test}});
