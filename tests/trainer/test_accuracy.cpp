@@ -106,7 +106,8 @@ TEST_F(EvalCli, JsonMatchesAnIndependentComputation) {
     ++pushes;
     predictor.predict(rec.before, std::span(&rec.push, 1), after);
     for (std::size_t i = 0; i < rec.before.objects.size(); ++i) {
-      const Vec3 &p = after[0].objects[i].position, &t = rec.after.objects[i].position, &b = rec.before.objects[i].position;
+      const Vec3 &p = after[0].objects[i].position, &t = rec.after.objects[i].position,
+                 &b = rec.before.objects[i].position;
       pos.add(100 * std::hypot(p[0] - t[0], p[1] - t[1], p[2] - t[2]));
       base.add(100 * std::hypot(b[0] - t[0], b[1] - t[1], b[2] - t[2]));
     }
@@ -121,7 +122,8 @@ TEST_F(EvalCli, JsonMatchesAnIndependentComputation) {
 }
 
 TEST_F(EvalCli, PrintsTableForAllPushes) {
-  const CliResult r = run_cli("eval --weights " + (dir / "w.pgnw").string() + " --data " + (dir / "noscene.jsonl").string());
+  const CliResult r =
+      run_cli("eval --weights " + (dir / "w.pgnw").string() + " --data " + (dir / "noscene.jsonl").string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("pushes: " + std::to_string(records.size())), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("moved > 1 cm"), std::string::npos);

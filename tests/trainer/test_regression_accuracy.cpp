@@ -18,7 +18,8 @@ constexpr double kTolerance = 0.05;
 nlohmann::json eval_json(const std::string& weights, const std::string& data) {
   const char* cli = std::getenv("PUSHGN_CLI");
   EXPECT_NE(cli, nullptr);
-  FILE* p = popen((std::string(cli ? cli : "pushgn") + " eval --json --weights " + weights + " --data " + data).c_str(), "r");
+  FILE* p =
+      popen((std::string(cli ? cli : "pushgn") + " eval --json --weights " + weights + " --data " + data).c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
   while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();

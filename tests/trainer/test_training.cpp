@@ -6,8 +6,8 @@
 #include <filesystem>
 
 #include "pushgn/pushgn.hpp"
-#include "trainer/synthetic_pushes.hpp"
 #include "trainer.hpp"
+#include "trainer/synthetic_pushes.hpp"
 #include "unit/test_support.hpp"
 
 namespace pushgn::train {

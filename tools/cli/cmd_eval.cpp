@@ -1,6 +1,5 @@
 // pushgn eval: prediction accuracy on recorded pushes, the analogue of the paper's Table III.
 #include <cstdio>
-
 #include <nlohmann/json.hpp>
 
 #include "accuracy.hpp"
@@ -72,7 +71,8 @@ int run_eval(const std::vector<std::string>& argv) {
     j["split"] = split;
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("weights: %s\ndata: %s (split %s)\n%s", weights.c_str(), data.c_str(), split.c_str(), table.to_text().c_str());
+    std::printf("weights: %s\ndata: %s (split %s)\n%s", weights.c_str(), data.c_str(), split.c_str(),
+                table.to_text().c_str());
   }
   return 0;
 }

@@ -28,8 +28,8 @@ std::string row(const char* label, const ErrorGroup& g) {
 
 std::string relative_row(const ErrorGroup& g) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%-22s %8s  %6.1f %%                              %7.1f %%\n", "  relative to change", "",
-                100 * ratio(g.position_cm.mean(), g.baseline_position_cm.mean()),
+  std::snprintf(buf, sizeof buf, "%-22s %8s  %6.1f %%                              %7.1f %%\n", "  relative to change",
+                "", 100 * ratio(g.position_cm.mean(), g.baseline_position_cm.mean()),
                 100 * ratio(g.orientation_deg.mean(), g.baseline_orientation_deg.mean()));
   return buf;
 }
@@ -62,8 +62,9 @@ nlohmann::json ErrorGroup::to_json() const {
 void AccuracyTable::add(const Scene& before, const Scene& truth, const Scene& predicted) {
   const std::size_t n = before.objects.size();
   if (truth.objects.size() != n || predicted.objects.size() != n) {
-    throw Error("accuracy: push with " + std::to_string(n) + " objects before, " + std::to_string(truth.objects.size()) +
-                " after and " + std::to_string(predicted.objects.size()) + " predicted");
+    throw Error("accuracy: push with " + std::to_string(n) + " objects before, " +
+                std::to_string(truth.objects.size()) + " after and " + std::to_string(predicted.objects.size()) +
+                " predicted");
   }
   const int count = static_cast<int>(n);
   ErrorGroup& count_all = by_count_all_[count];
@@ -109,8 +110,8 @@ std::string AccuracyTable::to_text() const {
   s += row("moved > 1 cm", moved_) + relative_row(moved_);
   s += "\nper object count (pushes; all objects, then moved > 1 cm):\n";
   for (const auto& [count, g] : by_count_all_) {
-    const std::string label = std::to_string(count) + (count == 1 ? " object" : " objects") + " (" +
-                              std::to_string(g.pushes) + ")";
+    const std::string label =
+        std::to_string(count) + (count == 1 ? " object" : " objects") + " (" + std::to_string(g.pushes) + ")";
     s += row(label.c_str(), g) + row("  moved > 1 cm", by_count_moved_.at(count));
   }
   return s;

@@ -35,7 +35,8 @@ NetworkOutput run_graph_network(const Architecture& a, const GraphTensors& g, co
     // Edge update on [e, v_sender, v_receiver, u].
     const torch::Tensor e_new = run_mlp(
         kCoreEdge, step,
-        torch::cat({e, v.index_select(0, g.senders), v.index_select(0, g.receivers), u.index_select(0, g.edge_graph)}, 1));
+        torch::cat({e, v.index_select(0, g.senders), v.index_select(0, g.receivers), u.index_select(0, g.edge_graph)},
+                   1));
     // Node update on [v, sum of incoming e', u].
     const torch::Tensor incoming = torch::zeros({nodes, a.edge_latent}, opts).index_add(0, g.receivers, e_new);
     const torch::Tensor v_new = run_mlp(kCoreNode, step, torch::cat({v, incoming, u.index_select(0, g.node_graph)}, 1));

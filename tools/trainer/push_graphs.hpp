@@ -12,7 +12,7 @@ namespace pushgn::train {
 
 // Graphs of a set of pushes with the matching after-push features (targets).
 struct TrainingBatch {
-  GraphTensors input;        // scene before the push, raw features
+  GraphTensors input;         // scene before the push, raw features
   torch::Tensor after_nodes;  // [n x 15] raw features of the scene after, same frame and order
   torch::Tensor after_edges;  // [m x 3]
 };

@@ -8,9 +8,7 @@
 namespace pushgn::train {
 namespace {
 
-torch::Tensor vector_tensor(const std::vector<float>& v) {
-  return torch::tensor(v, torch::kFloat32);
-}
+torch::Tensor vector_tensor(const std::vector<float>& v) { return torch::tensor(v, torch::kFloat32); }
 
 std::vector<float> tensor_vector(const torch::Tensor& t) {
   const torch::Tensor c = t.detach().to(torch::kFloat32).contiguous();
@@ -55,7 +53,8 @@ MlpImpl::MlpImpl(const MlpSpec& spec, int sets, bool batch_norm) : spec_(spec), 
     if (batch_norm && hidden) {
       std::vector<torch::nn::BatchNorm1d> per_set;
       for (int s = 0; s < sets; ++s) {
-        per_set.push_back(register_module("norm" + std::to_string(l) + "_" + std::to_string(s), torch::nn::BatchNorm1d(out)));
+        per_set.push_back(
+            register_module("norm" + std::to_string(l) + "_" + std::to_string(s), torch::nn::BatchNorm1d(out)));
       }
       norm_.push_back(std::move(per_set));
     }
@@ -161,7 +160,8 @@ FoldedGraphNetwork::FoldedGraphNetwork(const ModelParams& params) : arch_(params
   for (int m = 0; m < kMlpCount; ++m) {
     for (const LayerParams& p : params.mlps[m]) {
       mlps_[m].push_back({vector_tensor(p.weight).reshape({p.out, p.in}).t().contiguous(),
-                          vector_tensor(p.scale).reshape({p.sets, p.out}), vector_tensor(p.shift).reshape({p.sets, p.out})});
+                          vector_tensor(p.scale).reshape({p.sets, p.out}),
+                          vector_tensor(p.shift).reshape({p.sets, p.out})});
     }
   }
   const FeatureNorm* norms[4] = {&params.node_in, &params.edge_in, &params.node_out, &params.edge_out};

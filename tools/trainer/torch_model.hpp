@@ -83,7 +83,8 @@ class GraphNetworkImpl : public torch::nn::Module {
   NetworkOutput predict(const GraphTensors& graph);
   // The training targets of docs/model.md: (after - before in delta mode, else after), normalised
   // with the output normalisation; `after_*` are the raw features of the scene after the push.
-  NetworkOutput targets(const GraphTensors& graph, const torch::Tensor& after_nodes, const torch::Tensor& after_edges) const;
+  NetworkOutput targets(const GraphTensors& graph, const torch::Tensor& after_nodes,
+                        const torch::Tensor& after_edges) const;
   // All parameters with batch norm folded per step, and `metadata_json`; validated.
   ModelParams export_params(const std::string& metadata_json) const;
 

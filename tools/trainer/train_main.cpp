@@ -1,12 +1,12 @@
 // pushgn-train: trains the paper's model on .pgnd / .jsonl push data and exports a .pgnw file.
+#include <ATen/Parallel.h>
+#include <ATen/Version.h>
+
 #include <cstdio>
 #include <exception>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <ATen/Parallel.h>
-#include <ATen/Version.h>
 
 #include "args.hpp"
 #include "pushgn/types.hpp"
@@ -52,13 +52,27 @@ std::vector<std::string> split_list(const std::string& s) {
 
 pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
   using pushgn::cli::UsageError;
-  const pushgn::cli::Args a(argv, {{"data", true},           {"out", true},          {"checkpoint-dir", true},
-                                   {"resume", false},        {"epochs", true},       {"batch", true},
-                                   {"lr", true},             {"schedule", true},     {"lr-min", true},
-                                   {"lr-decay", true},       {"lr-step-epochs", true}, {"seed", true},
-                                   {"threads", true},        {"time-budget", true},  {"checkpoint-every", true},
-                                   {"validate-every", true}, {"max-train", true},    {"max-validation", true},
-                                   {"objects", true},        {"process-steps", true}, {"output", true},
+  const pushgn::cli::Args a(argv, {{"data", true},
+                                   {"out", true},
+                                   {"checkpoint-dir", true},
+                                   {"resume", false},
+                                   {"epochs", true},
+                                   {"batch", true},
+                                   {"lr", true},
+                                   {"schedule", true},
+                                   {"lr-min", true},
+                                   {"lr-decay", true},
+                                   {"lr-step-epochs", true},
+                                   {"seed", true},
+                                   {"threads", true},
+                                   {"time-budget", true},
+                                   {"checkpoint-every", true},
+                                   {"validate-every", true},
+                                   {"max-train", true},
+                                   {"max-validation", true},
+                                   {"objects", true},
+                                   {"process-steps", true},
+                                   {"output", true},
                                    {"progress-every", true}});
   if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
   pushgn::train::TrainSettings s;

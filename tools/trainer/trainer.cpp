@@ -6,10 +6,9 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
-
-#include <nlohmann/json.hpp>
 
 #include "push_graphs.hpp"
 #include "push_source.hpp"
@@ -48,7 +47,8 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
     eval::PushSource source(path, std::nullopt, data::OpenMode::allow_unfinished);
     std::int64_t train = 0, validation = 0, test = 0;
     while (source.next(record)) {
-      if (record.scene_id < 0) throw Error(path + ": push record without a \"scene\" id; training needs it for the split");
+      if (record.scene_id < 0)
+        throw Error(path + ": push record without a \"scene\" id; training needs it for the split");
       const int n = static_cast<int>(record.before.objects.size());
       if (n < s.min_objects || n > s.max_objects) {
         ++skipped;
@@ -72,7 +72,8 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
           break;
       }
     }
-    if (!source.finished()) std::fprintf(log, "data %s: unfinished file (generation running?): read its complete records\n", path.c_str());
+    if (!source.finished())
+      std::fprintf(log, "data %s: unfinished file (generation running?): read its complete records\n", path.c_str());
     d.description.push_back({{"file", std::filesystem::path(path).filename().string()},
                              {"finished", source.finished()},
                              {"train_pushes_used", train},
@@ -83,13 +84,15 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
   }
   if (skipped) std::fprintf(log, "data: %lld pushes outside --objects left out\n", static_cast<long long>(skipped));
   if (d.train.size() < 2) throw Error("training data: fewer than 2 training pushes");
-  if (d.validation.size() < 1) throw Error("training data: no validation pushes (the split is by scene; use more scenes)");
+  if (d.validation.size() < 1)
+    throw Error("training data: no validation pushes (the split is by scene; use more scenes)");
   return d;
 }
 
 // The loss of docs/model.md: MSE over node features without size, plus MSE over edge features.
 torch::Tensor loss_of(const NetworkOutput& y, const NetworkOutput& target) {
-  torch::Tensor loss = torch::mse_loss(y.nodes.narrow(1, 0, kLossNodeFeatures), target.nodes.narrow(1, 0, kLossNodeFeatures));
+  torch::Tensor loss =
+      torch::mse_loss(y.nodes.narrow(1, 0, kLossNodeFeatures), target.nodes.narrow(1, 0, kLossNodeFeatures));
   if (y.edges.size(0) > 0) loss = loss + torch::mse_loss(y.edges, target.edges);
   return loss;
 }
@@ -142,7 +145,8 @@ std::vector<std::int64_t> epoch_order(std::int64_t n, std::uint64_t seed, int ep
 double learning_rate(const TrainSettings& s, std::int64_t step, std::int64_t total_steps, int epoch) {
   if (s.schedule == "constant") return s.lr;
   if (s.schedule == "step") return s.lr * std::pow(s.lr_decay, epoch / std::max(1, s.lr_step_epochs));
-  const double f = std::min(1.0, static_cast<double>(step) / static_cast<double>(std::max<std::int64_t>(1, total_steps)));
+  const double f =
+      std::min(1.0, static_cast<double>(step) / static_cast<double>(std::max<std::int64_t>(1, total_steps)));
   return s.lr_min + 0.5 * (s.lr - s.lr_min) * (1 + std::cos(M_PI * f));
 }
 
@@ -228,17 +232,22 @@ void write_model(const std::string& path, const GraphNetwork& net, const TrainSe
                  const Progress& p, const Validation& v) {
   char crc[16];
   std::snprintf(crc, sizeof crc, "%08x", p.data_checksum);
-  const nlohmann::json meta = {
-      {"producer", std::string("pushgn-train ") + kVersion},
-      {"torch", TORCH_VERSION},
-      {"data", d.description},
-      {"data_crc32", crc},
-      {"train_pushes", d.train.size()},
-      {"settings", settings_json(s)},
-      {"trained", {{"steps", p.step}, {"epochs", static_cast<double>(p.step) / static_cast<double>(d.train.size() / s.batch)},
-                   {"train_seconds", p.train_seconds}}},
-      {"validation", {{"pushes", d.validation.size()}, {"loss", v.loss}, {"position_error_cm", v.position_cm},
-                      {"orientation_error_deg", v.orientation_deg}}}};
+  const nlohmann::json meta = {{"producer", std::string("pushgn-train ") + kVersion},
+                               {"torch", TORCH_VERSION},
+                               {"data", d.description},
+                               {"data_crc32", crc},
+                               {"train_pushes", d.train.size()},
+                               {"settings", settings_json(s)},
+                               {"trained",
+                                {{"steps", p.step},
+                                 {"epochs", static_cast<double>(p.step) / static_cast<double>(std::max<std::int64_t>(
+                                                                              1, d.train.size() / s.batch))},
+                                 {"train_seconds", p.train_seconds}}},
+                               {"validation",
+                                {{"pushes", d.validation.size()},
+                                 {"loss", v.loss},
+                                 {"position_error_cm", v.position_cm},
+                                 {"orientation_error_deg", v.orientation_deg}}}};
   const std::string tmp = path + ".tmp";
   write_weights(tmp, net->export_params(meta.dump()));
   std::filesystem::rename(tmp, path);
@@ -271,8 +280,8 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
   const std::int64_t batch = std::min<std::int64_t>(s.batch, d.train.size());
   const std::int64_t total_steps = steps_per_epoch * s.epochs;
   std::fprintf(log, "prepared %lld training and %lld validation pushes in %.1f s; %lld steps per epoch\n",
-               static_cast<long long>(d.train.size()), static_cast<long long>(d.validation.size()), seconds_since(start),
-               static_cast<long long>(steps_per_epoch));
+               static_cast<long long>(d.train.size()), static_cast<long long>(d.validation.size()),
+               seconds_since(start), static_cast<long long>(steps_per_epoch));
 
   GraphNetwork net(s.arch, d.train.normalisation(s.arch.output));
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(s.lr));
@@ -283,8 +292,8 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
   if (s.resume && std::filesystem::exists(checkpoint)) {
     const std::uint32_t checksum = p.data_checksum;
     load_checkpoint(checkpoint, net, opt, p);  // normalisation comes with the module buffers
-    std::fprintf(log, "resumed %s: epoch %d, step %lld, %.0f s trained, best validation loss %.5f\n", checkpoint.c_str(),
-                 p.epoch, static_cast<long long>(p.step), p.train_seconds, p.best.loss);
+    std::fprintf(log, "resumed %s: epoch %d, step %lld, %.0f s trained, best validation loss %.5f\n",
+                 checkpoint.c_str(), p.epoch, static_cast<long long>(p.step), p.train_seconds, p.best.loss);
     if (p.data_checksum != checksum) {
       std::fprintf(log, "data changed since the checkpoint: keeping its normalisation, restarting the epoch\n");
       p.data_checksum = checksum;
@@ -325,7 +334,8 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
       ++p.step;
       samples_this_run += batch;
       const double l = loss.item<double>();
-      if (!std::isfinite(l)) throw Error("train: loss became " + std::to_string(l) + " at step " + std::to_string(p.step));
+      if (!std::isfinite(l))
+        throw Error("train: loss became " + std::to_string(l) + " at step " + std::to_string(p.step));
       recent.push_back(l);
       if (first_losses.size() < 10) first_losses.push_back(l);
       last_losses.push_back(l);
@@ -337,8 +347,11 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
         const double left = static_cast<double>(total_steps - p.step) * batch / rate;
         std::fprintf(log, "epoch %d/%d step %lld/%lld loss %.5f lr %.2e | %.0f samples/s | ETA %s%s\n", p.epoch + 1,
                      s.epochs, static_cast<long long>(p.step_in_epoch + 1), static_cast<long long>(steps_per_epoch),
-                     std::accumulate(recent.begin(), recent.end(), 0.0) / recent.size(), lr, rate, duration_text(left).c_str(),
-                     s.time_budget_s > 0 ? (" (budget left " + duration_text(s.time_budget_s - seconds_since(start)) + ")").c_str() : "");
+                     std::accumulate(recent.begin(), recent.end(), 0.0) / recent.size(), lr, rate,
+                     duration_text(left).c_str(),
+                     s.time_budget_s > 0
+                         ? (" (budget left " + duration_text(s.time_budget_s - seconds_since(start)) + ")").c_str()
+                         : "");
         std::fflush(log);
         recent.clear();
         last_progress = Clock::now();
@@ -355,7 +368,8 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
       if (s.time_budget_s > 0 && seconds_since(start) >= s.time_budget_s) {
         ++p.step_in_epoch;
         out_of_time = true;
-        std::fprintf(log, "time budget of %.0f s reached at step %lld\n", s.time_budget_s, static_cast<long long>(p.step));
+        std::fprintf(log, "time budget of %.0f s reached at step %lld\n", s.time_budget_s,
+                     static_cast<long long>(p.step));
         break;
       }
     }
@@ -369,7 +383,9 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
   if (p.best_step < 0) on_validation(validate(net, d.validation));  // resumed after the last epoch
 
   result.steps = p.step;
-  auto mean = [](const std::vector<double>& v) { return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+  auto mean = [](const std::vector<double>& v) {
+    return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+  };
   result.first_loss = mean(first_losses);
   result.last_loss = mean(last_losses);
   result.best_validation_loss = p.best.loss;

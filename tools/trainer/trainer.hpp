@@ -13,21 +13,21 @@ namespace pushgn::train {
 
 // Every hyperparameter and setting of a run (pushgn-train's options).
 struct TrainSettings {
-  std::vector<std::string> data;   // .pgnd or .jsonl files; pushes split by scene 70/20/10
-  std::string out;                 // .pgnw of the best model (lowest validation loss)
-  std::string checkpoint_dir;      // checkpoints (empty: none)
-  bool resume = false;             // continue from checkpoint_dir/checkpoint.pt if it exists
+  std::vector<std::string> data;  // .pgnd or .jsonl files; pushes split by scene 70/20/10
+  std::string out;                // .pgnw of the best model (lowest validation loss)
+  std::string checkpoint_dir;     // checkpoints (empty: none)
+  bool resume = false;            // continue from checkpoint_dir/checkpoint.pt if it exists
   Architecture arch = Architecture::paper();
   int epochs = 20;
-  int batch = 256;                   // graphs per step
-  double lr = 1e-3;                  // Adam learning rate
+  int batch = 256;                  // graphs per step
+  double lr = 1e-3;                 // Adam learning rate
   std::string schedule = "cosine";  // constant | cosine (to lr_min over all epochs) | step
-  double lr_min = 1e-5;              // cosine floor
-  double lr_decay = 0.5;             // step schedule: factor every lr_step_epochs
+  double lr_min = 1e-5;             // cosine floor
+  double lr_decay = 0.5;            // step schedule: factor every lr_step_epochs
   int lr_step_epochs = 5;
-  std::uint64_t seed = 1;            // initialisation and shuffling
-  int threads = 2;                   // intra-op threads (LibTorch and OpenBLAS)
-  double time_budget_s = 0;          // stop cleanly after this many seconds of this run (0: none)
+  std::uint64_t seed = 1;    // initialisation and shuffling
+  int threads = 2;           // intra-op threads (LibTorch and OpenBLAS)
+  double time_budget_s = 0;  // stop cleanly after this many seconds of this run (0: none)
   double checkpoint_every_s = 300;
   std::int64_t validate_every_steps = 0;  // extra validations inside an epoch (0: once per epoch)
   std::int64_t max_train_pushes = 0;      // use at most this many training pushes (0: all)
@@ -38,13 +38,13 @@ struct TrainSettings {
 
 // What a run achieved.
 struct TrainResult {
-  std::int64_t steps = 0;            // optimiser steps in total (resumed runs included)
-  double first_loss = 0;             // mean training loss over this run's first 10 steps
-  double last_loss = 0;              // mean training loss over this run's last 10 steps
+  std::int64_t steps = 0;  // optimiser steps in total (resumed runs included)
+  double first_loss = 0;   // mean training loss over this run's first 10 steps
+  double last_loss = 0;    // mean training loss over this run's last 10 steps
   double best_validation_loss = 0;
   double best_position_error_cm = 0, best_orientation_error_deg = 0;  // validation, best model
-  double samples_per_s = 0;          // training throughput of this run
-  bool finished = false;             // all epochs done (false: stopped by the time budget)
+  double samples_per_s = 0;                                           // training throughput of this run
+  bool finished = false;  // all epochs done (false: stopped by the time budget)
 };
 
 // Runs (or resumes) training and writes the best model to settings.out; progress goes to `log`.
