@@ -28,6 +28,7 @@ const char* const kUsage =
     "  --lr X                  Adam learning rate (default 1e-3)\n"
     "  --schedule S            constant | cosine (to --lr-min over all epochs, default) | step\n"
     "  --lr-min X              cosine floor (default 1e-5)\n"
+    "  --schedule-steps N      cosine length in steps instead of all epochs (then --lr-min)\n"
     "  --lr-decay X            step schedule factor (default 0.5) every --lr-step-epochs N (default 5)\n"
     "  --seed N                initialisation and shuffling (default 1)\n"
     "  --threads N             LibTorch / OpenBLAS threads (default 2)\n"
@@ -61,6 +62,7 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
                                    {"lr", true},
                                    {"schedule", true},
                                    {"lr-min", true},
+                                   {"schedule-steps", true},
                                    {"lr-decay", true},
                                    {"lr-step-epochs", true},
                                    {"seed", true},
@@ -85,6 +87,7 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
   s.lr = a.number("lr", s.lr);
   s.schedule = a.get("schedule", s.schedule);
   s.lr_min = a.number("lr-min", s.lr_min);
+  s.schedule_steps = a.integer("schedule-steps", s.schedule_steps);
   s.lr_decay = a.number("lr-decay", s.lr_decay);
   s.lr_step_epochs = static_cast<int>(a.integer("lr-step-epochs", s.lr_step_epochs));
   s.seed = static_cast<std::uint64_t>(a.integer("seed", static_cast<long long>(s.seed)));

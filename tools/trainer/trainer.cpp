@@ -211,6 +211,7 @@ nlohmann::json settings_json(const TrainSettings& s) {
           {"batch", s.batch},
           {"lr", s.lr},
           {"schedule", s.schedule},
+          {"schedule_steps", s.schedule_steps},
           {"lr_min", s.lr_min},
           {"lr_decay", s.lr_decay},
           {"lr_step_epochs", s.lr_step_epochs},
@@ -279,6 +280,7 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
   const std::int64_t steps_per_epoch = std::max<std::int64_t>(1, d.train.size() / s.batch);
   const std::int64_t batch = std::min<std::int64_t>(s.batch, d.train.size());
   const std::int64_t total_steps = steps_per_epoch * s.epochs;
+  const std::int64_t schedule_steps = s.schedule_steps > 0 ? s.schedule_steps : total_steps;
   std::fprintf(log, "prepared %lld training and %lld validation pushes in %.1f s; %lld steps per epoch\n",
                static_cast<long long>(d.train.size()), static_cast<long long>(d.validation.size()),
                seconds_since(start), static_cast<long long>(steps_per_epoch));
@@ -324,7 +326,7 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
   while (p.epoch < s.epochs && !out_of_time) {
     const std::vector<std::int64_t> order = epoch_order(d.train.size(), s.seed, p.epoch);
     for (; p.step_in_epoch < steps_per_epoch; ++p.step_in_epoch) {
-      const double lr = learning_rate(s, p.step, total_steps, p.epoch);
+      const double lr = learning_rate(s, p.step, schedule_steps, p.epoch);
       for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
       const TrainingBatch b = d.train.batch(std::span(order).subspan(p.step_in_epoch * batch, batch));
       const torch::Tensor loss = loss_of(net->forward(b.input), net->targets(b.input, b.after_nodes, b.after_edges));

@@ -22,6 +22,7 @@ struct TrainSettings {
   int batch = 256;                  // graphs per step
   double lr = 1e-3;                 // Adam learning rate
   std::string schedule = "cosine";  // constant | cosine (to lr_min over all epochs) | step
+  std::int64_t schedule_steps = 0;  // cosine length in steps (0: all epochs); lr_min after it
   double lr_min = 1e-5;             // cosine floor
   double lr_decay = 0.5;            // step schedule: factor every lr_step_epochs
   int lr_step_epochs = 5;
