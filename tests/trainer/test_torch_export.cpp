@@ -1,6 +1,7 @@
 // The exported .pgnw (batch norm folded per step) must compute what LibTorch computes in eval mode.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <random>
 
@@ -32,8 +33,8 @@ GraphNetwork trained_network(std::mt19937_64& rng) {
   Normalisation norm;
   norm.node_in = {std::vector<float>(15, 0.05f), std::vector<float>(15, 0.3f)};
   norm.edge_in = {std::vector<float>(3, 0.0f), std::vector<float>(3, 0.4f)};
-  norm.node_out = {std::vector<float>(15, 0.01f), std::vector<float>(15, 0.02f)};
-  norm.edge_out = {std::vector<float>(3, 0.0f), std::vector<float>(3, 0.03f)};
+  norm.node_out = {std::vector<float>(15, 0.01f), std::vector<float>(15, 1.0f)};
+  norm.edge_out = {std::vector<float>(3, 0.0f), std::vector<float>(3, 1.0f)};
   torch::manual_seed(7);
   GraphNetwork net(Architecture::paper(), norm);
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(1e-3));
@@ -69,8 +70,10 @@ TEST(TorchExport, ReferenceForwardOnExportedFileMatchesEvalMode) {
   predictor.predict_graphs(batch, reference);
   torch::NoGradGuard no_grad;
   const NetworkOutput torch_out = net->predict(to_tensors(batch));
-  EXPECT_LT(max_abs(torch_out.nodes, reference.nodes), 1e-4);
-  EXPECT_LT(max_abs(torch_out.edges, reference.edges), 1e-4);
+  const double node_diff = max_abs(torch_out.nodes, reference.nodes), edge_diff = max_abs(torch_out.edges, reference.edges);
+  std::printf("max abs difference, 1000 graphs: nodes %.3g, edges %.3g\n", node_diff, edge_diff);
+  EXPECT_LT(node_diff, 1e-4);
+  EXPECT_LT(edge_diff, 1e-4);
 
   // Eval mode differs from train mode (batch statistics): the comparison above is not vacuous.
   net->train();
