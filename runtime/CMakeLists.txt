@@ -36,3 +36,26 @@ install(TARGETS pushgn EXPORT pushgnTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/pushgn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pushgn/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pushgn)
+
+# The planner (docs/planner.md): relations, Embree pre-filters, sampling and beam search.
+find_package(embree 3 REQUIRED)
+target_sources(pushgn PRIVATE
+  src/planner/c_api_planner.cpp
+  src/planner/collision_world.cpp
+  src/planner/footprint.cpp
+  src/planner/goal_parser.cpp
+  src/planner/obj_mesh.cpp
+  src/planner/oriented_box.cpp
+  src/planner/outcome_model.cpp
+  src/planner/plan_json.cpp
+  src/planner/planner.cpp
+  src/planner/planning_scene_json.cpp
+  src/planner/prefilter.cpp
+  src/planner/push_start.cpp
+  src/planner/relations.cpp
+  src/planner/sampler.cpp
+  src/planner/scoring.cpp
+  src/planner/trajectory.cpp
+)
+# A shared library the static runtime needs at link time: the package config finds it again.
+target_link_libraries(pushgn PRIVATE embree)

@@ -1,0 +1,188 @@
+// The planner's C API: handles around Planner and Plan, errors as status codes plus a
+// thread-local message (pushgn_planner_last_error).
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <new>
+#include <string>
+
+#include "pushgn/io.hpp"
+#include "pushgn/planner.hpp"
+#include "pushgn/pushgn.h"
+
+struct pushgn_planner {
+  pushgn::Model model;
+  pushgn::PlannerSetup setup;
+  std::unique_ptr<pushgn::Planner> planner;  // rebuilt when the setup changed
+};
+
+struct pushgn_plan {
+  pushgn::Plan plan;
+  std::string json;
+};
+
+namespace {
+
+thread_local std::string planner_error;
+
+pushgn_status fail(pushgn_status status, const std::string& message) {
+  planner_error = message;
+  return status;
+}
+
+template <class F>
+pushgn_status guarded(pushgn_status on_error, F&& f) {
+  try {
+    f();
+    planner_error.clear();
+    return PUSHGN_OK;
+  } catch (const pushgn::Error& e) {
+    return fail(on_error, e.what());
+  } catch (const std::bad_alloc&) {
+    return fail(PUSHGN_ERROR_INTERNAL, "out of memory");
+  } catch (const std::exception& e) {
+    return fail(PUSHGN_ERROR_INTERNAL, e.what());
+  }
+}
+
+pushgn::Object to_object(const pushgn_object& o) {
+  pushgn::Object out;
+  std::memcpy(out.position.data(), o.position, sizeof o.position);
+  std::memcpy(out.rotation.data(), o.rotation, sizeof o.rotation);
+  std::memcpy(out.size.data(), o.size, sizeof o.size);
+  return out;
+}
+
+}  // namespace
+
+extern "C" {
+
+void pushgn_plan_options_default(pushgn_plan_options* options) {
+  if (options == nullptr) return;
+  const pushgn::PlanOptions d;
+  *options = {static_cast<size_t>(d.candidates),
+              static_cast<size_t>(d.max_pushes),
+              static_cast<size_t>(d.refine_rounds),
+              d.seed,
+              1,
+              {1, 0, 0},
+              {0, 1, 0}};
+}
+
+pushgn_status pushgn_planner_create(const char* weights_path, pushgn_planner** out) {
+  if (out == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_create: out is NULL");
+  *out = nullptr;
+  if (weights_path == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_create: path is NULL");
+  if (!std::ifstream(weights_path, std::ios::binary)) {
+    return fail(PUSHGN_ERROR_IO, std::string(weights_path) + ": cannot open weight file");
+  }
+  return guarded(PUSHGN_ERROR_FORMAT, [&] {
+    auto p = std::make_unique<pushgn_planner>(pushgn_planner{pushgn::Model::load(weights_path), {}, nullptr});
+    *out = p.release();
+  });
+}
+
+void pushgn_planner_free(pushgn_planner* planner) { delete planner; }
+
+pushgn_status pushgn_planner_add_box_obstacle(pushgn_planner* planner, const pushgn_object* box) {
+  if (planner == nullptr || box == nullptr)
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_add_box_obstacle: NULL argument");
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
+    const pushgn::Object o = to_object(*box);
+    pushgn::validate_object(o, "pushgn_planner_add_box_obstacle");
+    planner->setup.obstacles.boxes.push_back(o);
+    planner->planner.reset();
+  });
+}
+
+pushgn_status pushgn_planner_add_mesh_obstacle(pushgn_planner* planner, const char* obj_path) {
+  if (planner == nullptr || obj_path == nullptr)
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_add_mesh_obstacle: NULL argument");
+  if (!std::ifstream(obj_path)) return fail(PUSHGN_ERROR_IO, std::string(obj_path) + ": cannot open OBJ file");
+  return guarded(PUSHGN_ERROR_FORMAT, [&] {
+    planner->setup.obstacles.meshes.push_back(pushgn::load_obj(obj_path));
+    planner->planner.reset();
+  });
+}
+
+pushgn_status pushgn_planner_set_reachable(pushgn_planner* planner, double min_x, double min_y, double max_x,
+                                           double max_y) {
+  if (planner == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_set_reachable: planner is NULL");
+  if (!(min_x < max_x) || !(min_y < max_y)) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_set_reachable: min must be below max (and finite)");
+  }
+  planner->setup.reachable = {{min_x, min_y}, {max_x, max_y}};
+  planner->planner.reset();
+  planner_error.clear();
+  return PUSHGN_OK;
+}
+
+pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* objects, const char* const* names,
+                               size_t n_objects, const char* goal, const pushgn_plan_options* options,
+                               pushgn_plan** out) {
+  if (out == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_plan_goal: out is NULL");
+  *out = nullptr;
+  if (planner == nullptr || objects == nullptr || goal == nullptr) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_plan_goal: NULL argument");
+  }
+  if (n_objects == 0) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_plan_goal: no objects");
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
+    pushgn_plan_options o;
+    pushgn_plan_options_default(&o);
+    if (options != nullptr) o = *options;
+    pushgn::Scene scene;
+    for (size_t i = 0; i < n_objects; ++i) {
+      scene.objects.push_back(to_object(objects[i]));
+      if (names != nullptr && names[i] != nullptr) scene.objects.back().name = names[i];
+    }
+    pushgn::Goal g = pushgn::parse_goal(goal, scene);
+    g.stay_put = o.stay_put != 0;
+    std::memcpy(g.frame.right.data(), o.right, sizeof o.right);
+    std::memcpy(g.frame.forward.data(), o.forward, sizeof o.forward);
+    const auto narrow = [](size_t v) { return v > 1000000 ? 1000000 : static_cast<int>(v); };
+    pushgn::PlanOptions po;
+    po.candidates = narrow(o.candidates);
+    po.max_pushes = narrow(o.max_pushes);
+    po.refine_rounds = narrow(o.refine_rounds);
+    po.seed = o.seed;
+    if (!planner->planner) planner->planner = std::make_unique<pushgn::Planner>(planner->model, planner->setup);
+    auto plan = std::make_unique<pushgn_plan>();
+    plan->plan = planner->planner->plan(scene, g, po);
+    plan->json = pushgn::plan_to_json(plan->plan, scene, g, planner->setup);
+    *out = plan.release();
+  });
+}
+
+int pushgn_plan_satisfied(const pushgn_plan* plan) { return plan != nullptr && plan->plan.satisfied ? 1 : 0; }
+
+size_t pushgn_plan_push_count(const pushgn_plan* plan) { return plan == nullptr ? 0 : plan->plan.pushes.size(); }
+
+pushgn_status pushgn_plan_push(const pushgn_plan* plan, size_t index, pushgn_push* push, pushgn_object* predicted) {
+  if (plan == nullptr || push == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_plan_push: NULL argument");
+  if (index >= plan->plan.pushes.size()) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_plan_push: index " + std::to_string(index) +
+                                                   " but the plan has " + std::to_string(plan->plan.pushes.size()) +
+                                                   " pushes");
+  }
+  const pushgn::PlannedPush& p = plan->plan.pushes[index];
+  std::memcpy(push->direction, p.push.direction.data(), sizeof push->direction);
+  std::memcpy(push->endpoint, p.push.endpoint.data(), sizeof push->endpoint);
+  if (predicted != nullptr) {
+    for (size_t i = 0; i < p.predicted.objects.size(); ++i) {
+      const pushgn::Object& o = p.predicted.objects[i];
+      std::memcpy(predicted[i].position, o.position.data(), sizeof predicted[i].position);
+      std::memcpy(predicted[i].rotation, o.rotation.data(), sizeof predicted[i].rotation);
+      std::memcpy(predicted[i].size, o.size.data(), sizeof predicted[i].size);
+    }
+  }
+  planner_error.clear();
+  return PUSHGN_OK;
+}
+
+const char* pushgn_plan_json(const pushgn_plan* plan) { return plan == nullptr ? "" : plan->json.c_str(); }
+
+void pushgn_plan_free(pushgn_plan* plan) { delete plan; }
+
+const char* pushgn_planner_last_error(void) { return planner_error.c_str(); }
+
+}  // extern "C"

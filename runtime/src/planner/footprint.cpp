@@ -1,0 +1,107 @@
+// Footprints (boxes projected on the table) and the exact distance between convex polygons.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "pushgn/planner.hpp"
+
+namespace pushgn {
+namespace {
+
+double cross(const Point2& o, const Point2& a, const Point2& b) {
+  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+// Distance from p to the segment [a, b].
+double segment_distance(const Point2& p, const Point2& a, const Point2& b) {
+  const double ex = b[0] - a[0], ey = b[1] - a[1];
+  const double len2 = ex * ex + ey * ey;
+  double t = len2 > 0 ? ((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(p[0] - (a[0] + t * ex), p[1] - (a[1] + t * ey));
+}
+
+// Largest separation of the two polygons along the outward edge normals of `a` (> 0: a
+// separating axis exists; <= 0: minus the smallest overlap along a's normals).
+double max_separation(const Footprint& a, const Footprint& b) {
+  double best = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < a.count; ++i) {
+    const Point2& p = a.vertices[i];
+    const Point2& q = a.vertices[(i + 1) % a.count];
+    double nx = q[1] - p[1], ny = p[0] - q[0];  // outward for a counter-clockwise polygon
+    const double len = std::hypot(nx, ny);
+    if (len == 0) continue;
+    nx /= len;
+    ny /= len;
+    // a lies entirely on the inner side of this edge's line, so its extent along n ends at p.
+    double b_min = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < b.count; ++j)
+      b_min = std::min(b_min, (b.vertices[j][0] - p[0]) * nx + (b.vertices[j][1] - p[1]) * ny);
+    best = std::max(best, b_min);
+  }
+  return best;
+}
+
+double boundary_distance(const Footprint& a, const Footprint& b) {
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < a.count; ++i) {
+    for (int j = 0; j < b.count; ++j) {
+      d = std::min(d, segment_distance(a.vertices[i], b.vertices[j], b.vertices[(j + 1) % b.count]));
+      d = std::min(d, segment_distance(b.vertices[j], a.vertices[i], a.vertices[(i + 1) % a.count]));
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+Footprint footprint(const Object& o) {
+  std::array<Point2, 8> pts;
+  int n = 0;
+  for (int sx = -1; sx <= 1; sx += 2) {
+    for (int sy = -1; sy <= 1; sy += 2) {
+      for (int sz = -1; sz <= 1; sz += 2) {
+        const double lx = 0.5 * sx * o.size[0], ly = 0.5 * sy * o.size[1], lz = 0.5 * sz * o.size[2];
+        const Mat3& r = o.rotation;
+        pts[n++] = {o.position[0] + r[0] * lx + r[1] * ly + r[2] * lz,
+                    o.position[1] + r[3] * lx + r[4] * ly + r[5] * lz};
+      }
+    }
+  }
+  // Andrew's monotone chain; collinear points are dropped, so an upright box gives 4 vertices.
+  std::sort(pts.begin(), pts.end());
+  Footprint f;
+  std::array<Point2, 16> hull;
+  int k = 0;
+  const double eps = 1e-12;
+  for (int i = 0; i < 8; ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= eps) --k;
+    hull[k++] = pts[i];
+  }
+  for (int i = 6, lower = k + 1; i >= 0; --i) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= eps) --k;
+    hull[k++] = pts[i];
+  }
+  f.count = std::min(k - 1, 8);
+  for (int i = 0; i < f.count; ++i) f.vertices[i] = hull[i];
+  return f;
+}
+
+double footprint_gap(const Footprint& a, const Footprint& b) {
+  // Separating axis theorem: for convex polygons an edge normal of one of them separates them
+  // if anything does, and the smallest overlap over those normals is the penetration depth.
+  const double sep = std::max(max_separation(a, b), max_separation(b, a));
+  if (sep <= 0) return sep;
+  // Apart: the closest points are a vertex of one polygon and an edge of the other.
+  return boundary_distance(a, b);
+}
+
+bool footprint_contains(const Footprint& f, const Point2& p) {
+  if (f.count < 3) return false;
+  for (int i = 0; i < f.count; ++i) {
+    if (cross(f.vertices[i], f.vertices[(i + 1) % f.count], p) < -1e-12) return false;
+  }
+  return true;
+}
+
+}  // namespace pushgn

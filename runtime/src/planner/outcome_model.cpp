@@ -1,0 +1,17 @@
+// The learned model behind the planner's outcome-model interface.
+#include "pushgn/planner.hpp"
+
+namespace pushgn {
+
+PredictorOutcomeModel::PredictorOutcomeModel(Model model) : predictor_(std::move(model)) {}
+
+void PredictorOutcomeModel::predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) {
+  predictor_.predict(scene, pushes, out);
+}
+
+void PredictorOutcomeModel::predict(std::span<const Scene> scenes, std::span<const Push> pushes,
+                                    std::vector<Scene>& out) {
+  predictor_.predict(scenes, pushes, out);
+}
+
+}  // namespace pushgn

@@ -1,0 +1,82 @@
+// Pre-filters: reachable region, pusher start pose, first contact along the path.
+#include "planner/prefilter.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace pushgn::detail {
+namespace {
+
+constexpr int kRaysAcross = 5, kRaysUp = 3;
+constexpr double kInset = 1e-3;  // rays start just inside the face's border, not on its edges
+
+bool inside(const ReachRegion& r, const Vec3& p) {
+  return p[0] >= r.min[0] && p[0] <= r.max[0] && p[1] >= r.min[1] && p[1] <= r.max[1];
+}
+
+}  // namespace
+
+PushPath push_path(const Scene& scene, int target, const Push& push, const Pusher& pusher) {
+  PushPath p;
+  p.start = push_start(scene.objects[target], push, pusher);
+  p.length = std::hypot(push.endpoint[0] - p.start[0], push.endpoint[1] - p.start[1]);
+  return p;
+}
+
+Verdict prefilter(const CollisionWorld& world, int target, const Push& push, const PushPath& path,
+                  const PlannerSetup& setup) {
+  if (!inside(setup.reachable, path.start) || !inside(setup.reachable, push.endpoint)) return Verdict::outside_reach;
+  const Pusher& pusher = setup.pusher;
+  const OrientedBox start_box = pusher_box(path.start, push.direction, pusher);
+  if (world.box_hits_object(start_box) >= 0 || world.box_hits_obstacle(start_box)) return Verdict::start_collision;
+
+  const double dx = push.direction[0], dy = push.direction[1];
+  const Vec3 dir{dx, dy, 0.0};
+  const double front = 0.5 * pusher.length;
+  double first_t = std::numeric_limits<double>::infinity();
+  int first_object = -1;
+  bool obstacle = false;
+  for (int i = 0; i < kRaysAcross; ++i) {
+    const double across = (-0.5 + static_cast<double>(i) / (kRaysAcross - 1)) * (pusher.width - 2 * kInset);
+    for (int j = 0; j < kRaysUp; ++j) {
+      const double up =
+          pusher.clearance + kInset + static_cast<double>(j) / (kRaysUp - 1) * (pusher.height - 2 * kInset);
+      // Across = z x d = (-dy, dx).
+      const Vec3 origin{path.start[0] + front * dx - across * dy, path.start[1] + front * dy + across * dx, up};
+      const RayHit hit = world.first_object_hit(origin, dir, path.length);
+      if (hit.object >= 0 && hit.t < first_t) {
+        first_t = hit.t;
+        first_object = hit.object;
+      }
+      obstacle = obstacle || world.ray_hits_obstacle(origin, dir, path.length);
+    }
+  }
+  if (obstacle) return Verdict::obstacle_in_path;
+  if (first_object < 0) return Verdict::no_contact;
+  if (first_object != target) return Verdict::other_object_first;
+  return Verdict::pass;
+}
+
+void count_verdict(FilterCounts& c, Verdict v) {
+  switch (v) {
+    case Verdict::pass:
+      break;
+    case Verdict::outside_reach:
+      ++c.outside_reach;
+      break;
+    case Verdict::start_collision:
+      ++c.start_collision;
+      break;
+    case Verdict::no_contact:
+      ++c.no_contact;
+      break;
+    case Verdict::other_object_first:
+      ++c.other_object_first;
+      break;
+    case Verdict::obstacle_in_path:
+      ++c.obstacle_in_path;
+      break;
+  }
+}
+
+}  // namespace pushgn::detail

@@ -1,0 +1,49 @@
+// Candidate scoring (docs/planner.md, "Choosing a push").
+#include "planner/scoring.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "planner/relations.hpp"
+
+namespace pushgn::detail {
+
+Outcome score_outcome(const Scene& initial, const Scene& after, const Goal& goal, std::span<const char> movable,
+                      double length, const PlanOptions& options) {
+  Outcome o;
+  o.margin = std::numeric_limits<double>::infinity();
+  bool holds = true;
+  for (const Relation& r : goal.relations) {
+    const RelationResult res = evaluate_relation(after, r, goal.frame, goal.thresholds);
+    holds = holds && res.holds;
+    o.margin = std::min(o.margin, res.normalized_margin);
+    o.violation += std::max(0.0, -res.normalized_margin);
+    // Overlapping footprints break a directional relation however good the angle is.
+    if (is_directional(r.kind) && res.gap < 0) o.violation += -res.gap / goal.thresholds.near_gap;
+  }
+  bool still = true;
+  const RelationThresholds& th = goal.thresholds;
+  for (int i = 0; i < static_cast<int>(after.objects.size()); ++i) {
+    if (!must_stay_put(goal, movable, i)) continue;
+    const StayPutResult s = stay_put_of(initial, after, i, th);
+    const double moved = s.moved / th.stay_move, turned = s.turned_deg / th.stay_turn_deg;
+    o.disturbance += std::max(moved, turned);
+    if (goal.stay_put) {
+      still = still && s.ok;
+      o.violation += std::max(0.0, moved - 1.0) + std::max(0.0, turned - 1.0) + (s.ok ? 0.0 : 1e-3);
+    }
+  }
+  o.satisfied = holds && still;
+  if (o.satisfied) o.violation = 0;
+  o.length = length;
+  o.utility = o.margin - options.weight_disturbance * o.disturbance - options.weight_length * length;
+  return o;
+}
+
+bool better(const Outcome& a, const Outcome& b) {
+  if (a.satisfied != b.satisfied) return a.satisfied;
+  if (!a.satisfied && a.violation != b.violation) return a.violation < b.violation;
+  return a.utility > b.utility;
+}
+
+}  // namespace pushgn::detail

@@ -1,0 +1,93 @@
+// The planner's C API: plan with a weight file, read the pushes and the JSON, and report bad
+// goals and arguments as status codes with a message.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "pushgn/model.hpp"
+#include "pushgn/pushgn.h"
+#include "unit/test_support.hpp"
+
+namespace {
+
+std::string weights() {
+  const std::string path = testing::TempDir() + "/planner_c_api.pgnw";
+  pushgn::write_weights(path, pushgn::ModelParams::random(pushgn::test::small_architecture(16, 2), 5));
+  return path;
+}
+
+const pushgn_object kObjects[2] = {{{0.12, 0.16, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
+                                   {{0, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}}};
+const char* const kNames[2] = {"a", "b"};
+
+TEST(PlannerCApi, PlansAndReportsJson) {
+  pushgn_planner* planner = nullptr;
+  ASSERT_EQ(pushgn_planner_create(weights().c_str(), &planner), PUSHGN_OK) << pushgn_planner_last_error();
+  pushgn_plan_options options;
+  pushgn_plan_options_default(&options);
+  EXPECT_EQ(options.candidates, 200u);
+  EXPECT_EQ(options.max_pushes, 3u);
+  options.candidates = 40;
+  options.max_pushes = 1;
+  pushgn_plan* plan = nullptr;
+  ASSERT_EQ(pushgn_plan_goal(planner, kObjects, kNames, 2, "right_of(a, b)", &options, &plan), PUSHGN_OK)
+      << pushgn_planner_last_error();
+  const nlohmann::json doc = nlohmann::json::parse(pushgn_plan_json(plan));
+  EXPECT_EQ(doc["satisfied"].get<bool>(), pushgn_plan_satisfied(plan) == 1);
+  EXPECT_EQ(doc["pushes"].size(), pushgn_plan_push_count(plan));
+  EXPECT_EQ(doc["relations"][0]["relation"], "right_of(a, b)");
+  EXPECT_EQ(doc["filtered"]["sampled"].get<long long>(), 40 + 2 * 100);
+  if (pushgn_plan_push_count(plan) > 0) {
+    pushgn_push push;
+    pushgn_object after[2];
+    ASSERT_EQ(pushgn_plan_push(plan, 0, &push, after), PUSHGN_OK);
+    EXPECT_EQ(push.endpoint[0], doc["pushes"][0]["endpoint"][0].get<double>());
+    EXPECT_EQ(after[1].position[1], doc["pushes"][0]["predicted_objects"][1]["position"][1].get<double>());
+  }
+  EXPECT_EQ(pushgn_plan_push(plan, 7, nullptr, nullptr), PUSHGN_ERROR_INVALID_ARGUMENT);
+  pushgn_plan_free(plan);
+
+  // An obstacle and a region are accepted; a bad region is not.
+  const pushgn_object wall = {{0.5, 0, 0.1}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.02, 1, 0.2}};
+  EXPECT_EQ(pushgn_planner_add_box_obstacle(planner, &wall), PUSHGN_OK);
+  EXPECT_EQ(pushgn_planner_set_reachable(planner, -1, -1, 1, 1), PUSHGN_OK);
+  EXPECT_EQ(pushgn_planner_set_reachable(planner, 1, -1, -1, 1), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(pushgn_planner_add_mesh_obstacle(planner, "/nonexistent.obj"), PUSHGN_ERROR_IO);
+  ASSERT_EQ(pushgn_plan_goal(planner, kObjects, nullptr, 2, "near(0, 1)", &options, &plan), PUSHGN_OK)
+      << pushgn_planner_last_error();
+  pushgn_plan_free(plan);
+  pushgn_planner_free(planner);
+}
+
+TEST(PlannerCApi, ErrorsAreStatusCodesWithMessages) {
+  pushgn_planner* planner = nullptr;
+  EXPECT_EQ(pushgn_planner_create("/nonexistent.pgnw", &planner), PUSHGN_ERROR_IO);
+  EXPECT_EQ(planner, nullptr);
+  EXPECT_NE(std::string(pushgn_planner_last_error()).find("nonexistent"), std::string::npos);
+  ASSERT_EQ(pushgn_planner_create(weights().c_str(), &planner), PUSHGN_OK);
+  pushgn_plan* plan = nullptr;
+  EXPECT_EQ(pushgn_plan_goal(planner, kObjects, kNames, 2, "right_of(a, blue)", nullptr, &plan),
+            PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(plan, nullptr);
+  EXPECT_NE(std::string(pushgn_planner_last_error()).find("unknown object 'blue'"), std::string::npos);
+  EXPECT_EQ(pushgn_plan_goal(planner, kObjects, kNames, 0, "right_of(a, b)", nullptr, &plan),
+            PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(pushgn_plan_goal(planner, nullptr, kNames, 2, "right_of(a, b)", nullptr, &plan),
+            PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(pushgn_plan_goal(nullptr, kObjects, kNames, 2, "right_of(a, b)", nullptr, &plan),
+            PUSHGN_ERROR_INVALID_ARGUMENT);
+  pushgn_object bad[2];
+  std::memcpy(bad, kObjects, sizeof bad);
+  bad[0].rotation[0] = 3;
+  EXPECT_EQ(pushgn_plan_goal(planner, bad, kNames, 2, "right_of(a, b)", nullptr, &plan), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_planner_last_error()).find("orthonormal"), std::string::npos)
+      << pushgn_planner_last_error();
+  EXPECT_EQ(pushgn_plan_satisfied(nullptr), 0);
+  EXPECT_EQ(pushgn_plan_push_count(nullptr), 0u);
+  EXPECT_STREQ(pushgn_plan_json(nullptr), "");
+  pushgn_planner_free(planner);
+}
+
+}  // namespace

@@ -1,0 +1,286 @@
+// The planner with an analytic outcome model (SlideModel): it finds single pushes, respects the
+// stay-put constraint, chains pushes, clears a blocking object, honours obstacles, and is
+// deterministic. Every plan is re-checked by replaying its pushes through the model.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "planner/planner_test_support.hpp"
+
+namespace pushgn {
+namespace {
+
+using test::box;
+using test::SlideModel;
+
+// Replays the plan's pushes through the model and checks the predicted scenes and the goal.
+void expect_replay_satisfies(const Plan& plan, const Scene& scene, const Goal& goal) {
+  SlideModel model;
+  Scene now = scene;
+  std::vector<char> movable(scene.objects.size(), 0);
+  for (const PlannedPush& p : plan.pushes) {
+    now = model.apply(now, p.push);
+    movable[p.target] = 1;
+    ASSERT_EQ(now.objects.size(), p.predicted.objects.size());
+    for (std::size_t i = 0; i < now.objects.size(); ++i) {
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(now.objects[i].position[k], p.predicted.objects[i].position[k], 1e-12);
+    }
+  }
+  const GoalResult r = evaluate_goal(scene, now, goal, movable);
+  EXPECT_TRUE(r.satisfied);
+  EXPECT_EQ(r.satisfied, plan.result.satisfied);
+}
+
+void expect_counts_add_up(const FilterCounts& f) {
+  EXPECT_EQ(f.sampled, f.outside_reach + f.start_collision + f.no_contact + f.other_object_first + f.obstacle_in_path +
+                           f.predicted);
+}
+
+// b at the origin, a above-right of it at 53 deg: not yet right of b.
+Scene corner_scene() { return {{box("a", 0.12, 0.16, 0.1, 0.1, 0.1), box("b", 0, 0, 0.1, 0.1, 0.1)}}; }
+
+TEST(Planner, FindsASinglePushInOneBatchPlusRefinement) {
+  SlideModel model;
+  Planner planner(model);
+  const Scene scene = corner_scene();
+  const Goal goal = parse_goal("right_of(a, b)", scene);
+  ASSERT_FALSE(evaluate_goal(scene, scene, goal).satisfied);
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  const Plan plan = planner.plan(scene, goal, opt);
+  ASSERT_TRUE(plan.satisfied);
+  ASSERT_EQ(plan.pushes.size(), 1u);
+  EXPECT_EQ(plan.pushes[0].target, 0);
+  expect_replay_satisfies(plan, scene, goal);
+  // 200 candidates in one batch, then two refinement rounds of 100.
+  EXPECT_EQ(model.batches, 3);
+  EXPECT_EQ(plan.expansions, 3);
+  EXPECT_EQ(plan.filtered.sampled, 400);
+  expect_counts_add_up(plan.filtered);
+  EXPECT_GT(plan.result.relations[0].margin, 0);
+  // The endpoint lies in a's footprint, at the pusher's height.
+  const PlannedPush& p = plan.pushes[0];
+  EXPECT_TRUE(footprint_contains(footprint(scene.objects[0]), {p.push.endpoint[0], p.push.endpoint[1]}));
+  EXPECT_NEAR(p.push.endpoint[2], 0.065, 1e-12);
+  EXPECT_NEAR(std::hypot(p.push.direction[0], p.push.direction[1]), 1.0, 1e-12);
+}
+
+TEST(Planner, RefinementDoesNotLowerTheChosenUtility) {
+  SlideModel model;
+  Planner planner(model);
+  const Scene scene = corner_scene();
+  const Goal goal = parse_goal("right_of(a, b)", scene);
+  PlanOptions none;
+  none.max_pushes = 1;
+  none.refine_rounds = 0;
+  PlanOptions refined = none;
+  refined.refine_rounds = 3;
+  const Plan a = planner.plan(scene, goal, none);
+  const Plan b = planner.plan(scene, goal, refined);
+  ASSERT_TRUE(a.satisfied && b.satisfied);
+  // Same seed: the first 200 candidates are the same, refinement only adds.
+  EXPECT_GE(b.utility, a.utility);
+}
+
+TEST(Planner, SameSeedSamePlanOtherSeedOtherPlan) {
+  SlideModel model;
+  Planner planner(model);
+  const Scene scene = corner_scene();
+  const Goal goal = parse_goal("right_of(a, b)", scene);
+  PlanOptions opt;
+  const Plan x = planner.plan(scene, goal, opt);
+  Planner other(model);  // a fresh planner too
+  const Plan y = other.plan(scene, goal, opt);
+  ASSERT_EQ(x.pushes.size(), y.pushes.size());
+  ASSERT_FALSE(x.pushes.empty());
+  EXPECT_EQ(std::memcmp(&x.pushes[0].push, &y.pushes[0].push, sizeof(Push)), 0);
+  EXPECT_EQ(x.utility, y.utility);
+  EXPECT_EQ(plan_to_json(x, scene, goal, planner.setup()).substr(0, 400),
+            plan_to_json(y, scene, goal, other.setup()).substr(0, 400));
+  opt.seed = 2;
+  const Plan z = planner.plan(scene, goal, opt);
+  ASSERT_FALSE(z.pushes.empty());
+  EXPECT_NE(std::memcmp(&x.pushes[0].push, &z.pushes[0].push, sizeof(Push)), 0);
+}
+
+TEST(Planner, KeepsOtherObjectsPut) {
+  SlideModel model;
+  Planner planner(model);
+  // c sits 3 cm below a: pushing a down far enough would shove c.
+  Scene scene = corner_scene();
+  scene.objects.push_back(box("c", 0.12, 0.03, 0.1, 0.08, 0.1));
+  const Goal goal = parse_goal("right_of(a, b)", scene);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    PlanOptions opt;
+    opt.seed = seed;
+    const Plan plan = planner.plan(scene, goal, opt);
+    ASSERT_TRUE(plan.satisfied);
+    ASSERT_EQ(plan.result.stay_put.size(), 2u);  // b and c
+    for (const StayPutResult& s : plan.result.stay_put) EXPECT_TRUE(s.ok);
+    expect_replay_satisfies(plan, scene, goal);
+  }
+}
+
+TEST(Planner, ChainsPushesWhenOneIsTooShort) {
+  SlideModel model;
+  Planner planner(model);
+  // Gap 0.28 m; near needs <= 0.10, and one push moves a box at most 0.115 m.
+  const Scene scene = {{box("a", 0.38, 0, 0.1, 0.1, 0.1), box("b", 0, 0, 0.1, 0.1, 0.1)}};
+  const Goal goal = parse_goal("near(a, b)", scene);
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  const Plan one = planner.plan(scene, goal, opt);
+  EXPECT_FALSE(one.satisfied);
+  EXPECT_LE(one.pushes.size(), 1u);  // the best attempt, marked unsatisfied
+  opt.max_pushes = 3;
+  const Plan plan = planner.plan(scene, goal, opt);
+  ASSERT_TRUE(plan.satisfied);
+  EXPECT_EQ(plan.pushes.size(), 2u);
+  expect_replay_satisfies(plan, scene, goal);
+  expect_counts_add_up(plan.filtered);
+}
+
+// a boxed in by walls above and below, c 1 cm to its right, b far behind-left: a must move
+// right by 4 cm, which shoves c more than 2 cm unless c is pushed out of the way first.
+struct BlockedCase {
+  Scene scene = {
+      {box("a", 0, 0, 0.1, 0.1, 0.1), box("b", -0.30, 0.34, 0.06, 0.06, 0.06), box("c", 0.10, 0.03, 0.08, 0.08, 0.08)}};
+  PlannerSetup setup;
+  BlockedCase() {
+    setup.obstacles.boxes = {box("upper", -0.175, 0.135, 0.45, 0.13, 0.2),
+                             box("lower", -0.175, -0.135, 0.45, 0.13, 0.2)};
+  }
+};
+
+TEST(Planner, PushesABlockerAsideFirst) {
+  BlockedCase c;
+  SlideModel model;
+  Planner planner(model, c.setup);
+  const Goal goal = parse_goal("right_of(a, b)", c.scene);
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  EXPECT_FALSE(planner.plan(c.scene, goal, opt).satisfied);
+  opt.max_pushes = 2;
+  const Plan plan = planner.plan(c.scene, goal, opt);
+  ASSERT_TRUE(plan.satisfied);
+  ASSERT_EQ(plan.pushes.size(), 2u);
+  EXPECT_EQ(plan.pushes[0].target, 2);  // c first
+  EXPECT_EQ(plan.pushes[1].target, 0);  // then a
+  expect_replay_satisfies(plan, c.scene, goal);
+  EXPECT_GT(plan.filtered.start_collision, 0);
+}
+
+TEST(Planner, NeverPredictsAnObjectIntoAnObstacle) {
+  SlideModel model;
+  PlannerSetup setup;
+  setup.obstacles.boxes = {box("wall", 0.10, 0, 0.04, 0.6, 0.2)};  // 3 cm right of a
+  Planner planner(model, setup);
+  const Scene scene = {{box("a", 0, 0, 0.1, 0.1, 0.1), box("b", 0.3, 0, 0.1, 0.1, 0.1)}};
+  const Goal goal = parse_goal("near(a, b)", scene);  // needs a through the wall
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  const Plan plan = planner.plan(scene, goal, opt);
+  EXPECT_FALSE(plan.satisfied);
+  EXPECT_GT(plan.filtered.predicted_into_obstacle, 0);
+  for (const PlannedPush& p : plan.pushes) EXPECT_LT(p.predicted.objects[0].position[0] + 0.05, 0.08);
+}
+
+TEST(Planner, ReachableRegionBoundsEveryPush) {
+  SlideModel model;
+  PlannerSetup setup;
+  setup.reachable = {{-0.2, 0.0}, {0.4, 0.5}};
+  Planner planner(model, setup);
+  const Scene scene = corner_scene();
+  const Plan plan = planner.plan(scene, parse_goal("right_of(a, b)", scene));
+  ASSERT_TRUE(plan.satisfied);
+  EXPECT_GT(plan.filtered.outside_reach, 0);
+  for (const PlannedPush& p : plan.pushes) {
+    for (const Vec3& q : {p.start, p.push.endpoint}) {
+      EXPECT_GE(q[0], -0.2);
+      EXPECT_LE(q[0], 0.4);
+      EXPECT_GE(q[1], 0.0);
+      EXPECT_LE(q[1], 0.5);
+    }
+  }
+}
+
+TEST(Planner, AGoalThatHoldsNeedsNoPush) {
+  SlideModel model;
+  Planner planner(model);
+  const Scene scene = corner_scene();
+  const Plan plan = planner.plan(scene, parse_goal("behind(a, b) and near(a, b)", scene));
+  EXPECT_TRUE(plan.satisfied);
+  EXPECT_TRUE(plan.pushes.empty());
+  EXPECT_EQ(model.batches, 0);
+}
+
+TEST(Planner, BadArgumentsAreErrors) {
+  SlideModel model;
+  Planner planner(model);
+  const Scene scene = corner_scene();
+  Goal goal = parse_goal("right_of(a, b)", scene);
+  PlanOptions opt;
+  opt.max_pushes = 0;
+  EXPECT_THROW(planner.plan(scene, goal, opt), Error);
+  opt = {};
+  opt.candidates = 0;
+  EXPECT_THROW(planner.plan(scene, goal, opt), Error);
+  goal.relations[0].reference = 5;
+  EXPECT_THROW(planner.plan(scene, goal, {}), Error);
+  goal = parse_goal("right_of(a, b)", scene);
+  goal.frame.right = {0, 0, 1};
+  EXPECT_THROW(planner.plan(scene, goal, {}), Error);
+  Scene bad = scene;
+  bad.objects[0].rotation[0] = 2;
+  EXPECT_THROW(planner.plan(bad, parse_goal("right_of(a, b)", scene), {}), Error);
+  PlannerSetup setup;
+  setup.pusher.width = -1;
+  EXPECT_THROW(Planner(model, setup), Error);
+}
+
+TEST(Trajectory, WaypointsAndTheDefaultScorersArmChoice) {
+  SlideModel model;
+  Planner planner(model);
+  const Scene scene = {{box("a", 0.35, 0.0, 0.1, 0.1, 0.1), box("b", -0.35, 0.0, 0.1, 0.1, 0.1)}};
+  const Push push{{0, 1, 0}, {0.35, 0.0, 0.065}};
+  const Trajectory t = planner.trajectory(scene, 0, push);
+  ASSERT_EQ(t.waypoints.size(), 5u);
+  const Vec3 start = push_start(scene.objects[0], push, planner.setup().pusher);
+  EXPECT_EQ(t.waypoints[0], planner.setup().hand_home);
+  EXPECT_EQ(t.waypoints[1], start);
+  EXPECT_EQ(t.waypoints[2], push.endpoint);
+  EXPECT_EQ(t.waypoints[3], start);
+  EXPECT_EQ(t.waypoints[4], planner.setup().hand_home);
+  ASSERT_GE(t.arm, 0);
+  EXPECT_EQ(planner.setup().arms[t.arm].name, "right");
+  EXPECT_GE(t.hand_yaw, -M_PI / 2 - 1e-12);
+  EXPECT_LE(t.hand_yaw, M_PI / 2 + 1e-12);
+  EXPECT_EQ(planner.setup().arms[planner.trajectory(scene, 1, {{0, 1, 0}, {-0.35, 0.0, 0.065}}).arm].name, "left");
+  // Out of every arm's reach: no arm.
+  const Scene far = {{box("a", 3.0, 0.0, 0.1, 0.1, 0.1)}};
+  EXPECT_EQ(planner.trajectory(far, 0, {{0, 1, 0}, {3.0, 0.0, 0.065}}).arm, -1);
+}
+
+// An integrator's scorer: prefers the second arm turned fully left.
+class LeftTurnScorer final : public ArmYawScorer {
+ public:
+  double score(const Arm& arm, std::span<const Vec3> waypoints, const Push&, double hand_yaw) const override {
+    EXPECT_EQ(waypoints.size(), 2u);
+    return (arm.name == "left" ? 1.0 : 0.0) + hand_yaw;
+  }
+};
+
+TEST(Trajectory, APluggedInScorerDecides) {
+  SlideModel model;
+  PlannerSetup setup;
+  setup.scorer = std::make_shared<LeftTurnScorer>();
+  Planner planner(model, setup);
+  const Scene scene = {{box("a", 0.35, 0.0, 0.1, 0.1, 0.1)}};
+  const Trajectory t = planner.trajectory(scene, 0, {{0, 1, 0}, {0.35, 0.0, 0.065}});
+  EXPECT_EQ(planner.setup().arms[t.arm].name, "left");
+  EXPECT_NEAR(t.hand_yaw, M_PI / 2, 1e-12);
+  EXPECT_NEAR(t.arm_score, 1.0 + M_PI / 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace pushgn
