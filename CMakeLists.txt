@@ -31,6 +31,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 
 include(GNUInstallDirs)
+add_subdirectory(kernels)
 add_subdirectory(runtime)
 add_subdirectory(tools)
 if(PUSHGN_BUILD_TESTS)

@@ -4,6 +4,15 @@ configure_file(include/pushgn/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include
 add_library(pushgn
   src/api/c_api.cpp
   src/api/predictor.cpp
+  src/exec/batch_plan.cpp
+  src/exec/chunk_workspace.cpp
+  src/exec/dense.cpp
+  src/exec/executor.cpp
+  src/exec/forward_chunk.cpp
+  src/exec/forward_flops.cpp
+  src/exec/packed_model.cpp
+  src/exec/predictor_options.cpp
+  src/exec/thread_pool.cpp
   src/geometry/frame.cpp
   src/graph/graph_batch.cpp
   src/io/json_fields.cpp
@@ -29,6 +38,8 @@ target_include_directories(pushgn
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # Header-only and private: not part of the installed interface.
 target_link_libraries(pushgn PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+# The SIMD kernels: private; installed alongside (a static library's private dependency).
+target_link_libraries(pushgn PRIVATE pushgn_kernels)
 target_compile_features(pushgn PUBLIC cxx_std_20)
 set_target_properties(pushgn PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 

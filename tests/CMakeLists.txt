@@ -62,6 +62,9 @@ pushgn_add_test(planner_tests
     planner/test_c_api_planner.cpp
   LIBS nlohmann_json::nlohmann_json)
 
+# SIMD kernels and the batched executor (tests/kernels/).
+add_subdirectory(kernels)
+
 if(PUSHGN_FUZZ)
   add_subdirectory(fuzz)
 endif()

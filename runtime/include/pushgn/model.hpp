@@ -132,11 +132,31 @@ struct GraphPrediction {
   std::vector<float> edges;  // [total edges x edge_out]
 };
 
+// Instruction set of the fast forward pass (PredictorOptions::isa); each level includes the ones before.
+enum class Isa : std::uint32_t { automatic = 0, scalar, avx2, avx512, avx512bf16 };
+// Arithmetic of the process block (PredictorOptions::precision).
+enum class Precision : std::uint32_t { fp32 = 0, bf16 = 1 };
+
+// How a Predictor runs the model. The defaults are the fast fp32 path on all cores.
+struct PredictorOptions {
+  int threads = 0;                        // threads over graphs, the caller's included; 0: all cores
+  Isa isa = Isa::automatic;               // automatic: $PUSHGN_ISA if set, else the best this CPU has
+  Precision precision = Precision::fp32;  // bf16: core layers in bf16 with fp32 sums (fast with AVX512_BF16)
+  bool reference = false;                 // run the plain reference forward pass (the test oracle, slow)
+};
+
+// The best instruction set of this CPU (CPUID), ignoring $PUSHGN_ISA.
+Isa best_isa();
+// "automatic", "scalar", "avx2", "avx512" or "avx512bf16".
+const char* isa_name(Isa isa);
+
 // Runs a model; owns the reusable workspace. Not thread-safe: one Predictor per thread.
 class Predictor {
  public:
   // Binds a model (shared, not copied).
   explicit Predictor(Model model);
+  // Binds a model and chooses how to run it; throws Error for an ISA this CPU lacks.
+  Predictor(Model model, const PredictorOptions& options);
   ~Predictor();
   Predictor(Predictor&&) noexcept;
   Predictor& operator=(Predictor&&) noexcept;
@@ -149,6 +169,8 @@ class Predictor {
   void predict_graphs(const GraphBatch& batch, GraphPrediction& out);
 
   const Model& model() const { return model_; }
+  // The options in force: threads and isa resolved to the values in use.
+  const PredictorOptions& options() const;
 
  private:
   struct Workspace;

@@ -1,4 +1,9 @@
-// Predictor: graph building, the forward pass, and decoding back to world-frame scenes.
+// Predictor: graph building, the forward pass (the batched executor, or the reference forward
+// when asked), and decoding back to world-frame scenes.
+#include <optional>
+
+#include "exec/executor.hpp"
+#include "exec/predictor_options.hpp"
 #include "model/reference_forward.hpp"
 #include "pushgn/geometry.hpp"
 #include "pushgn/io.hpp"
@@ -7,40 +12,67 @@
 namespace pushgn {
 
 struct Predictor::Workspace {
+  PredictorOptions options;
+  std::optional<detail::Executor> executor;  // empty when options.reference
   GraphBatch batch;
   GraphPrediction prediction;
 };
 
-Predictor::Predictor(Model model) : model_(std::move(model)), ws_(std::make_unique<Workspace>()) {}
+Predictor::Predictor(Model model) : Predictor(std::move(model), PredictorOptions{}) {}
+
+Predictor::Predictor(Model model, const PredictorOptions& options)
+    : model_(std::move(model)), ws_(std::make_unique<Workspace>()) {
+  ws_->options = options;
+  const detail::ExecutorConfig config = detail::resolve_options(ws_->options);
+  if (!ws_->options.reference) ws_->executor.emplace(model_.params(), config);
+}
+
 Predictor::~Predictor() = default;
 Predictor::Predictor(Predictor&&) noexcept = default;
 Predictor& Predictor::operator=(Predictor&&) noexcept = default;
 
-void Predictor::predict_graphs(const GraphBatch& batch, GraphPrediction& out) {
-  detail::reference_forward(model_.params(), batch, out);
-}
+const PredictorOptions& Predictor::options() const { return ws_->options; }
 
 namespace {
 
-// Decodes graph g of the prediction into a world-frame scene; names and sizes come from the input.
-void decode(const GraphPrediction& pred, const GraphBatch& batch, int g, const Scene& input, const Push& push, Scene& out) {
+// Node rows always; edge rows only when `edges` (scene prediction ignores them).
+void forward(std::optional<detail::Executor>& executor, const ModelParams& params, const GraphBatch& batch,
+             GraphPrediction& out, bool edges) {
+  if (executor) {
+    executor->run(batch, out, edges);
+  } else {
+    detail::reference_forward(params, batch, out);
+  }
+}
+
+// Decodes graph g of the prediction into a world-frame scene; names and sizes come from the
+// input. Assigns field by field so that a reused `out` keeps its strings' memory.
+void decode(const GraphPrediction& pred, const GraphBatch& batch, int g, const Scene& input, const Push& push,
+            Scene& out) {
   const Frame frame = push_frame(push);
   out.objects.resize(input.objects.size());
   for (std::size_t i = 0; i < input.objects.size(); ++i) {
     const float* f = &pred.nodes[(batch.node_offset[g] + i) * kNodeFeatures];
-    Object o = from_frame(frame, object_from_features(f));
-    o.name = input.objects[i].name;
-    o.size = input.objects[i].size;
-    out.objects[i] = std::move(o);
+    const Object o = from_frame(frame, object_from_features(f));
+    Object& r = out.objects[i];
+    r.name = input.objects[i].name;
+    r.position = o.position;
+    r.rotation = o.rotation;
+    r.size = input.objects[i].size;
   }
 }
 
 void check_scene(const Scene& scene) {
   if (scene.objects.empty()) throw Error("predict: scene has no objects");
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) validate_object(scene.objects[i], "predict: object " + std::to_string(i));
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    validate_object(scene.objects[i], "predict: object " + std::to_string(i));
 }
 
 }  // namespace
+
+void Predictor::predict_graphs(const GraphBatch& batch, GraphPrediction& out) {
+  forward(ws_->executor, model_.params(), batch, out, true);
+}
 
 void Predictor::predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) {
   check_scene(scene);
@@ -48,12 +80,15 @@ void Predictor::predict(const Scene& scene, std::span<const Push> pushes, std::v
   for (const Push& p : pushes) append_push_graph(ws_->batch, scene, p);
   out.resize(pushes.size());
   if (pushes.empty()) return;
-  predict_graphs(ws_->batch, ws_->prediction);
-  for (std::size_t i = 0; i < pushes.size(); ++i) decode(ws_->prediction, ws_->batch, static_cast<int>(i), scene, pushes[i], out[i]);
+  forward(ws_->executor, model_.params(), ws_->batch, ws_->prediction, false);
+  for (std::size_t i = 0; i < pushes.size(); ++i)
+    decode(ws_->prediction, ws_->batch, static_cast<int>(i), scene, pushes[i], out[i]);
 }
 
 void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) {
-  if (scenes.size() != pushes.size()) throw Error("predict: " + std::to_string(scenes.size()) + " scenes but " + std::to_string(pushes.size()) + " pushes");
+  if (scenes.size() != pushes.size())
+    throw Error("predict: " + std::to_string(scenes.size()) + " scenes but " + std::to_string(pushes.size()) +
+                " pushes");
   ws_->batch.clear();
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     check_scene(scenes[i]);
@@ -61,8 +96,9 @@ void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pus
   }
   out.resize(pushes.size());
   if (pushes.empty()) return;
-  predict_graphs(ws_->batch, ws_->prediction);
-  for (std::size_t i = 0; i < pushes.size(); ++i) decode(ws_->prediction, ws_->batch, static_cast<int>(i), scenes[i], pushes[i], out[i]);
+  forward(ws_->executor, model_.params(), ws_->batch, ws_->prediction, false);
+  for (std::size_t i = 0; i < pushes.size(); ++i)
+    decode(ws_->prediction, ws_->batch, static_cast<int>(i), scenes[i], pushes[i], out[i]);
 }
 
 }  // namespace pushgn

@@ -1,0 +1,127 @@
+// FMA peak microbenchmark (see kernel_peak.hpp). Each loop keeps 12 independent accumulator
+// chains (more than latency x throughput on current cores) with distinct start values, so the
+// compiler can neither merge nor fold them.
+#include "kernel_peak.hpp"
+
+#if PUSHGN_KERNELS_X86
+#include <immintrin.h>
+#endif
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "pushgn/kernels/isa.hpp"
+
+namespace pushgn::bench {
+namespace {
+
+constexpr long kBlock = 1 << 16;  // iterations between clock reads
+
+using Clock = std::chrono::steady_clock;
+
+#if PUSHGN_KERNELS_X86
+
+// Runs `blocks` blocks of 12 x kBlock multiply-adds; returns the sum to keep the chains alive.
+__attribute__((target("avx512f,fma"))) float fp32_avx512(long blocks) {
+  __m512 a[12];
+  for (int j = 0; j < 12; ++j) a[j] = _mm512_set1_ps(1.0f + 0.01f * j);
+  const __m512 b = _mm512_set1_ps(0.999999f), c = _mm512_set1_ps(1e-6f);
+  for (long i = 0; i < blocks * kBlock; ++i) {
+#pragma GCC unroll 12
+    for (int j = 0; j < 12; ++j) a[j] = _mm512_fmadd_ps(a[j], b, c);
+  }
+  __m512 s = a[0];
+  for (int j = 1; j < 12; ++j) s = _mm512_add_ps(s, a[j]);
+  alignas(64) float v[16];
+  _mm512_store_ps(v, s);
+  return v[0] + v[15];
+}
+
+__attribute__((target("avx2,fma"))) float fp32_avx2(long blocks) {
+  __m256 a[12];
+  for (int j = 0; j < 12; ++j) a[j] = _mm256_set1_ps(1.0f + 0.01f * j);
+  const __m256 b = _mm256_set1_ps(0.999999f), c = _mm256_set1_ps(1e-6f);
+  for (long i = 0; i < blocks * kBlock; ++i) {
+#pragma GCC unroll 12
+    for (int j = 0; j < 12; ++j) a[j] = _mm256_fmadd_ps(a[j], b, c);
+  }
+  __m256 s = a[0];
+  for (int j = 1; j < 12; ++j) s = _mm256_add_ps(s, a[j]);
+  alignas(32) float v[8];
+  _mm256_store_ps(v, s);
+  return v[0] + v[7];
+}
+
+__attribute__((target("avx512f,avx512bf16"))) float bf16_avx512(long blocks) {
+  __m512 a[12];
+  for (int j = 0; j < 12; ++j) a[j] = _mm512_set1_ps(1.0f + 0.01f * j);
+  const __m512bh b = _mm512_cvtne2ps_pbh(_mm512_set1_ps(0.5f), _mm512_set1_ps(0.25f));
+  const __m512bh c = _mm512_cvtne2ps_pbh(_mm512_set1_ps(1e-3f), _mm512_set1_ps(-1e-3f));
+  for (long i = 0; i < blocks * kBlock; ++i) {
+#pragma GCC unroll 12
+    for (int j = 0; j < 12; ++j) a[j] = _mm512_dpbf16_ps(a[j], b, c);
+  }
+  __m512 s = a[0];
+  for (int j = 1; j < 12; ++j) s = _mm512_add_ps(s, a[j]);
+  alignas(64) float v[16];
+  _mm512_store_ps(v, s);
+  return v[0] + v[15];
+}
+
+#endif
+
+// GFLOP/s of `threads` threads each running `kernel` for about `seconds`.
+double rate(float (*kernel)(long), double flops_per_iteration, int threads, double seconds) {
+  // Calibrate blocks per run on one thread.
+  const auto t0 = Clock::now();
+  volatile float sink = kernel(4);
+  const double per_block = std::chrono::duration<double>(Clock::now() - t0).count() / 4;
+  const long blocks = std::max(1L, static_cast<long>(seconds / std::max(per_block, 1e-9)));
+  std::atomic<int> ready{0};
+  std::vector<double> elapsed(threads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      ready.fetch_add(1);
+      while (ready.load() < threads) {
+      }
+      const auto s = Clock::now();
+      volatile float r = kernel(blocks);
+      (void)r;
+      elapsed[t] = std::chrono::duration<double>(Clock::now() - s).count();
+    });
+  }
+  for (std::thread& t : pool) t.join();
+  (void)sink;
+  double total = 0;
+  for (double e : elapsed) total += blocks * kBlock * flops_per_iteration / e;
+  return total * 1e-9;
+}
+
+}  // namespace
+
+Peak measure_peak(int threads, double seconds, int repeats) {
+  Peak p;
+#if PUSHGN_KERNELS_X86
+  const kernels::Isa isa = kernels::best_isa();
+  for (int r = 0; r < repeats; ++r) {
+    if (isa >= kernels::Isa::avx512) {
+      p.fp32_instruction = "vfmadd231ps zmm";
+      p.fp32_gflops = std::max(p.fp32_gflops, rate(fp32_avx512, 12 * 32.0, threads, seconds));
+    } else if (isa >= kernels::Isa::avx2) {
+      p.fp32_instruction = "vfmadd231ps ymm";
+      p.fp32_gflops = std::max(p.fp32_gflops, rate(fp32_avx2, 12 * 16.0, threads, seconds));
+    }
+    if (isa >= kernels::Isa::avx512bf16)
+      p.bf16_gflops = std::max(p.bf16_gflops, rate(bf16_avx512, 12 * 64.0, threads, seconds));
+  }
+#else
+  (void)threads, (void)seconds, (void)repeats;
+#endif
+  return p;
+}
+
+}  // namespace pushgn::bench

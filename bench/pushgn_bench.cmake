@@ -1,0 +1,29 @@
+# pushgn-bench (included from bench/CMakeLists.txt): the model's speed against LibTorch and the
+# reference, the FMA peak, and the SuiteSparse aggregation peer. SuiteSparse and LibTorch stay
+# out of the runtime library: only this benchmark and the tests link them.
+find_path(PUSHGN_CHOLMOD_INCLUDE cholmod.h PATH_SUFFIXES suitesparse)
+find_library(PUSHGN_CHOLMOD_LIBRARY cholmod)
+find_library(PUSHGN_CXSPARSE_LIBRARY cxsparse)
+if(PUSHGN_CHOLMOD_INCLUDE AND PUSHGN_CHOLMOD_LIBRARY AND PUSHGN_CXSPARSE_LIBRARY)
+  # Receiver sums through CHOLMOD / CXSparse: the tests' reference and a benchmark peer.
+  add_library(pushgn_suitesparse_reference STATIC kernel_suitesparse.cpp)
+  target_include_directories(pushgn_suitesparse_reference PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PUSHGN_CHOLMOD_INCLUDE})
+  target_link_libraries(pushgn_suitesparse_reference PUBLIC ${PUSHGN_CHOLMOD_LIBRARY} ${PUSHGN_CXSPARSE_LIBRARY})
+else()
+  message(STATUS "SuiteSparse (CHOLMOD, CXSparse) not found: aggregation reference tests and benchmark rows skipped")
+endif()
+
+add_executable(pushgn-bench pushgn_bench.cpp kernel_peak.cpp)
+target_include_directories(pushgn-bench PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)  # forward_flops.hpp
+target_link_libraries(pushgn-bench PRIVATE pushgn pushgn_kernels nlohmann_json::nlohmann_json)
+if(TARGET pushgn_suitesparse_reference)
+  target_link_libraries(pushgn-bench PRIVATE pushgn_suitesparse_reference)
+  target_compile_definitions(pushgn-bench PRIVATE PUSHGN_BENCH_SUITESPARSE=1)
+endif()
+if(TARGET pushgn_torch_model)
+  target_sources(pushgn-bench PRIVATE pushgn_bench_torch.cpp)
+  target_link_libraries(pushgn-bench PRIVATE pushgn_torch_model)
+  target_compile_definitions(pushgn-bench PRIVATE PUSHGN_BENCH_TORCH=1)
+else()
+  message(STATUS "pushgn_torch_model not built (no LibTorch): pushgn-bench runs without its LibTorch peer")
+endif()

@@ -1,0 +1,407 @@
+// pushgn-bench: speed of the model on batches of push candidates, side by side in one process:
+// pushgn fp32 and bf16 (the public Predictor), LibTorch running the same folded model, and the
+// reference forward; the machine's FMA peak measured in the same run; the process block's rate
+// alone; and the receiver-sum aggregation against SuiteSparse. Prints a table; --json writes
+// the rows. Not a test: figures depend on the machine and its load.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "exec/forward_flops.hpp"
+#include "kernel_peak.hpp"
+#include "pushgn/kernels/table.hpp"
+#include "pushgn/pushgn.hpp"
+#if PUSHGN_BENCH_TORCH
+#include "pushgn_bench_torch.hpp"
+#endif
+#if PUSHGN_BENCH_SUITESPARSE
+#include "kernel_suitesparse.hpp"
+#endif
+
+namespace pushgn::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using nlohmann::json;
+
+struct Settings {
+  std::vector<int> objects{1, 2, 3, 4, 5, 10, 20};
+  std::vector<int> batches{1, 200, 1000, 5000};
+  std::vector<int> torch_threads;  // default: 1..cores
+  int threads = 0;                 // pushgn threads; 0: all cores
+  double min_time = 1.0;           // seconds of repeats per measurement (at least 3 runs)
+  int max_runs = 50;
+  double budget = 20.0;  // skip a measurement whose single run is expected to take longer
+  bool torch = true, reference = true, aggregation = true, process = true;
+  std::string json_path, weights;
+  std::uint64_t seed = 1;
+};
+
+// A random table-top scene of n boxes in a square of side 0.25 m * sqrt(n), yaw only.
+Scene random_scene(int n, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double side = 0.25 * std::sqrt(static_cast<double>(n));
+  Scene s;
+  for (int i = 0; i < n; ++i) {
+    Object o;
+    o.name = "box" + std::to_string(i);
+    o.size = {0.05 + 0.15 * unit(rng), 0.05 + 0.15 * unit(rng), 0.05 + 0.15 * unit(rng)};
+    o.position = {side * (unit(rng) - 0.5), side * (unit(rng) - 0.5), o.size[2] / 2};
+    const double yaw = 6.283185307179586 * unit(rng), c = std::cos(yaw), sn = std::sin(yaw);
+    o.rotation = {c, -sn, 0, sn, c, 0, 0, 0, 1};
+    s.objects.push_back(o);
+  }
+  return s;
+}
+
+// Candidate pushes at random directions ending near random objects (what a planner samples).
+std::vector<Push> random_pushes(const Scene& s, int count, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Push> out;
+  for (int i = 0; i < count; ++i) {
+    const Object& o = s.objects[static_cast<std::size_t>(unit(rng) * s.objects.size()) % s.objects.size()];
+    const double a = 6.283185307179586 * unit(rng);
+    out.push_back({{std::cos(a), std::sin(a), 0},
+                   {o.position[0] + 0.1 * (unit(rng) - 0.5), o.position[1] + 0.1 * (unit(rng) - 0.5), 0.065}});
+  }
+  return out;
+}
+
+// Best wall time of `fn` in seconds: one warm-up run, then repeats until min_time has passed
+// (at least 3, at most max_runs), unless a single run already exceeds the budget.
+double best_time(const std::function<void()>& fn, const Settings& s) {
+  auto t0 = Clock::now();
+  fn();
+  double best = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (best > s.budget) return best;
+  double total = 0;
+  for (int run = 0; run < s.max_runs && (run < 3 || total < s.min_time); ++run) {
+    t0 = Clock::now();
+    fn();
+    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+    best = std::min(best, t);
+    total += t;
+  }
+  return best;
+}
+
+struct Row {
+  int objects = 0, batch = 0, threads = 0;
+  std::string impl;
+  double seconds = 0, flops = 0, peak = 0;
+  json to_json() const {
+    const double gflops = flops / seconds * 1e-9;
+    return {{"objects", objects},
+            {"batch", batch},
+            {"impl", impl},
+            {"threads", threads},
+            {"ms_per_batch", seconds * 1e3},
+            {"candidates_per_s", batch / seconds},
+            {"gflops", gflops},
+            {"peak_fraction", peak > 0 ? json(gflops / peak) : json(nullptr)}};
+  }
+};
+
+std::vector<int> parse_list(const char* text) {
+  std::vector<int> out;
+  std::stringstream ss(text);
+  for (std::string item; std::getline(ss, item, ',');) out.push_back(std::atoi(item.c_str()));
+  return out;
+}
+
+int usage(int code) {
+  std::fputs(
+      "usage: pushgn-bench [--json FILE] [--objects 1,2,5] [--batches 1,200] [--threads T]\n"
+      "                    [--torch-threads 1,2] [--min-time S] [--max-runs R] [--budget S]\n"
+      "                    [--weights W.pgnw] [--seed N] [--no-torch] [--no-reference]\n"
+      "                    [--no-aggregation] [--no-process]\n"
+      "Times the paper model (random weights unless --weights) on one scene of N objects with B\n"
+      "candidate pushes: pushgn fp32/bf16 on T threads (default all cores), LibTorch with each\n"
+      "thread count (best reported), the reference forward; the best of repeated runs each.\n"
+      "gflops counts the FLOPs pushgn executes for the batch (the first core layers split per\n"
+      "node and graph) for every implementation: a rate of useful work; peak_fraction divides it\n"
+      "by the FMA peak measured in the same run (bf16 rows by the bf16 peak).\n",
+      code == 0 ? stdout : stderr);
+  return code;
+}
+
+bool parse(int argc, char** argv, Settings& s) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> const char* {
+      if (i + 1 >= argc) std::exit(usage(2));
+      return argv[++i];
+    };
+    if (a == "--json")
+      s.json_path = value();
+    else if (a == "--objects")
+      s.objects = parse_list(value());
+    else if (a == "--batches")
+      s.batches = parse_list(value());
+    else if (a == "--threads")
+      s.threads = std::atoi(value());
+    else if (a == "--torch-threads")
+      s.torch_threads = parse_list(value());
+    else if (a == "--min-time")
+      s.min_time = std::atof(value());
+    else if (a == "--max-runs")
+      s.max_runs = std::atoi(value());
+    else if (a == "--budget")
+      s.budget = std::atof(value());
+    else if (a == "--weights")
+      s.weights = value();
+    else if (a == "--seed")
+      s.seed = std::strtoull(value(), nullptr, 10);
+    else if (a == "--no-torch")
+      s.torch = false;
+    else if (a == "--no-reference")
+      s.reference = false;
+    else if (a == "--no-aggregation")
+      s.aggregation = false;
+    else if (a == "--no-process")
+      s.process = false;
+    else if (a == "--help" || a == "-h")
+      std::exit(usage(0));
+    else
+      return false;
+  }
+  for (int x : s.objects)
+    if (x < 1) return false;
+  for (int x : s.batches)
+    if (x < 1) return false;
+  return s.threads >= 0 && s.max_runs >= 1;
+}
+
+// Expected seconds of one run at `flops` for an implementation last seen at `rate` FLOP/s.
+bool over_budget(double flops, double rate, const Settings& s) { return rate > 0 && flops / rate > s.budget; }
+
+void print_row(const Row& r, double fp32_peak_ratio_base) {
+  const double gflops = r.flops / r.seconds * 1e-9;
+  std::printf("%7d %6d  %-16s %3d %11.3f %13.0f %8.1f %7s %9s\n", r.objects, r.batch, r.impl.c_str(), r.threads,
+              r.seconds * 1e3, r.batch / r.seconds, gflops,
+              r.peak > 0 ? (std::to_string(static_cast<int>(std::lround(100 * gflops / r.peak))) + "%").c_str() : "-",
+              fp32_peak_ratio_base > 0 ? (std::to_string(fp32_peak_ratio_base).substr(0, 5) + "x").c_str() : "");
+}
+
+// Model speed table; returns the JSON rows.
+json model_rows(const ModelParams& params, const Peak& peak, int threads, const Settings& s) {
+  json rows = json::array();
+  const bool bf16 = kernels::best_isa() >= kernels::Isa::avx512bf16;
+  Predictor fp32(Model(params), PredictorOptions{threads, Isa::automatic, Precision::fp32});
+  std::optional<Predictor> half;
+  if (bf16) half.emplace(Model(params), PredictorOptions{threads, Isa::automatic, Precision::bf16});
+  Predictor reference(Model(params), PredictorOptions{1, Isa::automatic, Precision::fp32, true});
+#if PUSHGN_BENCH_TORCH
+  TorchPeer torch(params);
+#endif
+  std::vector<int> torch_threads = s.torch_threads;
+  if (torch_threads.empty()) {
+    for (int t = 1; t <= static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); ++t)
+      torch_threads.push_back(t);
+  }
+
+  std::printf("\n%7s %6s  %-16s %3s %11s %13s %8s %7s %9s\n", "objects", "batch", "impl", "thr", "ms/batch",
+              "candidates/s", "GFLOP/s", "peak", "vs torch");
+  double torch_rate = 0, reference_rate = 0;
+  for (int n : s.objects) {
+    std::mt19937_64 rng(s.seed + n);
+    const Scene scene = random_scene(n, rng);
+    for (int b : s.batches) {
+      const GraphBatch batch = build_push_graphs(scene, random_pushes(scene, b, rng));
+      const double flops =
+          detail::forward_flops(params.arch, batch.total_nodes(), batch.total_edges(), batch.graphs(), true);
+      GraphPrediction out;
+      std::vector<Row> found;
+      found.push_back({n, b, threads, "pushgn-fp32", best_time([&] { fp32.predict_graphs(batch, out); }, s), flops,
+                       peak.fp32_gflops});
+      const std::vector<float> ours = out.nodes;
+      if (half) {
+        found.push_back({n, b, threads, "pushgn-bf16", best_time([&] { half->predict_graphs(batch, out); }, s), flops,
+                         peak.bf16_gflops});
+      }
+      double torch_seconds = 0;
+#if PUSHGN_BENCH_TORCH
+      if (s.torch && !over_budget(flops, torch_rate, s)) {
+        torch.prepare(batch);
+        Row best{n, b, 0, "libtorch", INFINITY, flops, peak.fp32_gflops};
+        for (int t : torch_threads) {
+          TorchPeer::set_threads(t);
+          const double sec = best_time([&] { torch.run(); }, s);
+          if (sec < best.seconds) best.seconds = sec, best.threads = t;
+        }
+        // Same model: the peer's node outputs must match pushgn's.
+        const std::vector<float> theirs = torch.last_nodes();
+        double worst = theirs.size() == ours.size() ? 0 : INFINITY;
+        for (std::size_t i = 0; i < theirs.size() && i < ours.size(); ++i)
+          worst = std::max(worst, double(std::abs(theirs[i] - ours[i])) / (1 + std::abs(ours[i])));
+        if (worst > 1e-3)
+          std::fprintf(stderr, "warning: LibTorch and pushgn differ by %g at %d objects, batch %d\n", worst, n, b);
+        torch_rate = flops / best.seconds;
+        torch_seconds = best.seconds;
+        found.push_back(best);
+      }
+#endif
+      if (s.reference && !over_budget(flops, reference_rate > 0 ? reference_rate : 5e9, s)) {
+        Row r{
+            n, b, 1, "reference", best_time([&] { reference.predict_graphs(batch, out); }, s), flops, peak.fp32_gflops};
+        reference_rate = flops / r.seconds;
+        found.push_back(r);
+      }
+      for (const Row& r : found) {
+        print_row(r, torch_seconds > 0 && r.impl != "libtorch" ? torch_seconds / r.seconds : 0);
+        rows.push_back(r.to_json());
+      }
+    }
+  }
+  return rows;
+}
+
+// The process block alone: (time with 10 steps - time with 1 step) against the FLOPs of the
+// 9 extra steps, on the paper model with 5 objects.
+json process_rows(const Peak& peak, int threads, const Settings& s) {
+  json rows = json::array();
+  Architecture ten = Architecture::paper(), one = ten;
+  one.steps = 1;
+  const ModelParams p10 = ModelParams::random(ten, s.seed), p1 = ModelParams::random(one, s.seed);
+  std::printf("\nprocess block alone (10-step minus 1-step model, 5 objects):\n%6s  %-12s %12s %8s %7s\n", "batch",
+              "impl", "ms (9 steps)", "GFLOP/s", "peak");
+  std::mt19937_64 rng(s.seed);
+  const Scene scene = random_scene(5, rng);
+  const bool bf16 = kernels::best_isa() >= kernels::Isa::avx512bf16;
+  for (int b : s.batches) {
+    if (b < 200) continue;
+    const GraphBatch batch = build_push_graphs(scene, random_pushes(scene, b, rng));
+    const double flops = detail::forward_flops(ten, batch.total_nodes(), batch.total_edges(), batch.graphs(), true) -
+                         detail::forward_flops(one, batch.total_nodes(), batch.total_edges(), batch.graphs(), true);
+    for (Precision precision : {Precision::fp32, Precision::bf16}) {
+      if (precision == Precision::bf16 && !bf16) continue;
+      Predictor a(Model(p10), PredictorOptions{threads, Isa::automatic, precision});
+      Predictor c(Model(p1), PredictorOptions{threads, Isa::automatic, precision});
+      GraphPrediction out;
+      const double t10 = best_time([&] { a.predict_graphs(batch, out); }, s);
+      const double t1 = best_time([&] { c.predict_graphs(batch, out); }, s);
+      const double pk = precision == Precision::fp32 ? peak.fp32_gflops : peak.bf16_gflops;
+      const Row r{
+          5,        b,     threads, precision == Precision::fp32 ? "pushgn-fp32-process" : "pushgn-bf16-process",
+          t10 - t1, flops, pk};
+      const double gflops = flops / r.seconds * 1e-9;
+      std::printf("%6d  %-12s %12.3f %8.1f %6.0f%%\n", b, precision == Precision::fp32 ? "fp32" : "bf16",
+                  r.seconds * 1e3, gflops, pk > 0 ? 100 * gflops / pk : 0.0);
+      rows.push_back(r.to_json());
+    }
+  }
+  return rows;
+}
+
+// Receiver sums of 96-wide edge features: segmented (receiver-major edges), gathered through a
+// receiver index (any edge order), CHOLMOD and CXSparse.
+json aggregation_rows(const Settings& s) {
+  json rows = json::array();
+  const kernels::KernelTable& kt = kernels::best_kernel_table();
+  std::printf("\nreceiver sums, 96 columns (ms per call; graphs of a batch of 1000):\n%-26s %10s %10s %10s %10s\n",
+              "graphs", "segmented", "gathered", "cholmod", "cxsparse");
+  struct Case {
+    const char* name;
+    int objects;
+    double keep;  // fraction of the complete graph's edges kept (radius-limited scenes)
+  };
+  for (const Case& c : {Case{"complete, 5 objects", 5, 1.0}, Case{"complete, 20 objects", 20, 1.0},
+                        Case{"sparse 20%, 20 objects", 20, 0.2}}) {
+    std::mt19937_64 rng(s.seed);
+    std::uniform_real_distribution<double> unit(0, 1);
+    std::vector<std::int32_t> receivers;
+    const int graphs = 1000, nodes = graphs * c.objects;
+    for (int g = 0; g < graphs; ++g) {
+      for (int r = 0; r < c.objects; ++r) {
+        for (int q = 0; q < c.objects; ++q) {
+          if (q != r && unit(rng) < c.keep) receivers.push_back(g * c.objects + r);
+        }
+      }
+    }
+    const std::size_t edges = receivers.size(), cols = 96;
+    std::vector<float> src(edges * cols), out(static_cast<std::size_t>(nodes) * cols);
+    for (float& x : src) x = static_cast<float>(unit(rng));
+    std::vector<std::int32_t> offsets(nodes + 1, 0), order(edges);
+    for (std::int32_t r : receivers) ++offsets[r + 1];
+    for (int i = 0; i < nodes; ++i) offsets[i + 1] += offsets[i];
+    std::vector<std::int32_t> fill(offsets.begin(), offsets.end() - 1);
+    for (std::size_t k = 0; k < edges; ++k) order[fill[receivers[k]]++] = static_cast<std::int32_t>(k);
+    std::shuffle(order.begin(), order.end(), rng);  // edges in no particular order
+    for (int i = 0; i < nodes; ++i) std::sort(order.begin() + offsets[i], order.begin() + offsets[i + 1]);
+    const double seg =
+        best_time([&] { kt.f32_segsum(nodes, cols, src.data(), cols, offsets.data(), nullptr, out.data(), cols); }, s);
+    const double gat = best_time(
+        [&] { kt.f32_segsum(nodes, cols, src.data(), cols, offsets.data(), order.data(), out.data(), cols); }, s);
+    double chol = NAN, cxs = NAN;
+#if PUSHGN_BENCH_SUITESPARSE
+    SuiteSparseIncidence incidence(nodes, receivers);
+    chol = best_time([&] { incidence.sum_cholmod(src.data(), cols, cols, out.data(), cols); }, s);
+    cxs = best_time([&] { incidence.sum_cxsparse(src.data(), cols, cols, out.data(), cols); }, s);
+#endif
+    std::printf("%-26s %10.3f %10.3f %10.3f %10.3f\n", c.name, seg * 1e3, gat * 1e3, chol * 1e3, cxs * 1e3);
+    rows.push_back({{"graphs", c.name},
+                    {"edges", edges},
+                    {"segmented_ms", seg * 1e3},
+                    {"gathered_ms", gat * 1e3},
+                    {"cholmod_ms", std::isnan(chol) ? json(nullptr) : json(chol * 1e3)},
+                    {"cxsparse_ms", std::isnan(cxs) ? json(nullptr) : json(cxs * 1e3)}});
+  }
+  return rows;
+}
+
+}  // namespace
+}  // namespace pushgn::bench
+
+int main(int argc, char** argv) {
+  using namespace pushgn;
+  using namespace pushgn::bench;
+  Settings s;
+  if (!parse(argc, argv, s)) return usage(2);
+  try {
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = s.threads > 0 ? s.threads : cores;
+    const ModelParams params =
+        s.weights.empty() ? ModelParams::random(Architecture::paper(), s.seed) : Model::load(s.weights).params();
+    std::printf("pushgn-bench: %d cores, pushgn on %d threads, ISA %s", cores, threads, isa_name(best_isa()));
+#if PUSHGN_BENCH_TORCH
+    std::printf(", LibTorch %s", TorchPeer::version());
+#else
+    std::printf(", LibTorch peer not built");
+#endif
+    std::printf("\nmodel: %s (%lld parameters)\n",
+                s.weights.empty() ? "paper architecture, random weights" : s.weights.c_str(),
+                params.arch.parameter_count());
+    const Peak peak = measure_peak(cores, 0.2, 5);
+    std::printf("FMA peak, %d threads: fp32 %.1f GFLOP/s (%s), bf16 %.1f GFLOP/s\n", cores, peak.fp32_gflops,
+                peak.fp32_instruction, peak.bf16_gflops);
+
+    json doc = {{"cores", cores},
+                {"threads", threads},
+                {"isa", isa_name(best_isa())},
+                {"peak_fp32_gflops", peak.fp32_gflops},
+                {"peak_bf16_gflops", peak.bf16_gflops}};
+    doc["rows"] = model_rows(params, peak, threads, s);
+    if (s.process) doc["process_block"] = process_rows(peak, threads, s);
+    if (s.aggregation) doc["aggregation"] = aggregation_rows(s);
+    if (!s.json_path.empty()) {
+      std::ofstream f(s.json_path);
+      f << doc.dump(2) << "\n";
+      if (!f) throw Error(s.json_path + ": cannot write");
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pushgn-bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

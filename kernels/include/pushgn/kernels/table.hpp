@@ -1,0 +1,28 @@
+// The kernel table: one set of micro-kernels per ISA level, chosen at run time.
+#pragma once
+
+#include "pushgn/kernels/gemm.hpp"
+#include "pushgn/kernels/isa.hpp"
+#include "pushgn/kernels/rows.hpp"
+
+namespace pushgn::kernels {
+
+struct KernelTable {
+  Isa isa;
+  F32GemmFn f32_gemm;
+  int f32_gemm_mr, f32_gemm_nr;  // tile of f32_gemm (KPACK 1)
+  Bf16GemmFn bf16_gemm;
+  int bf16_gemm_mr, bf16_gemm_nr;  // tile of bf16_gemm (KPACK 2)
+  bool bf16_native;                // bf16_gemm uses bf16 dot-product instructions (else emulated, slow)
+  F32SegsumFn f32_segsum;
+  F32GatherAddFn f32_gather_add;
+  F32VaddFn f32_vadd;
+  F32Bf16CvtFn f32_bf16_cvt;
+};
+
+// The kernels of level `isa`; isa must be supported (isa_supported), or the program may fault.
+const KernelTable& kernel_table(Isa isa);
+// kernel_table(best_isa()), chosen once.
+const KernelTable& best_kernel_table();
+
+}  // namespace pushgn::kernels

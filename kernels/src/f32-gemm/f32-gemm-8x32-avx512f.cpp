@@ -1,0 +1,73 @@
+// fp32 GEMM, 8 rows x 32 columns per tile (16 zmm accumulators), AVX-512F.
+// Rows beyond mr alias the last valid row: they repeat its work and store the same values.
+#include <immintrin.h>
+
+#include "pushgn/kernels/gemm.hpp"
+
+namespace pushgn::kernels {
+namespace {
+
+constexpr std::size_t kMr = 8;
+constexpr std::size_t kNr = 32;
+
+__mmask16 lanes(std::size_t n) { return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u); }
+
+}  // namespace
+
+void f32_gemm_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
+                            const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep) {
+  const float* ar[kMr];
+  const float* ir[kMr];
+  float* cr[kMr];
+  for (std::size_t m = 0; m < kMr; ++m) {
+    const std::size_t row = m < mr ? m : mr - 1;
+    ar[m] = a + row * a_stride;
+    cr[m] = c + row * c_stride;
+    ir[m] = ep.init != nullptr ? ep.init + row * ep.init_stride : nullptr;
+  }
+  const __m512 zero = _mm512_setzero_ps();
+  for (std::size_t n0 = 0; n0 < nc; n0 += kNr) {
+    const std::size_t left = nc - n0;
+    const __mmask16 m0 = lanes(left), m1 = lanes(left > 16 ? left - 16 : 0);
+    __m512 acc[kMr][2];
+    if (ep.init != nullptr) {
+#pragma GCC unroll 8
+      for (std::size_t m = 0; m < kMr; ++m) {
+        acc[m][0] = _mm512_maskz_loadu_ps(m0, ir[m] + n0);
+        acc[m][1] = _mm512_maskz_loadu_ps(m1, ir[m] + n0 + 16);
+      }
+    } else {
+#pragma GCC unroll 8
+      for (std::size_t m = 0; m < kMr; ++m) acc[m][0] = acc[m][1] = zero;
+    }
+    const float* wp = w + (n0 / kNr) * kc * kNr;
+    for (std::size_t k = 0; k < kc; ++k) {
+      const __m512 b0 = _mm512_loadu_ps(wp);
+      const __m512 b1 = _mm512_loadu_ps(wp + 16);
+      wp += kNr;
+#pragma GCC unroll 8
+      for (std::size_t m = 0; m < kMr; ++m) {
+        const __m512 x = _mm512_set1_ps(ar[m][k]);
+        acc[m][0] = _mm512_fmadd_ps(x, b0, acc[m][0]);
+        acc[m][1] = _mm512_fmadd_ps(x, b1, acc[m][1]);
+      }
+    }
+    const __m512 s0 = ep.scale != nullptr ? _mm512_loadu_ps(ep.scale + n0) : _mm512_set1_ps(1.0f);
+    const __m512 s1 = ep.scale != nullptr ? _mm512_loadu_ps(ep.scale + n0 + 16) : _mm512_set1_ps(1.0f);
+    const __m512 t0 = ep.shift != nullptr ? _mm512_loadu_ps(ep.shift + n0) : zero;
+    const __m512 t1 = ep.shift != nullptr ? _mm512_loadu_ps(ep.shift + n0 + 16) : zero;
+#pragma GCC unroll 8
+    for (std::size_t m = 0; m < kMr; ++m) {
+      __m512 y0 = _mm512_fmadd_ps(acc[m][0], s0, t0);
+      __m512 y1 = _mm512_fmadd_ps(acc[m][1], s1, t1);
+      if (ep.relu) {
+        y0 = _mm512_max_ps(y0, zero);
+        y1 = _mm512_max_ps(y1, zero);
+      }
+      _mm512_mask_storeu_ps(cr[m] + n0, m0, y0);
+      _mm512_mask_storeu_ps(cr[m] + n0 + 16, m1, y1);
+    }
+  }
+}
+
+}  // namespace pushgn::kernels

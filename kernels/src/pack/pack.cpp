@@ -1,0 +1,50 @@
+// Weight packing (layout in pack.hpp) and scalar bf16 conversions.
+#include "pushgn/kernels/pack.hpp"
+
+#include "scalar-bf16.hpp"
+
+namespace pushgn::kernels {
+namespace {
+
+std::size_t round_up(std::size_t x, std::size_t m) { return (x + m - 1) / m * m; }
+
+template <class T, class Convert>
+void pack(std::size_t k, std::size_t n, std::size_t nr, std::size_t kpack, const float* w, std::size_t w_stride,
+          T* packed, Convert convert) {
+  const std::size_t kc = round_up(k, kpack), np = round_up(n, nr);
+  for (std::size_t p = 0; p < np; p += nr) {
+    T* panel = packed + p * kc;
+    for (std::size_t kk = 0; kk < kc; kk += kpack) {
+      for (std::size_t j = 0; j < nr; ++j) {
+        for (std::size_t q = 0; q < kpack; ++q) {
+          const std::size_t col = p + j, row = kk + q;
+          panel[kk * nr + j * kpack + q] = convert(col < n && row < k ? w[col * w_stride + row] : 0.0f);
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t packed_k(std::size_t k, std::size_t kpack) { return round_up(k, kpack); }
+
+std::size_t packed_n(std::size_t n, std::size_t nr) { return round_up(n, nr); }
+
+std::size_t packed_gemm_size(std::size_t k, std::size_t n, std::size_t nr, std::size_t kpack) {
+  return round_up(k, kpack) * round_up(n, nr);
+}
+
+void pack_f32_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w, std::size_t w_stride, float* packed) {
+  pack(k, n, nr, 1, w, w_stride, packed, [](float x) { return x; });
+}
+
+void pack_bf16_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w, std::size_t w_stride, bf16* packed) {
+  pack(k, n, nr, 2, w, w_stride, packed, [](float x) { return scalar::to_bf16(x); });
+}
+
+bf16 bf16_from_f32(float x) { return scalar::to_bf16(x); }
+
+float f32_from_bf16(bf16 x) { return scalar::to_f32(x); }
+
+}  // namespace pushgn::kernels

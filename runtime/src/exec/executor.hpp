@@ -1,0 +1,47 @@
+// The batched executor: the model packed for one kernel table, a thread pool over chunks of
+// graphs, and one workspace per thread. Results are the same bytes for any thread count.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "exec/batch_plan.hpp"
+#include "exec/chunk_workspace.hpp"
+#include "exec/packed_model.hpp"
+#include "exec/thread_pool.hpp"
+
+namespace pushgn::detail {
+
+struct ExecutorConfig {
+  kernels::Isa isa = kernels::Isa::scalar;
+  bool bf16 = false;
+  int threads = 1;         // >= 1, the caller included
+  int chunk_rows = 384;    // nodes + edges per chunk (a larger graph gets its own chunk)
+  int chunk_graphs = 256;  // graphs per chunk at most
+};
+
+class Executor {
+ public:
+  // Packs `params` (validated) for config.isa, which must be supported by this CPU.
+  Executor(const ModelParams& params, const ExecutorConfig& config);
+
+  // Forward pass of `batch` into out (node rows; edge rows too when `edges`, else out.edges is
+  // emptied). Throws Error for an inconsistent batch.
+  void run(const GraphBatch& batch, GraphPrediction& out, bool edges);
+
+  const ExecutorConfig& config() const { return config_; }
+
+ private:
+  static void run_chunk(void* context, int index, int thread);
+
+  ExecutorConfig config_;
+  PackedModel model_;
+  ThreadPool pool_;
+  std::vector<ChunkWorkspace> workspaces_;
+  std::vector<Chunk> chunks_;
+  const GraphBatch* batch_ = nullptr;  // of the run in progress
+  GraphPrediction* out_ = nullptr;
+  bool edges_ = false;
+};
+
+}  // namespace pushgn::detail

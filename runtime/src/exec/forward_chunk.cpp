@@ -1,0 +1,246 @@
+// The chunk forward pass. The first core layers never build the concatenated inputs:
+//   edge layer 0:  W [e, v_s, v_r, u] = W_e e + (W_s v)[s] + (W_r v + W_u u)[r],
+//   node layer 0:  W [v, agg, u]      = W_va [v, agg] + (W_u u)[graph],
+// with W_s v, W_r v once per node and W_u u once per graph; the per-edge and per-node sums enter
+// the micro-kernel as its initial accumulator. Receiver sums are segmented sums over the
+// receiver-major edge order (or over a receiver index for other orders), and the per-graph edge
+// sum is the sum of the receiver sums.
+#include "exec/forward_chunk.hpp"
+
+#include <span>
+
+#include "exec/dense.hpp"
+
+namespace pushgn::detail {
+namespace {
+
+// A block of activations: fp32 or bf16 rows.
+struct Rows {
+  void* data;
+  std::size_t stride;
+  bool bf16;
+};
+
+Rows f32(float* p, std::size_t stride) { return {p, stride, false}; }
+Rows b16(kernels::bf16* p, std::size_t stride) { return {p, stride, true}; }
+
+void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, Rows in, Rows out,
+           const float* init, std::size_t init_stride) {
+  if (layer.bf16) {
+    dense_bf16(kt, layer, set, rows, static_cast<const kernels::bf16*>(in.data), in.stride, out.data, out.stride,
+               out.bf16, init, init_stride);
+  } else {
+    dense_f32(kt, layer, set, rows, static_cast<const float*>(in.data), in.stride, static_cast<float*>(out.data),
+              out.stride, init, init_stride);
+  }
+}
+
+// Runs `first` (if given, with `init`) and then `rest` over `rows`; hidden activations alternate
+// between hidden[0] and hidden[1], the last layer writes `out`.
+void chain(const kernels::KernelTable& kt, int set, std::size_t rows, const PackedDense* first,
+           std::span<const PackedDense> rest, Rows in, const float* init, std::size_t init_stride, const Rows hidden[2],
+           Rows out) {
+  const std::size_t count = rest.size() + (first != nullptr ? 1 : 0);
+  Rows cur = in;
+  for (std::size_t i = 0; i < count; ++i) {
+    const PackedDense& layer = first != nullptr ? (i == 0 ? *first : rest[i - 1]) : rest[i];
+    const Rows dst = i + 1 == count ? out : hidden[i % 2];
+    apply(kt, layer, set, rows, cur, dst, i == 0 ? init : nullptr, init_stride);
+    cur = dst;
+  }
+}
+
+// Normalised input features: (x - mean) / std.
+void normalise(const float* raw, std::size_t rows, const std::vector<float>& mean, const std::vector<float>& std,
+               float* out) {
+  const std::size_t cols = mean.size();
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t c = 0; c < cols; ++c) out[i * cols + c] = (raw[i * cols + c] - mean[c]) / std[c];
+  }
+}
+
+// Decoder output to features: y * std + mean, plus the raw input in delta mode.
+void finish(float* y, std::size_t rows, const std::vector<float>& mean, const std::vector<float>& std, const float* raw,
+            bool delta) {
+  const std::size_t cols = mean.size();
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t c = 0; c < cols; ++c) {
+      float& x = y[i * cols + c];
+      x = x * std[c] + mean[c];
+      if (delta) x += raw[i * cols + c];
+    }
+  }
+}
+
+class ChunkForward {
+ public:
+  ChunkForward(const PackedModel& m, const GraphBatch& b, const Chunk& c, ChunkWorkspace& ws)
+      : m_(m), kt_(*m.kernels), b_(b), ws_(ws), s_(ws.stride) {
+    g0_ = c.first;
+    graphs_ = static_cast<std::size_t>(c.last - c.first);
+    n0_ = b.node_offset[c.first];
+    k0_ = b.edge_offset[c.first];
+    nodes_ = static_cast<std::size_t>(b.node_offset[c.last] - n0_);
+    edges_ = static_cast<std::size_t>(b.edge_offset[c.last] - k0_);
+  }
+
+  void run(GraphPrediction& out, bool edges) {
+    index();
+    encode();
+    for (int step = 0; step < m_.steps; ++step) process(step);
+    decode(out, edges);
+  }
+
+ private:
+  // Chunk-local sender, receiver and graph indices; incoming-edge segments per node.
+  void index() {
+    std::int32_t* graph_offset = ws_.graph_offset.data();
+    std::int32_t* node_graph = ws_.node_graph.data();
+    for (std::size_t g = 0; g <= graphs_; ++g) graph_offset[g] = b_.node_offset[g0_ + g] - n0_;
+    for (std::size_t g = 0; g < graphs_; ++g) {
+      for (std::int32_t i = graph_offset[g]; i < graph_offset[g + 1]; ++i) node_graph[i] = static_cast<std::int32_t>(g);
+    }
+    std::int32_t* sender = ws_.sender.data();
+    std::int32_t* receiver = ws_.receiver.data();
+    std::int32_t* offset = ws_.receiver_offset.data();
+    bool sorted = true;
+    for (std::size_t i = 0; i <= nodes_; ++i) offset[i] = 0;
+    for (std::size_t k = 0; k < edges_; ++k) {
+      sender[k] = b_.senders[k0_ + k] - n0_;
+      receiver[k] = b_.receivers[k0_ + k] - n0_;
+      ++offset[receiver[k] + 1];
+      if (k > 0 && receiver[k] < receiver[k - 1]) sorted = false;
+    }
+    for (std::size_t i = 0; i < nodes_; ++i) offset[i + 1] += offset[i];
+    receiver_edges_ = nullptr;
+    if (!sorted) {  // stable counting sort: each receiver's edges stay in ascending order
+      std::int32_t* fill = ws_.fill.data();
+      std::int32_t* order = ws_.receiver_edges.data();
+      for (std::size_t i = 0; i < nodes_; ++i) fill[i] = offset[i];
+      for (std::size_t k = 0; k < edges_; ++k) order[fill[receiver[k]]++] = static_cast<std::int32_t>(k);
+      receiver_edges_ = order;
+    }
+  }
+
+  void encode() {
+    normalise(b_.nodes.data() + n0_ * kNodeFeatures, nodes_, m_.node_in_mean, m_.node_in_std, ws_.node_x.data());
+    normalise(b_.edges.data() + k0_ * kEdgeFeatures, edges_, m_.edge_in_mean, m_.edge_in_std, ws_.edge_x.data());
+    const Rows node_hidden[2] = {f32(ws_.node_h[0].data(), s_.node_h), f32(ws_.node_h[1].data(), s_.node_h)};
+    const Rows edge_hidden[2] = {f32(ws_.edge_h[0].data(), s_.edge_h), f32(ws_.edge_h[1].data(), s_.edge_h)};
+    chain(kt_, 0, nodes_, nullptr, m_.encoder_node, f32(ws_.node_x.data(), kNodeFeatures), nullptr, 0, node_hidden,
+          f32(ws_.node_in.data(), s_.node_in));
+    chain(kt_, 0, edges_, nullptr, m_.encoder_edge, f32(ws_.edge_x.data(), kEdgeFeatures), nullptr, 0, edge_hidden,
+          f32(ws_.e.data(), s_.e));
+    ws_.graph_in.zero(graphs_ * s_.graph_in);  // u = 0
+    if (m_.bf16) {
+      kt_.f32_bf16_cvt(nodes_, m_.node_latent, ws_.node_in.data(), s_.node_in, ws_.node_in16.data(), s_.node_in16);
+      kt_.f32_bf16_cvt(edges_, m_.edge_latent, ws_.e.data(), s_.e, ws_.e16.data(), s_.e16);
+    }
+  }
+
+  void process(int step) {
+    const int v = m_.node_latent, e = m_.edge_latent, u = m_.global_latent;
+    const bool bf16 = m_.bf16;
+    const std::size_t h = static_cast<std::size_t>(m_.edge_first.out);
+    float* node_in = ws_.node_in.data();
+    float* graph_in = ws_.graph_in.data();
+    float* pair = ws_.pair_terms.data();
+    float* edge_u = ws_.edge_u_terms.data();
+    float* node_u = ws_.node_u_terms.data();
+
+    // Per-node and per-graph terms of the first edge and node layers.
+    const Rows v_rows = bf16 ? b16(ws_.node_in16.data(), s_.node_in16) : f32(node_in, s_.node_in);
+    apply(kt_, m_.edge_sr, 0, nodes_, v_rows, f32(pair, s_.pair_terms), nullptr, 0);
+    apply(kt_, m_.edge_u, 0, graphs_, f32(graph_in, s_.graph_in), f32(edge_u, s_.edge_u_terms), nullptr, 0);
+    apply(kt_, m_.node_u, 0, graphs_, f32(graph_in, s_.graph_in), f32(node_u, s_.node_u_terms), nullptr, 0);
+    kt_.f32_gather_add(nodes_, h, pair + h, s_.pair_terms, nullptr, edge_u, s_.edge_u_terms, ws_.node_graph.data(),
+                       pair + h, s_.pair_terms);
+
+    // Edge MLP: layer 0 starts from (W_s v)[sender] + (W_r v + W_u u)[receiver].
+    float* edge_init = ws_.edge_h[0].data();
+    kt_.f32_gather_add(edges_, h, pair, s_.pair_terms, ws_.sender.data(), pair + h, s_.pair_terms, ws_.receiver.data(),
+                       edge_init, s_.edge_h);
+    const Rows e_rows = bf16 ? b16(ws_.e16.data(), s_.e16) : f32(ws_.e.data(), s_.e);
+    const Rows edge_hidden[2] = {
+        bf16 ? b16(ws_.edge_h16[0].data(), s_.edge_h16) : f32(ws_.edge_h[0].data(), s_.edge_h),
+        bf16 ? b16(ws_.edge_h16[1].data(), s_.edge_h16) : f32(ws_.edge_h[1].data(), s_.edge_h)};
+    float* e_new = ws_.e_new.data();
+    chain(kt_, step, edges_, &m_.edge_first, m_.edge_rest, e_rows, edge_init, s_.edge_h, edge_hidden, f32(e_new, s_.e));
+
+    // Incoming sums per node, next to v in node_in; then the edge residual.
+    kt_.f32_segsum(nodes_, e, e_new, s_.e, ws_.receiver_offset.data(), receiver_edges_, node_in + v, s_.node_in);
+    update(edges_, e, e_new, s_.e, ws_.e.data(), s_.e);
+    if (bf16) {
+      kt_.f32_bf16_cvt(edges_, e, ws_.e.data(), s_.e, ws_.e16.data(), s_.e16);
+      kt_.f32_bf16_cvt(nodes_, e, node_in + v, s_.node_in, ws_.node_in16.data() + v, s_.node_in16);
+    }
+
+    // Node MLP: layer 0 starts from (W_u u)[graph].
+    float* node_init = ws_.node_h[0].data();
+    kt_.f32_gather_add(nodes_, m_.node_first.out, node_u, s_.node_u_terms, ws_.node_graph.data(), nullptr, 0, nullptr,
+                       node_init, s_.node_h);
+    const Rows node_rows = bf16 ? b16(ws_.node_in16.data(), s_.node_in16) : f32(node_in, s_.node_in);
+    const Rows node_hidden[2] = {
+        bf16 ? b16(ws_.node_h16[0].data(), s_.node_h16) : f32(ws_.node_h[0].data(), s_.node_h),
+        bf16 ? b16(ws_.node_h16[1].data(), s_.node_h16) : f32(ws_.node_h[1].data(), s_.node_h)};
+    float* v_new = ws_.v_new.data();
+    chain(kt_, step, nodes_, &m_.node_first, m_.node_rest, node_rows, node_init, s_.node_h, node_hidden,
+          f32(v_new, s_.v_new));
+
+    // Global MLP on [u, sum v', sum e'] (sum e' over the graph = sum of its nodes' incoming sums).
+    const std::int32_t* graph_offset = ws_.graph_offset.data();
+    kt_.f32_segsum(graphs_, v, v_new, s_.v_new, graph_offset, nullptr, graph_in + u, s_.graph_in);
+    kt_.f32_segsum(graphs_, e, node_in + v, s_.node_in, graph_offset, nullptr, graph_in + u + v, s_.graph_in);
+    const Rows graph_hidden[2] = {f32(ws_.graph_h[0].data(), s_.graph_h), f32(ws_.graph_h[1].data(), s_.graph_h)};
+    float* u_new = ws_.u_new.data();
+    chain(kt_, step, graphs_, nullptr, m_.core_global, f32(graph_in, s_.graph_in), nullptr, 0, graph_hidden,
+          f32(u_new, s_.u_new));
+
+    update(nodes_, v, v_new, s_.v_new, node_in, s_.node_in);
+    update(graphs_, u, u_new, s_.u_new, graph_in, s_.graph_in);
+    if (bf16) kt_.f32_bf16_cvt(nodes_, v, node_in, s_.node_in, ws_.node_in16.data(), s_.node_in16);
+  }
+
+  // latent += update (residual) or latent = update.
+  void update(std::size_t rows, int cols, const float* delta, std::size_t delta_stride, float* latent,
+              std::size_t latent_stride) const {
+    if (m_.residual) {
+      kt_.f32_vadd(rows, cols, delta, delta_stride, latent, latent_stride);
+    } else {
+      kt_.f32_gather_add(rows, cols, delta, delta_stride, nullptr, nullptr, 0, nullptr, latent, latent_stride);
+    }
+  }
+
+  void decode(GraphPrediction& out, bool edges) {
+    const Rows node_hidden[2] = {f32(ws_.node_h[0].data(), s_.node_h), f32(ws_.node_h[1].data(), s_.node_h)};
+    float* y = out.nodes.data() + n0_ * kNodeFeatures;
+    chain(kt_, 0, nodes_, nullptr, m_.decoder_node, f32(ws_.node_in.data(), s_.node_in), nullptr, 0, node_hidden,
+          f32(y, kNodeFeatures));
+    finish(y, nodes_, m_.node_out_mean, m_.node_out_std, b_.nodes.data() + n0_ * kNodeFeatures, m_.delta);
+    if (!edges || edges_ == 0) return;
+    const Rows edge_hidden[2] = {f32(ws_.edge_h[0].data(), s_.edge_h), f32(ws_.edge_h[1].data(), s_.edge_h)};
+    float* z = out.edges.data() + k0_ * kEdgeFeatures;
+    chain(kt_, 0, edges_, nullptr, m_.decoder_edge, f32(ws_.e.data(), s_.e), nullptr, 0, edge_hidden,
+          f32(z, kEdgeFeatures));
+    finish(z, edges_, m_.edge_out_mean, m_.edge_out_std, b_.edges.data() + k0_ * kEdgeFeatures, m_.delta);
+  }
+
+  const PackedModel& m_;
+  const kernels::KernelTable& kt_;
+  const GraphBatch& b_;
+  ChunkWorkspace& ws_;
+  const ChunkWorkspace::Strides& s_;
+  int g0_ = 0;
+  std::int32_t n0_ = 0, k0_ = 0;
+  std::size_t graphs_ = 0, nodes_ = 0, edges_ = 0;
+  const std::int32_t* receiver_edges_ = nullptr;
+};
+
+}  // namespace
+
+void forward_chunk(const PackedModel& model, const GraphBatch& batch, const Chunk& chunk, ChunkWorkspace& ws,
+                   GraphPrediction& out, bool edges) {
+  ChunkForward(model, batch, chunk, ws).run(out, edges);
+}
+
+}  // namespace pushgn::detail

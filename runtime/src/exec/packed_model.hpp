@@ -1,0 +1,59 @@
+// The model packed once for one kernel table: weights in the micro-kernels' panel layout,
+// per-set scale/shift padded to the tile width, and the first core layers split by input block
+// so that per-node and per-graph terms are computed once per node and graph, not per edge.
+// Immutable after construction; threads share it read-only.
+#pragma once
+
+#include <vector>
+
+#include "exec/aligned_buffer.hpp"
+#include "pushgn/kernels/table.hpp"
+#include "pushgn/model.hpp"
+
+namespace pushgn::detail {
+
+// One linear layer ready for a micro-kernel: c = act(scale[set] * (init + a W^T) + shift[set]).
+struct PackedDense {
+  int in = 0, out = 0, sets = 1;
+  std::size_t kc = 0, np = 0;  // K rounded to KPACK, N rounded to NR
+  bool relu = false;
+  bool bf16 = false;   // packed for the bf16 kernel (weights in w16), else w32
+  bool affine = true;  // false: no scale/shift (plain product, for split layers)
+  AlignedBuffer<float> w32;
+  AlignedBuffer<kernels::bf16> w16;
+  AlignedBuffer<float> scale, shift;  // [sets x np]
+
+  const float* scale_of(int set) const { return affine ? scale.data() + static_cast<std::size_t>(set) * np : nullptr; }
+  const float* shift_of(int set) const { return affine ? shift.data() + static_cast<std::size_t>(set) * np : nullptr; }
+};
+
+struct PackedModel {
+  const kernels::KernelTable* kernels = nullptr;
+  bool bf16 = false;  // the per-edge and per-node core layers run in bf16
+
+  int node_latent = 0, edge_latent = 0, global_latent = 0, steps = 0;
+  bool residual = true, delta = true;
+
+  std::vector<PackedDense> encoder_node, encoder_edge, decoder_node, decoder_edge, core_global;  // fp32
+  // Core edge MLP: layer 0 split as W_e e + [W_s; W_r] v + W_u u, then layers 1...
+  PackedDense edge_first;  // W_e, with layer 0's scale/shift/ReLU
+  PackedDense edge_sr;     // [W_s; W_r] stacked: 2 x hidden outputs per node, plain product
+  PackedDense edge_u;      // W_u, plain product per graph (fp32)
+  std::vector<PackedDense> edge_rest;
+  // Core node MLP: layer 0 split as W_va [v, agg] + W_u u, then layers 1...
+  PackedDense node_first;  // W_va, with layer 0's scale/shift/ReLU
+  PackedDense node_u;      // W_u, plain product per graph (fp32)
+  std::vector<PackedDense> node_rest;
+
+  // Input normalisation and output denormalisation (applied by plain loops: 15 and 3 columns).
+  std::vector<float> node_in_mean, node_in_std, edge_in_mean, edge_in_std;
+  std::vector<float> node_out_mean, node_out_std, edge_out_mean, edge_out_std;
+
+  // Packs `params` for `table`; bf16 selects bf16 for the per-edge and per-node core layers.
+  PackedModel(const ModelParams& params, const kernels::KernelTable& table, bool bf16);
+};
+
+// Widest output of any layer in `layers` except the last (0 if it has one layer).
+int widest_hidden(const std::vector<PackedDense>& layers);
+
+}  // namespace pushgn::detail

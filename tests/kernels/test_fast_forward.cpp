@@ -1,0 +1,247 @@
+// The batched executor (Predictor's fast path) against the reference forward pass: every ISA
+// level on this machine, fp32 and bf16, random models and batches of mixed object counts, other
+// architectures, arbitrary edge lists, and the determinism the executor promises.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <cstring>
+
+#include "kernels/kernel_test_support.hpp"
+#include "model/reference_forward.hpp"
+
+namespace pushgn {
+namespace {
+
+// Errors are relative to max(|reference value|, RMS of the reference tensor)
+// (test::relative_error). fp32 paths differ from the reference only in summation order.
+constexpr double kFp32Tolerance = 1e-4;
+// bf16 paths round weights and core activations to 8 significant bits (docs/performance.md):
+// the documented bound is 0.1 for the worst element and 0.02 for the RMS error (measured on
+// these models: at most 0.046 and 0.008).
+constexpr double kBf16Worst = 0.1;
+constexpr double kBf16Rms = 0.02;
+
+GraphPrediction reference(const ModelParams& p, const GraphBatch& b) {
+  GraphPrediction out;
+  detail::reference_forward(p, b, out);
+  return out;
+}
+
+GraphPrediction fast(const ModelParams& p, const GraphBatch& b, PredictorOptions o) {
+  Predictor pred(Model(p), o);
+  GraphPrediction out;
+  pred.predict_graphs(b, out);
+  return out;
+}
+
+// fp32: worst element within kFp32Tolerance. bf16: worst element within kBf16Worst and RMS
+// error within kBf16Rms of the output's RMS.
+void expect_close(const GraphPrediction& got, const GraphPrediction& want, bool bf16) {
+  const double worst = bf16 ? kBf16Worst : kFp32Tolerance;
+  EXPECT_LE(test::relative_error(got.nodes, want.nodes), worst);
+  EXPECT_LE(test::relative_error(got.edges, want.edges), worst);
+  if (bf16) {
+    EXPECT_LE(test::rms_relative_error(got.nodes, want.nodes), kBf16Rms);
+    EXPECT_LE(test::rms_relative_error(got.edges, want.edges), kBf16Rms);
+  }
+}
+
+bool same_bytes(const std::vector<float>& a, const std::vector<float>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+}
+
+struct Path {
+  Isa isa;
+  Precision precision;
+};
+
+std::vector<Path> all_paths() {
+  std::vector<Path> out;
+  for (Isa isa : test::supported_isas()) {
+    out.push_back({isa, Precision::fp32});
+    out.push_back({isa, Precision::bf16});
+  }
+  return out;
+}
+
+class FastForward : public ::testing::TestWithParam<Path> {
+ protected:
+  PredictorOptions options(int threads = 2) const { return {threads, GetParam().isa, GetParam().precision, false}; }
+  bool bf16() const { return GetParam().precision == Precision::bf16; }
+};
+
+TEST_P(FastForward, PaperModelMixedObjectCounts) {
+  std::mt19937_64 rng(20);
+  const ModelParams p = ModelParams::random(Architecture::paper(), 31);
+  const GraphBatch b = test::random_batch(test::random_counts(24, 1, 10, rng), rng);
+  expect_close(fast(p, b, options()), reference(p, b), bf16());
+}
+
+TEST_P(FastForward, OtherArchitectures) {
+  std::mt19937_64 rng(21);
+  // Odd widths (partial tiles, odd bf16 K), one- and three-layer core MLPs, no residual,
+  // absolute output, ReLU on MLP outputs.
+  Architecture odd = test::small_architecture(13, 3);
+  odd.mlps[kCoreEdge].layers = {13};
+  odd.mlps[kCoreNode].layers = {21, 17, 13};
+  odd.mlps[kCoreGlobal].activate_final = true;
+  Architecture flat = test::small_architecture(40, 4);
+  flat.residual = false;
+  flat.output = OutputMode::absolute;
+  flat.mlps[kDecoderNode].activate_final = true;
+  for (const Architecture& a : {odd, flat, test::small_architecture(32, 2)}) {
+    const ModelParams p = ModelParams::random(a, 32);
+    const GraphBatch b = test::random_batch(test::random_counts(17, 1, 10, rng), rng);
+    expect_close(fast(p, b, options()), reference(p, b), bf16());
+  }
+}
+
+TEST_P(FastForward, SingleObjectGraphsAndEmptyBatch) {
+  std::mt19937_64 rng(22);
+  const ModelParams p = ModelParams::random(Architecture::paper(), 33);
+  const GraphBatch ones = test::random_batch(std::vector<int>(9, 1), rng);
+  expect_close(fast(p, ones, options()), reference(p, ones), bf16());
+  const GraphPrediction none = fast(p, GraphBatch{}, options());
+  EXPECT_TRUE(none.nodes.empty());
+  EXPECT_TRUE(none.edges.empty());
+}
+
+// Radius-limited (incomplete) graphs with edges in random order: the receiver-index path.
+TEST_P(FastForward, ArbitraryEdgeLists) {
+  std::mt19937_64 rng(23);
+  const ModelParams p = ModelParams::random(test::small_architecture(24, 3), 34);
+  const GraphBatch full = test::random_batch(test::random_counts(12, 1, 10, rng), rng);
+  GraphBatch b;
+  b.nodes = full.nodes;
+  b.node_offset = full.node_offset;
+  for (int g = 0; g < full.graphs(); ++g) {
+    std::vector<int> kept;
+    for (int k = full.edge_offset[g]; k < full.edge_offset[g + 1]; ++k) {
+      const float* e = &full.edges[k * kEdgeFeatures];
+      if (std::hypot(e[0], e[1]) < 0.6f) kept.push_back(k);
+    }
+    std::shuffle(kept.begin(), kept.end(), rng);
+    for (int k : kept) {
+      b.edges.insert(b.edges.end(), &full.edges[k * kEdgeFeatures], &full.edges[(k + 1) * kEdgeFeatures]);
+      b.senders.push_back(full.senders[k]);
+      b.receivers.push_back(full.receivers[k]);
+    }
+    b.edge_offset.push_back(static_cast<std::int32_t>(b.senders.size()));
+  }
+  ASSERT_LT(b.total_edges(), full.total_edges());
+  expect_close(fast(p, b, options()), reference(p, b), bf16());
+}
+
+// Same bytes for any thread count, and a graph's result does not depend on its batch.
+TEST_P(FastForward, DeterministicAcrossThreadsAndBatches) {
+  std::mt19937_64 rng(24);
+  const ModelParams p = ModelParams::random(Architecture::paper(), 35);
+  const GraphBatch b = test::random_batch(test::random_counts(40, 1, 10, rng), rng);
+  const GraphPrediction one = fast(p, b, options(1));
+  for (int threads : {2, 3, 5}) {
+    const GraphPrediction many = fast(p, b, options(threads));
+    EXPECT_TRUE(same_bytes(one.nodes, many.nodes)) << threads << " threads";
+    EXPECT_TRUE(same_bytes(one.edges, many.edges)) << threads << " threads";
+  }
+  for (int g : {0, 17, 39}) {
+    GraphBatch alone;
+    alone.nodes.assign(b.nodes.begin() + b.node_offset[g] * kNodeFeatures,
+                       b.nodes.begin() + b.node_offset[g + 1] * kNodeFeatures);
+    alone.edges.assign(b.edges.begin() + b.edge_offset[g] * kEdgeFeatures,
+                       b.edges.begin() + b.edge_offset[g + 1] * kEdgeFeatures);
+    for (int k = b.edge_offset[g]; k < b.edge_offset[g + 1]; ++k) {
+      alone.senders.push_back(b.senders[k] - b.node_offset[g]);
+      alone.receivers.push_back(b.receivers[k] - b.node_offset[g]);
+    }
+    alone.node_offset = {0, b.node_offset[g + 1] - b.node_offset[g]};
+    alone.edge_offset = {0, b.edge_offset[g + 1] - b.edge_offset[g]};
+    const GraphPrediction solo = fast(p, alone, options(1));
+    EXPECT_EQ(
+        std::memcmp(solo.nodes.data(), &one.nodes[b.node_offset[g] * kNodeFeatures], solo.nodes.size() * sizeof(float)),
+        0)
+        << "graph " << g;
+  }
+}
+
+// Scene prediction on the fast path agrees with the reference path.
+TEST_P(FastForward, ScenePredictionMatchesReferencePredictor) {
+  std::mt19937_64 rng(25);
+  const Model model(ModelParams::random(Architecture::paper(), 36));
+  const Scene s = test::random_scene(4, rng);
+  std::vector<Push> pushes;
+  for (int i = 0; i < 30; ++i) pushes.push_back(test::random_push(s, rng));
+  Predictor quick(model, options()), oracle(model, PredictorOptions{1, Isa::automatic, Precision::fp32, true});
+  std::vector<Scene> a, b;
+  quick.predict(s, pushes, a);
+  oracle.predict(s, pushes, b);
+  ASSERT_EQ(a.size(), b.size());
+  const double tol = GetParam().precision == Precision::fp32 ? 1e-4 : 3e-2;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (std::size_t k = 0; k < s.objects.size(); ++k) {
+      EXPECT_EQ(a[i].objects[k].name, b[i].objects[k].name);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[i].objects[k].position[c], b[i].objects[k].position[c], tol * 10);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Path, FastForward, ::testing::ValuesIn(all_paths()),
+                         [](const ::testing::TestParamInfo<Path>& i) {
+                           return std::string(isa_name(i.param.isa)) +
+                                  (i.param.precision == Precision::bf16 ? "_bf16" : "_fp32");
+                         });
+
+TEST(FastForwardInput, InconsistentBatchesAreRejected) {
+  std::mt19937_64 rng(26);
+  Predictor pred(Model(ModelParams::random(test::small_architecture(8, 1), 37)));
+  const GraphBatch good = test::random_batch({3, 2}, rng);
+  GraphPrediction out;
+  pred.predict_graphs(good, out);
+  auto expect_rejected = [&](GraphBatch b, const char* what) {
+    EXPECT_THROW(pred.predict_graphs(b, out), Error) << what;
+  };
+  GraphBatch b = good;
+  b.receivers[0] = 4;  // node of the other graph
+  expect_rejected(b, "edge leaving its graph");
+  b = good;
+  b.senders[7] = -1;
+  expect_rejected(b, "negative sender");
+  b = good;
+  b.node_offset[1] = 6;
+  expect_rejected(b, "decreasing node offsets");
+  b = good;
+  b.edges.pop_back();
+  expect_rejected(b, "truncated edge features");
+  b = good;
+  b.receivers.pop_back();
+  expect_rejected(b, "receiver list too short");
+  b = good;
+  b.edge_offset.pop_back();
+  expect_rejected(b, "edge offsets too short");
+  b = good;
+  b.node_offset.clear();
+  expect_rejected(b, "no node offsets");
+}
+
+TEST(FastForwardOptions, ResolutionAndEnvironment) {
+  const Model model(ModelParams::random(test::small_architecture(8, 1), 38));
+  const Predictor plain(model);
+  EXPECT_GE(plain.options().threads, 1);
+  EXPECT_EQ(plain.options().isa, best_isa());
+  EXPECT_THROW(Predictor(model, PredictorOptions{-1}), Error);
+
+  ASSERT_EQ(setenv("PUSHGN_ISA", "scalar", 1), 0);
+  EXPECT_EQ(Predictor(model).options().isa, Isa::scalar);
+  EXPECT_EQ(Predictor(model, PredictorOptions{1, best_isa()}).options().isa, best_isa());  // the API call wins
+  ASSERT_EQ(setenv("PUSHGN_ISA", "sse9", 1), 0);
+  EXPECT_THROW(Predictor{model}, Error);
+  ASSERT_EQ(unsetenv("PUSHGN_ISA"), 0);
+  for (Isa isa : {Isa::avx2, Isa::avx512, Isa::avx512bf16}) {
+    if (static_cast<int>(isa) > static_cast<int>(best_isa())) {
+      EXPECT_THROW(Predictor(model, PredictorOptions{1, isa}), Error);
+    }
+  }
+  EXPECT_STREQ(isa_name(Isa::avx512bf16), "avx512bf16");
+}
+
+}  // namespace
+}  // namespace pushgn

@@ -1,0 +1,198 @@
+// Every GEMM micro-kernel of every ISA level on this machine against a plain double loop over
+// the unpacked weights, with partial tiles, strides, initial sums and each epilogue option.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "kernels/kernel_test_support.hpp"
+#include "pushgn/kernels/pack.hpp"
+#include "pushgn/kernels/table.hpp"
+
+namespace pushgn::kernels {
+namespace {
+
+struct Case {
+  std::size_t mr, nc, kc;
+  bool init, alias_init, affine, relu;
+};
+
+// Random values exactly representable in bf16 when `bf16` (so both kernels see the same inputs).
+std::vector<float> random_values(std::size_t n, std::mt19937_64& rng, bool bf16) {
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  std::vector<float> v(n);
+  for (float& x : v) x = bf16 ? f32_from_bf16(bf16_from_f32(u(rng))) : u(rng);
+  return v;
+}
+
+std::vector<Case> cases(std::size_t mr_max, std::size_t nr) {
+  std::vector<Case> out;
+  for (std::size_t mr : {std::size_t{1}, mr_max / 2, mr_max}) {
+    for (std::size_t nc :
+         {std::size_t{1}, std::size_t{3}, std::size_t{15}, nr - 1, nr, nr + 1, 2 * nr + 5, std::size_t{96}}) {
+      for (std::size_t kc : {std::size_t{2}, std::size_t{16}, std::size_t{64}, std::size_t{98}}) {
+        const std::size_t v = out.size();
+        out.push_back({mr, nc, kc, v % 2 == 0, v % 4 == 0, v % 3 != 0, v % 5 < 3});
+      }
+    }
+  }
+  return out;
+}
+
+// c[m][n] = ep(init + sum_k a[m][k] w[n][k]) in double; also the bound on rounding error.
+void expected(const Case& t, const std::vector<float>& a, std::size_t lda, const std::vector<float>& w,
+              const std::vector<float>& init, std::size_t ldi, const std::vector<float>& scale,
+              const std::vector<float>& shift, std::vector<double>& ref, std::vector<double>& bound) {
+  ref.assign(t.mr * t.nc, 0.0);
+  bound.assign(t.mr * t.nc, 0.0);
+  for (std::size_t m = 0; m < t.mr; ++m) {
+    for (std::size_t n = 0; n < t.nc; ++n) {
+      double s = t.init ? init[m * ldi + n] : 0.0, mag = std::abs(s);
+      for (std::size_t k = 0; k < t.kc; ++k) {
+        s += double(a[m * lda + k]) * w[n * t.kc + k];
+        mag += std::abs(double(a[m * lda + k]) * w[n * t.kc + k]);
+      }
+      const double sc = t.affine ? scale[n] : 1.0, sh = t.affine ? shift[n] : 0.0;
+      double y = sc * s + sh;
+      if (t.relu) y = std::max(y, 0.0);
+      ref[m * t.nc + n] = y;
+      bound[m * t.nc + n] = 1e-6 * (t.kc + 2) * (std::abs(sc) * mag + std::abs(sh)) + 1e-7;
+    }
+  }
+}
+
+class GemmKernels : public ::testing::TestWithParam<Isa> {};
+
+TEST_P(GemmKernels, F32MatchesPlainLoop) {
+  const KernelTable& kt = kernel_table(GetParam());
+  std::mt19937_64 rng(1);
+  const std::size_t nr = kt.f32_gemm_nr;
+  for (const Case& t : cases(kt.f32_gemm_mr, nr)) {
+    SCOPED_TRACE(::testing::Message() << "mr " << t.mr << " nc " << t.nc << " kc " << t.kc);
+    const std::size_t lda = t.kc + 3, ldc = t.nc + 5, np = packed_n(t.nc, nr);
+    const std::vector<float> a = random_values(t.mr * lda, rng, false), w = random_values(t.nc * t.kc, rng, false);
+    const std::vector<float> scale = random_values(np, rng, false), shift = random_values(np, rng, false);
+    std::vector<float> c(t.mr * ldc + 7, 12345.0f), init = random_values(t.mr * ldc, rng, false);
+    if (t.alias_init) std::copy(init.begin(), init.end(), c.begin());
+    const std::vector<float> before = c;
+    std::vector<float> packed(packed_gemm_size(t.kc, t.nc, nr, 1));
+    pack_f32_gemm(t.kc, t.nc, nr, w.data(), t.kc, packed.data());
+    GemmEpilogue ep;
+    ep.scale = t.affine ? scale.data() : nullptr;
+    ep.shift = t.affine ? shift.data() : nullptr;
+    ep.init = t.init ? (t.alias_init ? c.data() : init.data()) : nullptr;
+    ep.init_stride = ldc;
+    ep.relu = t.relu;
+    std::vector<double> ref, bound;
+    expected(t, a, lda, w, t.alias_init ? before : init, ldc, scale, shift, ref, bound);
+    kt.f32_gemm(t.mr, t.nc, t.kc, a.data(), lda, packed.data(), c.data(), ldc, ep);
+    for (std::size_t m = 0; m < t.mr; ++m) {
+      for (std::size_t n = 0; n < ldc; ++n) {
+        const float got = c[m * ldc + n];
+        if (n < t.nc) {
+          ASSERT_NEAR(got, ref[m * t.nc + n], bound[m * t.nc + n]) << "row " << m << " col " << n;
+        } else {
+          ASSERT_EQ(got, before[m * ldc + n]) << "wrote outside the tile at row " << m << " col " << n;
+        }
+      }
+    }
+    for (std::size_t i = t.mr * ldc; i < c.size(); ++i) ASSERT_EQ(c[i], before[i]) << "wrote past the last row";
+  }
+}
+
+// A row's result must not depend on how many rows share the call (thread-count determinism).
+TEST_P(GemmKernels, F32RowsIndependentOfTileRows) {
+  const KernelTable& kt = kernel_table(GetParam());
+  std::mt19937_64 rng(2);
+  const std::size_t mr = kt.f32_gemm_mr, nc = 70, kc = 53, nr = kt.f32_gemm_nr;
+  const std::vector<float> a = random_values(mr * kc, rng, false), w = random_values(nc * kc, rng, false);
+  std::vector<float> packed(packed_gemm_size(kc, nc, nr, 1));
+  pack_f32_gemm(kc, nc, nr, w.data(), kc, packed.data());
+  std::vector<float> all(mr * nc), one(nc);
+  const GemmEpilogue ep;
+  kt.f32_gemm(mr, nc, kc, a.data(), kc, packed.data(), all.data(), nc, ep);
+  for (std::size_t m = 0; m < mr; ++m) {
+    kt.f32_gemm(1, nc, kc, a.data() + m * kc, kc, packed.data(), one.data(), nc, ep);
+    ASSERT_EQ(std::memcmp(one.data(), all.data() + m * nc, nc * sizeof(float)), 0) << "row " << m;
+  }
+}
+
+TEST_P(GemmKernels, Bf16MatchesPlainLoop) {
+  const KernelTable& kt = kernel_table(GetParam());
+  std::mt19937_64 rng(3);
+  const std::size_t nr = kt.bf16_gemm_nr;
+  for (const Case& t : cases(kt.bf16_gemm_mr, nr)) {
+    for (bool store_bf16 : {false, true}) {
+      SCOPED_TRACE(::testing::Message() << "mr " << t.mr << " nc " << t.nc << " kc " << t.kc << " bf16 out "
+                                        << store_bf16);
+      const std::size_t lda = t.kc + 4, ldc = t.nc + 5, np = packed_n(t.nc, nr);
+      const std::vector<float> a = random_values(t.mr * lda, rng, true), w = random_values(t.nc * t.kc, rng, true);
+      const std::vector<float> scale = random_values(np, rng, false), shift = random_values(np, rng, false);
+      const std::vector<float> init = random_values(t.mr * ldc, rng, false);
+      std::vector<bf16> a16(a.size());
+      for (std::size_t i = 0; i < a.size(); ++i) a16[i] = bf16_from_f32(a[i]);
+      std::vector<bf16> packed(packed_gemm_size(t.kc, t.nc, nr, 2));
+      pack_bf16_gemm(t.kc, t.nc, nr, w.data(), t.kc, packed.data());
+      GemmEpilogue ep;
+      ep.scale = t.affine ? scale.data() : nullptr;
+      ep.shift = t.affine ? shift.data() : nullptr;
+      ep.init = t.init ? init.data() : nullptr;
+      ep.init_stride = ldc;
+      ep.relu = t.relu;
+      ep.store_bf16 = store_bf16;
+      std::vector<double> ref, bound;
+      expected(t, a, lda, w, init, ldc, scale, shift, ref, bound);
+      std::vector<float> c32(t.mr * ldc, 777.0f);
+      std::vector<bf16> c16(t.mr * ldc, 0x7F7F);
+      kt.bf16_gemm(t.mr, t.nc, t.kc, a16.data(), lda, packed.data(),
+                   store_bf16 ? static_cast<void*>(c16.data()) : static_cast<void*>(c32.data()), ldc, ep);
+      for (std::size_t m = 0; m < t.mr; ++m) {
+        for (std::size_t n = 0; n < ldc; ++n) {
+          const std::size_t i = m * ldc + n;
+          if (n >= t.nc) {
+            ASSERT_TRUE(store_bf16 ? c16[i] == 0x7F7F : c32[i] == 777.0f)
+                << "wrote outside the tile at " << m << "," << n;
+            continue;
+          }
+          const double r = ref[m * t.nc + n];
+          if (store_bf16) {  // rounded once more: half a bf16 ulp
+            ASSERT_NEAR(f32_from_bf16(c16[i]), r, bound[m * t.nc + n] + std::abs(r) * 0x1p-8) << m << "," << n;
+          } else {
+            ASSERT_NEAR(c32[i], r, bound[m * t.nc + n]) << m << "," << n;
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(Pack, LayoutAndPadding) {
+  // 5 x 3 weights ([n x k]) into panels of 4 columns, k pairs for bf16.
+  std::vector<float> w(5 * 3);
+  for (std::size_t i = 0; i < w.size(); ++i) w[i] = static_cast<float>(i + 1);
+  std::vector<float> p(packed_gemm_size(3, 5, 4, 1));
+  ASSERT_EQ(p.size(), 3u * 8u);
+  pack_f32_gemm(3, 5, 4, w.data(), 3, p.data());
+  for (std::size_t n = 0; n < 8; ++n) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const float want = n < 5 ? w[n * 3 + k] : 0.0f;
+      EXPECT_EQ(p[(n / 4) * 3 * 4 + k * 4 + n % 4], want) << n << "," << k;
+    }
+  }
+  std::vector<bf16> q(packed_gemm_size(3, 5, 4, 2));
+  ASSERT_EQ(q.size(), 4u * 8u);
+  pack_bf16_gemm(3, 5, 4, w.data(), 3, q.data());
+  for (std::size_t n = 0; n < 8; ++n) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      const float want = n < 5 && k < 3 ? w[n * 3 + k] : 0.0f;
+      EXPECT_EQ(f32_from_bf16(q[(n / 4) * 4 * 4 + (k / 2) * 8 + (n % 4) * 2 + k % 2]), want) << n << "," << k;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Isa, GemmKernels, ::testing::ValuesIn(test::supported_kernel_isas()),
+                         [](const ::testing::TestParamInfo<Isa>& i) { return std::string(isa_name(i.param)); });
+
+}  // namespace
+}  // namespace pushgn::kernels

@@ -1,0 +1,95 @@
+// Steady-state prediction allocates nothing: a counting global operator new (this test binary
+// only) around repeated calls with the same shapes.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "kernels/kernel_test_support.hpp"
+
+namespace {
+
+std::atomic<long> allocations{0};
+
+void* counted(std::size_t n, std::size_t align) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  if (n == 0) n = 1;
+  void* p =
+      align > alignof(std::max_align_t) ? std::aligned_alloc(align, (n + align - 1) / align * align) : std::malloc(n);
+  if (p == nullptr) throw std::bad_alloc();
+  return p;
+}
+
+}  // namespace
+
+void* operator new(std::size_t n) { return counted(n, 0); }
+void* operator new[](std::size_t n) { return counted(n, 0); }
+void* operator new(std::size_t n, std::align_val_t a) { return counted(n, static_cast<std::size_t>(a)); }
+void* operator new[](std::size_t n, std::align_val_t a) { return counted(n, static_cast<std::size_t>(a)); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+
+namespace pushgn {
+namespace {
+
+// Allocations made by `f`.
+template <class F>
+long count(F&& f) {
+  const long before = allocations.load();
+  f();
+  return allocations.load() - before;
+}
+
+class NoAllocation : public ::testing::TestWithParam<Precision> {};
+
+TEST_P(NoAllocation, PredictGraphsInSteadyState) {
+  std::mt19937_64 rng(40);
+  Predictor pred(Model(ModelParams::random(Architecture::paper(), 41)),
+                 PredictorOptions{2, Isa::automatic, GetParam()});
+  const GraphBatch b = test::random_batch(test::random_counts(60, 1, 10, rng), rng);
+  GraphPrediction out;
+  pred.predict_graphs(b, out);  // sizes the workspace and the outputs
+  EXPECT_EQ(count([&] {
+              for (int i = 0; i < 3; ++i) pred.predict_graphs(b, out);
+            }),
+            0);
+  // A smaller batch fits the same workspace.
+  const GraphBatch small = test::random_batch({2, 7, 1}, rng);
+  pred.predict_graphs(small, out);
+  EXPECT_EQ(count([&] { pred.predict_graphs(small, out); }), 0);
+}
+
+// Scene prediction: what the candidate pushes need allocates nothing; the allocations left are
+// the per-object input checks (their error context strings), the same for 5 pushes or 400.
+TEST_P(NoAllocation, ScenePredictionDoesNotAllocatePerPush) {
+  std::mt19937_64 rng(42);
+  const Model model(ModelParams::random(Architecture::paper(), 43));
+  const Scene s = test::random_scene(5, rng);
+  std::vector<Push> pushes;
+  for (int i = 0; i < 400; ++i) pushes.push_back(test::random_push(s, rng));
+  long counts[2];
+  int i = 0;
+  for (std::size_t n : {std::size_t{5}, std::size_t{400}}) {
+    Predictor pred(model, PredictorOptions{2, Isa::automatic, GetParam()});
+    std::vector<Scene> out;
+    const std::span<const Push> some(pushes.data(), n);
+    pred.predict(s, some, out);
+    counts[i++] = count([&] { pred.predict(s, some, out); });
+  }
+  EXPECT_EQ(counts[0], counts[1]);
+}
+
+INSTANTIATE_TEST_SUITE_P(Precision, NoAllocation, ::testing::Values(Precision::fp32, Precision::bf16),
+                         [](const ::testing::TestParamInfo<Precision>& i) {
+                           return std::string(i.param == Precision::fp32 ? "fp32" : "bf16");
+                         });
+
+}  // namespace
+}  // namespace pushgn
