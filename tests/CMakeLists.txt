@@ -33,6 +33,11 @@ pushgn_add_test(dataset_tests
   SOURCES
     datagen/test_dataset_format.cpp
   LIBS pushgn_dataset)
+pushgn_add_test(datagen_tests
+  SOURCES
+    datagen/test_generate.cpp
+    datagen/test_physics.cpp
+  LIBS pushgn_datagen nlohmann_json::nlohmann_json)
 
 # Accuracy evaluation (`pushgn eval`, Table III) and the regression check of the shipped weights.
 pushgn_add_test(accuracy_tests

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,10 +16,15 @@
 
 namespace pushgn::test {
 
-// A fresh path in the test's temporary directory.
+// A fresh path in the test's temporary directory: left-overs of earlier runs are removed.
 inline std::string temp_path(const std::string& name) {
   const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-  return testing::TempDir() + "/" + info->test_suite_name() + "_" + info->name() + "_" + name;
+  std::string file = std::string(info->test_suite_name()) + "_" + info->name() + "_" + name;
+  std::replace(file.begin(), file.end(), '/', '_');  // parameterised test names contain slashes
+  const std::string path = testing::TempDir() + "/" + file;
+  std::filesystem::remove(path);
+  std::filesystem::remove(path + ".partial");
+  return path;
 }
 
 inline std::vector<char> file_bytes(const std::string& path) {

@@ -21,10 +21,18 @@ int run_predict(const std::vector<std::string>& args);
 int run_eval(const std::vector<std::string>& args);
 int run_info(const std::vector<std::string>& args);
 int run_random_weights(const std::vector<std::string>& args);
+int run_datagen(const std::vector<std::string>& args);
+int run_merge(const std::vector<std::string>& args);
+int run_convert(const std::vector<std::string>& args);
+int run_datastats(const std::vector<std::string>& args);
 
 extern const char* const kPredictUsage;
 extern const char* const kEvalUsage;
 extern const char* const kInfoUsage;
 extern const char* const kRandomWeightsUsage;
+extern const char* const kDatagenUsage;
+extern const char* const kMergeUsage;
+extern const char* const kConvertUsage;
+extern const char* const kDatastatsUsage;
 
 }  // namespace pushgn::cli

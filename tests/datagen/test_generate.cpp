@@ -1,0 +1,234 @@
+// Whole generations: determinism across runs and thread counts, shards and merge, interruption
+// and resume, and the committed regression set.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "dataset.hpp"
+#include "dataset_test_support.hpp"
+#include "generate.hpp"
+#include "merge.hpp"
+#include "scene_generator.hpp"
+#include "stats.hpp"
+
+namespace pushgn::datagen {
+namespace {
+
+using test::file_bytes;
+using test::temp_path;
+
+// Tiny generations keep the suite fast (also under sanitizers).
+GeneratorConfig tiny(std::uint64_t scenes, int pushes) {
+  GeneratorConfig c;
+  c.seed = 42;
+  c.scenes = scenes;
+  c.scene.pushes = pushes;
+  c.scene.max_objects = 3;
+  return c;
+}
+
+RunResult run(const GeneratorConfig& c, const std::string& out, int threads, Shard shard = {}) {
+  RunOptions o;
+  o.threads = threads;
+  o.shard = shard;
+  return generate_dataset(c, out, o);
+}
+
+TEST(Generate, SameSeedGivesTheSameBytesWhateverTheThreadCount) {
+  const GeneratorConfig c = tiny(4, 6);
+  const std::string a = temp_path("a.pgnd"), b = temp_path("b.pgnd"), one = temp_path("one.pgnd");
+  ASSERT_TRUE(run(c, a, 2).complete);
+  ASSERT_TRUE(run(c, b, 2).complete);
+  ASSERT_TRUE(run(c, one, 1).complete);
+  EXPECT_EQ(file_bytes(a), file_bytes(b));
+  EXPECT_EQ(file_bytes(a), file_bytes(one));
+  GeneratorConfig other = c;
+  other.seed = 43;
+  const std::string o = temp_path("other.pgnd");
+  run(other, o, 2);
+  EXPECT_NE(file_bytes(a), file_bytes(o));
+}
+
+TEST(Generate, RecordsWhatTheFormatPromises) {
+  const GeneratorConfig c = tiny(3, 5);
+  const std::string path = temp_path("d.pgnd");
+  ASSERT_TRUE(run(c, path, 2).complete);
+  data::Reader r(path);
+  EXPECT_EQ(r.pushes(), 15u);
+  EXPECT_EQ(r.scenes(), 3u);
+  const auto meta = nlohmann::json::parse(r.metadata_json());
+  EXPECT_EQ(meta["seed"], 42);
+  EXPECT_EQ(meta["pushes_per_scene"], 5);
+  EXPECT_EQ(meta["physics"]["timestep"], 0.002);
+  EXPECT_EQ(meta["pusher"]["width"], 0.08);
+  EXPECT_EQ(meta["generator"]["name"], "pushgn datagen");
+  data::Sample s;
+  for (std::uint64_t i = 0; r.next(s); ++i) {
+    EXPECT_EQ(s.info.scene, i / 5);
+    EXPECT_EQ(s.info.push_index, i % 5);
+    EXPECT_NEAR(s.record.push.endpoint[2], 0.065, 1e-12);  // pusher centre height: 5 mm + 12 cm / 2
+    EXPECT_LT(s.info.target, s.record.before.objects.size());
+    EXPECT_GE(s.record.before.objects.size(), 1u);
+    EXPECT_LE(s.record.before.objects.size(), 3u);
+  }
+  EXPECT_FALSE(std::filesystem::exists(path + ".partial"));
+  EXPECT_THROW(run(c, path, 1), Error);  // never overwrites
+}
+
+TEST(Generate, ShardsMergeIntoTheSingleRun) {
+  const GeneratorConfig c = tiny(5, 4);
+  const std::string single = temp_path("single.pgnd"), merged = temp_path("merged.pgnd");
+  run(c, single, 2);
+  std::vector<std::string> parts;
+  for (std::uint64_t k = 0; k < 3; ++k) {
+    parts.push_back(temp_path("part" + std::to_string(k) + ".pgnd"));
+    run(c, parts.back(), 1, {k, 3});
+  }
+  EXPECT_NE(file_bytes(parts[0]), file_bytes(single));
+  const MergeReport report = merge_shards({parts[2], parts[0], parts[1]}, merged);
+  EXPECT_EQ(report.scenes, 5u);
+  EXPECT_EQ(report.pushes, 20u);
+  EXPECT_EQ(file_bytes(merged), file_bytes(single));
+
+  EXPECT_THROW(merge_shards({parts[0], parts[1]}, temp_path("missing.pgnd")), Error);
+  EXPECT_THROW(merge_shards({parts[0], parts[1], parts[1]}, temp_path("twice.pgnd")), Error);
+  GeneratorConfig other = c;
+  other.seed = 7;
+  const std::string foreign = temp_path("foreign.pgnd");
+  run(other, foreign, 1, {2, 3});
+  try {
+    merge_shards({parts[0], parts[1], foreign}, temp_path("foreign_merge.pgnd"));
+    ADD_FAILURE() << "merged shards of different generations";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(temp_path("foreign_merge.pgnd")));
+}
+
+TEST(Generate, AnInterruptedRunLeavesAValidPartialFileAndResumesToTheSameBytes) {
+  const GeneratorConfig c = tiny(4, 5);
+  const std::string whole = temp_path("whole.pgnd"), out = temp_path("out.pgnd");
+  run(c, whole, 1);
+
+  RunOptions o;
+  std::atomic<int> polls{0};
+  o.stop = [&] { return ++polls > 12; };  // a stop request during the second or third scene
+  const RunResult first = generate_dataset(c, out, o);
+  ASSERT_FALSE(first.complete);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_LT(first.scenes_written, 4u);
+  {
+    data::Reader partial(first.partial_path);  // finished: a valid dataset of whole scenes
+    EXPECT_EQ(partial.pushes(), first.scenes_written * 5);
+  }
+  const RunResult second = run(c, out, 2);
+  EXPECT_TRUE(second.complete);
+  EXPECT_EQ(second.scenes_resumed, first.scenes_written);
+  EXPECT_EQ(file_bytes(out), file_bytes(whole));
+}
+
+TEST(Generate, ResumesAfterAHardKillInTheMiddleOfAScene) {
+  const GeneratorConfig c = tiny(3, 4);
+  const std::string whole = temp_path("whole.pgnd"), out = temp_path("out.pgnd");
+  run(c, whole, 1);
+  // What a killed run leaves: an unfinished file with one whole scene and a torn second one.
+  {
+    data::Writer w(out + ".partial", metadata_json(c, {}));
+    for (const auto& s : generate_scene(c, 0).samples) w.write(s);
+    const auto second = generate_scene(c, 1).samples;
+    w.write(second[0]);
+  }
+  auto bytes = file_bytes(out + ".partial");
+  bytes.resize(bytes.size() - 3);
+  test::write_bytes(out + ".partial", bytes);
+  const RunResult r = run(c, out, 2);
+  EXPECT_EQ(r.scenes_resumed, 1u);
+  EXPECT_EQ(file_bytes(out), file_bytes(whole));
+}
+
+TEST(Generate, RefusesToResumeAPartialFileOfOtherSettings) {
+  GeneratorConfig c = tiny(2, 3);
+  const std::string out = temp_path("out.pgnd");
+  RunOptions o;
+  o.stop = [] { return true; };
+  EXPECT_FALSE(generate_dataset(c, out, o).complete);
+  c.physics.friction = 0.5;
+  try {
+    run(c, out, 1);
+    ADD_FAILURE() << "resumed with other settings";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("different settings"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Generate, ASmallPaperGenerationCompletes) {
+  GeneratorConfig c;  // the paper's distribution: 1-5 boxes, 200 pushes per scene
+  c.seed = 3;
+  c.scenes = 2;
+  const std::string path = temp_path("paper.pgnd");
+  const RunResult r = run(c, path, 2);
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(r.pushes_written, 400u);
+  const data::DatasetStats stats = data::dataset_stats(path);
+  EXPECT_EQ(stats.all.pushes, 400u);
+  EXPECT_GT(stats.all.target_touched, 380u) << "the endpoint lies in the target's footprint";
+  EXPECT_GT(stats.all.position_cm.mean(), 0.5);
+  EXPECT_LT(stats.all.position_cm.mean(), 30.0);
+}
+
+TEST(Generate, RandomisationDrawsPerScene) {
+  GeneratorConfig c = tiny(3, 2);
+  c.randomization.friction = Range{0.3, 0.9};
+  c.randomization.pusher_width = Range{0.05, 0.1};
+  const std::string a = temp_path("a.pgnd"), b = temp_path("b.pgnd");
+  run(c, a, 2);
+  run(tiny(3, 2), b, 2);
+  EXPECT_NE(file_bytes(a), file_bytes(b));
+  const auto meta = nlohmann::json::parse(data::Reader(a).metadata_json());
+  EXPECT_EQ(meta["randomization"]["friction"], nlohmann::json::array({0.3, 0.9}));
+  EXPECT_TRUE(meta["randomization"]["density"].is_null());
+}
+
+TEST(Generate, InvalidSettingsAreNamed) {
+  GeneratorConfig c = tiny(1, 1);
+  c.scene.min_objects = 4;
+  c.scene.max_objects = 2;
+  EXPECT_THROW(validate(c), Error);
+  c = tiny(1, 1);
+  c.physics.friction = -1;
+  try {
+    validate(c);
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("friction"), std::string::npos);
+  }
+  c = tiny(1, 1);
+  c.scene.min_objects = c.scene.max_objects = 40;
+  c.scene.region_x = c.scene.region_y = 0.3;  // 40 boxes cannot fit
+  EXPECT_THROW(generate_scene(c, 0), Error);
+}
+
+// tests/data/regression-test.pgnd was generated by `pushgn datagen --out tests/data/regression-test.pgnd
+// --scenes 10 --seed 1000`; regenerating its first scene must give exactly its records.
+TEST(Generate, RegressionSetIsReproduced) {
+  GeneratorConfig c;
+  c.seed = 1000;
+  c.scenes = 10;
+  data::Reader r("tests/data/regression-test.pgnd");
+  auto stored = nlohmann::json::parse(r.metadata_json()), current = nlohmann::json::parse(metadata_json(c, {}));
+  stored["generator"].erase("version");  // the project version may move on; the revision may not
+  current["generator"].erase("version");
+  ASSERT_EQ(stored, current) << "settings or generator revision changed: regenerate the set";
+  EXPECT_EQ(r.pushes(), 2000u);
+  const auto fresh = generate_scene(c, 0).samples;
+  data::Sample s;
+  for (const auto& expected : fresh) {
+    ASSERT_TRUE(r.next(s));
+    test::expect_same(s, expected);
+  }
+}
+
+}  // namespace
+}  // namespace pushgn::datagen

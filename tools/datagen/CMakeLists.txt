@@ -1,0 +1,27 @@
+# pushgn_datagen: the MuJoCo push data generator (docs/datagen.md); used by `pushgn datagen`,
+# `pushgn merge`, bench/ and tests/datagen/.
+find_package(mujoco 2.2 REQUIRED)
+# Debian's libmujoco-dev 2.2.2 exports /usr/include/libqhull_r/ as an include directory although
+# no public MuJoCo header needs it and the package does not depend on libqhull-dev; CMake
+# rejects a missing directory, so keep only the ones that exist.
+get_target_property(_mujoco_includes mujoco::mujoco INTERFACE_INCLUDE_DIRECTORIES)
+set(_mujoco_existing_includes "")
+foreach(_dir IN LISTS _mujoco_includes)
+  if(EXISTS "${_dir}")
+    list(APPEND _mujoco_existing_includes "${_dir}")
+  endif()
+endforeach()
+set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
+find_package(Threads REQUIRED)
+add_library(pushgn_datagen STATIC
+  config.cpp
+  generate.cpp
+  merge.cpp
+  planar.cpp
+  push_simulator.cpp
+  sampling.cpp
+  scene_generator.cpp
+  scene_model.cpp
+)
+target_include_directories(pushgn_datagen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_datagen PUBLIC pushgn_dataset mujoco::mujoco Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

@@ -1,0 +1,88 @@
+// Everything that determines a generated dataset: the scene and push distribution, physics, pusher.
+// All of it is stored in the dataset's metadata (docs/datagen.md lists the defaults).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace pushgn::datagen {
+
+// Bumped whenever the generator's procedure changes what a seed produces.
+inline constexpr int kGeneratorRevision = 1;
+
+struct Range {
+  double lo = 0, hi = 0;
+};
+
+struct SceneParams {
+  int min_objects = 1, max_objects = 5;  // object count, uniform
+  double region_x = 1.0, region_y = 1.0; // box centres uniform in this rectangle around the origin (m)
+  Range size{0.05, 0.20};                // every full edge length, uniform (m)
+  int pushes = 200;                      // pushes per scene, executed one after another
+};
+
+struct PhysicsParams {
+  double timestep = 0.002;  // s
+  double friction = 0.6;    // sliding friction of every geom
+  double density = 400;     // box density (kg/m^3)
+  // MuJoCo's default pyramidal friction cones make sliding friction depend on the direction
+  // relative to the world axes (a centred push drifts sideways by up to about 20 % of its length);
+  // elliptic cones are isotropic and about 1.5x slower.
+  bool elliptic_cones = false;
+};
+
+struct PusherParams {
+  double depth = 0.03;       // extent along the push (m)
+  double width = 0.08;       // extent across the push (m)
+  double height = 0.12;      // m
+  double clearance = 0.005;  // bottom face above the table (m)
+  double speed = 0.2;        // m/s
+  double approach = 0.10;    // start: front face this far before the target's footprint (m)
+};
+
+struct SettleParams {
+  double rest_linear = 1e-3;   // an object is at rest below this speed (m/s) ...
+  double rest_angular = 0.01;  // ... and this angular speed (rad/s)
+  int rest_steps = 5;          // the scene is at rest after this many consecutive resting steps
+  double max_time = 1.0;       // or after this long (s)
+};
+
+// Per-scene draws (domain randomisation); an unset range keeps the fixed value.
+struct Randomization {
+  std::optional<Range> friction, density, pusher_width, pusher_depth;
+  bool any() const { return friction || density || pusher_width || pusher_depth; }
+};
+
+// Work the generator skips because it cannot change the outcome beyond the rest thresholds.
+struct Shortcuts {
+  bool fast_forward = true;  // the pusher's free flight while every object is at rest
+  bool sleep = true;         // resting objects out of reach of anything moving are held still,
+                             // outside the contact solver
+};
+
+struct GeneratorConfig {
+  std::uint64_t seed = 0;
+  std::uint64_t scenes = 0;  // scene ids 0..scenes-1 over all shards
+  SceneParams scene;
+  PhysicsParams physics;
+  PusherParams pusher;
+  SettleParams settle;
+  Randomization randomization;
+  Shortcuts shortcuts;
+};
+
+// A disjoint part of a generation: scene ids [first_scene, end_scene) of shard index/count.
+struct Shard {
+  std::uint64_t index = 0, count = 1;
+  std::uint64_t first_scene(std::uint64_t scenes) const;
+  std::uint64_t end_scene(std::uint64_t scenes) const;
+};
+
+// Throws Error naming the first parameter out of range.
+void validate(const GeneratorConfig& config);
+// The dataset metadata: a canonical JSON object (sorted keys), so equal settings give equal bytes.
+// The "shard" member is present only for a real shard (count > 1).
+std::string metadata_json(const GeneratorConfig& config, const Shard& shard);
+
+}  // namespace pushgn::datagen

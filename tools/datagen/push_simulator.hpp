@@ -1,0 +1,87 @@
+// One scene in MuJoCo: settle it, execute straight pushes with the mocap pusher, read the poses.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "config.hpp"
+#include "pushgn/types.hpp"
+#include "scene_model.hpp"
+
+namespace pushgn::datagen {
+
+struct PushOutcome {
+  std::uint32_t steps = 0;         // simulation steps computed (pushing and settling)
+  std::uint32_t settle_steps = 0;  // of which after the pusher was withdrawn
+  bool target_touched = false;     // a pusher-target contact occurred
+};
+
+class PushSimulator {
+ public:
+  // Builds the scene from `boxes` (positions, rotations, sizes), the pusher parked out of reach.
+  PushSimulator(const std::vector<Object>& boxes, const ScenePhysics& physics, const SettleParams& settle,
+                const Shortcuts& shortcuts);
+  ~PushSimulator();
+  PushSimulator(const PushSimulator&) = delete;
+  PushSimulator& operator=(const PushSimulator&) = delete;
+
+  // Steps until every object has rested for settle.rest_steps consecutive steps, or settle.max_time
+  // has passed; returns the steps taken.
+  std::uint32_t settle();
+
+  // Moves the pusher (centre at pusher height) at the pusher speed in a straight line from `start`
+  // to `end`, removes it, and settles. Touches of object `target` are reported.
+  PushOutcome push(const Vec3& start, const Vec3& end, std::uint32_t target);
+
+  // The boxes' current world poses (sizes unchanged), in construction order.
+  void read_objects(std::vector<Object>& out) const;
+
+  // How many boxes are asleep (held still, outside the solver) now.
+  int sleeping() const;
+
+  // Changes the shortcuts between pushes (waking every box if sleep is turned off), so that a
+  // scene can be continued with and without them from one state.
+  void set_shortcuts(const Shortcuts& shortcuts);
+
+ private:
+  struct Box {
+    Vec3 size{};
+    double radius = 0;  // bounding sphere
+    int qpos = 0, dof = 0, geom = 0;
+    int quiet_run = 0;  // consecutive steps below the quiet thresholds
+    bool asleep = false;
+    std::array<mjtNum, 7> held{};  // pose while asleep
+  };
+
+  void step();  // one mj_step, then sleep, rest and contact bookkeeping
+  void update_sleep();
+  void set_asleep(Box& box, bool asleep);
+  // How far the pusher, at `along` on its path from `start` in `direction`, can move before it comes
+  // within the fast-forward margin of any object (infinity if nothing is ahead).
+  double free_travel(const Vec3& start, const Vec3& direction, double along);
+
+  ScenePhysics physics_;
+  SettleParams settle_;
+  Shortcuts shortcuts_;
+  std::vector<Box> boxes_;
+  ModelPtr model_;
+  mjData* data_ = nullptr;
+  int pusher_geom_ = -1;
+  double pusher_radius_ = 0;
+  bool pusher_moving_ = false;
+  int rest_run_ = 0;   // consecutive steps with every object at rest (ends settling)
+  int quiet_run_ = 0;  // consecutive steps with every object quiet (allows fast-forward)
+  bool pusher_in_contact_ = false;
+  // Set when a free-path check found no room to skip; while everything stays quiet and untouched
+  // the room only shrinks, so the check is not repeated until that changes.
+  bool path_blocked_ = false;
+  int touched_geom_ = -1;  // geom whose pusher contact is being watched
+  bool touched_ = false;
+  std::vector<Object> scratch_;  // poses for free_travel, kept to avoid allocating per step
+  std::vector<char> moving_;     // per box, for update_sleep
+};
+
+}  // namespace pushgn::datagen

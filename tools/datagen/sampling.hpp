@@ -1,0 +1,35 @@
+// The paper's scene and push distribution: initial boxes, per-scene physics, and push plans.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "config.hpp"
+#include "pushgn/types.hpp"
+#include "random.hpp"
+#include "scene_model.hpp"
+
+namespace pushgn::datagen {
+
+// A push to execute: the recorded push (direction d, endpoint e = the pusher centre at the end),
+// its target, and where the pusher's centre starts.
+struct PlannedPush {
+  Push push;
+  std::uint32_t target = 0;
+  Vec3 start{};
+};
+
+// The scene's physics: the fixed values, or draws from the randomisation ranges.
+ScenePhysics draw_physics(const GeneratorConfig& config, Rng& rng);
+
+// Upright boxes resting on the table (z = height / 2), centres uniform in the region, yaw and every
+// edge length uniform, no two footprints overlapping (rejection sampling). Throws Error if the
+// boxes cannot be placed.
+std::vector<Object> sample_boxes(const SceneParams& scene, Rng& rng);
+
+// A push on the current scene: a target chosen uniformly, an endpoint uniform in its footprint (in
+// its own frame), a uniform horizontal direction; the pusher starts with its front face
+// pusher.approach before the target's footprint. Start poses overlapping an object are redrawn.
+PlannedPush plan_push(const std::vector<Object>& objects, const PusherParams& pusher, Rng& rng);
+
+}  // namespace pushgn::datagen

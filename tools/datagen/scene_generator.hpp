@@ -1,0 +1,26 @@
+// One scene from its seed: sample, settle, and record its pushes.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "config.hpp"
+#include "dataset.hpp"
+
+namespace pushgn::datagen {
+
+// How often a scene whose simulation fails (MuJoCo instability, no collision-free push) is
+// redrawn from the next random stream before the generation gives up.
+inline constexpr int kSceneAttempts = 3;
+
+struct SceneResult {
+  std::vector<data::Sample> samples;  // empty if stopped
+  int attempt = 0;                    // the random stream used: 0 unless the scene was redrawn
+};
+
+// The config.scene.pushes samples of scene `scene`, a function of (config, scene) alone. Stops
+// early (no samples) if `stop` turns true between pushes; throws Error after kSceneAttempts failures.
+SceneResult generate_scene(const GeneratorConfig& config, std::uint64_t scene, const std::function<bool()>& stop = {});
+
+}  // namespace pushgn::datagen

@@ -1,0 +1,77 @@
+// MJCF text and its compilation through MuJoCo's virtual file system (no temporary files).
+#include "scene_model.hpp"
+
+#include <cstdio>
+#include <cstring>
+#include <mutex>
+
+namespace pushgn::datagen {
+namespace {
+
+std::string num(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", x);  // exact round trip through MuJoCo's parser
+  return buf;
+}
+
+// MuJoCo's XML loader keeps global state; compiling one model at a time is cheap insurance.
+std::mutex& compile_mutex() {
+  static std::mutex m;
+  return m;
+}
+
+}  // namespace
+
+std::string scene_mjcf(const std::vector<Vec3>& sizes, const ScenePhysics& p) {
+  const std::size_t n = sizes.size();
+  // Room for every pair in contact at once: box-table 4, box-box and pusher-box up to 8 each.
+  const std::size_t contacts = 4 * n + 8 * (n * (n - 1) / 2) + 8 * n + 16;
+  std::string x = "<mujoco model=\"pushgn-scene\">\n";
+  x += "  <compiler angle=\"radian\"/>\n";
+  // No equality constraints, limits, friction loss, actuators, sensors or passive forces exist in
+  // this model: disabling them skips work without changing a single number. The sparse constraint
+  // Jacobian computes the same quantities as the dense one (equal up to rounding) and is faster
+  // here from three boxes on, as each contact row touches at most two bodies.
+  x += "  <option timestep=\"" + num(p.timestep) + "\" jacobian=\"sparse\" cone=\"" + (p.elliptic_cones ? "elliptic" : "pyramidal") +
+       "\">\n";
+  x += "    <flag equality=\"disable\" frictionloss=\"disable\" limit=\"disable\" actuation=\"disable\" "
+       "sensor=\"disable\" passive=\"disable\"/>\n";
+  x += "  </option>\n";
+  x += "  <size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" + std::to_string(4 * contacts) + "\"/>\n";
+  x += "  <default><geom friction=\"" + num(p.friction) + " 0.005 0.0001\"/></default>\n";
+  x += "  <worldbody>\n";
+  x += "    <geom name=\"table\" type=\"plane\" size=\"0 0 1\" contype=\"" + std::to_string(kTableBits) + "\" conaffinity=\"" +
+       std::to_string(kTableBits) + "\"/>\n";
+  for (std::size_t i = 0; i < n; ++i) {
+    x += "    <body name=\"box" + std::to_string(i) + "\">\n      <freejoint/>\n";
+    x += "      <geom type=\"box\" size=\"" + num(sizes[i][0] / 2) + " " + num(sizes[i][1] / 2) + " " + num(sizes[i][2] / 2) +
+         "\" density=\"" + num(p.density) + "\" contype=\"" + std::to_string(kBoxBits) + "\" conaffinity=\"" +
+         std::to_string(kBoxBits) + "\"/>\n    </body>\n";
+  }
+  x += "    <body name=\"pusher\" mocap=\"true\" pos=\"0 0 10\">\n";
+  x += "      <geom type=\"box\" size=\"" + num(p.pusher.depth / 2) + " " + num(p.pusher.width / 2) + " " +
+       num(p.pusher.height / 2) + "\" contype=\"" + std::to_string(kPusherBits) + "\" conaffinity=\"" +
+       std::to_string(kPusherBits) + "\"/>\n    </body>\n";
+  x += "  </worldbody>\n</mujoco>\n";
+  return x;
+}
+
+ModelPtr compile_mjcf(const std::string& xml) {
+  static constexpr const char* kName = "scene.xml";
+  auto vfs = std::make_unique<mjVFS>();  // about 2 MB: too large for a thread's stack
+  char error[1024] = "";
+  mjModel* model = nullptr;
+  {
+    const std::lock_guard<std::mutex> lock(compile_mutex());
+    mj_defaultVFS(vfs.get());
+    if (mj_makeEmptyFileVFS(vfs.get(), kName, static_cast<int>(xml.size())) != 0) throw Error("MuJoCo: cannot create the in-memory model file");
+    const int index = mj_findFileVFS(vfs.get(), kName);
+    std::memcpy(vfs->filedata[index], xml.data(), xml.size());
+    model = mj_loadXML(kName, vfs.get(), error, sizeof error);
+    mj_deleteVFS(vfs.get());
+  }
+  if (!model) throw Error(std::string("MuJoCo could not compile the scene model: ") + error);
+  return ModelPtr(model);
+}
+
+}  // namespace pushgn::datagen

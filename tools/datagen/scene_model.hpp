@@ -1,0 +1,40 @@
+// The MuJoCo model of one scene, compiled from MJCF text built in memory.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "pushgn/types.hpp"
+
+namespace pushgn::datagen {
+
+// The physical parameters of one scene after domain randomisation.
+struct ScenePhysics {
+  double timestep = 0;
+  double friction = 0;
+  double density = 0;
+  bool elliptic_cones = false;
+  PusherParams pusher;
+};
+
+// Collision bits: the table has 1, the pusher 2, boxes both, so boxes touch everything and the
+// pusher (above the table) never produces pusher-table contacts.
+inline constexpr int kTableBits = 1, kPusherBits = 2, kBoxBits = 3;
+
+struct ModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
+
+// MJCF for a table plane, one free box per size (bodies 1..n, geoms 1..n) and the mocap pusher
+// (body n+1, geom n+1), which collides with the boxes but not with the table.
+std::string scene_mjcf(const std::vector<Vec3>& box_sizes, const ScenePhysics& physics);
+
+// Compiles MJCF text; throws Error with MuJoCo's message on failure.
+ModelPtr compile_mjcf(const std::string& xml);
+
+}  // namespace pushgn::datagen
