@@ -157,7 +157,7 @@ struct Progress {
   double train_seconds = 0;  // over all runs
   Validation best;
   std::int64_t best_step = -1;
-  std::uint32_t data_checksum = 0;
+  std::uint32_t data_checksum = 0, validation_checksum = 0;
 };
 
 torch::Tensor scalar(double v) { return torch::tensor({v}, torch::kFloat64); }
@@ -177,6 +177,7 @@ void save_checkpoint(const std::string& dir, GraphNetwork& net, torch::optim::Ad
   archive.write("best_orientation_deg", scalar(p.best.orientation_deg));
   archive.write("best_step", scalar(static_cast<double>(p.best_step)));
   archive.write("data_checksum", scalar(p.data_checksum));
+  archive.write("validation_checksum", scalar(p.validation_checksum));
   const std::string tmp = dir + "/checkpoint.pt.tmp";
   archive.save_to(tmp);
   std::filesystem::rename(tmp, dir + "/checkpoint.pt");  // atomic: a crash leaves the previous one
@@ -204,6 +205,7 @@ void load_checkpoint(const std::string& path, GraphNetwork& net, torch::optim::A
   p.best.orientation_deg = read_scalar(archive, "best_orientation_deg");
   p.best_step = static_cast<std::int64_t>(read_scalar(archive, "best_step"));
   p.data_checksum = static_cast<std::uint32_t>(read_scalar(archive, "data_checksum"));
+  p.validation_checksum = static_cast<std::uint32_t>(read_scalar(archive, "validation_checksum"));
 }
 
 nlohmann::json settings_json(const TrainSettings& s) {
@@ -289,10 +291,11 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(s.lr));
   Progress p;
   p.data_checksum = d.train.checksum();
+  p.validation_checksum = d.validation.checksum();
   const std::string checkpoint = s.checkpoint_dir.empty() ? "" : s.checkpoint_dir + "/checkpoint.pt";
   if (!s.checkpoint_dir.empty()) std::filesystem::create_directories(s.checkpoint_dir);
   if (s.resume && std::filesystem::exists(checkpoint)) {
-    const std::uint32_t checksum = p.data_checksum;
+    const std::uint32_t checksum = p.data_checksum, validation_checksum = p.validation_checksum;
     load_checkpoint(checkpoint, net, opt, p);  // normalisation comes with the module buffers
     std::fprintf(log, "resumed %s: epoch %d, step %lld, %.0f s trained, best validation loss %.5f\n",
                  checkpoint.c_str(), p.epoch, static_cast<long long>(p.step), p.train_seconds, p.best.loss);
@@ -300,6 +303,13 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
       std::fprintf(log, "data changed since the checkpoint: keeping its normalisation, restarting the epoch\n");
       p.data_checksum = checksum;
       p.step_in_epoch = 0;
+    }
+    if (p.validation_checksum != validation_checksum) {
+      // Losses on another validation set are not comparable: the next validation sets the best.
+      std::fprintf(log, "validation pushes changed since the checkpoint: best model reset\n");
+      p.validation_checksum = validation_checksum;
+      p.best = Validation{};
+      p.best_step = -1;
     }
   }
   net->train();
