@@ -12,6 +12,7 @@ namespace pushgn::cli {
 
 const char* const kEvalUsage =
     "usage: pushgn eval --weights W.pgnw --data D [--split all|train|validation|test] [--json]\n"
+    "                   [--allow-unfinished]\n"
     "\n"
     "Predicts every recorded push of D with the runtime and compares with what really happened\n"
     "(docs/accuracy.md): mean and std of the position error (cm, box centres) and orientation error\n"
@@ -21,7 +22,8 @@ const char* const kEvalUsage =
     "  --weights W   model weight file (.pgnw)\n"
     "  --data D      .pgnd dataset or .jsonl push records (JSON Lines need \"scene\" keys for --split)\n"
     "  --split S     only pushes of scenes in split S (70/20/10 by scene); default all\n"
-    "  --json        print one JSON object instead of the table\n";
+    "  --json        print one JSON object instead of the table\n"
+    "  --allow-unfinished  read a dataset still being generated up to its last complete record\n";
 
 namespace {
 
@@ -30,7 +32,8 @@ constexpr std::size_t kChunk = 512;  // pushes predicted per call
 }  // namespace
 
 int run_eval(const std::vector<std::string>& argv) {
-  const Args args(argv, {{"weights", true}, {"data", true}, {"split", true}, {"json", false}});
+  const Args args(argv,
+                  {{"weights", true}, {"data", true}, {"split", true}, {"json", false}, {"allow-unfinished", false}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const std::string weights = args.required("weights"), data = args.required("data"), split = args.get("split", "all");
   std::optional<data::Split> which;
@@ -40,7 +43,8 @@ int run_eval(const std::vector<std::string>& argv) {
     throw UsageError{"--split expects all, train, validation or test, got '" + split + "'"};
   }
   Predictor predictor(Model::load(weights));
-  eval::PushSource source(data, which);
+  eval::PushSource source(
+      data, which, args.has("allow-unfinished") ? data::OpenMode::allow_unfinished : data::OpenMode::finished_only);
   eval::AccuracyTable table;
 
   std::vector<PushRecord> records;
@@ -69,10 +73,11 @@ int run_eval(const std::vector<std::string>& argv) {
     j["weights"] = weights;
     j["data"] = data;
     j["split"] = split;
+    j["data_finished"] = source.finished();
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("weights: %s\ndata: %s (split %s)\n%s", weights.c_str(), data.c_str(), split.c_str(),
-                table.to_text().c_str());
+    std::printf("weights: %s\ndata: %s (split %s%s)\n%s", weights.c_str(), data.c_str(), split.c_str(),
+                source.finished() ? "" : ", unfinished file", table.to_text().c_str());
   }
   return 0;
 }
