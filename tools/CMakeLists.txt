@@ -1,13 +1,18 @@
 # Command-line tools.
 add_subdirectory(dataset)
 add_subdirectory(datagen)
+add_subdirectory(datagen)
 add_executable(pushgn_cli
   cli/args.cpp
   cli/cmd_convert.cpp
   cli/cmd_datagen.cpp
   cli/cmd_datastats.cpp
+  cli/cmd_convert.cpp
+  cli/cmd_datagen.cpp
+  cli/cmd_datastats.cpp
   cli/cmd_eval.cpp
   cli/cmd_info.cpp
+  cli/cmd_merge.cpp
   cli/cmd_merge.cpp
   cli/cmd_predict.cpp
   cli/cmd_random_weights.cpp
@@ -17,6 +22,7 @@ add_executable(pushgn_cli
 )
 set_target_properties(pushgn_cli PROPERTIES OUTPUT_NAME pushgn)
 target_link_libraries(pushgn_cli PRIVATE pushgn pushgn_accuracy nlohmann_json::nlohmann_json)
+target_link_libraries(pushgn_cli PRIVATE pushgn_datagen pushgn_dataset)
 target_link_libraries(pushgn_cli PRIVATE pushgn_datagen pushgn_dataset)
 install(TARGETS pushgn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

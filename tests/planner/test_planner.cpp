@@ -170,6 +170,24 @@ TEST(Planner, PushesABlockerAsideFirst) {
   EXPECT_GT(plan.filtered.start_collision, 0);
 }
 
+TEST(Planner, TheBlockedExampleFileNeedsAClearingPush) {
+  // The same situation from examples/, with one wall as an OBJ mesh.
+  const PlanningScene ps = load_planning_scene("examples/blocked_box.json");
+  ASSERT_EQ(ps.obstacles.meshes.size(), 1u);
+  PlannerSetup setup;
+  setup.obstacles = ps.obstacles;
+  setup.reachable = *ps.reachable;
+  SlideModel model;
+  Planner planner(model, setup);
+  Goal goal = parse_goal("right_of(brown_box, orange_box)", ps.scene);
+  goal.frame = ps.frame;
+  const Plan plan = planner.plan(ps.scene, goal);
+  ASSERT_TRUE(plan.satisfied);
+  ASSERT_EQ(plan.pushes.size(), 2u);
+  EXPECT_EQ(ps.scene.objects[plan.pushes[0].target].name, "green_box");
+  expect_replay_satisfies(plan, ps.scene, goal);
+}
+
 TEST(Planner, NeverPredictsAnObjectIntoAnObstacle) {
   SlideModel model;
   PlannerSetup setup;

@@ -16,6 +16,12 @@ using detail::OrientedBox;
 using detail::Verdict;
 using test::box;
 
+// The first object one ray meets.
+detail::RayHit first_hit(const CollisionWorld& world, const Vec3& origin, const Vec3& dir, double t_max) {
+  const Vec3 origins[1] = {origin};
+  return world.first_object_hit(origins, dir, t_max);
+}
+
 OrientedBox unit_box() { return {{0, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.5, 0.5, 0.5}}; }
 
 TEST(BoxTriangle, SeparatingAxisCases) {
@@ -52,23 +58,28 @@ TEST(CollisionWorld, BoxesAndRaysAgainstObjects) {
   EXPECT_EQ(world.box_hits_object(box_of(box("q", 0.3, 0, 0.02, 0.02, 0.02))), 1);  // inside b, no surface crossed
   EXPECT_EQ(world.box_hits_object(box_of(box("q", 0.3, 0, 0.5, 0.5, 0.5))), 1);     // b inside it
   EXPECT_FALSE(world.box_hits_obstacle(box_of(box("q", 0, 0, 1, 1, 1))));
-  detail::RayHit h = world.first_object_hit({-0.5, 0, 0.05}, {1, 0, 0}, 1.0);
+  detail::RayHit h = first_hit(world, {-0.5, 0, 0.05}, {1, 0, 0}, 1.0);
   EXPECT_EQ(h.object, 0);
   EXPECT_NEAR(h.t, 0.45, 1e-6);
-  h = world.first_object_hit({-0.5, 0, 0.05}, {1, 0, 0}, 0.4);  // stops short
+  h = first_hit(world, {-0.5, 0, 0.05}, {1, 0, 0}, 0.4);  // stops short
   EXPECT_EQ(h.object, -1);
-  h = world.first_object_hit({0.6, 0, 0.02}, {-1, 0, 0}, 1.0);
+  h = first_hit(world, {0.6, 0, 0.02}, {-1, 0, 0}, 1.0);
   EXPECT_EQ(h.object, 1);
-  h = world.first_object_hit({0.6, 0, 0.07}, {-1, 0, 0}, 1.0);  // above b (5 cm tall)
+  h = first_hit(world, {0.6, 0, 0.07}, {-1, 0, 0}, 1.0);  // above b (5 cm tall)
   EXPECT_EQ(h.object, 0);
+  // A packet reports the nearest hit of its rays.
+  const Vec3 packet[3] = {{0.6, 0.5, 0.02}, {0.6, 0, 0.07}, {0.6, 0, 0.02}};
+  h = world.first_object_hit(packet, {-1, 0, 0}, 1.0);
+  EXPECT_EQ(h.object, 1);
+  EXPECT_NEAR(h.t, 0.3 - 0.05 / std::cos(M_PI / 6), 1e-6);  // b's face crosses y = 0 there
   // Moving the objects re-commits the scene.
   const Scene moved = {{box("a", 0, 0.5, 0.1, 0.1, 0.1), box("b", 0.3, 0, 0.1, 0.2, 0.05, 30)}};
   world.set_objects(moved);
   EXPECT_EQ(world.box_hits_object(box_of(box("q", 0.08, 0, 0.1, 0.1, 0.1))), -1);
-  EXPECT_EQ(world.first_object_hit({-0.5, 0, 0.07}, {1, 0, 0}, 2.0).object, -1);
+  EXPECT_EQ(first_hit(world, {-0.5, 0, 0.07}, {1, 0, 0}, 2.0).object, -1);
   // A different object count rebuilds it.
   world.set_objects({{box("a", 0, 0, 0.1, 0.1, 0.1)}});
-  EXPECT_EQ(world.first_object_hit({0.6, 0, 0.02}, {-1, 0, 0}, 1.0).object, 0);
+  EXPECT_EQ(first_hit(world, {0.6, 0, 0.02}, {-1, 0, 0}, 1.0).object, 0);
 }
 
 // The push along +x ending at the centre of a 10 cm cube at the origin starts at x = -0.165.

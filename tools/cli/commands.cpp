@@ -13,6 +13,10 @@ const std::vector<Command>& commands() {
       {"merge", "join the shards of a generation into one dataset", kMergeUsage, run_merge},
       {"convert", "convert a dataset to or from JSON Lines push records", kConvertUsage, run_convert},
       {"datastats", "dataset statistics (the paper's Table II)", kDatastatsUsage, run_datastats},
+      {"datagen", "simulate pushes in MuJoCo into a dataset (.pgnd)", kDatagenUsage, run_datagen},
+      {"merge", "join the shards of a generation into one dataset", kMergeUsage, run_merge},
+      {"convert", "convert a dataset to or from JSON Lines push records", kConvertUsage, run_convert},
+      {"datastats", "dataset statistics (the paper's Table II)", kDatastatsUsage, run_datastats},
   };
   return table;
 }

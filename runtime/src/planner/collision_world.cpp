@@ -105,6 +105,45 @@ class EmbreeScene {
     return -1;
   }
 
+  // The nearest hit over a packet of parallel rays (at most 16).
+  RayHit first_hit(std::span<const Vec3> origins, const Vec3& d, double t_max) const {
+    RayHit out;
+    if (meshes_.empty() || origins.empty()) return out;
+    if (origins.size() > 16) throw Error("planner: more than 16 rays in a packet");
+    alignas(64) int valid[16];
+    alignas(64) RTCRayHit16 rh;
+    for (int i = 0; i < 16; ++i) {
+      const bool on = static_cast<std::size_t>(i) < origins.size();
+      valid[i] = on ? -1 : 0;
+      const Vec3& o = origins[on ? i : 0];
+      rh.ray.org_x[i] = static_cast<float>(o[0]);
+      rh.ray.org_y[i] = static_cast<float>(o[1]);
+      rh.ray.org_z[i] = static_cast<float>(o[2]);
+      rh.ray.dir_x[i] = static_cast<float>(d[0]);
+      rh.ray.dir_y[i] = static_cast<float>(d[1]);
+      rh.ray.dir_z[i] = static_cast<float>(d[2]);
+      rh.ray.tnear[i] = 0.0f;
+      rh.ray.tfar[i] = static_cast<float>(t_max);
+      rh.ray.time[i] = 0.0f;
+      rh.ray.mask[i] = ~0u;
+      rh.ray.id[i] = static_cast<unsigned>(i);
+      rh.ray.flags[i] = 0;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    rtcIntersect16(valid, scene_, &context, &rh);
+    for (std::size_t i = 0; i < origins.size(); ++i) {
+      if (rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+      if (out.object < 0 || rh.ray.tfar[i] < out.t) {
+        out.object = static_cast<int>(rh.hit.geomID[i]);
+        out.t = rh.ray.tfar[i];
+      }
+    }
+    return out;
+  }
+
   // First hit of a ray, and whether it struck the back of a triangle.
   RayHit first_hit(const Vec3& o, const Vec3& d, double t_max) const {
     RayHit out;
@@ -227,12 +266,12 @@ int CollisionWorld::box_hits_object(const OrientedBox& box) const { return impl_
 
 bool CollisionWorld::box_hits_obstacle(const OrientedBox& box) const { return impl_->obstacles->box_hit(box) >= 0; }
 
-RayHit CollisionWorld::first_object_hit(const Vec3& origin, const Vec3& dir, double t_max) const {
-  return impl_->objects->first_hit(origin, dir, t_max);
+RayHit CollisionWorld::first_object_hit(std::span<const Vec3> origins, const Vec3& dir, double t_max) const {
+  return impl_->objects->first_hit(origins, dir, t_max);
 }
 
-bool CollisionWorld::ray_hits_obstacle(const Vec3& origin, const Vec3& dir, double t_max) const {
-  return impl_->obstacles->first_hit(origin, dir, t_max).object >= 0;
+bool CollisionWorld::rays_hit_obstacle(std::span<const Vec3> origins, const Vec3& dir, double t_max) const {
+  return impl_->obstacles->first_hit(origins, dir, t_max).object >= 0;
 }
 
 bool CollisionWorld::has_obstacles() const { return impl_->obstacles->size() > 0; }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "planner/oriented_box.hpp"
@@ -31,10 +32,10 @@ class CollisionWorld {
   int box_hits_object(const OrientedBox& box) const;
   // Whether the solid box intersects a static obstacle.
   bool box_hits_obstacle(const OrientedBox& box) const;
-  // The first object hit by the ray origin + t dir, 0 <= t <= t_max.
-  RayHit first_object_hit(const Vec3& origin, const Vec3& dir, double t_max) const;
-  // Whether the ray meets a static obstacle within t_max.
-  bool ray_hits_obstacle(const Vec3& origin, const Vec3& dir, double t_max) const;
+  // The nearest object hit by up to 16 parallel rays origin + t dir, 0 <= t <= t_max (one packet).
+  RayHit first_object_hit(std::span<const Vec3> origins, const Vec3& dir, double t_max) const;
+  // Whether any of up to 16 parallel rays meets a static obstacle within t_max.
+  bool rays_hit_obstacle(std::span<const Vec3> origins, const Vec3& dir, double t_max) const;
   bool has_obstacles() const;
 
  private:

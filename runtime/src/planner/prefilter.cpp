@@ -1,14 +1,14 @@
 // Pre-filters: reachable region, pusher start pose, first contact along the path.
 #include "planner/prefilter.hpp"
 
+#include <array>
 #include <cmath>
-#include <limits>
 
 namespace pushgn::detail {
 namespace {
 
-constexpr int kRaysAcross = 5, kRaysUp = 3;
-constexpr double kInset = 1e-3;  // rays start just inside the face's border, not on its edges
+constexpr int kRaysAcross = 5, kRaysUp = 3;  // 15 rays: one Embree packet of 16
+constexpr double kInset = 1e-3;              // rays start just inside the face's border, not on its edges
 
 bool inside(const ReachRegion& r, const Vec3& p) {
   return p[0] >= r.min[0] && p[0] <= r.max[0] && p[1] >= r.min[1] && p[1] <= r.max[1];
@@ -33,24 +33,20 @@ Verdict prefilter(const CollisionWorld& world, int target, const Push& push, con
   const double dx = push.direction[0], dy = push.direction[1];
   const Vec3 dir{dx, dy, 0.0};
   const double front = 0.5 * pusher.length;
-  double first_t = std::numeric_limits<double>::infinity();
-  int first_object = -1;
-  bool obstacle = false;
+  std::array<Vec3, kRaysAcross * kRaysUp> origins;
   for (int i = 0; i < kRaysAcross; ++i) {
     const double across = (-0.5 + static_cast<double>(i) / (kRaysAcross - 1)) * (pusher.width - 2 * kInset);
     for (int j = 0; j < kRaysUp; ++j) {
       const double up =
           pusher.clearance + kInset + static_cast<double>(j) / (kRaysUp - 1) * (pusher.height - 2 * kInset);
       // Across = z x d = (-dy, dx).
-      const Vec3 origin{path.start[0] + front * dx - across * dy, path.start[1] + front * dy + across * dx, up};
-      const RayHit hit = world.first_object_hit(origin, dir, path.length);
-      if (hit.object >= 0 && hit.t < first_t) {
-        first_t = hit.t;
-        first_object = hit.object;
-      }
-      obstacle = obstacle || world.ray_hits_obstacle(origin, dir, path.length);
+      origins[i * kRaysUp + j] = {path.start[0] + front * dx - across * dy, path.start[1] + front * dy + across * dx,
+                                  up};
     }
   }
+  const RayHit first = world.first_object_hit(origins, dir, path.length);
+  const int first_object = first.object;
+  const bool obstacle = world.has_obstacles() && world.rays_hit_obstacle(origins, dir, path.length);
   if (obstacle) return Verdict::obstacle_in_path;
   if (first_object < 0) return Verdict::no_contact;
   if (first_object != target) return Verdict::other_object_first;

@@ -1,0 +1,139 @@
+// pushgn plan and pushgn render end to end: output formats, determinism, one-line errors.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+// Runs the CLI (path from PUSHGN_CLI, set by CTest) with stderr merged into stdout.
+Result run(const std::string& args) {
+  const char* cli = std::getenv("PUSHGN_CLI");
+  EXPECT_NE(cli, nullptr);
+  const std::string cmd = std::string(cli ? cli : "pushgn") + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf;
+  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = p ? pclose(p) : -1;
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string temp(const std::string& name) { return testing::TempDir() + "/" + name; }
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+class PlanCli : public testing::Test {
+ protected:
+  void SetUp() override {
+    weights = temp("plan_cli.pgnw");
+    scene = temp("plan_cli_scene.json");
+    ASSERT_EQ(run("random-weights --out " + weights + " --seed 4").code, 0);
+    std::ofstream(scene) << R"({"objects":[
+      {"name":"a","position":[0.12,0.16,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]},
+      {"name":"b","position":[0,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]},
+      {"position":[-0.3,0.1,0.04],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.08,0.08,0.08]}],
+      "frame":{"right":[1,0,0],"forward":[0,1,0]}})";
+  }
+  std::string base() const { return "plan --weights " + weights + " --scene " + scene + " --candidates 60 "; }
+  std::string weights, scene;
+};
+
+TEST_F(PlanCli, HelpAndUsageErrors) {
+  Result r = run("plan --help");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("--goal"), std::string::npos);
+  EXPECT_NE(run("--help").out.find("plan"), std::string::npos);
+  EXPECT_EQ(run(base()).code, 2);  // no --goal
+  EXPECT_EQ(run(base() + "--goal 'near(a,b)' --max-pushes 9").code, 2);
+  EXPECT_EQ(run(base() + "--goal 'near(a,b)' --bogus").code, 2);
+}
+
+TEST_F(PlanCli, JsonOutputAndSvg) {
+  const std::string json = temp("plan_cli.json"), svg = temp("plan_cli.svg");
+  const Result r =
+      run(base() + "--goal 'right_of(a, b)' --goal 'apart(2, b)' --max-pushes 2 --json " + json + " --svg " + svg);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("goal: right_of(a, b) and apart(2, b)"), std::string::npos) << r.out;
+  const nlohmann::json doc = nlohmann::json::parse(slurp(json));
+  ASSERT_TRUE(doc["satisfied"].is_boolean());
+  ASSERT_EQ(doc["relations"].size(), 2u);
+  EXPECT_EQ(doc["relations"][0]["relation"], "right_of(a, b)");
+  EXPECT_TRUE(doc["relations"][0].contains("margin_deg"));
+  EXPECT_TRUE(doc["relations"][1].contains("margin_m"));
+  EXPECT_TRUE(doc["time_ms"].is_number());
+  EXPECT_GT(doc["filtered"]["sampled"].get<long long>(), 0);
+  for (const auto& p : doc["pushes"]) {
+    EXPECT_EQ(p["direction"].size(), 3u);
+    EXPECT_EQ(p["endpoint"].size(), 3u);
+    EXPECT_EQ(p["trajectory"].size(), 5u);
+    EXPECT_EQ(p["predicted_objects"].size(), 3u);
+    EXPECT_TRUE(p["predicted_objects"][0].contains("rotation"));
+  }
+  const std::string picture = slurp(svg);
+  EXPECT_EQ(picture.rfind("<svg", 0), 0u);
+  EXPECT_NE(picture.find("<polygon"), std::string::npos);
+  EXPECT_NE(picture.find("right_of(a, b)"), std::string::npos);
+}
+
+TEST_F(PlanCli, SameSeedSameBytesBesidesTiming) {
+  const auto plan = [&](const std::string& seed) {
+    const Result r = run(base() + "--goal 'right_of(a, b)' --seed " + seed + " --json -");
+    EXPECT_EQ(r.code, 0) << r.out;
+    nlohmann::json doc = nlohmann::json::parse(r.out);
+    doc.erase("time_ms");
+    doc.erase("time_breakdown_ms");
+    return doc.dump();
+  };
+  const std::string first = plan("7");
+  EXPECT_EQ(first, plan("7"));
+  EXPECT_NE(first, plan("8"));
+}
+
+TEST_F(PlanCli, BadGoalsAndScenesAreOneLineErrors) {
+  Result r = run(base() + "--goal 'right_of(a, zzz)'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("unknown object 'zzz'"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  r = run(base() + "--goal 'above(a, b)'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("unknown relation 'above'"), std::string::npos) << r.out;
+  const std::string bad = temp("plan_cli_bad.json");
+  std::ofstream(bad) << "{\"objects\":[{\"position\":[0,0,0],\"rotation\":[1,0,0,0,1,0,0,0,1],\"size\":[1,1,1]}],\n"
+                        "\"frame\":{\"right\":[1,0,0],\"forward\":[1,0,0]}}";
+  r = run("plan --weights " + weights + " --scene " + bad + " --goal 'near(0,0)'");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find(":2: frame"), std::string::npos) << r.out;
+}
+
+TEST_F(PlanCli, RenderDrawsARecord) {
+  const std::string record = temp("render.jsonl"), svg = temp("render.svg");
+  Result r = run("predict --weights " + weights + " --scene " + scene + " --push '0,-1,0;0.12,0.16,0.065' --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ofstream(record) << "\n" << r.out;  // the record on line 2
+  r = run("render --record " + record + " --line 2 --weights " + weights + " --svg " + svg);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string picture = slurp(svg);
+  EXPECT_EQ(picture.rfind("<svg", 0), 0u);
+  EXPECT_NE(picture.find("prediction off by 0.0 cm"), std::string::npos);  // the record is the model's own prediction
+  r = run("render --record " + record + " --line 5 --svg " + svg);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("no push record on line 5"), std::string::npos) << r.out;
+}
+
+}  // namespace
