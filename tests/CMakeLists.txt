@@ -38,6 +38,8 @@ pushgn_add_test(datagen_tests
     datagen/test_generate.cpp
     datagen/test_physics.cpp
   LIBS pushgn_datagen nlohmann_json::nlohmann_json)
+pushgn_add_test(datagen_cli_tests SOURCES datagen/test_datagen_cli.cpp LIBS pushgn_dataset nlohmann_json::nlohmann_json)
+add_dependencies(datagen_cli_tests pushgn_cli)
 
 # Accuracy evaluation (`pushgn eval`, Table III) and the regression check of the shipped weights.
 pushgn_add_test(accuracy_tests

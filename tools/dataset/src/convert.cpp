@@ -129,6 +129,8 @@ ConvertReport convert_jsonl(const std::string& jsonl, const std::string& dataset
     s.info = PushInfo{};
     s.info.scene = static_cast<std::uint64_t>(s.record.scene_id);
     const json doc = json::parse(line);  // valid: parse_push_record accepted it
+    // parse_push_record normalises d; keep the stored numbers so a round trip is exact.
+    for (int k = 0; k < 3; ++k) s.record.push.direction[k] = doc["push"]["direction"][k].get<double>();
     if (const auto it = doc.find("info"); it != doc.end()) {
       if (!it->is_object()) throw Error(where + ": info: expected a JSON object");
       s.info.push_index = read_u32(*it, "push_index", where);
