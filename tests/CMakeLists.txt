@@ -68,6 +68,8 @@ pushgn_add_test(planner_tests
     planner/test_planner.cpp
     planner/test_c_api_planner.cpp
   LIBS nlohmann_json::nlohmann_json)
+pushgn_add_test(planner_cli_tests SOURCES planner/test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(planner_cli_tests pushgn_cli)
 
 # SIMD kernels and the batched executor (tests/kernels/).
 add_subdirectory(kernels)

@@ -1,18 +1,13 @@
 # Command-line tools.
 add_subdirectory(dataset)
 add_subdirectory(datagen)
-add_subdirectory(datagen)
 add_executable(pushgn_cli
   cli/args.cpp
   cli/cmd_convert.cpp
   cli/cmd_datagen.cpp
   cli/cmd_datastats.cpp
-  cli/cmd_convert.cpp
-  cli/cmd_datagen.cpp
-  cli/cmd_datastats.cpp
   cli/cmd_eval.cpp
   cli/cmd_info.cpp
-  cli/cmd_merge.cpp
   cli/cmd_merge.cpp
   cli/cmd_predict.cpp
   cli/cmd_random_weights.cpp
@@ -23,8 +18,11 @@ add_executable(pushgn_cli
 set_target_properties(pushgn_cli PROPERTIES OUTPUT_NAME pushgn)
 target_link_libraries(pushgn_cli PRIVATE pushgn pushgn_accuracy nlohmann_json::nlohmann_json)
 target_link_libraries(pushgn_cli PRIVATE pushgn_datagen pushgn_dataset)
-target_link_libraries(pushgn_cli PRIVATE pushgn_datagen pushgn_dataset)
 install(TARGETS pushgn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The planner's commands (plan, render) and their top-down pictures.
+target_sources(pushgn_cli PRIVATE cli/cmd_plan.cpp cli/cmd_render.cpp planner/plan_picture.cpp planner/svg.cpp)
+target_include_directories(pushgn_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Accuracy evaluation and the optional LibTorch trainer.
 add_subdirectory(trainer)
