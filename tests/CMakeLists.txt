@@ -70,6 +70,7 @@ pushgn_add_test(planner_tests
   LIBS nlohmann_json::nlohmann_json)
 pushgn_add_test(planner_cli_tests SOURCES planner/test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(planner_cli_tests pushgn_cli)
+pushgn_add_test(planner_mujoco_tests SOURCES planner/test_evalplan.cpp LIBS pushgn_planner_tools)
 
 # SIMD kernels and the batched executor (tests/kernels/).
 add_subdirectory(kernels)
@@ -77,3 +78,14 @@ add_subdirectory(kernels)
 if(PUSHGN_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# The planner: relations, goals, pre-filters, planning with an analytic model, C API, CLI.
+pushgn_add_test(planner_tests
+  SOURCES
+    planner/test_relations.cpp
+    planner/test_goal_parser.cpp
+    planner/test_prefilter.cpp
+    planner/test_planning_scene.cpp
+    planner/test_planner.cpp
+    planner/test_c_api_planner.cpp
+  LIBS nlohmann_json::nlohmann_json)
+

@@ -20,9 +20,12 @@ target_link_libraries(pushgn_cli PRIVATE pushgn pushgn_accuracy nlohmann_json::n
 target_link_libraries(pushgn_cli PRIVATE pushgn_datagen pushgn_dataset)
 install(TARGETS pushgn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-# The planner's commands (plan, render) and their top-down pictures.
-target_sources(pushgn_cli PRIVATE cli/cmd_plan.cpp cli/cmd_render.cpp planner/plan_picture.cpp planner/svg.cpp)
-target_include_directories(pushgn_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The planner's commands (plan, render, evalplan), their pictures and the MuJoCo evaluation.
+add_library(pushgn_planner_tools STATIC planner/eval_tasks.cpp planner/mujoco_outcome.cpp planner/plan_picture.cpp planner/svg.cpp)
+target_include_directories(pushgn_planner_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_planner_tools PUBLIC pushgn pushgn_datagen)
+target_sources(pushgn_cli PRIVATE cli/cmd_evalplan.cpp cli/cmd_plan.cpp cli/cmd_render.cpp)
+target_link_libraries(pushgn_cli PRIVATE pushgn_planner_tools)
 
 # Accuracy evaluation and the optional LibTorch trainer.
 add_subdirectory(trainer)

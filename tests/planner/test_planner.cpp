@@ -188,6 +188,29 @@ TEST(Planner, TheBlockedExampleFileNeedsAClearingPush) {
   expect_replay_satisfies(plan, ps.scene, goal);
 }
 
+TEST(Planner, ReplanningKeepsTheTasksOriginForStayPut) {
+  SlideModel model;
+  Planner planner(model);
+  const Scene initial = corner_scene();
+  Scene now = initial;
+  now.objects.push_back(box("c", -0.3, 0.0, 0.08, 0.08, 0.08));
+  Scene start = now;
+  start.objects[2].position[1] += 0.03;  // an earlier push already moved c by 3 cm
+  const Goal goal = parse_goal("right_of(a, b)", now);
+  // Against the task's origin c has moved too far, whatever one push on a does ...
+  PlanOptions one;
+  one.max_pushes = 1;
+  const Plan blocked = planner.plan(now, goal, one, {&start, {}});
+  EXPECT_FALSE(blocked.satisfied);
+  ASSERT_EQ(blocked.result.stay_put.size(), 2u);
+  EXPECT_NEAR(blocked.result.stay_put[1].moved, 0.03, 1e-12);
+  // ... unless the earlier push was aimed at c on purpose.
+  const Plan free = planner.plan(now, goal, one, {&start, {0, 0, 1}});
+  EXPECT_TRUE(free.satisfied);
+  EXPECT_EQ(free.result.stay_put.size(), 1u);
+  EXPECT_THROW(planner.plan(now, goal, {}, {&initial, {}}), Error);  // object counts differ
+}
+
 TEST(Planner, NeverPredictsAnObjectIntoAnObstacle) {
   SlideModel model;
   PlannerSetup setup;

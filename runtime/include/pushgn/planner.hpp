@@ -319,6 +319,13 @@ struct Plan {
   double utility = 0;  // margin - weighted disturbance and length of the chosen plan
 };
 
+// Where a plan continues from, when a robot replans after executing some pushes: the scene the
+// stay-put constraint compares with, and the objects earlier pushes moved on purpose.
+struct PlanOrigin {
+  const Scene* initial = nullptr;  // null: the scene being planned on
+  std::vector<char> pushed;        // per object; empty: none
+};
+
 // Plans pushes with an outcome model. Not thread-safe (owns scratch state); one per thread.
 class Planner {
  public:
@@ -332,6 +339,8 @@ class Planner {
 
   // Plans up to options.max_pushes pushes reaching the goal; same inputs and seed, same plan.
   Plan plan(const Scene& scene, const Goal& goal, const PlanOptions& options = {});
+  // Plans the rest of a task after earlier pushes (stay-put against origin.initial).
+  Plan plan(const Scene& scene, const Goal& goal, const PlanOptions& options, const PlanOrigin& origin);
   // The trajectory of a push on `target` of `scene` (arm and hand yaw chosen by the scorer).
   Trajectory trajectory(const Scene& scene, int target, const Push& push) const;
   // The setup the planner was built with.

@@ -86,7 +86,8 @@ void check_options(const PlanOptions& o) {
   }
 }
 
-void check_setup(const PlannerSetup& s) {
+// Throws Error for an impossible setup; returns its obstacles for the collision world.
+const Obstacles& checked_obstacles(const PlannerSetup& s) {
   const Pusher& p = s.pusher;
   for (double v : {p.length, p.width, p.height}) {
     if (!(v > 0) || !std::isfinite(v)) throw Error("planner: pusher sizes must be finite and > 0");
@@ -98,6 +99,7 @@ void check_setup(const PlannerSetup& s) {
   if (!(r.min[0] < r.max[0]) || !(r.min[1] < r.max[1])) throw Error("planner: reachable region min must be below max");
   for (std::size_t i = 0; i < s.obstacles.boxes.size(); ++i)
     validate_object(s.obstacles.boxes[i], "planner: obstacle box " + std::to_string(i));
+  return s.obstacles;
 }
 
 }  // namespace
@@ -112,12 +114,12 @@ struct Planner::Impl {
   // Per-call state, kept to reuse capacity.
   std::vector<Push> pushes;
   std::vector<Scene> parents, predicted, round_out;
+  const Scene* initial = nullptr;  // the scene stay-put compares with
   PlanTiming* timing = nullptr;
   FilterCounts* counts = nullptr;
   int* expansions = nullptr;
 
-  Impl(PushOutcomeModel* m, PlannerSetup s)
-      : model(m), setup(std::move(s)), world((check_setup(setup), setup.obstacles)) {
+  Impl(PushOutcomeModel* m, PlannerSetup s) : model(m), setup(std::move(s)), world(checked_obstacles(setup)) {
     scorer = setup.scorer ? setup.scorer : std::make_shared<WorkspaceScorer>();
   }
 
@@ -151,7 +153,7 @@ struct Planner::Impl {
   }
 
   // Predicts and scores candidates [first, end) of `cands`; drops those the post-filter rejects.
-  void predict_and_score(const std::vector<Node>& nodes, const Node& root, const Goal& goal, const PlanOptions& opt,
+  void predict_and_score(const std::vector<Node>& nodes, const Goal& goal, const PlanOptions& opt,
                          std::vector<Candidate>& cands, std::size_t first) {
     if (first == cands.size()) return;
     const auto t0 = Clock::now();
@@ -187,7 +189,7 @@ struct Planner::Impl {
       }
       movable = parent.movable;
       movable[c.params.target] = 1;
-      c.outcome = detail::score_outcome(root.scene, after, goal, movable, parent.length + c.path.length, opt);
+      c.outcome = detail::score_outcome(*initial, after, goal, movable, parent.length + c.path.length, opt);
       c.predicted = static_cast<int>(predicted.size());
       predicted.push_back(std::move(after));
       cands[kept++] = c;
@@ -197,8 +199,8 @@ struct Planner::Impl {
   }
 
   // One expansion: the groups' uniform samples, then cross-entropy rounds around the elites.
-  std::vector<Candidate> expand(const std::vector<Node>& nodes, const Node& root, const std::vector<Group>& groups,
-                                int rounds, const Goal& goal, const PlanOptions& opt, detail::Rng& rng) {
+  std::vector<Candidate> expand(const std::vector<Node>& nodes, const std::vector<Group>& groups, int rounds,
+                                const Goal& goal, const PlanOptions& opt, detail::Rng& rng) {
     std::vector<Candidate> cands;
     std::vector<PushParams> drawn;
     auto t0 = Clock::now();
@@ -213,7 +215,7 @@ struct Planner::Impl {
       admit(nodes[g.node], g.node, g, drawn, cands);
     }
     timing->prefilter += ms_between(t0, Clock::now());
-    predict_and_score(nodes, root, goal, opt, cands, 0);
+    predict_and_score(nodes, goal, opt, cands, 0);
 
     for (int round = 0; round < rounds && !cands.empty(); ++round) {
       t0 = Clock::now();
@@ -259,7 +261,7 @@ struct Planner::Impl {
         admit(nodes[g.node], g.node, g, drawn, cands);
       }
       timing->prefilter += ms_between(t0, Clock::now());
-      predict_and_score(nodes, root, goal, opt, cands, first);
+      predict_and_score(nodes, goal, opt, cands, first);
     }
     return cands;
   }
@@ -276,8 +278,8 @@ struct Planner::Impl {
     return n;
   }
 
-  // The plan from `root` to `end` (end == root: no pushes).
-  Plan finish(const Node& root, const Node& end, double utility, const Goal& goal) const {
+  // The plan ending at `end` (the root itself: no pushes).
+  Plan finish(const Node& end, double utility, const Goal& goal) const {
     Plan plan;
     for (const Step& s : end.steps) {
       PlannedPush p;
@@ -289,7 +291,7 @@ struct Planner::Impl {
       p.trajectory = detail::make_trajectory(setup, *scorer, p.start, p.push);
       plan.pushes.push_back(std::move(p));
     }
-    plan.result = evaluate_goal(root.scene, end.scene, goal, end.movable);
+    plan.result = evaluate_goal(*initial, end.scene, goal, end.movable);
     plan.satisfied = plan.result.satisfied;
     plan.utility = utility;
     return plan;
@@ -320,13 +322,24 @@ Trajectory Planner::trajectory(const Scene& scene, int target, const Push& push)
                                  push_start(scene.objects[target], p, impl_->setup.pusher), p);
 }
 
-Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& opt) {
+Plan Planner::plan(const Scene& scene, const Goal& goal, const PlanOptions& options) {
+  return plan(scene, goal, options, PlanOrigin{});
+}
+
+Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& opt, const PlanOrigin& origin) {
   const auto t_start = Clock::now();
   check_options(opt);
   if (scene.objects.empty()) throw Error("plan: scene has no objects");
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
     validate_object(scene.objects[i], "plan: object " + std::to_string(i));
   detail::check_relations(goal_in, scene.objects.size(), "plan");
+  if (origin.initial && origin.initial->objects.size() != scene.objects.size()) {
+    throw Error("plan: the origin scene has " + std::to_string(origin.initial->objects.size()) +
+                " objects, the scene " + std::to_string(scene.objects.size()));
+  }
+  if (!origin.pushed.empty() && origin.pushed.size() != scene.objects.size()) {
+    throw Error("plan: origin.pushed must have one entry per object");
+  }
   Goal goal = goal_in;
   goal.frame = validated_frame(goal_in.frame, "plan");
 
@@ -355,6 +368,9 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
   Node root;
   root.scene = scene;
   root.movable.assign(n, 0);
+  for (std::size_t i = 0; i < origin.pushed.size(); ++i) root.movable[i] = origin.pushed[i] ? 1 : 0;
+  // Stay-put compares with the scene the task started from.
+  im.initial = origin.initial ? origin.initial : &scene;
   const auto done = [&](Plan plan) {
     plan.filtered = counts;
     plan.expansions = expansions;
@@ -363,8 +379,8 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     return plan;
   };
   {
-    const Outcome now = detail::score_outcome(scene, scene, goal, root.movable, 0.0, opt);
-    if (now.satisfied) return done(im.finish(root, root, now.utility, goal));
+    const Outcome now = detail::score_outcome(*im.initial, scene, goal, root.movable, 0.0, opt);
+    if (now.satisfied) return done(im.finish(root, now.utility, goal));
   }
 
   std::vector<Node> beam = {root};
@@ -399,10 +415,10 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
         }
       }
     }
-    std::vector<Candidate> cands = im.expand(beam, root, groups, opt.refine_rounds, goal, opt, rng);
+    std::vector<Candidate> cands = im.expand(beam, groups, opt.refine_rounds, goal, opt, rng);
     std::stable_sort(cands.begin(), cands.end(), ranks_before);
     if (!cands.empty() && cands.front().outcome.satisfied) {
-      return done(im.finish(root, im.child(beam, cands.front()), cands.front().outcome.utility, goal));
+      return done(im.finish(im.child(beam, cands.front()), cands.front().outcome.utility, goal));
     }
 
     if (clearing && depth == 1) {
@@ -412,11 +428,11 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
         clear_groups.push_back(
             {0, clearable[k], share(opt.candidates, static_cast<int>(clearable.size()), static_cast<int>(k)), true});
       }
-      std::vector<Candidate> more = im.expand(beam, root, clear_groups, 0, goal, opt, rng);
+      std::vector<Candidate> more = im.expand(beam, clear_groups, 0, goal, opt, rng);
       cands.insert(cands.end(), more.begin(), more.end());
       std::stable_sort(cands.begin(), cands.end(), ranks_before);
       if (!cands.empty() && cands.front().outcome.satisfied) {
-        return done(im.finish(root, im.child(beam, cands.front()), cands.front().outcome.utility, goal));
+        return done(im.finish(im.child(beam, cands.front()), cands.front().outcome.utility, goal));
       }
     }
     if (!cands.empty() && (!have_attempt || ranks_before(cands.front(), best_attempt))) {
@@ -472,8 +488,8 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     if (beam.empty()) break;
   }
 
-  if (!have_attempt) return done(im.finish(root, root, 0.0, goal));
-  return done(im.finish(root, best_end, best_attempt.outcome.utility, goal));
+  if (!have_attempt) return done(im.finish(root, 0.0, goal));
+  return done(im.finish(best_end, best_attempt.outcome.utility, goal));
 }
 
 }  // namespace pushgn

@@ -1,0 +1,263 @@
+// pushgn evalplan: closed-loop evaluation of the planner in MuJoCo (docs/planner.md, "Evaluation").
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "planner/eval_tasks.hpp"
+#include "planner/mujoco_outcome.hpp"
+#include "pushgn/planner.hpp"
+#include "pushgn/pushgn.hpp"
+
+namespace pushgn::cli {
+
+const char* const kEvalplanUsage =
+    "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
+    "                       [--physics] [--heuristic] [--open-loop] [--first T] [--json OUT.json] [--quiet]\n"
+    "\n"
+    "Random scenes of the generator's distribution (2-5 boxes) and random relation goals that do\n"
+    "not hold yet. A task is feasible when the planner driven by MuJoCo, sampling without\n"
+    "refinement, finds pushes whose simulated outcome reaches the goal. The model's plan is\n"
+    "executed in MuJoCo; success = goal and stay-put hold in the simulated result.\n"
+    "  --weights W     model weight file (.pgnw)\n"
+    "  --tasks N       number of tasks; --first T: start at task T (default 0)\n"
+    "  --seed S        task seed\n"
+    "  --max-pushes K  longest plan, 1..5 (default 1)\n"
+    "  --candidates C  candidates per batch, for every planner (default 200)\n"
+    "  --physics       also run the planner driven by MuJoCo instead of the model (slow baseline)\n"
+    "  --heuristic     also run the no-model floor: push the subject straight towards the goal\n"
+    "  --open-loop     execute each whole plan blindly (default: execute its first push, observe\n"
+    "                  the simulated scene, replan with the pushes left)\n"
+    "  --json OUT      write the figures and every task as JSON\n"
+    "  --quiet         no line per task\n";
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct MethodStats {
+  std::string name;
+  int tasks = 0, feasible = 0, success = 0, success_feasible = 0, predicted = 0, false_positive = 0;
+  long long pushes = 0;
+  std::vector<double> plan_ms;
+};
+
+struct Outcome {
+  bool predicted = false, success = false;
+  int pushes = 0;
+  double plan_ms = 0;
+};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / static_cast<double>(v.size());
+}
+
+// Plans, executes in MuJoCo and judges: closed loop (execute the first push, observe, replan with
+// the pushes left) or open loop (execute the whole first plan). Plans that do not predict success
+// are not executed: a robot would not act on them.
+Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::GeneratorConfig& config,
+                    const PlanOptions& options, bool closed_loop) {
+  Outcome o;
+  const Scene& initial = task.scene;
+  Scene now = initial;
+  PlanOrigin origin{&initial, std::vector<char>(initial.objects.size(), 0)};
+  std::vector<Push> pushes;
+  std::vector<int> targets;
+  for (int left = options.max_pushes; left > 0;) {
+    PlanOptions opt = options;
+    opt.max_pushes = left;
+    const auto t0 = Clock::now();
+    const Plan plan = planner.plan(now, task.goal, opt, origin);
+    o.plan_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (pushes.empty()) o.predicted = plan.satisfied;  // the claim made before acting
+    if (!plan.satisfied || plan.pushes.empty()) break;
+    const std::size_t take = closed_loop ? 1 : plan.pushes.size();
+    for (std::size_t k = 0; k < take; ++k) {
+      pushes.push_back(plan.pushes[k].push);
+      targets.push_back(plan.pushes[k].target);
+      origin.pushed[plan.pushes[k].target] = 1;
+    }
+    left -= static_cast<int>(take);
+    now = execute_pushes(task, config, pushes, targets);
+    if (evaluate_goal(initial, now, task.goal, origin.pushed).satisfied) break;
+  }
+  o.pushes = static_cast<int>(pushes.size());
+  o.success = evaluate_goal(initial, now, task.goal, origin.pushed).satisfied;
+  return o;
+}
+
+// The floor: up to K straight pushes, each towards the goal from where the subject actually is.
+Outcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, int max_pushes) {
+  Outcome o;
+  const Pusher pusher = planner_pusher(task.physics.pusher);
+  std::vector<Push> pushes;
+  std::vector<int> targets;
+  std::vector<char> movable(task.scene.objects.size(), 0);
+  Scene now = task.scene;
+  for (int k = 0; k < max_pushes && !evaluate_goal(task.scene, now, task.goal, movable).satisfied; ++k) {
+    int target = 0;
+    pushes.push_back(heuristic_push(now, task.goal, pusher, target));
+    targets.push_back(target);
+    movable[target] = 1;
+    now = execute_pushes(task, config, pushes, targets);
+  }
+  o.pushes = static_cast<int>(pushes.size());
+  o.success = evaluate_goal(task.scene, now, task.goal, movable).satisfied;
+  return o;
+}
+
+void add(MethodStats& m, const Outcome& o, bool feasible) {
+  ++m.tasks;
+  m.feasible += feasible;
+  m.success += o.success;
+  m.success_feasible += o.success && feasible;
+  m.predicted += o.predicted;
+  m.false_positive += o.predicted && !o.success;
+  m.pushes += o.pushes;
+  m.plan_ms.push_back(o.plan_ms);
+}
+
+nlohmann::json stats_json(const MethodStats& m) {
+  return {{"method", m.name},
+          {"tasks", m.tasks},
+          {"feasible", m.feasible},
+          {"success", m.success},
+          {"success_among_feasible", m.success_feasible},
+          {"success_rate_feasible", m.feasible ? double(m.success_feasible) / m.feasible : 0.0},
+          {"predicted_success", m.predicted},
+          {"predicted_but_failed", m.false_positive},
+          {"pushes_executed", m.pushes},
+          {"plan_ms_mean", mean(m.plan_ms)},
+          {"plan_ms_median", median(m.plan_ms)}};
+}
+
+}  // namespace
+
+int run_evalplan(const std::vector<std::string>& argv) {
+  const Args args(argv, {{"weights", true},
+                         {"tasks", true},
+                         {"seed", true},
+                         {"first", true},
+                         {"max-pushes", true},
+                         {"candidates", true},
+                         {"physics", false},
+                         {"heuristic", false},
+                         {"json", true},
+                         {"quiet", false},
+                         {"open-loop", false}});
+  if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
+  const long long tasks = args.integer("tasks", -1), seed = args.integer("seed", -1), first = args.integer("first", 0);
+  if (tasks < 1) throw UsageError{"--tasks must be >= 1"};
+  if (seed < 0) throw UsageError{"--seed must be given and >= 0"};
+  if (first < 0) throw UsageError{"--first must be >= 0"};
+  const long long max_pushes = args.integer("max-pushes", 1), candidates = args.integer("candidates", 200);
+  if (max_pushes < 1 || max_pushes > 5) throw UsageError{"--max-pushes must be in 1..5"};
+  if (candidates < 1 || candidates > 100000) throw UsageError{"--candidates must be in 1..100000"};
+  const bool quiet = args.has("quiet"), closed_loop = !args.has("open-loop");
+
+  PlanOptions options;
+  options.max_pushes = static_cast<int>(max_pushes);
+  options.candidates = static_cast<int>(candidates);
+  options.refine_candidates = std::max(1, options.candidates / 2);
+  PlanOptions oracle_options = options;
+  oracle_options.refine_rounds = 0;
+  const datagen::GeneratorConfig config;
+  PlannerSetup setup;
+  setup.pusher = planner_pusher(config.pusher);
+  setup.reachable = {{-2.0, -2.0}, {2.0, 2.0}};  // the evaluation has no robot: everything is in reach
+  Planner model_planner(Model::load(args.required("weights")), setup);
+
+  MethodStats model, physics, floor;
+  model.name = "model", physics.name = "physics", floor.name = "heuristic";
+  int feasible_tasks = 0;
+  long long simulated = 0;
+  nlohmann::json rows = nlohmann::json::array();
+  for (long long t = first; t < first + tasks; ++t) {
+    const EvalTask task = make_task(config, static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
+    MujocoOutcomeModel mujoco(task.physics, config.settle, config.shortcuts);
+    Planner physics_planner(mujoco, setup);
+    PlanOptions o = oracle_options;
+    o.seed = static_cast<std::uint64_t>(t) + 1;
+    const Plan oracle = physics_planner.plan(task.scene, task.goal, o);
+    const bool feasible = oracle.satisfied;
+    feasible_tasks += feasible;
+
+    PlanOptions mo = options;
+    mo.seed = o.seed;
+    const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop);
+    add(model, mr, feasible);
+    nlohmann::json row = {
+        {"task", t},
+        {"objects", task.scene.objects.size()},
+        {"goal", relation_to_string(task.goal.relations[0], task.scene)},
+        {"feasible", feasible},
+        {"oracle_pushes", oracle.pushes.size()},
+        {"model", {{"predicted", mr.predicted}, {"success", mr.success}, {"pushes", mr.pushes}, {"ms", mr.plan_ms}}}};
+    std::string line = "task " + std::to_string(t) + ": " + std::to_string(task.scene.objects.size()) + " boxes, " +
+                       relation_to_string(task.goal.relations[0], task.scene) + ", feasible " +
+                       (feasible ? "yes" : "no") + "; model: predicted " + (mr.predicted ? "yes" : "no") + ", MuJoCo " +
+                       (mr.success ? "yes" : "no");
+    if (args.has("physics")) {
+      const Outcome pr = run_planner(physics_planner, task, config, mo, closed_loop);
+      add(physics, pr, feasible);
+      row["physics"] = {
+          {"predicted", pr.predicted}, {"success", pr.success}, {"pushes", pr.pushes}, {"ms", pr.plan_ms}};
+      line += std::string("; physics: ") + (pr.success ? "yes" : "no");
+    }
+    if (args.has("heuristic")) {
+      const Outcome hr = heuristic(task, config, options.max_pushes);
+      add(floor, hr, feasible);
+      row["heuristic"] = {{"success", hr.success}, {"pushes", hr.pushes}};
+      line += std::string("; heuristic: ") + (hr.success ? "yes" : "no");
+    }
+    simulated += mujoco.simulated();
+    rows.push_back(row);
+    if (!quiet) std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  }
+
+  std::printf(
+      "\n%lld tasks (seed %lld, max %lld push%s, %lld candidates, %s), %d feasible (confirmed in MuJoCo); %lld pushes "
+      "simulated for feasibility and the physics planner\n",
+      tasks, seed, max_pushes, max_pushes == 1 ? "" : "es", candidates, closed_loop ? "closed loop" : "open loop",
+      feasible_tasks, simulated);
+  std::printf("%-10s %22s %14s %26s %18s\n", "method", "success among feasible", "success (all)",
+              "predicted success, failed", "plan ms mean/med");
+  for (const MethodStats* m : {&model, &physics, &floor}) {
+    if (m->tasks == 0) continue;
+    std::printf("%-10s %14d/%-4d %5.1f%% %8d/%-4d %14d of %-4d %10.1f/%.1f\n", m->name.c_str(), m->success_feasible,
+                m->feasible, m->feasible ? 100.0 * m->success_feasible / m->feasible : 0.0, m->success, m->tasks,
+                m->false_positive, m->predicted, mean(m->plan_ms), median(m->plan_ms));
+  }
+  if (args.has("json")) {
+    nlohmann::json doc = {{"tasks", tasks},
+                          {"seed", seed},
+                          {"first", first},
+                          {"max_pushes", max_pushes},
+                          {"closed_loop", closed_loop},
+                          {"candidates", candidates},
+                          {"feasible", feasible_tasks},
+                          {"methods", nlohmann::json::array()},
+                          {"rows", rows}};
+    for (const MethodStats* m : {&model, &physics, &floor}) {
+      if (m->tasks) doc["methods"].push_back(stats_json(*m));
+    }
+    std::ofstream out(args.get("json", ""));
+    out << doc.dump(2) << "\n";
+    if (!out) throw Error(args.get("json", "") + ": cannot write");
+  }
+  return 0;
+}
+
+}  // namespace pushgn::cli

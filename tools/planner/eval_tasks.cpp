@@ -1,0 +1,111 @@
+// Evaluation tasks, plan execution in MuJoCo, and the straight-push heuristic.
+#include "eval_tasks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "mujoco_outcome.hpp"
+#include "push_simulator.hpp"
+#include "random.hpp"
+#include "sampling.hpp"
+
+namespace pushgn::cli {
+
+EvalTask make_task(const datagen::GeneratorConfig& config, std::uint64_t seed, std::uint64_t index) {
+  datagen::Rng rng(seed, index);
+  EvalTask task;
+  task.physics = datagen::draw_physics(config, rng);
+  datagen::SceneParams params = config.scene;
+  params.min_objects = std::max(params.min_objects, 2);
+  params.max_objects = std::max(params.max_objects, params.min_objects);
+  {
+    datagen::PushSimulator sim(datagen::sample_boxes(params, rng), task.physics, config.settle, config.shortcuts);
+    sim.settle();
+    sim.read_objects(task.scene.objects);
+  }
+  const int n = static_cast<int>(task.scene.objects.size());
+  for (int i = 0; i < n; ++i) task.scene.objects[i].name = "box" + std::to_string(i);
+  // Redraw until the relation does not hold yet; a scene where every relation holds keeps the last.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    Relation r;
+    r.kind = static_cast<RelationKind>(rng.integer(0, 5));
+    r.subject = static_cast<int>(rng.integer(0, static_cast<std::uint64_t>(n - 1)));
+    r.reference = static_cast<int>(rng.integer(0, static_cast<std::uint64_t>(n - 2)));
+    if (r.reference >= r.subject) ++r.reference;
+    task.goal.relations = {r};
+    if (!evaluate_relation(task.scene, r, task.goal.frame, task.goal.thresholds).holds) break;
+  }
+  return task;
+}
+
+Scene execute_pushes(const EvalTask& task, const datagen::GeneratorConfig& config, const std::vector<Push>& pushes,
+                     const std::vector<int>& targets) {
+  datagen::PushSimulator sim(task.scene.objects, task.physics, config.settle, config.shortcuts);
+  sim.settle();
+  const Pusher pusher = planner_pusher(task.physics.pusher);
+  Scene now = task.scene;
+  for (std::size_t k = 0; k < pushes.size(); ++k) {
+    const int t = targets[k];
+    sim.push(push_start(now.objects[t], pushes[k], pusher), pushes[k].endpoint, static_cast<std::uint32_t>(t));
+    sim.read_objects(now.objects);
+  }
+  for (std::size_t i = 0; i < now.objects.size(); ++i) now.objects[i].name = task.scene.objects[i].name;
+  return now;
+}
+
+Push heuristic_push(const Scene& scene, const Goal& goal, const Pusher& pusher, int& target) {
+  const ViewerFrame frame = validated_frame(goal.frame, "heuristic");
+  const Relation* r = &goal.relations.front();
+  for (const Relation& rel : goal.relations) {
+    if (!evaluate_relation(scene, rel, frame, goal.thresholds).holds) {
+      r = &rel;
+      break;
+    }
+  }
+  target = r->subject;
+  const Object& a = scene.objects[r->subject];
+  const Object& b = scene.objects[r->reference];
+  const double dx = a.position[0] - b.position[0], dy = a.position[1] - b.position[1];
+  const double dist = std::max(std::hypot(dx, dy), 1e-9);
+  const RelationResult now = evaluate_relation(scene, *r, frame, goal.thresholds);
+  // Where the subject's centre should go.
+  double gx = a.position[0], gy = a.position[1];
+  if (is_directional(r->kind)) {
+    const double centre = r->kind == RelationKind::right_of  ? 0.0
+                          : r->kind == RelationKind::behind  ? 90.0
+                          : r->kind == RelationKind::left_of ? 180.0
+                                                             : -90.0;
+    const double c = std::cos(centre * M_PI / 180), s = std::sin(centre * M_PI / 180);
+    const Vec3 u{c * frame.right[0] + s * frame.forward[0], c * frame.right[1] + s * frame.forward[1], 0};
+    // Far enough for the footprints to clear: the current distance, or both half diagonals plus 2 cm.
+    const double clear = 0.5 * std::hypot(a.size[0], a.size[1]) + 0.5 * std::hypot(b.size[0], b.size[1]) + 0.02;
+    const double reach = std::max(dist, clear);
+    gx = b.position[0] + reach * u[0];
+    gy = b.position[1] + reach * u[1];
+  } else {
+    // near: close the gap to half the threshold; apart: open it to 1.5 times the threshold.
+    const double want =
+        r->kind == RelationKind::near ? 0.5 * goal.thresholds.near_gap : 1.5 * goal.thresholds.apart_gap;
+    const double move = now.gap - want;  // > 0: towards the reference
+    gx = a.position[0] - move * dx / dist;
+    gy = a.position[1] - move * dy / dist;
+  }
+  const double mx = gx - a.position[0], my = gy - a.position[1];
+  const double m = std::hypot(mx, my);
+  Push p;
+  p.direction = m > 1e-9 ? Vec3{mx / m, my / m, 0} : Vec3{dx / dist, dy / dist, 0};
+  // The box moves by (e + length/2 - its near side) along d: aim for m, within its footprint.
+  const Footprint f = footprint(a);
+  double lo = 1e300, hi = -1e300;
+  for (int i = 0; i < f.count; ++i) {
+    const double t =
+        (f.vertices[i][0] - a.position[0]) * p.direction[0] + (f.vertices[i][1] - a.position[1]) * p.direction[1];
+    lo = std::min(lo, t);
+    hi = std::max(hi, t);
+  }
+  const double along = std::clamp(lo + m - 0.5 * pusher.length, lo, hi);
+  p.endpoint = {a.position[0] + along * p.direction[0], a.position[1] + along * p.direction[1], pusher.centre_z()};
+  return p;
+}
+
+}  // namespace pushgn::cli

@@ -1,0 +1,40 @@
+// The generator's MuJoCo physics as a planner outcome model (the slow ground truth).
+#pragma once
+
+#include "config.hpp"
+#include "pushgn/planner.hpp"
+#include "scene_model.hpp"
+
+namespace pushgn::cli {
+
+// The planner's pusher for the generator's pusher parameters.
+Pusher planner_pusher(const datagen::PusherParams& p);
+
+// Simulates every push from its scene in a fresh MuJoCo model (the scene taken to be at rest),
+// with the pusher starting as the planner's pusher does, and reads where the boxes settle.
+class MujocoOutcomeModel final : public PushOutcomeModel {
+ public:
+  // Physics and settling as in the generator.
+  MujocoOutcomeModel(const datagen::ScenePhysics& physics, const datagen::SettleParams& settle,
+                     const datagen::Shortcuts& shortcuts);
+  // Simulates each push on the same scene.
+  void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) override;
+  // Simulates pushes[i] on scenes[i].
+  void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) override;
+  // Simulates one push on one scene.
+  Scene simulate(const Scene& scene, const Push& push) const;
+  // Pushes simulated so far.
+  long long simulated() const { return simulated_; }
+
+ private:
+  datagen::ScenePhysics physics_;
+  datagen::SettleParams settle_;
+  datagen::Shortcuts shortcuts_;
+  Pusher pusher_;
+  mutable long long simulated_ = 0;
+};
+
+// The object a push is aimed at: the one whose footprint holds the endpoint, else the nearest.
+int push_target(const Scene& scene, const Push& push);
+
+}  // namespace pushgn::cli
