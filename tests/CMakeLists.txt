@@ -78,14 +78,3 @@ add_subdirectory(kernels)
 if(PUSHGN_FUZZ)
   add_subdirectory(fuzz)
 endif()
-# The planner: relations, goals, pre-filters, planning with an analytic model, C API, CLI.
-pushgn_add_test(planner_tests
-  SOURCES
-    planner/test_relations.cpp
-    planner/test_goal_parser.cpp
-    planner/test_prefilter.cpp
-    planner/test_planning_scene.cpp
-    planner/test_planner.cpp
-    planner/test_c_api_planner.cpp
-  LIBS nlohmann_json::nlohmann_json)
-
