@@ -15,16 +15,7 @@ using test::box;
 
 datagen::GeneratorConfig config() { return {}; }
 
-datagen::ScenePhysics physics() {
-  const datagen::GeneratorConfig c = config();
-  datagen::ScenePhysics p;
-  p.timestep = c.physics.timestep;
-  p.friction = c.physics.friction;
-  p.density = c.physics.density;
-  p.elliptic_cones = c.physics.elliptic_cones;
-  p.pusher = c.pusher;
-  return p;
-}
+datagen::ScenePhysics physics() { return cli::fixed_physics(config()); }
 
 TEST(MujocoOutcome, ACentredPushSlidesTheBoxAlongD) {
   cli::MujocoOutcomeModel model(physics(), config().settle, config().shortcuts);

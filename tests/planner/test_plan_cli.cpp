@@ -121,6 +121,29 @@ TEST_F(PlanCli, BadGoalsAndScenesAreOneLineErrors) {
   EXPECT_NE(r.out.find(":2: frame"), std::string::npos) << r.out;
 }
 
+TEST_F(PlanCli, PhysicsPlanningAndEvaluationInMujoco) {
+  Result r = run("plan --physics --scene " + scene +
+                 " --goal 'right_of(a, b)' --candidates 12 --refine-rounds 0 --max-pushes 1");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("12 sampled"), std::string::npos) << r.out;
+  EXPECT_EQ(run("plan --physics --weights " + weights + " --scene " + scene + " --goal 'near(a, b)'").code, 2);
+  const std::string json = temp("evalplan.json");
+  r = run("evalplan --weights " + weights + " --tasks 2 --seed 3 --candidates 8 --physics --heuristic --json " + json);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("success among feasible"), std::string::npos) << r.out;
+  const nlohmann::json doc = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(doc["methods"].size(), 3u);
+  ASSERT_EQ(doc["rows"].size(), 2u);
+  for (const auto& m : doc["methods"]) {
+    EXPECT_EQ(m["tasks"], 2);
+    EXPECT_LE(m["success_among_feasible"].get<int>(), m["feasible"].get<int>());
+    EXPECT_LE(m["predicted_but_failed"].get<int>(), m["predicted_success"].get<int>());
+  }
+  // The physics planner's predictions are MuJoCo's own: what it predicts, MuJoCo confirms.
+  EXPECT_EQ(doc["methods"][1]["predicted_but_failed"], 0);
+  EXPECT_EQ(run("evalplan --weights " + weights + " --tasks 1").code, 2);  // no --seed
+}
+
 TEST_F(PlanCli, RenderDrawsARecord) {
   const std::string record = temp("render.jsonl"), svg = temp("render.svg");
   Result r = run("predict --weights " + weights + " --scene " + scene + " --push '0,-1,0;0.12,0.16,0.065' --json");

@@ -3,9 +3,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "planner/mujoco_outcome.hpp"
 #include "planner/plan_picture.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.hpp"
@@ -13,12 +15,13 @@
 namespace pushgn::cli {
 
 const char* const kPlanUsage =
-    "usage: pushgn plan --weights W.pgnw --scene S.json --goal \"right_of(a, b)\" [--goal ...]\n"
+    "usage: pushgn plan (--weights W.pgnw | --physics) --scene S.json --goal \"right_of(a, b)\" [--goal ...]\n"
     "                   [--candidates 200] [--max-pushes 3] [--refine-rounds 2] [--seed 1] [--no-stay-put]\n"
     "                   [--json OUT.json] [--svg OUT.svg]\n"
     "\n"
     "Plans up to --max-pushes pushes that make every goal relation true (docs/planner.md).\n"
     "  --weights W        model weight file (.pgnw)\n"
+    "  --physics          predict with MuJoCo (the data generator's physics) instead: slow ground truth\n"
     "  --scene S          scene file; may also give \"frame\", \"reachable\" and \"obstacles\"\n"
     "  --goal G           right_of, left_of, behind, in_front_of, near, apart (subject, reference),\n"
     "                     objects by name or index; several --goal or \"and\" make a conjunction\n"
@@ -113,6 +116,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
   std::vector<std::string> argv = argv_in;
   const std::vector<std::string> goals = take_goals(argv);
   const Args args(argv, {{"weights", true},
+                         {"physics", false},
                          {"scene", true},
                          {"candidates", true},
                          {"max-pushes", true},
@@ -131,7 +135,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
   const long long seed = args.integer("seed", 1);
   if (seed < 0) throw UsageError{"--seed must be >= 0"};
   options.seed = static_cast<std::uint64_t>(seed);
-  const std::string weights = args.required("weights");
+  if (args.has("physics") == args.has("weights")) throw UsageError{"give either --weights or --physics"};
 
   const PlanningScene ps = load_planning_scene(args.required("scene"));
   Goal goal;
@@ -143,7 +147,18 @@ int run_plan(const std::vector<std::string>& argv_in) {
   PlannerSetup setup;
   setup.obstacles = ps.obstacles;
   if (ps.reachable) setup.reachable = *ps.reachable;
-  Planner planner(Model::load(weights), setup);
+  const datagen::GeneratorConfig physics;  // the generator's defaults
+  std::unique_ptr<MujocoOutcomeModel> mujoco;
+  std::unique_ptr<Planner> owned;
+  if (args.has("physics")) {
+    const datagen::ScenePhysics p = fixed_physics(physics);
+    setup.pusher = planner_pusher(p.pusher);
+    mujoco = std::make_unique<MujocoOutcomeModel>(p, physics.settle, physics.shortcuts);
+    owned = std::make_unique<Planner>(*mujoco, setup);
+  } else {
+    owned = std::make_unique<Planner>(Model::load(args.get("weights", "")), setup);
+  }
+  Planner& planner = *owned;
   const Plan plan = planner.plan(ps.scene, goal, options);
   const int repeat = bounded(args, "repeat", 1, 1, 100000);
   std::vector<PlanTiming> times = {plan.time_ms};

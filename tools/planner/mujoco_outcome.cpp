@@ -5,8 +5,16 @@
 #include <limits>
 
 #include "push_simulator.hpp"
+#include "random.hpp"
+#include "sampling.hpp"
 
 namespace pushgn::cli {
+
+datagen::ScenePhysics fixed_physics(const datagen::GeneratorConfig& config) {
+  if (config.randomization.any()) throw Error("fixed_physics: the configuration randomises physics");
+  datagen::Rng unused(0, 0);
+  return datagen::draw_physics(config, unused);
+}
 
 Pusher planner_pusher(const datagen::PusherParams& p) {
   Pusher out;

@@ -7,6 +7,9 @@
 
 namespace pushgn::cli {
 
+// The generator's physics without domain randomisation (throws Error if `config` randomises).
+datagen::ScenePhysics fixed_physics(const datagen::GeneratorConfig& config);
+
 // The planner's pusher for the generator's pusher parameters.
 Pusher planner_pusher(const datagen::PusherParams& p);
 
