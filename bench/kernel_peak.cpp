@@ -1,5 +1,5 @@
-// FMA peak microbenchmark (see kernel_peak.hpp). Each loop keeps 12 independent accumulator
-// chains (more than latency x throughput on current cores) with distinct start values, so the
+// FMA peak microbenchmark (see kernel_peak.hpp). Each loop keeps 24 independent accumulator
+// chains (more than latency x throughput on current cores, bf16 dot products included) with distinct start values, so the
 // compiler can neither merge nor fold them.
 #include "kernel_peak.hpp"
 
@@ -24,17 +24,17 @@ using Clock = std::chrono::steady_clock;
 
 #if PUSHGN_KERNELS_X86
 
-// Runs `blocks` blocks of 12 x kBlock multiply-adds; returns the sum to keep the chains alive.
+// Runs `blocks` blocks of kBlock iterations over all chains; returns their sum to keep them alive.
 __attribute__((target("avx512f,fma"))) float fp32_avx512(long blocks) {
-  __m512 a[12];
-  for (int j = 0; j < 12; ++j) a[j] = _mm512_set1_ps(1.0f + 0.01f * j);
+  __m512 a[24];
+  for (int j = 0; j < 24; ++j) a[j] = _mm512_set1_ps(1.0f + 0.01f * j);
   const __m512 b = _mm512_set1_ps(0.999999f), c = _mm512_set1_ps(1e-6f);
   for (long i = 0; i < blocks * kBlock; ++i) {
-#pragma GCC unroll 12
-    for (int j = 0; j < 12; ++j) a[j] = _mm512_fmadd_ps(a[j], b, c);
+#pragma GCC unroll 24
+    for (int j = 0; j < 24; ++j) a[j] = _mm512_fmadd_ps(a[j], b, c);
   }
   __m512 s = a[0];
-  for (int j = 1; j < 12; ++j) s = _mm512_add_ps(s, a[j]);
+  for (int j = 1; j < 24; ++j) s = _mm512_add_ps(s, a[j]);
   alignas(64) float v[16];
   _mm512_store_ps(v, s);
   return v[0] + v[15];
@@ -56,16 +56,16 @@ __attribute__((target("avx2,fma"))) float fp32_avx2(long blocks) {
 }
 
 __attribute__((target("avx512f,avx512bf16"))) float bf16_avx512(long blocks) {
-  __m512 a[12];
-  for (int j = 0; j < 12; ++j) a[j] = _mm512_set1_ps(1.0f + 0.01f * j);
+  __m512 a[24];
+  for (int j = 0; j < 24; ++j) a[j] = _mm512_set1_ps(1.0f + 0.01f * j);
   const __m512bh b = _mm512_cvtne2ps_pbh(_mm512_set1_ps(0.5f), _mm512_set1_ps(0.25f));
   const __m512bh c = _mm512_cvtne2ps_pbh(_mm512_set1_ps(1e-3f), _mm512_set1_ps(-1e-3f));
   for (long i = 0; i < blocks * kBlock; ++i) {
-#pragma GCC unroll 12
-    for (int j = 0; j < 12; ++j) a[j] = _mm512_dpbf16_ps(a[j], b, c);
+#pragma GCC unroll 24
+    for (int j = 0; j < 24; ++j) a[j] = _mm512_dpbf16_ps(a[j], b, c);
   }
   __m512 s = a[0];
-  for (int j = 1; j < 12; ++j) s = _mm512_add_ps(s, a[j]);
+  for (int j = 1; j < 24; ++j) s = _mm512_add_ps(s, a[j]);
   alignas(64) float v[16];
   _mm512_store_ps(v, s);
   return v[0] + v[15];
@@ -110,13 +110,13 @@ Peak measure_peak(int threads, double seconds, int repeats) {
   for (int r = 0; r < repeats; ++r) {
     if (isa >= kernels::Isa::avx512) {
       p.fp32_instruction = "vfmadd231ps zmm";
-      p.fp32_gflops = std::max(p.fp32_gflops, rate(fp32_avx512, 12 * 32.0, threads, seconds));
+      p.fp32_gflops = std::max(p.fp32_gflops, rate(fp32_avx512, 24 * 32.0, threads, seconds));
     } else if (isa >= kernels::Isa::avx2) {
       p.fp32_instruction = "vfmadd231ps ymm";
       p.fp32_gflops = std::max(p.fp32_gflops, rate(fp32_avx2, 12 * 16.0, threads, seconds));
     }
     if (isa >= kernels::Isa::avx512bf16)
-      p.bf16_gflops = std::max(p.bf16_gflops, rate(bf16_avx512, 12 * 64.0, threads, seconds));
+      p.bf16_gflops = std::max(p.bf16_gflops, rate(bf16_avx512, 24 * 64.0, threads, seconds));
   }
 #else
   (void)threads, (void)seconds, (void)repeats;

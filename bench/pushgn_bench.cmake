@@ -27,3 +27,9 @@ if(TARGET pushgn_torch_model)
 else()
   message(STATUS "pushgn_torch_model not built (no LibTorch): pushgn-bench runs without its LibTorch peer")
 endif()
+
+# The accuracy cost of bf16 on recorded pushes (needs the accuracy evaluation library).
+if(TARGET pushgn_accuracy)
+  add_executable(pushgn-bench-accuracy pushgn_bench_accuracy.cpp)
+  target_link_libraries(pushgn-bench-accuracy PRIVATE pushgn_accuracy)
+endif()

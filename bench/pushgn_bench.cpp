@@ -78,30 +78,62 @@ std::vector<Push> random_pushes(const Scene& s, int count, std::mt19937_64& rng)
   return out;
 }
 
-// Best wall time of `fn` in seconds: one warm-up run, then repeats until min_time has passed
-// (at least 3, at most max_runs), unless a single run already exceeds the budget.
-double best_time(const std::function<void()>& fn, const Settings& s) {
-  auto t0 = Clock::now();
-  fn();
-  double best = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (best > s.budget) return best;
-  double total = 0;
-  for (int run = 0; run < s.max_runs && (run < 3 || total < s.min_time); ++run) {
-    t0 = Clock::now();
-    fn();
-    const double t = std::chrono::duration<double>(Clock::now() - t0).count();
-    best = std::min(best, t);
-    total += t;
+// One implementation in a race: a warm-up run, then timed runs; best is the fastest timed run.
+struct Entrant {
+  std::string impl;
+  int threads = 0;
+  std::function<void()> run;
+  double warmup = 0, best = INFINITY, total = 0;
+  int timed = -1;  // -1 until the warm-up ran
+
+  // Enough runs: max_runs timed; a warm-up over the budget (then it is the figure); 2 timed runs
+  // and min_time seconds; or one timed run of an entrant slower than min_time.
+  bool done(const Settings& s) const {
+    if (timed < 0) return false;
+    return timed >= s.max_runs || warmup > s.budget || (timed >= 2 && total >= s.min_time) ||
+           (timed >= 1 && warmup >= s.min_time);
   }
-  return best;
+};
+
+// Runs the entrants in rounds, one run each per round, so that load changes on a shared machine
+// hit all of them alike.
+void race(std::vector<Entrant>& entrants, const Settings& s) {
+  for (bool more = true; more;) {
+    more = false;
+    for (Entrant& e : entrants) {
+      if (e.done(s)) continue;
+      const auto t0 = Clock::now();
+      e.run();
+      const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+      if (e.timed < 0) {
+        e.warmup = t;
+      } else {
+        e.best = std::min(e.best, t);
+        e.total += t;
+      }
+      ++e.timed;
+      more = true;
+    }
+  }
+  for (Entrant& e : entrants) {
+    if (e.timed == 0) e.best = e.warmup;
+  }
+}
+
+// The best time of a single function (warm-up, then repeats as in race()).
+double best_time(const std::function<void()>& fn, const Settings& s) {
+  std::vector<Entrant> one{{"", 0, fn}};
+  race(one, s);
+  return one[0].best;
 }
 
 struct Row {
   int objects = 0, batch = 0, threads = 0;
   std::string impl;
-  double seconds = 0, flops = 0, peak = 0;
-  json to_json() const {
-    const double gflops = flops / seconds * 1e-9;
+  double seconds = 0, flops = 0;
+  bool bf16 = false;  // measured against the bf16 peak
+  json to_json(const Peak& peak) const {
+    const double gflops = flops / seconds * 1e-9, pk = bf16 ? peak.bf16_gflops : peak.fp32_gflops;
     return {{"objects", objects},
             {"batch", batch},
             {"impl", impl},
@@ -109,9 +141,17 @@ struct Row {
             {"ms_per_batch", seconds * 1e3},
             {"candidates_per_s", batch / seconds},
             {"gflops", gflops},
-            {"peak_fraction", peak > 0 ? json(gflops / peak) : json(nullptr)}};
+            {"peak_fraction", pk > 0 ? json(gflops / pk) : json(nullptr)}};
   }
 };
+
+// The FMA peak, measured again between measurements: the best seen is the machine's.
+void remeasure_peak(Peak& peak, int cores) {
+  const Peak now = measure_peak(cores, 0.2, 3);
+  peak.fp32_gflops = std::max(peak.fp32_gflops, now.fp32_gflops);
+  peak.bf16_gflops = std::max(peak.bf16_gflops, now.bf16_gflops);
+  peak.fp32_instruction = now.fp32_instruction;
+}
 
 std::vector<int> parse_list(const char* text) {
   std::vector<int> out;
@@ -186,17 +226,9 @@ bool parse(int argc, char** argv, Settings& s) {
 // Expected seconds of one run at `flops` for an implementation last seen at `rate` FLOP/s.
 bool over_budget(double flops, double rate, const Settings& s) { return rate > 0 && flops / rate > s.budget; }
 
-void print_row(const Row& r, double fp32_peak_ratio_base) {
-  const double gflops = r.flops / r.seconds * 1e-9;
-  std::printf("%7d %6d  %-16s %3d %11.3f %13.0f %8.1f %7s %9s\n", r.objects, r.batch, r.impl.c_str(), r.threads,
-              r.seconds * 1e3, r.batch / r.seconds, gflops,
-              r.peak > 0 ? (std::to_string(static_cast<int>(std::lround(100 * gflops / r.peak))) + "%").c_str() : "-",
-              fp32_peak_ratio_base > 0 ? (std::to_string(fp32_peak_ratio_base).substr(0, 5) + "x").c_str() : "");
-}
-
-// Model speed table; returns the JSON rows.
-json model_rows(const ModelParams& params, const Peak& peak, int threads, const Settings& s) {
-  json rows = json::array();
+// Model speed rows: every implementation raced on the same batches.
+std::vector<Row> model_rows(const ModelParams& params, Peak& peak, int cores, int threads, const Settings& s) {
+  std::vector<Row> rows;
   const bool bf16 = kernels::best_isa() >= kernels::Isa::avx512bf16;
   Predictor fp32(Model(params), PredictorOptions{threads, Isa::automatic, Precision::fp32});
   std::optional<Predictor> half;
@@ -207,13 +239,9 @@ json model_rows(const ModelParams& params, const Peak& peak, int threads, const 
 #endif
   std::vector<int> torch_threads = s.torch_threads;
   if (torch_threads.empty()) {
-    for (int t = 1; t <= static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); ++t)
-      torch_threads.push_back(t);
+    for (int t = 1; t <= cores; ++t) torch_threads.push_back(t);
   }
-
-  std::printf("\n%7s %6s  %-16s %3s %11s %13s %8s %7s %9s\n", "objects", "batch", "impl", "thr", "ms/batch",
-              "candidates/s", "GFLOP/s", "peak", "vs torch");
-  double torch_rate = 0, reference_rate = 0;
+  double torch_rate = 0, reference_rate = 5e9;  // last seen FLOP/s, for the budget
   for (int n : s.objects) {
     std::mt19937_64 rng(s.seed + n);
     const Scene scene = random_scene(n, rng);
@@ -221,61 +249,86 @@ json model_rows(const ModelParams& params, const Peak& peak, int threads, const 
       const GraphBatch batch = build_push_graphs(scene, random_pushes(scene, b, rng));
       const double flops =
           detail::forward_flops(params.arch, batch.total_nodes(), batch.total_edges(), batch.graphs(), true);
-      GraphPrediction out;
-      std::vector<Row> found;
-      found.push_back({n, b, threads, "pushgn-fp32", best_time([&] { fp32.predict_graphs(batch, out); }, s), flops,
-                       peak.fp32_gflops});
-      const std::vector<float> ours = out.nodes;
-      if (half) {
-        found.push_back({n, b, threads, "pushgn-bf16", best_time([&] { half->predict_graphs(batch, out); }, s), flops,
-                         peak.bf16_gflops});
-      }
-      double torch_seconds = 0;
+      GraphPrediction out, out16, out_ref;
+      std::vector<Entrant> race_of;
+      race_of.push_back({"pushgn-fp32", threads, [&] { fp32.predict_graphs(batch, out); }});
+      if (half) race_of.push_back({"pushgn-bf16", threads, [&] { half->predict_graphs(batch, out16); }});
 #if PUSHGN_BENCH_TORCH
-      if (s.torch && !over_budget(flops, torch_rate, s)) {
+      const bool with_torch = s.torch && !over_budget(flops, torch_rate, s);
+      if (with_torch) {
         torch.prepare(batch);
-        Row best{n, b, 0, "libtorch", INFINITY, flops, peak.fp32_gflops};
         for (int t : torch_threads) {
-          TorchPeer::set_threads(t);
-          const double sec = best_time([&] { torch.run(); }, s);
-          if (sec < best.seconds) best.seconds = sec, best.threads = t;
+          race_of.push_back({"libtorch", t, [&torch, t] {
+                               TorchPeer::set_threads(t);
+                               torch.run();
+                             }});
         }
-        // Same model: the peer's node outputs must match pushgn's.
-        const std::vector<float> theirs = torch.last_nodes();
-        double worst = theirs.size() == ours.size() ? 0 : INFINITY;
-        for (std::size_t i = 0; i < theirs.size() && i < ours.size(); ++i)
-          worst = std::max(worst, double(std::abs(theirs[i] - ours[i])) / (1 + std::abs(ours[i])));
-        if (worst > 1e-3)
-          std::fprintf(stderr, "warning: LibTorch and pushgn differ by %g at %d objects, batch %d\n", worst, n, b);
-        torch_rate = flops / best.seconds;
-        torch_seconds = best.seconds;
-        found.push_back(best);
       }
 #endif
-      if (s.reference && !over_budget(flops, reference_rate > 0 ? reference_rate : 5e9, s)) {
-        Row r{
-            n, b, 1, "reference", best_time([&] { reference.predict_graphs(batch, out); }, s), flops, peak.fp32_gflops};
-        reference_rate = flops / r.seconds;
-        found.push_back(r);
+      if (s.reference && !over_budget(flops, reference_rate, s)) {
+        race_of.push_back({"reference", 1, [&] { reference.predict_graphs(batch, out_ref); }});
       }
-      for (const Row& r : found) {
-        print_row(r, torch_seconds > 0 && r.impl != "libtorch" ? torch_seconds / r.seconds : 0);
-        rows.push_back(r.to_json());
+      race(race_of, s);
+      std::fprintf(stderr, "  %d objects, batch %d done\n", n, b);
+      // One row per implementation: the best thread count for LibTorch.
+      for (const Entrant& e : race_of) {
+        auto same = std::find_if(rows.begin(), rows.end(),
+                                 [&](const Row& r) { return r.objects == n && r.batch == b && r.impl == e.impl; });
+        if (same != rows.end()) {
+          if (e.best < same->seconds) same->seconds = e.best, same->threads = e.threads;
+          continue;
+        }
+        rows.push_back({n, b, e.threads, e.impl, e.best, flops, e.impl == "pushgn-bf16"});
       }
+      for (const Row& r : rows) {
+        if (r.objects != n || r.batch != b) continue;
+        if (r.impl == "libtorch") torch_rate = flops / r.seconds;
+        if (r.impl == "reference") reference_rate = flops / r.seconds;
+      }
+#if PUSHGN_BENCH_TORCH
+      if (with_torch) {  // same model: the peer's node outputs must match pushgn's
+        const std::vector<float> theirs = torch.last_nodes();
+        double worst = theirs.size() == out.nodes.size() ? 0 : INFINITY;
+        for (std::size_t i = 0; i < theirs.size() && i < out.nodes.size(); ++i) {
+          worst = std::max(worst, double(std::abs(theirs[i] - out.nodes[i])) / (1 + std::abs(out.nodes[i])));
+        }
+        if (worst > 1e-3)
+          std::fprintf(stderr, "warning: LibTorch and pushgn differ by %g at %d objects, batch %d\n", worst, n, b);
+      }
+#endif
     }
+    remeasure_peak(peak, cores);
   }
   return rows;
 }
 
+void print_rows(const std::vector<Row>& rows, const Peak& peak) {
+  std::printf("\n%7s %6s  %-12s %3s %11s %13s %8s %6s %9s\n", "objects", "batch", "impl", "thr", "ms/batch",
+              "candidates/s", "GFLOP/s", "peak", "vs torch");
+  for (const Row& r : rows) {
+    const json j = r.to_json(peak);
+    double torch_seconds = 0;
+    for (const Row& t : rows) {
+      if (t.objects == r.objects && t.batch == r.batch && t.impl == "libtorch") torch_seconds = t.seconds;
+    }
+    char ratio[32] = "";
+    if (torch_seconds > 0 && r.impl != "libtorch")
+      std::snprintf(ratio, sizeof ratio, "%.2fx", torch_seconds / r.seconds);
+    char frac[16] = "-";
+    if (!j["peak_fraction"].is_null())
+      std::snprintf(frac, sizeof frac, "%.0f%%", 100 * j["peak_fraction"].get<double>());
+    std::printf("%7d %6d  %-12s %3d %11.3f %13.0f %8.1f %6s %9s\n", r.objects, r.batch, r.impl.c_str(), r.threads,
+                r.seconds * 1e3, r.batch / r.seconds, j["gflops"].get<double>(), frac, ratio);
+  }
+}
+
 // The process block alone: (time with 10 steps - time with 1 step) against the FLOPs of the
 // 9 extra steps, on the paper model with 5 objects.
-json process_rows(const Peak& peak, int threads, const Settings& s) {
-  json rows = json::array();
+std::vector<Row> process_rows(int threads, const Settings& s) {
+  std::vector<Row> rows;
   Architecture ten = Architecture::paper(), one = ten;
   one.steps = 1;
   const ModelParams p10 = ModelParams::random(ten, s.seed), p1 = ModelParams::random(one, s.seed);
-  std::printf("\nprocess block alone (10-step minus 1-step model, 5 objects):\n%6s  %-12s %12s %8s %7s\n", "batch",
-              "impl", "ms (9 steps)", "GFLOP/s", "peak");
   std::mt19937_64 rng(s.seed);
   const Scene scene = random_scene(5, rng);
   const bool bf16 = kernels::best_isa() >= kernels::Isa::avx512bf16;
@@ -289,19 +342,26 @@ json process_rows(const Peak& peak, int threads, const Settings& s) {
       Predictor a(Model(p10), PredictorOptions{threads, Isa::automatic, precision});
       Predictor c(Model(p1), PredictorOptions{threads, Isa::automatic, precision});
       GraphPrediction out;
-      const double t10 = best_time([&] { a.predict_graphs(batch, out); }, s);
-      const double t1 = best_time([&] { c.predict_graphs(batch, out); }, s);
-      const double pk = precision == Precision::fp32 ? peak.fp32_gflops : peak.bf16_gflops;
-      const Row r{
-          5,        b,     threads, precision == Precision::fp32 ? "pushgn-fp32-process" : "pushgn-bf16-process",
-          t10 - t1, flops, pk};
-      const double gflops = flops / r.seconds * 1e-9;
-      std::printf("%6d  %-12s %12.3f %8.1f %6.0f%%\n", b, precision == Precision::fp32 ? "fp32" : "bf16",
-                  r.seconds * 1e3, gflops, pk > 0 ? 100 * gflops / pk : 0.0);
-      rows.push_back(r.to_json());
+      std::vector<Entrant> pair{{"10 steps", threads, [&] { a.predict_graphs(batch, out); }},
+                                {"1 step", threads, [&] { c.predict_graphs(batch, out); }}};
+      race(pair, s);
+      const bool half = precision == Precision::bf16;
+      rows.push_back({5, b, threads, half ? "pushgn-bf16-process" : "pushgn-fp32-process", pair[0].best - pair[1].best,
+                      flops, half});
     }
+    std::fprintf(stderr, "  process block, batch %d done\n", b);
   }
   return rows;
+}
+
+void print_process_rows(const std::vector<Row>& rows, const Peak& peak) {
+  std::printf("\nprocess block alone (time of the 10-step model minus the 1-step model, 5 objects):\n");
+  std::printf("%6s  %-20s %13s %8s %6s\n", "batch", "impl", "ms (9 steps)", "GFLOP/s", "peak");
+  for (const Row& r : rows) {
+    const json j = r.to_json(peak);
+    std::printf("%6d  %-20s %13.3f %8.1f %5.0f%%\n", r.batch, r.impl.c_str(), r.seconds * 1e3,
+                j["gflops"].get<double>(), j["peak_fraction"].is_null() ? 0.0 : 100 * j["peak_fraction"].get<double>());
+  }
 }
 
 // Receiver sums of 96-wide edge features: segmented (receiver-major edges), gathered through a
@@ -382,17 +442,26 @@ int main(int argc, char** argv) {
     std::printf("\nmodel: %s (%lld parameters)\n",
                 s.weights.empty() ? "paper architecture, random weights" : s.weights.c_str(),
                 params.arch.parameter_count());
-    const Peak peak = measure_peak(cores, 0.2, 5);
-    std::printf("FMA peak, %d threads: fp32 %.1f GFLOP/s (%s), bf16 %.1f GFLOP/s\n", cores, peak.fp32_gflops,
-                peak.fp32_instruction, peak.bf16_gflops);
-
+    Peak peak;
+    remeasure_peak(peak, cores);
+    const std::vector<Row> rows = model_rows(params, peak, cores, threads, s);
+    std::vector<Row> process;
+    if (s.process) process = process_rows(threads, s);
+    remeasure_peak(peak, cores);
+    std::printf(
+        "FMA peak, %d threads, best of the measurements during the run: fp32 %.1f GFLOP/s (%s), bf16 %.1f GFLOP/s\n",
+        cores, peak.fp32_gflops, peak.fp32_instruction, peak.bf16_gflops);
+    print_rows(rows, peak);
+    if (s.process) print_process_rows(process, peak);
     json doc = {{"cores", cores},
                 {"threads", threads},
                 {"isa", isa_name(best_isa())},
                 {"peak_fp32_gflops", peak.fp32_gflops},
-                {"peak_bf16_gflops", peak.bf16_gflops}};
-    doc["rows"] = model_rows(params, peak, threads, s);
-    if (s.process) doc["process_block"] = process_rows(peak, threads, s);
+                {"peak_bf16_gflops", peak.bf16_gflops},
+                {"rows", json::array()},
+                {"process_block", json::array()}};
+    for (const Row& r : rows) doc["rows"].push_back(r.to_json(peak));
+    for (const Row& r : process) doc["process_block"].push_back(r.to_json(peak));
     if (s.aggregation) doc["aggregation"] = aggregation_rows(s);
     if (!s.json_path.empty()) {
       std::ofstream f(s.json_path);

@@ -40,11 +40,13 @@ if(PUSHGN_KERNELS_X86)
     src/f32-gather-add/f32-gather-add-avx2.cpp
     src/f32-vadd/f32-vadd-avx2.cpp)
   pushgn_kernel_sources("-mavx512f;-mfma"
+    src/f32-gemm/f32-gemm-1x128-avx512f.cpp
     src/f32-gemm/f32-gemm-8x32-avx512f.cpp
     src/f32-segsum/f32-segsum-avx512f.cpp
     src/f32-gather-add/f32-gather-add-avx512f.cpp
     src/f32-vadd/f32-vadd-avx512f.cpp)
   pushgn_kernel_sources("-mavx512f;-mavx512bw;-mavx512vl;-mavx512bf16;-mfma"
+    src/bf16-gemm/bf16-gemm-1x128-avx512bf16.cpp
     src/bf16-gemm/bf16-gemm-8x32-avx512bf16.cpp
     src/f32-bf16-cvt/f32-bf16-cvt-avx512bf16.cpp)
 else()

@@ -17,10 +17,12 @@ void bf16_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const
   for (std::size_t n0 = 0; n0 < nc; n0 += kNr) {
     const std::size_t cols = nc - n0 < kNr ? nc - n0 : kNr;
     float acc[kMr][kNr] = {};
-    if (ep.init != nullptr) {
-      for (std::size_t m = 0; m < mr; ++m) {
-        for (std::size_t j = 0; j < cols; ++j) acc[m][j] = ep.init[m * ep.init_stride + n0 + j];
-      }
+    for (std::size_t m = 0; m < mr && ep.init != nullptr; ++m) {
+      const float* x = ep.init + (ep.init_index != nullptr ? ep.init_index[m] : m) * ep.init_stride + n0;
+      for (std::size_t j = 0; j < cols; ++j) acc[m][j] = x[j];
+      if (ep.init2 == nullptr) continue;
+      const float* y = ep.init2 + (ep.init2_index != nullptr ? ep.init2_index[m] : m) * ep.init2_stride + n0;
+      for (std::size_t j = 0; j < cols; ++j) acc[m][j] += y[j];
     }
     const bf16* wp = w + (n0 / kNr) * kc * kNr;
     for (std::size_t k = 0; k < kc; k += 2, wp += 2 * kNr) {

@@ -22,12 +22,16 @@ void f32_gemm_6x16__avx2_fma(std::size_t mr, std::size_t nc, std::size_t kc, con
                              const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep) {
   const float* ar[kMr];
   const float* ir[kMr];
+  const float* jr[kMr];
   float* cr[kMr];
   for (std::size_t m = 0; m < kMr; ++m) {
     const std::size_t row = m < mr ? m : mr - 1;
     ar[m] = a + row * a_stride;
     cr[m] = c + row * c_stride;
-    ir[m] = ep.init != nullptr ? ep.init + row * ep.init_stride : nullptr;
+    ir[m] =
+        ep.init != nullptr ? ep.init + (ep.init_index != nullptr ? ep.init_index[row] : row) * ep.init_stride : nullptr;
+    jr[m] = ep.init2 != nullptr ? ep.init2 + (ep.init2_index != nullptr ? ep.init2_index[row] : row) * ep.init2_stride
+                                : nullptr;
   }
   const __m256 zero = _mm256_setzero_ps();
   for (std::size_t n0 = 0; n0 < nc; n0 += kNr) {
@@ -39,6 +43,13 @@ void f32_gemm_6x16__avx2_fma(std::size_t mr, std::size_t nc, std::size_t kc, con
       for (std::size_t m = 0; m < kMr; ++m) {
         acc[m][0] = _mm256_maskload_ps(ir[m] + n0, m0);
         acc[m][1] = _mm256_maskload_ps(ir[m] + n0 + 8, m1);
+      }
+      if (ep.init2 != nullptr) {
+#pragma GCC unroll 6
+        for (std::size_t m = 0; m < kMr; ++m) {
+          acc[m][0] = _mm256_add_ps(acc[m][0], _mm256_maskload_ps(jr[m] + n0, m0));
+          acc[m][1] = _mm256_add_ps(acc[m][1], _mm256_maskload_ps(jr[m] + n0 + 8, m1));
+        }
       }
     } else {
 #pragma GCC unroll 6

@@ -37,12 +37,13 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
   s.graph_in = line(u + v + el, f);
   s.u_new = line(u, f);
   s.pair_terms = line(m.edge_sr.out, f);
-  s.edge_u_terms = line(m.edge_u.out, f);
-  s.node_u_terms = line(m.node_u.out, f);
+  s.u_terms = line(m.u_terms.out, f);
   s.e16 = line(el + 1, h);  // + 1: room for the pad element of an odd width
   s.node_in16 = line(v + el + 1, h);
   s.edge_h16 = line(std::max(m.edge_first.out, widest(m.edge_rest)) + 1, h);
   s.node_h16 = line(std::max(m.node_first.out, widest(m.node_rest)) + 1, h);
+  s.graph_in16 = line(u + v + el + 1, h);
+  s.graph_h16 = line(widest(m.core_global) + 1, h);
 
   const std::size_t n = static_cast<std::size_t>(size.nodes), k = static_cast<std::size_t>(size.edges),
                     g = static_cast<std::size_t>(size.graphs);
@@ -55,6 +56,7 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
     if (m.bf16) {
       edge_h16[i].reserve(k * s.edge_h16);
       node_h16[i].reserve(n * s.node_h16);
+      graph_h16[i].reserve(g * s.graph_h16);
     }
   }
   e.reserve(k * s.e);
@@ -64,11 +66,11 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
   graph_in.reserve(g * s.graph_in);
   u_new.reserve(g * s.u_new);
   pair_terms.reserve(n * s.pair_terms);
-  edge_u_terms.reserve(g * s.edge_u_terms);
-  node_u_terms.reserve(g * s.node_u_terms);
+  u_terms.reserve(g * s.u_terms);
   if (m.bf16) {
     e16.reserve(k * s.e16);
     node_in16.reserve(n * s.node_in16);
+    graph_in16.reserve(g * s.graph_in16);
   }
   sender.reserve(k);
   receiver.reserve(k);

@@ -16,8 +16,8 @@ struct ChunkWorkspace {
   struct Strides {
     std::size_t edge_h = 0, node_h = 0, graph_h = 0;
     std::size_t e = 0, node_in = 0, v_new = 0, graph_in = 0, u_new = 0;
-    std::size_t pair_terms = 0, edge_u_terms = 0, node_u_terms = 0;
-    std::size_t e16 = 0, node_in16 = 0, edge_h16 = 0, node_h16 = 0;
+    std::size_t pair_terms = 0, u_terms = 0;
+    std::size_t e16 = 0, node_in16 = 0, graph_in16 = 0, edge_h16 = 0, node_h16 = 0, graph_h16 = 0;
   } stride;
 
   AlignedBuffer<float> node_x, edge_x;  // normalised inputs [nodes x 15], [edges x 3]
@@ -27,9 +27,9 @@ struct ChunkWorkspace {
   AlignedBuffer<float> v_new;
   AlignedBuffer<float> graph_in;  // [u | sum v' | sum e'] per graph
   AlignedBuffer<float> u_new;
-  AlignedBuffer<float> pair_terms;                  // per node: [W_s v | W_r v + W_u u]
-  AlignedBuffer<float> edge_u_terms, node_u_terms;  // per graph: W_u u of the edge and node layers
-  AlignedBuffer<kernels::bf16> e16, node_in16, edge_h16[2], node_h16[2];
+  AlignedBuffer<float> pair_terms;  // per node: [W_s v | W_r v + W_u u]
+  AlignedBuffer<float> u_terms;     // per graph: [W_u u of the edge layer | of the node layer]
+  AlignedBuffer<kernels::bf16> e16, node_in16, graph_in16, edge_h16[2], node_h16[2], graph_h16[2];
 
   AlignedBuffer<std::int32_t> sender, receiver, node_graph;  // chunk-local indices
   AlignedBuffer<std::int32_t> receiver_offset;               // [nodes + 1] incoming edges per node

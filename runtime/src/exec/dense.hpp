@@ -5,13 +5,22 @@
 
 namespace pushgn::detail {
 
-// c[rows x out] = layer(init + a W^T) with fp32 input, fp32 output, normalisation set `set`.
+// Start values of a layer's sums (GemmEpilogue's init sources, per output row of the block).
+struct StartRows {
+  const float* rows = nullptr;  // null: start from 0
+  std::size_t stride = 0;
+  const std::int32_t* index = nullptr;  // start row of each output row; null: the same row
+  const float* rows2 = nullptr;         // added to the first source; null: none
+  std::size_t stride2 = 0;
+  const std::int32_t* index2 = nullptr;
+};
+
+// c[rows x out] = layer(start + a W^T) with fp32 input, fp32 output, normalisation set `set`.
 void dense_f32(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, const float* a,
-               std::size_t a_stride, float* c, std::size_t c_stride, const float* init = nullptr,
-               std::size_t init_stride = 0);
+               std::size_t a_stride, float* c, std::size_t c_stride, const StartRows& start = {});
 // The same with bf16 input; c is bf16 when store_bf16, else fp32.
 void dense_bf16(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows,
                 const kernels::bf16* a, std::size_t a_stride, void* c, std::size_t c_stride, bool store_bf16,
-                const float* init = nullptr, std::size_t init_stride = 0);
+                const StartRows& start = {});
 
 }  // namespace pushgn::detail

@@ -20,7 +20,10 @@ void Executor::run_chunk(void* context, int index, int thread) {
 
 void Executor::run(const GraphBatch& batch, GraphPrediction& out, bool edges) {
   validate_graph_batch(batch);
-  const ChunkSize most = plan_chunks(batch, config_.chunk_rows, config_.chunk_graphs, chunks_);
+  const long long rows = static_cast<long long>(batch.total_nodes()) + batch.total_edges();
+  const int target = static_cast<int>(
+      std::clamp<long long>(rows / (4LL * config_.threads), config_.chunk_rows_min, config_.chunk_rows_max));
+  const ChunkSize most = plan_chunks(batch, target, config_.chunk_graphs, chunks_);
   out.nodes.resize(static_cast<std::size_t>(batch.total_nodes()) * kNodeFeatures);
   out.edges.resize(edges ? static_cast<std::size_t>(batch.total_edges()) * kEdgeFeatures : 0);
   const std::size_t used = std::min(workspaces_.size(), chunks_.size());

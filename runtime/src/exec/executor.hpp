@@ -15,8 +15,12 @@ namespace pushgn::detail {
 struct ExecutorConfig {
   kernels::Isa isa = kernels::Isa::scalar;
   bool bf16 = false;
-  int threads = 1;         // >= 1, the caller included
-  int chunk_rows = 384;    // nodes + edges per chunk (a larger graph gets its own chunk)
+  int threads = 1;  // >= 1, the caller included
+  // Nodes + edges per chunk: about a quarter of a thread's share of the batch, within these
+  // bounds (a larger graph gets a chunk of its own). Bigger chunks reuse each weight panel over
+  // more rows; smaller ones balance threads. Results do not depend on the chunking: every row's
+  // arithmetic is the same whatever rows share its kernel calls.
+  int chunk_rows_min = 256, chunk_rows_max = 768;
   int chunk_graphs = 256;  // graphs per chunk at most
 };
 

@@ -25,27 +25,26 @@ Rows f32(float* p, std::size_t stride) { return {p, stride, false}; }
 Rows b16(kernels::bf16* p, std::size_t stride) { return {p, stride, true}; }
 
 void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, Rows in, Rows out,
-           const float* init, std::size_t init_stride) {
+           const StartRows& start = {}) {
   if (layer.bf16) {
     dense_bf16(kt, layer, set, rows, static_cast<const kernels::bf16*>(in.data), in.stride, out.data, out.stride,
-               out.bf16, init, init_stride);
+               out.bf16, start);
   } else {
     dense_f32(kt, layer, set, rows, static_cast<const float*>(in.data), in.stride, static_cast<float*>(out.data),
-              out.stride, init, init_stride);
+              out.stride, start);
   }
 }
 
-// Runs `first` (if given, with `init`) and then `rest` over `rows`; hidden activations alternate
-// between hidden[0] and hidden[1], the last layer writes `out`.
+// Runs `first` (if given, from `start`) and then `rest` over `rows`; hidden activations
+// alternate between hidden[0] and hidden[1], the last layer writes `out`.
 void chain(const kernels::KernelTable& kt, int set, std::size_t rows, const PackedDense* first,
-           std::span<const PackedDense> rest, Rows in, const float* init, std::size_t init_stride, const Rows hidden[2],
-           Rows out) {
+           std::span<const PackedDense> rest, Rows in, const StartRows& start, const Rows hidden[2], Rows out) {
   const std::size_t count = rest.size() + (first != nullptr ? 1 : 0);
   Rows cur = in;
   for (std::size_t i = 0; i < count; ++i) {
     const PackedDense& layer = first != nullptr ? (i == 0 ? *first : rest[i - 1]) : rest[i];
     const Rows dst = i + 1 == count ? out : hidden[i % 2];
-    apply(kt, layer, set, rows, cur, dst, i == 0 ? init : nullptr, init_stride);
+    apply(kt, layer, set, rows, cur, dst, i == 0 ? start : StartRows{});
     cur = dst;
   }
 }
@@ -127,11 +126,12 @@ class ChunkForward {
     normalise(b_.edges.data() + k0_ * kEdgeFeatures, edges_, m_.edge_in_mean, m_.edge_in_std, ws_.edge_x.data());
     const Rows node_hidden[2] = {f32(ws_.node_h[0].data(), s_.node_h), f32(ws_.node_h[1].data(), s_.node_h)};
     const Rows edge_hidden[2] = {f32(ws_.edge_h[0].data(), s_.edge_h), f32(ws_.edge_h[1].data(), s_.edge_h)};
-    chain(kt_, 0, nodes_, nullptr, m_.encoder_node, f32(ws_.node_x.data(), kNodeFeatures), nullptr, 0, node_hidden,
+    chain(kt_, 0, nodes_, nullptr, m_.encoder_node, f32(ws_.node_x.data(), kNodeFeatures), {}, node_hidden,
           f32(ws_.node_in.data(), s_.node_in));
-    chain(kt_, 0, edges_, nullptr, m_.encoder_edge, f32(ws_.edge_x.data(), kEdgeFeatures), nullptr, 0, edge_hidden,
+    chain(kt_, 0, edges_, nullptr, m_.encoder_edge, f32(ws_.edge_x.data(), kEdgeFeatures), {}, edge_hidden,
           f32(ws_.e.data(), s_.e));
     ws_.graph_in.zero(graphs_ * s_.graph_in);  // u = 0
+    if (m_.bf16) ws_.graph_in16.zero(graphs_ * s_.graph_in16);
     if (m_.bf16) {
       kt_.f32_bf16_cvt(nodes_, m_.node_latent, ws_.node_in.data(), s_.node_in, ws_.node_in16.data(), s_.node_in16);
       kt_.f32_bf16_cvt(edges_, m_.edge_latent, ws_.e.data(), s_.e, ws_.e16.data(), s_.e16);
@@ -145,27 +145,25 @@ class ChunkForward {
     float* node_in = ws_.node_in.data();
     float* graph_in = ws_.graph_in.data();
     float* pair = ws_.pair_terms.data();
-    float* edge_u = ws_.edge_u_terms.data();
-    float* node_u = ws_.node_u_terms.data();
+    float* u_terms = ws_.u_terms.data();
 
-    // Per-node and per-graph terms of the first edge and node layers.
+    // Per-node and per-graph terms of the first edge and node layers; the receiver's and the
+    // graph's edge terms combined per node: pair = [W_s v | W_r v + (W_u u)[graph]].
     const Rows v_rows = bf16 ? b16(ws_.node_in16.data(), s_.node_in16) : f32(node_in, s_.node_in);
-    apply(kt_, m_.edge_sr, 0, nodes_, v_rows, f32(pair, s_.pair_terms), nullptr, 0);
-    apply(kt_, m_.edge_u, 0, graphs_, f32(graph_in, s_.graph_in), f32(edge_u, s_.edge_u_terms), nullptr, 0);
-    apply(kt_, m_.node_u, 0, graphs_, f32(graph_in, s_.graph_in), f32(node_u, s_.node_u_terms), nullptr, 0);
-    kt_.f32_gather_add(nodes_, h, pair + h, s_.pair_terms, nullptr, edge_u, s_.edge_u_terms, ws_.node_graph.data(),
+    apply(kt_, m_.edge_sr, 0, nodes_, v_rows, f32(pair, s_.pair_terms));
+    const Rows u_rows = bf16 ? b16(ws_.graph_in16.data(), s_.graph_in16) : f32(graph_in, s_.graph_in);
+    apply(kt_, m_.u_terms, 0, graphs_, u_rows, f32(u_terms, s_.u_terms));
+    kt_.f32_gather_add(nodes_, h, pair + h, s_.pair_terms, nullptr, u_terms, s_.u_terms, ws_.node_graph.data(),
                        pair + h, s_.pair_terms);
 
-    // Edge MLP: layer 0 starts from (W_s v)[sender] + (W_r v + W_u u)[receiver].
-    float* edge_init = ws_.edge_h[0].data();
-    kt_.f32_gather_add(edges_, h, pair, s_.pair_terms, ws_.sender.data(), pair + h, s_.pair_terms, ws_.receiver.data(),
-                       edge_init, s_.edge_h);
+    // Edge MLP: layer 0 starts from pair[sender][W_s v] + pair[receiver][W_r v + W_u u].
+    const StartRows edge_start{pair, s_.pair_terms, ws_.sender.data(), pair + h, s_.pair_terms, ws_.receiver.data()};
     const Rows e_rows = bf16 ? b16(ws_.e16.data(), s_.e16) : f32(ws_.e.data(), s_.e);
     const Rows edge_hidden[2] = {
         bf16 ? b16(ws_.edge_h16[0].data(), s_.edge_h16) : f32(ws_.edge_h[0].data(), s_.edge_h),
         bf16 ? b16(ws_.edge_h16[1].data(), s_.edge_h16) : f32(ws_.edge_h[1].data(), s_.edge_h)};
     float* e_new = ws_.e_new.data();
-    chain(kt_, step, edges_, &m_.edge_first, m_.edge_rest, e_rows, edge_init, s_.edge_h, edge_hidden, f32(e_new, s_.e));
+    chain(kt_, step, edges_, &m_.edge_first, m_.edge_rest, e_rows, edge_start, edge_hidden, f32(e_new, s_.e));
 
     // Incoming sums per node, next to v in node_in; then the edge residual.
     kt_.f32_segsum(nodes_, e, e_new, s_.e, ws_.receiver_offset.data(), receiver_edges_, node_in + v, s_.node_in);
@@ -176,29 +174,33 @@ class ChunkForward {
     }
 
     // Node MLP: layer 0 starts from (W_u u)[graph].
-    float* node_init = ws_.node_h[0].data();
-    kt_.f32_gather_add(nodes_, m_.node_first.out, node_u, s_.node_u_terms, ws_.node_graph.data(), nullptr, 0, nullptr,
-                       node_init, s_.node_h);
+    const StartRows node_start{u_terms + h, s_.u_terms, ws_.node_graph.data()};
     const Rows node_rows = bf16 ? b16(ws_.node_in16.data(), s_.node_in16) : f32(node_in, s_.node_in);
     const Rows node_hidden[2] = {
         bf16 ? b16(ws_.node_h16[0].data(), s_.node_h16) : f32(ws_.node_h[0].data(), s_.node_h),
         bf16 ? b16(ws_.node_h16[1].data(), s_.node_h16) : f32(ws_.node_h[1].data(), s_.node_h)};
     float* v_new = ws_.v_new.data();
-    chain(kt_, step, nodes_, &m_.node_first, m_.node_rest, node_rows, node_init, s_.node_h, node_hidden,
-          f32(v_new, s_.v_new));
+    chain(kt_, step, nodes_, &m_.node_first, m_.node_rest, node_rows, node_start, node_hidden, f32(v_new, s_.v_new));
 
     // Global MLP on [u, sum v', sum e'] (sum e' over the graph = sum of its nodes' incoming sums).
     const std::int32_t* graph_offset = ws_.graph_offset.data();
     kt_.f32_segsum(graphs_, v, v_new, s_.v_new, graph_offset, nullptr, graph_in + u, s_.graph_in);
     kt_.f32_segsum(graphs_, e, node_in + v, s_.node_in, graph_offset, nullptr, graph_in + u + v, s_.graph_in);
-    const Rows graph_hidden[2] = {f32(ws_.graph_h[0].data(), s_.graph_h), f32(ws_.graph_h[1].data(), s_.graph_h)};
+    if (bf16) {
+      kt_.f32_bf16_cvt(graphs_, v + e, graph_in + u, s_.graph_in, ws_.graph_in16.data() + u, s_.graph_in16);
+    }
+    const Rows graph_hidden[2] = {
+        bf16 ? b16(ws_.graph_h16[0].data(), s_.graph_h16) : f32(ws_.graph_h[0].data(), s_.graph_h),
+        bf16 ? b16(ws_.graph_h16[1].data(), s_.graph_h16) : f32(ws_.graph_h[1].data(), s_.graph_h)};
     float* u_new = ws_.u_new.data();
-    chain(kt_, step, graphs_, nullptr, m_.core_global, f32(graph_in, s_.graph_in), nullptr, 0, graph_hidden,
-          f32(u_new, s_.u_new));
+    chain(kt_, step, graphs_, nullptr, m_.core_global, u_rows, {}, graph_hidden, f32(u_new, s_.u_new));
 
     update(nodes_, v, v_new, s_.v_new, node_in, s_.node_in);
     update(graphs_, u, u_new, s_.u_new, graph_in, s_.graph_in);
-    if (bf16) kt_.f32_bf16_cvt(nodes_, v, node_in, s_.node_in, ws_.node_in16.data(), s_.node_in16);
+    if (bf16) {
+      kt_.f32_bf16_cvt(nodes_, v, node_in, s_.node_in, ws_.node_in16.data(), s_.node_in16);
+      kt_.f32_bf16_cvt(graphs_, u, graph_in, s_.graph_in, ws_.graph_in16.data(), s_.graph_in16);
+    }
   }
 
   // latent += update (residual) or latent = update.
@@ -214,14 +216,13 @@ class ChunkForward {
   void decode(GraphPrediction& out, bool edges) {
     const Rows node_hidden[2] = {f32(ws_.node_h[0].data(), s_.node_h), f32(ws_.node_h[1].data(), s_.node_h)};
     float* y = out.nodes.data() + n0_ * kNodeFeatures;
-    chain(kt_, 0, nodes_, nullptr, m_.decoder_node, f32(ws_.node_in.data(), s_.node_in), nullptr, 0, node_hidden,
+    chain(kt_, 0, nodes_, nullptr, m_.decoder_node, f32(ws_.node_in.data(), s_.node_in), {}, node_hidden,
           f32(y, kNodeFeatures));
     finish(y, nodes_, m_.node_out_mean, m_.node_out_std, b_.nodes.data() + n0_ * kNodeFeatures, m_.delta);
     if (!edges || edges_ == 0) return;
     const Rows edge_hidden[2] = {f32(ws_.edge_h[0].data(), s_.edge_h), f32(ws_.edge_h[1].data(), s_.edge_h)};
     float* z = out.edges.data() + k0_ * kEdgeFeatures;
-    chain(kt_, 0, edges_, nullptr, m_.decoder_edge, f32(ws_.e.data(), s_.e), nullptr, 0, edge_hidden,
-          f32(z, kEdgeFeatures));
+    chain(kt_, 0, edges_, nullptr, m_.decoder_edge, f32(ws_.e.data(), s_.e), {}, edge_hidden, f32(z, kEdgeFeatures));
     finish(z, edges_, m_.edge_out_mean, m_.edge_out_std, b_.edges.data() + k0_ * kEdgeFeatures, m_.delta);
   }
 

@@ -78,33 +78,33 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, b
   encoder_edge = make_layers(kt, false, p.mlps[kEncoderEdge], final_relu(kEncoderEdge), 0);
   decoder_node = make_layers(kt, false, p.mlps[kDecoderNode], final_relu(kDecoderNode), 0);
   decoder_edge = make_layers(kt, false, p.mlps[kDecoderEdge], final_relu(kDecoderEdge), 0);
-  core_global = make_layers(kt, false, p.mlps[kCoreGlobal], final_relu(kCoreGlobal), 0);
+  core_global = make_layers(kt, bf16, p.mlps[kCoreGlobal], final_relu(kCoreGlobal), 0);
 
-  const int v = node_latent, e = edge_latent;
-  {  // Core edge layer 0 on [e, v_sender, v_receiver, u].
-    const std::vector<LayerParams>& mlp = p.mlps[kCoreEdge];
-    const LayerParams& l0 = mlp[0];
-    const bool relu = mlp.size() > 1 || final_relu(kCoreEdge);
-    const int h = l0.out;
-    edge_first = make_dense(kt, bf16, h, e, l0.weight.data(), l0.in, l0.sets, l0.scale.data(), l0.shift.data(), relu);
-    std::vector<float> sr(static_cast<std::size_t>(2 * h) * v);
-    for (int j = 0; j < h; ++j) {
-      std::copy_n(&l0.weight[j * l0.in + e], v, &sr[j * v]);
-      std::copy_n(&l0.weight[j * l0.in + e + v], v, &sr[(h + j) * v]);
-    }
-    edge_sr = make_dense(kt, bf16, 2 * h, v, sr.data(), v, 1, nullptr, nullptr, false);
-    edge_u = make_dense(kt, false, h, global_latent, l0.weight.data() + e + 2 * v, l0.in, 1, nullptr, nullptr, false);
-    edge_rest = make_layers(kt, bf16, mlp, final_relu(kCoreEdge), 1);
+  const int v = node_latent, e = edge_latent, u = global_latent;
+  const LayerParams& edge0 = p.mlps[kCoreEdge][0];  // inputs [e, v_sender, v_receiver, u]
+  const LayerParams& node0 = p.mlps[kCoreNode][0];  // inputs [v, aggregated e', u]
+  const int h = edge0.out, hn = node0.out;
+  const bool edge_relu = p.mlps[kCoreEdge].size() > 1 || final_relu(kCoreEdge);
+  const bool node_relu = p.mlps[kCoreNode].size() > 1 || final_relu(kCoreNode);
+
+  edge_first = make_dense(kt, bf16, h, e, edge0.weight.data(), edge0.in, edge0.sets, edge0.scale.data(),
+                          edge0.shift.data(), edge_relu);
+  std::vector<float> sr(static_cast<std::size_t>(2 * h) * v);
+  for (int j = 0; j < h; ++j) {
+    std::copy_n(&edge0.weight[j * edge0.in + e], v, &sr[j * v]);
+    std::copy_n(&edge0.weight[j * edge0.in + e + v], v, &sr[(h + j) * v]);
   }
-  {  // Core node layer 0 on [v, aggregated e', u].
-    const std::vector<LayerParams>& mlp = p.mlps[kCoreNode];
-    const LayerParams& l0 = mlp[0];
-    const bool relu = mlp.size() > 1 || final_relu(kCoreNode);
-    node_first =
-        make_dense(kt, bf16, l0.out, v + e, l0.weight.data(), l0.in, l0.sets, l0.scale.data(), l0.shift.data(), relu);
-    node_u = make_dense(kt, false, l0.out, global_latent, l0.weight.data() + v + e, l0.in, 1, nullptr, nullptr, false);
-    node_rest = make_layers(kt, bf16, mlp, final_relu(kCoreNode), 1);
-  }
+  edge_sr = make_dense(kt, bf16, 2 * h, v, sr.data(), v, 1, nullptr, nullptr, false);
+  edge_rest = make_layers(kt, bf16, p.mlps[kCoreEdge], final_relu(kCoreEdge), 1);
+
+  node_first = make_dense(kt, bf16, hn, v + e, node0.weight.data(), node0.in, node0.sets, node0.scale.data(),
+                          node0.shift.data(), node_relu);
+  node_rest = make_layers(kt, bf16, p.mlps[kCoreNode], final_relu(kCoreNode), 1);
+
+  std::vector<float> wu(static_cast<std::size_t>(h + hn) * u);
+  for (int j = 0; j < h; ++j) std::copy_n(&edge0.weight[j * edge0.in + e + 2 * v], u, &wu[j * u]);
+  for (int j = 0; j < hn; ++j) std::copy_n(&node0.weight[j * node0.in + v + e], u, &wu[(h + j) * u]);
+  u_terms = make_dense(kt, bf16, h + hn, u, wu.data(), u, 1, nullptr, nullptr, false);
 
   node_in_mean = p.node_in.mean;
   node_in_std = p.node_in.std;

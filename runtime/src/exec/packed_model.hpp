@@ -29,27 +29,30 @@ struct PackedDense {
 
 struct PackedModel {
   const kernels::KernelTable* kernels = nullptr;
-  bool bf16 = false;  // the per-edge and per-node core layers run in bf16
+  bool bf16 = false;  // the core (process block) layers run in bf16
 
   int node_latent = 0, edge_latent = 0, global_latent = 0, steps = 0;
   bool residual = true, delta = true;
 
-  std::vector<PackedDense> encoder_node, encoder_edge, decoder_node, decoder_edge, core_global;  // fp32
+  std::vector<PackedDense> encoder_node, encoder_edge, decoder_node, decoder_edge;  // fp32 always
+  std::vector<PackedDense> core_global;
   // Core edge MLP: layer 0 split as W_e e + [W_s; W_r] v + W_u u, then layers 1...
   PackedDense edge_first;  // W_e, with layer 0's scale/shift/ReLU
   PackedDense edge_sr;     // [W_s; W_r] stacked: 2 x hidden outputs per node, plain product
-  PackedDense edge_u;      // W_u, plain product per graph (fp32)
   std::vector<PackedDense> edge_rest;
   // Core node MLP: layer 0 split as W_va [v, agg] + W_u u, then layers 1...
   PackedDense node_first;  // W_va, with layer 0's scale/shift/ReLU
-  PackedDense node_u;      // W_u, plain product per graph (fp32)
   std::vector<PackedDense> node_rest;
+  // The W_u blocks of both first layers stacked (edge layer's outputs first): one plain product
+  // per graph.
+  PackedDense u_terms;
 
   // Input normalisation and output denormalisation (applied by plain loops: 15 and 3 columns).
   std::vector<float> node_in_mean, node_in_std, edge_in_mean, edge_in_std;
   std::vector<float> node_out_mean, node_out_std, edge_out_mean, edge_out_std;
 
-  // Packs `params` for `table`; bf16 selects bf16 for the per-edge and per-node core layers.
+  // Packs `params` for `table`; bf16 selects bf16 for the core layers (encoders and decoders stay
+  // fp32: they are a few percent of the work and see the raw inputs and the outputs).
   PackedModel(const ModelParams& params, const kernels::KernelTable& table, bool bf16);
 };
 

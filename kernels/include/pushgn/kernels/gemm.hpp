@@ -1,12 +1,14 @@
 // Dense-layer micro-kernels on packed weights with a fused epilogue.
 //
 // Every GEMM micro-kernel computes, for rows m < mr (mr <= its MR) and columns n < nc,
-//   c[m][n] = epilogue(init[m][n] + sum_k a[m][k] * W[k][n]),
+//   c[m][n] = epilogue(s[m][n] + sum_k a[m][k] * W[k][n]),
 //   epilogue(x) = max(0, scale[n] * x + shift[n]) with relu, scale[n] * x + shift[n] without,
-// where W is packed by pack_gemm_weights() for the kernel's NR and KPACK (pack.hpp), scale and
-// shift hold at least nc rounded up to NR values, and the sum over k runs in ascending k order
-// for every row, so a row's result does not depend on mr or on the other rows (determinism).
-// Strides are in elements. init may alias c.
+// where the start value s is 0, or init[i(m)][n], or init[i(m)][n] + init2[i2(m)][n], with
+// i(m) = init_index ? init_index[m] : m (i2 likewise): start values gathered by row index, e.g.
+// per-node terms summed into per-edge rows. W is packed by pack_f32_gemm / pack_bf16_gemm for
+// the kernel's NR (pack.hpp); scale and shift hold at least nc rounded up to NR values. The sum
+// over k runs in ascending k order for every row, so a row's result does not depend on mr or on
+// the other rows (determinism). Strides are in elements. init may alias c when not indexed.
 //
 // These headers hold declarations and plain structs only: ISA files are compiled with their own
 // target flags, and an inline function defined here would be emitted by each of them and could
@@ -22,12 +24,16 @@ namespace pushgn::kernels {
 using bf16 = std::uint16_t;
 
 struct GemmEpilogue {
-  const float* scale = nullptr;  // per column; null: 1
-  const float* shift = nullptr;  // per column; null: 0
-  const float* init = nullptr;   // [mr x nc] start values of the sums (fp32); null: 0
-  std::size_t init_stride = 0;   // elements between init rows
-  bool relu = false;             // clamp at zero after scale and shift
-  bool store_bf16 = false;       // bf16 kernels only: c is bf16 (rounded to nearest even), else fp32
+  const float* scale = nullptr;              // per column; null: 1
+  const float* shift = nullptr;              // per column; null: 0
+  const float* init = nullptr;               // start values of the sums (fp32 rows); null: 0
+  std::size_t init_stride = 0;               // elements between init rows
+  const std::int32_t* init_index = nullptr;  // init row of each output row; null: row m
+  const float* init2 = nullptr;              // a second source added to init (needs init); null: none
+  std::size_t init2_stride = 0;
+  const std::int32_t* init2_index = nullptr;
+  bool relu = false;        // clamp at zero after scale and shift
+  bool store_bf16 = false;  // bf16 kernels only: c is bf16 (rounded to nearest even), else fp32
 };
 
 // fp32 inputs and weights, fp32 output; KPACK = 1, kc = K.
@@ -45,8 +51,12 @@ void bf16_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const
 #if PUSHGN_KERNELS_X86
 void f32_gemm_6x16__avx2_fma(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
                              const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep);
+void f32_gemm_1x128__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
+                             const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep);
 void f32_gemm_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
                             const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep);
+void bf16_gemm_1x128__avx512bf16(std::size_t mr, std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride,
+                                 const bf16* w, void* c, std::size_t c_stride, const GemmEpilogue& ep);
 void bf16_gemm_8x32__avx512bf16(std::size_t mr, std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride,
                                 const bf16* w, void* c, std::size_t c_stride, const GemmEpilogue& ep);
 #endif

@@ -11,8 +11,10 @@ struct KernelTable {
   Isa isa;
   F32GemmFn f32_gemm;
   int f32_gemm_mr, f32_gemm_nr;  // tile of f32_gemm (KPACK 1)
+  F32GemmFn f32_gemm_one_row;    // for mr = 1, same packing and the same results as f32_gemm
   Bf16GemmFn bf16_gemm;
   int bf16_gemm_mr, bf16_gemm_nr;  // tile of bf16_gemm (KPACK 2)
+  Bf16GemmFn bf16_gemm_one_row;    // for mr = 1, same packing and the same results as bf16_gemm
   bool bf16_native;                // bf16_gemm uses bf16 dot-product instructions (else emulated, slow)
   F32SegsumFn f32_segsum;
   F32GatherAddFn f32_gather_add;
