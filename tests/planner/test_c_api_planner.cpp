@@ -1,5 +1,6 @@
-// The planner's C API: plan with a weight file, read the pushes and the JSON, and report bad
-// goals and arguments as status codes with a message.
+// The planner with the network behind it: plans independent of the thread count, and the C API
+// (plan with a weight file, read the pushes and the JSON, report bad goals and arguments as status
+// codes with a message).
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -7,6 +8,7 @@
 #include <string>
 
 #include "pushgn/model.hpp"
+#include "pushgn/planner.hpp"
 #include "pushgn/pushgn.h"
 #include "unit/test_support.hpp"
 
@@ -21,6 +23,36 @@ std::string weights() {
 const pushgn_object kObjects[2] = {{{0.12, 0.16, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
                                    {{0, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}}};
 const char* const kNames[2] = {"a", "b"};
+
+TEST(PlannerWithNetwork, SamePlanWhateverTheThreadCount) {
+  // A random paper-sized model: its predictions mean nothing, but they must not depend on threads.
+  const pushgn::Model model(pushgn::ModelParams::random(pushgn::Architecture::paper(), 9));
+  pushgn::Scene scene;
+  for (int i = 0; i < 2; ++i) {
+    pushgn::Object o;
+    o.name = kNames[i];
+    std::memcpy(o.position.data(), kObjects[i].position, sizeof kObjects[i].position);
+    o.size = {0.1, 0.1, 0.1};
+    scene.objects.push_back(o);
+  }
+  const pushgn::Goal goal = pushgn::parse_goal("right_of(a, b)", scene);
+  pushgn::PlanOptions options;
+  options.candidates = 64;
+  options.refine_candidates = 32;
+  std::string first;
+  for (int threads : {1, 2, 3}) {
+    pushgn::PredictorOptions po;
+    po.threads = threads;
+    pushgn::PredictorOutcomeModel outcome(model, po);
+    pushgn::Planner planner(outcome);
+    nlohmann::json doc =
+        nlohmann::json::parse(pushgn::plan_to_json(planner.plan(scene, goal, options), scene, goal, planner.setup()));
+    doc.erase("time_ms");
+    doc.erase("time_breakdown_ms");
+    if (first.empty()) first = doc.dump();
+    EXPECT_EQ(doc.dump(), first) << threads << " threads";
+  }
+}
 
 TEST(PlannerCApi, PlansAndReportsJson) {
   pushgn_planner* planner = nullptr;

@@ -190,6 +190,8 @@ class PredictorOutcomeModel final : public PushOutcomeModel {
  public:
   // Binds a model.
   explicit PredictorOutcomeModel(Model model);
+  // Binds a model and chooses how the Predictor runs it (threads, instruction set, precision).
+  PredictorOutcomeModel(Model model, const PredictorOptions& options);
   // Predicts one scene under many pushes in one network batch.
   void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) override;
   // Predicts many (scene, push) pairs in one network batch.

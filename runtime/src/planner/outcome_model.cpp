@@ -5,6 +5,9 @@ namespace pushgn {
 
 PredictorOutcomeModel::PredictorOutcomeModel(Model model) : predictor_(std::move(model)) {}
 
+PredictorOutcomeModel::PredictorOutcomeModel(Model model, const PredictorOptions& options)
+    : predictor_(std::move(model), options) {}
+
 void PredictorOutcomeModel::predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) {
   predictor_.predict(scene, pushes, out);
 }
