@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The main job: set up, build, and predict a push on the bundled example scene.
+# The main job: set up, build, and plan a push on the bundled example scene with the shipped
+# weights: "the brown box right of the orange box, nothing else disturbed".
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -7,7 +8,9 @@ weights=weights/pushgn-paper-v1.pgnw
 if [ ! -f "$weights" ]; then
   # Before trained weights ship, run the same pipeline on an untrained model and say so.
   weights=build/untrained-demo.pgnw
-  build/tools/pushgn random-weights --out "$weights" --seed 1
-  echo "NOTE: no trained weights in weights/ yet; this prediction uses random weights and is meaningless."
+  build/tools/pushgn random-weights --out "$weights" --seed 1 >/dev/null
+  echo "NOTE: no trained weights in weights/ yet; this plan uses random weights and is meaningless."
 fi
-build/tools/pushgn predict --weights "$weights" --scene examples/two_boxes.json --push "1,0,0;0.47,0.0,0.065"
+build/tools/pushgn plan --weights "$weights" --scene examples/five_boxes.json \
+  --goal "right_of(brown_box, orange_box)" --seed 1 --json build/demo-plan.json --svg build/demo-plan.svg
+echo "plan written to build/demo-plan.json, picture to build/demo-plan.svg"
