@@ -1,6 +1,6 @@
 // FMA peak microbenchmark (see kernel_peak.hpp). Each loop keeps 24 independent accumulator
-// chains (more than latency x throughput on current cores, bf16 dot products included) with distinct start values, so the
-// compiler can neither merge nor fold them.
+// chains (more than latency x throughput on current cores, bf16 dot products included) with distinct start values, so
+// the compiler can neither merge nor fold them.
 #include "kernel_peak.hpp"
 
 #if PUSHGN_KERNELS_X86
@@ -71,8 +71,6 @@ __attribute__((target("avx512f,avx512bf16"))) float bf16_avx512(long blocks) {
   return v[0] + v[15];
 }
 
-#endif
-
 // GFLOP/s of `threads` threads each running `kernel` for about `seconds`.
 double rate(float (*kernel)(long), double flops_per_iteration, int threads, double seconds) {
   // Calibrate blocks per run on one thread.
@@ -101,27 +99,28 @@ double rate(float (*kernel)(long), double flops_per_iteration, int threads, doub
   return total * 1e-9;
 }
 
+#endif
+
 }  // namespace
 
-Peak measure_peak(int threads, double seconds, int repeats) {
-  Peak p;
+double fma_gflops(bool bf16, int threads, double seconds) {
 #if PUSHGN_KERNELS_X86
   const kernels::Isa isa = kernels::best_isa();
-  for (int r = 0; r < repeats; ++r) {
-    if (isa >= kernels::Isa::avx512) {
-      p.fp32_instruction = "vfmadd231ps zmm";
-      p.fp32_gflops = std::max(p.fp32_gflops, rate(fp32_avx512, 24 * 32.0, threads, seconds));
-    } else if (isa >= kernels::Isa::avx2) {
-      p.fp32_instruction = "vfmadd231ps ymm";
-      p.fp32_gflops = std::max(p.fp32_gflops, rate(fp32_avx2, 12 * 16.0, threads, seconds));
-    }
-    if (isa >= kernels::Isa::avx512bf16)
-      p.bf16_gflops = std::max(p.bf16_gflops, rate(bf16_avx512, 24 * 64.0, threads, seconds));
-  }
+  if (bf16) return isa >= kernels::Isa::avx512bf16 ? rate(bf16_avx512, 24 * 64.0, threads, seconds) : 0.0;
+  if (isa >= kernels::Isa::avx512) return rate(fp32_avx512, 24 * 32.0, threads, seconds);
+  if (isa >= kernels::Isa::avx2) return rate(fp32_avx2, 12 * 16.0, threads, seconds);
 #else
-  (void)threads, (void)seconds, (void)repeats;
+  (void)bf16, (void)threads, (void)seconds;
 #endif
-  return p;
+  return 0.0;
+}
+
+const char* fma_instruction() {
+#if PUSHGN_KERNELS_X86
+  if (kernels::best_isa() >= kernels::Isa::avx512) return "vfmadd231ps zmm";
+  if (kernels::best_isa() >= kernels::Isa::avx2) return "vfmadd231ps ymm";
+#endif
+  return "none";
 }
 
 }  // namespace pushgn::bench

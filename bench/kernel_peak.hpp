@@ -4,13 +4,10 @@
 
 namespace pushgn::bench {
 
-struct Peak {
-  double fp32_gflops = 0;  // vfmadd (widest vectors this CPU has), all threads together
-  double bf16_gflops = 0;  // vdpbf16ps, 0 without AVX512_BF16
-  const char* fp32_instruction = "";
-};
-
-// Best of `repeats` runs of about `seconds` each on `threads` threads.
-Peak measure_peak(int threads, double seconds, int repeats);
+// GFLOP/s of `threads` threads running multiply-add chains for about `seconds` each: fp32 (the
+// widest vfmadd this CPU has) or bf16 (vdpbf16ps); 0 where the CPU has neither.
+double fma_gflops(bool bf16, int threads, double seconds);
+// The fp32 instruction fma_gflops times, e.g. "vfmadd231ps zmm".
+const char* fma_instruction();
 
 }  // namespace pushgn::bench

@@ -84,7 +84,16 @@ struct Entrant {
   int threads = 0;
   std::function<void()> run;
   double warmup = 0, best = INFINITY, total = 0;
-  int timed = -1;  // -1 until the warm-up ran
+  int timed = -1;             // -1 until the warm-up ran
+  std::vector<double> times = {};  // of the timed runs
+
+  // Median of the timed runs (the warm-up when there are none).
+  double median() const {
+    if (times.empty()) return warmup;
+    std::vector<double> t = times;
+    std::sort(t.begin(), t.end());
+    return t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]);
+  }
 
   // Enough runs: max_runs timed; a warm-up over the budget (then it is the figure); 2 timed runs
   // and min_time seconds; or one timed run of an entrant slower than min_time.
@@ -110,6 +119,7 @@ void race(std::vector<Entrant>& entrants, const Settings& s) {
       } else {
         e.best = std::min(e.best, t);
         e.total += t;
+        e.times.push_back(t);
       }
       ++e.timed;
       more = true;
@@ -127,31 +137,49 @@ double best_time(const std::function<void()>& fn, const Settings& s) {
   return one[0].best;
 }
 
+// The FMA peak as measured in one race (fp32 and bf16, all cores).
+struct Peak {
+  double fp32 = 0, bf16 = 0;
+  void merge(const Peak& o) { fp32 = std::max(fp32, o.fp32), bf16 = std::max(bf16, o.bf16); }
+};
+
+// Two entrants that measure the FMA peak under the same load as the implementations they race
+// with (each run about as long as a short model run).
+void add_peak_entrants(std::vector<Entrant>& race_of, Peak& peak, int cores) {
+  race_of.push_back(
+      {"fma-peak-fp32", cores, [&peak, cores] { peak.fp32 = std::max(peak.fp32, fma_gflops(false, cores, 0.02)); }});
+  race_of.push_back(
+      {"fma-peak-bf16", cores, [&peak, cores] { peak.bf16 = std::max(peak.bf16, fma_gflops(true, cores, 0.02)); }});
+}
+
 struct Row {
   int objects = 0, batch = 0, threads = 0;
   std::string impl;
   double seconds = 0, flops = 0;
   bool bf16 = false;  // measured against the bf16 peak
-  json to_json(const Peak& peak) const {
-    const double gflops = flops / seconds * 1e-9, pk = bf16 ? peak.bf16_gflops : peak.fp32_gflops;
+  Peak peak;          // measured in the same race
+  double median_seconds = 0;
+  int runs = 0;
+  double gflops() const { return flops / seconds * 1e-9; }
+  double peak_fraction() const {
+    const double pk = bf16 ? peak.bf16 : peak.fp32;
+    return pk > 0 ? gflops() / pk : NAN;
+  }
+  json to_json() const {
+    const double f = peak_fraction();
     return {{"objects", objects},
             {"batch", batch},
             {"impl", impl},
             {"threads", threads},
             {"ms_per_batch", seconds * 1e3},
             {"candidates_per_s", batch / seconds},
-            {"gflops", gflops},
-            {"peak_fraction", pk > 0 ? json(gflops / pk) : json(nullptr)}};
+            {"gflops", gflops()},
+            {"peak_fraction", std::isnan(f) ? json(nullptr) : json(f)},
+            {"peak_gflops", bf16 ? peak.bf16 : peak.fp32},
+            {"ms_median", median_seconds * 1e3},
+            {"runs", runs}};
   }
 };
-
-// The FMA peak, measured again between measurements: the best seen is the machine's.
-void remeasure_peak(Peak& peak, int cores) {
-  const Peak now = measure_peak(cores, 0.2, 3);
-  peak.fp32_gflops = std::max(peak.fp32_gflops, now.fp32_gflops);
-  peak.bf16_gflops = std::max(peak.bf16_gflops, now.bf16_gflops);
-  peak.fp32_instruction = now.fp32_instruction;
-}
 
 std::vector<int> parse_list(const char* text) {
   std::vector<int> out;
@@ -171,7 +199,8 @@ int usage(int code) {
       "thread count (best reported), the reference forward; the best of repeated runs each.\n"
       "gflops counts the FLOPs pushgn executes for the batch (the first core layers split per\n"
       "node and graph) for every implementation: a rate of useful work; peak_fraction divides it\n"
-      "by the FMA peak measured in the same run (bf16 rows by the bf16 peak).\n",
+      "by the FMA peak (bf16 rows: the bf16 peak) measured in the same race: the microbenchmark runs\n"
+      "interleaved with the implementations, under the same load.\n",
       code == 0 ? stdout : stderr);
   return code;
 }
@@ -227,7 +256,7 @@ bool parse(int argc, char** argv, Settings& s) {
 bool over_budget(double flops, double rate, const Settings& s) { return rate > 0 && flops / rate > s.budget; }
 
 // Model speed rows: every implementation raced on the same batches.
-std::vector<Row> model_rows(const ModelParams& params, Peak& peak, int cores, int threads, const Settings& s) {
+std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, const Settings& s) {
   std::vector<Row> rows;
   const bool bf16 = kernels::best_isa() >= kernels::Isa::avx512bf16;
   Predictor fp32(Model(params), PredictorOptions{threads, Isa::automatic, Precision::fp32});
@@ -268,17 +297,24 @@ std::vector<Row> model_rows(const ModelParams& params, Peak& peak, int cores, in
       if (s.reference && !over_budget(flops, reference_rate, s)) {
         race_of.push_back({"reference", 1, [&] { reference.predict_graphs(batch, out_ref); }});
       }
+      Peak peak;
+      add_peak_entrants(race_of, peak, cores);
       race(race_of, s);
       std::fprintf(stderr, "  %d objects, batch %d done\n", n, b);
       // One row per implementation: the best thread count for LibTorch.
       for (const Entrant& e : race_of) {
+        if (e.impl.starts_with("fma-peak")) continue;
         auto same = std::find_if(rows.begin(), rows.end(),
                                  [&](const Row& r) { return r.objects == n && r.batch == b && r.impl == e.impl; });
         if (same != rows.end()) {
-          if (e.best < same->seconds) same->seconds = e.best, same->threads = e.threads;
+          if (e.best < same->seconds) {
+            same->seconds = e.best, same->threads = e.threads, same->median_seconds = e.median();
+            same->runs = static_cast<int>(e.times.size());
+          }
           continue;
         }
-        rows.push_back({n, b, e.threads, e.impl, e.best, flops, e.impl == "pushgn-bf16"});
+        rows.push_back({n, b, e.threads, e.impl, e.best, flops, e.impl == "pushgn-bf16", peak, e.median(),
+                        static_cast<int>(e.times.size())});
       }
       for (const Row& r : rows) {
         if (r.objects != n || r.batch != b) continue;
@@ -297,16 +333,14 @@ std::vector<Row> model_rows(const ModelParams& params, Peak& peak, int cores, in
       }
 #endif
     }
-    remeasure_peak(peak, cores);
   }
   return rows;
 }
 
-void print_rows(const std::vector<Row>& rows, const Peak& peak) {
+void print_rows(const std::vector<Row>& rows) {
   std::printf("\n%7s %6s  %-12s %3s %11s %13s %8s %6s %9s\n", "objects", "batch", "impl", "thr", "ms/batch",
               "candidates/s", "GFLOP/s", "peak", "vs torch");
   for (const Row& r : rows) {
-    const json j = r.to_json(peak);
     double torch_seconds = 0;
     for (const Row& t : rows) {
       if (t.objects == r.objects && t.batch == r.batch && t.impl == "libtorch") torch_seconds = t.seconds;
@@ -315,16 +349,15 @@ void print_rows(const std::vector<Row>& rows, const Peak& peak) {
     if (torch_seconds > 0 && r.impl != "libtorch")
       std::snprintf(ratio, sizeof ratio, "%.2fx", torch_seconds / r.seconds);
     char frac[16] = "-";
-    if (!j["peak_fraction"].is_null())
-      std::snprintf(frac, sizeof frac, "%.0f%%", 100 * j["peak_fraction"].get<double>());
+    if (!std::isnan(r.peak_fraction())) std::snprintf(frac, sizeof frac, "%.0f%%", 100 * r.peak_fraction());
     std::printf("%7d %6d  %-12s %3d %11.3f %13.0f %8.1f %6s %9s\n", r.objects, r.batch, r.impl.c_str(), r.threads,
-                r.seconds * 1e3, r.batch / r.seconds, j["gflops"].get<double>(), frac, ratio);
+                r.seconds * 1e3, r.batch / r.seconds, r.gflops(), frac, ratio);
   }
 }
 
 // The process block alone: (time with 10 steps - time with 1 step) against the FLOPs of the
 // 9 extra steps, on the paper model with 5 objects.
-std::vector<Row> process_rows(int threads, const Settings& s) {
+std::vector<Row> process_rows(int cores, int threads, const Settings& s) {
   std::vector<Row> rows;
   Architecture ten = Architecture::paper(), one = ten;
   one.steps = 1;
@@ -344,23 +377,25 @@ std::vector<Row> process_rows(int threads, const Settings& s) {
       GraphPrediction out;
       std::vector<Entrant> pair{{"10 steps", threads, [&] { a.predict_graphs(batch, out); }},
                                 {"1 step", threads, [&] { c.predict_graphs(batch, out); }}};
+      Peak peak;
+      add_peak_entrants(pair, peak, cores);
       race(pair, s);
       const bool half = precision == Precision::bf16;
       rows.push_back({5, b, threads, half ? "pushgn-bf16-process" : "pushgn-fp32-process", pair[0].best - pair[1].best,
-                      flops, half});
+                      flops, half, peak, pair[0].median() - pair[1].median(),
+                      static_cast<int>(std::min(pair[0].times.size(), pair[1].times.size()))});
     }
     std::fprintf(stderr, "  process block, batch %d done\n", b);
   }
   return rows;
 }
 
-void print_process_rows(const std::vector<Row>& rows, const Peak& peak) {
+void print_process_rows(const std::vector<Row>& rows) {
   std::printf("\nprocess block alone (time of the 10-step model minus the 1-step model, 5 objects):\n");
   std::printf("%6s  %-20s %13s %8s %6s\n", "batch", "impl", "ms (9 steps)", "GFLOP/s", "peak");
   for (const Row& r : rows) {
-    const json j = r.to_json(peak);
-    std::printf("%6d  %-20s %13.3f %8.1f %5.0f%%\n", r.batch, r.impl.c_str(), r.seconds * 1e3,
-                j["gflops"].get<double>(), j["peak_fraction"].is_null() ? 0.0 : 100 * j["peak_fraction"].get<double>());
+    std::printf("%6d  %-20s %13.3f %8.1f %5.0f%%\n", r.batch, r.impl.c_str(), r.seconds * 1e3, r.gflops(),
+                100 * r.peak_fraction());
   }
 }
 
@@ -442,26 +477,26 @@ int main(int argc, char** argv) {
     std::printf("\nmodel: %s (%lld parameters)\n",
                 s.weights.empty() ? "paper architecture, random weights" : s.weights.c_str(),
                 params.arch.parameter_count());
-    Peak peak;
-    remeasure_peak(peak, cores);
-    const std::vector<Row> rows = model_rows(params, peak, cores, threads, s);
+    const std::vector<Row> rows = model_rows(params, cores, threads, s);
     std::vector<Row> process;
-    if (s.process) process = process_rows(threads, s);
-    remeasure_peak(peak, cores);
+    if (s.process) process = process_rows(cores, threads, s);
+    Peak best;
+    for (const Row& r : rows) best.merge(r.peak);
+    for (const Row& r : process) best.merge(r.peak);
     std::printf(
-        "FMA peak, %d threads, best of the measurements during the run: fp32 %.1f GFLOP/s (%s), bf16 %.1f GFLOP/s\n",
-        cores, peak.fp32_gflops, peak.fp32_instruction, peak.bf16_gflops);
-    print_rows(rows, peak);
-    if (s.process) print_process_rows(process, peak);
+        "FMA peak on %d threads, measured in every race (best seen): fp32 %.1f GFLOP/s (%s), bf16 %.1f GFLOP/s\n",
+        cores, best.fp32, fma_instruction(), best.bf16);
+    print_rows(rows);
+    if (s.process) print_process_rows(process);
     json doc = {{"cores", cores},
                 {"threads", threads},
                 {"isa", isa_name(best_isa())},
-                {"peak_fp32_gflops", peak.fp32_gflops},
-                {"peak_bf16_gflops", peak.bf16_gflops},
+                {"peak_fp32_gflops", best.fp32},
+                {"peak_bf16_gflops", best.bf16},
                 {"rows", json::array()},
                 {"process_block", json::array()}};
-    for (const Row& r : rows) doc["rows"].push_back(r.to_json(peak));
-    for (const Row& r : process) doc["process_block"].push_back(r.to_json(peak));
+    for (const Row& r : rows) doc["rows"].push_back(r.to_json());
+    for (const Row& r : process) doc["process_block"].push_back(r.to_json());
     if (s.aggregation) doc["aggregation"] = aggregation_rows(s);
     if (!s.json_path.empty()) {
       std::ofstream f(s.json_path);

@@ -228,6 +228,7 @@ TEST(FastForwardOptions, ResolutionAndEnvironment) {
   EXPECT_GE(plain.options().threads, 1);
   EXPECT_EQ(plain.options().isa, best_isa());
   EXPECT_THROW(Predictor(model, PredictorOptions{-1}), Error);
+  EXPECT_THROW(Predictor(model, PredictorOptions{100000}), Error);
 
   ASSERT_EQ(setenv("PUSHGN_ISA", "scalar", 1), 0);
   EXPECT_EQ(Predictor(model).options().isa, Isa::scalar);

@@ -8,6 +8,8 @@
 namespace pushgn {
 namespace {
 
+constexpr int kMaxThreads = 1024;
+
 kernels::Isa to_kernels(Isa isa) {
   switch (isa) {
     case Isa::avx2:
@@ -43,7 +45,10 @@ const char* isa_name(Isa isa) { return isa == Isa::automatic ? "automatic" : ker
 namespace detail {
 
 ExecutorConfig resolve_options(PredictorOptions& o) {
-  if (o.threads < 0) throw Error("predictor options: threads is " + std::to_string(o.threads) + ", must be >= 0");
+  if (o.threads < 0 || o.threads > kMaxThreads) {
+    throw Error("predictor options: threads is " + std::to_string(o.threads) + ", must be in [0, " +
+                std::to_string(kMaxThreads) + "]");
+  }
   if (o.threads == 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (o.precision != Precision::fp32 && o.precision != Precision::bf16) {
     throw Error("predictor options: unknown precision " + std::to_string(static_cast<unsigned>(o.precision)));
