@@ -7,6 +7,8 @@
 #include <immintrin.h>
 #endif
 
+#include <time.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -72,7 +74,7 @@ __attribute__((target("avx512f,avx512bf16"))) float bf16_avx512(long blocks) {
 }
 
 // GFLOP/s of `threads` threads each running `kernel` for about `seconds`.
-double rate(float (*kernel)(long), double flops_per_iteration, int threads, double seconds) {
+double rate(float (*kernel)(long), double flops_per_iteration, int threads, double seconds, bool cpu_clock) {
   // Calibrate blocks per run on one thread.
   const auto t0 = Clock::now();
   volatile float sink = kernel(4);
@@ -87,9 +89,10 @@ double rate(float (*kernel)(long), double flops_per_iteration, int threads, doub
       while (ready.load() < threads) {
       }
       const auto s = Clock::now();
+      const double c = thread_cpu_seconds();
       volatile float r = kernel(blocks);
       (void)r;
-      elapsed[t] = std::chrono::duration<double>(Clock::now() - s).count();
+      elapsed[t] = cpu_clock ? thread_cpu_seconds() - c : std::chrono::duration<double>(Clock::now() - s).count();
     });
   }
   for (std::thread& t : pool) t.join();
@@ -103,16 +106,22 @@ double rate(float (*kernel)(long), double flops_per_iteration, int threads, doub
 
 }  // namespace
 
-double fma_gflops(bool bf16, int threads, double seconds) {
+double fma_gflops(bool bf16, int threads, double seconds, bool cpu_clock) {
 #if PUSHGN_KERNELS_X86
   const kernels::Isa isa = kernels::best_isa();
-  if (bf16) return isa >= kernels::Isa::avx512bf16 ? rate(bf16_avx512, 24 * 64.0, threads, seconds) : 0.0;
-  if (isa >= kernels::Isa::avx512) return rate(fp32_avx512, 24 * 32.0, threads, seconds);
-  if (isa >= kernels::Isa::avx2) return rate(fp32_avx2, 12 * 16.0, threads, seconds);
+  if (bf16) return isa >= kernels::Isa::avx512bf16 ? rate(bf16_avx512, 24 * 64.0, threads, seconds, cpu_clock) : 0.0;
+  if (isa >= kernels::Isa::avx512) return rate(fp32_avx512, 24 * 32.0, threads, seconds, cpu_clock);
+  if (isa >= kernels::Isa::avx2) return rate(fp32_avx2, 12 * 16.0, threads, seconds, cpu_clock);
 #else
-  (void)bf16, (void)threads, (void)seconds;
+  (void)bf16, (void)threads, (void)seconds, (void)cpu_clock;
 #endif
   return 0.0;
+}
+
+double thread_cpu_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 const char* fma_instruction() {

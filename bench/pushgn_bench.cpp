@@ -44,6 +44,7 @@ struct Settings {
   int max_runs = 50;
   double budget = 20.0;  // skip a measurement whose single run is expected to take longer
   bool torch = true, reference = true, aggregation = true, process = true;
+  bool cpu_clock = false;  // time by the calling thread's CPU time (everything single-threaded)
   std::string json_path, weights;
   std::uint64_t seed = 1;
 };
@@ -84,7 +85,7 @@ struct Entrant {
   int threads = 0;
   std::function<void()> run;
   double warmup = 0, best = INFINITY, total = 0;
-  int timed = -1;             // -1 until the warm-up ran
+  int timed = -1;                  // -1 until the warm-up ran
   std::vector<double> times = {};  // of the timed runs
 
   // Median of the timed runs (the warm-up when there are none).
@@ -112,8 +113,10 @@ void race(std::vector<Entrant>& entrants, const Settings& s) {
     for (Entrant& e : entrants) {
       if (e.done(s)) continue;
       const auto t0 = Clock::now();
+      const double c0 = s.cpu_clock ? thread_cpu_seconds() : 0.0;
       e.run();
-      const double t = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double t =
+          s.cpu_clock ? thread_cpu_seconds() - c0 : std::chrono::duration<double>(Clock::now() - t0).count();
       if (e.timed < 0) {
         e.warmup = t;
       } else {
@@ -145,11 +148,13 @@ struct Peak {
 
 // Two entrants that measure the FMA peak under the same load as the implementations they race
 // with (each run about as long as a short model run).
-void add_peak_entrants(std::vector<Entrant>& race_of, Peak& peak, int cores) {
-  race_of.push_back(
-      {"fma-peak-fp32", cores, [&peak, cores] { peak.fp32 = std::max(peak.fp32, fma_gflops(false, cores, 0.02)); }});
-  race_of.push_back(
-      {"fma-peak-bf16", cores, [&peak, cores] { peak.bf16 = std::max(peak.bf16, fma_gflops(true, cores, 0.02)); }});
+void add_peak_entrants(std::vector<Entrant>& race_of, Peak& peak, int cores, bool cpu_clock) {
+  race_of.push_back({"fma-peak-fp32", cores, [&peak, cores, cpu_clock] {
+                       peak.fp32 = std::max(peak.fp32, fma_gflops(false, cores, 0.02, cpu_clock));
+                     }});
+  race_of.push_back({"fma-peak-bf16", cores, [&peak, cores, cpu_clock] {
+                       peak.bf16 = std::max(peak.bf16, fma_gflops(true, cores, 0.02, cpu_clock));
+                     }});
 }
 
 struct Row {
@@ -157,16 +162,17 @@ struct Row {
   std::string impl;
   double seconds = 0, flops = 0;
   bool bf16 = false;  // measured against the bf16 peak
-  Peak peak;          // measured in the same race
+  Peak race_peak;     // measured in the same race
   double median_seconds = 0;
   int runs = 0;
   double gflops() const { return flops / seconds * 1e-9; }
-  double peak_fraction() const {
-    const double pk = bf16 ? peak.bf16 : peak.fp32;
+  // Against the machine's peak: the best the microbenchmark reached in any race of the run.
+  double peak_fraction(const Peak& machine) const {
+    const double pk = bf16 ? machine.bf16 : machine.fp32;
     return pk > 0 ? gflops() / pk : NAN;
   }
-  json to_json() const {
-    const double f = peak_fraction();
+  json to_json(const Peak& machine) const {
+    const double f = peak_fraction(machine);
     return {{"objects", objects},
             {"batch", batch},
             {"impl", impl},
@@ -175,7 +181,7 @@ struct Row {
             {"candidates_per_s", batch / seconds},
             {"gflops", gflops()},
             {"peak_fraction", std::isnan(f) ? json(nullptr) : json(f)},
-            {"peak_gflops", bf16 ? peak.bf16 : peak.fp32},
+            {"race_peak_gflops", bf16 ? race_peak.bf16 : race_peak.fp32},
             {"ms_median", median_seconds * 1e3},
             {"runs", runs}};
   }
@@ -193,14 +199,16 @@ int usage(int code) {
       "usage: pushgn-bench [--json FILE] [--objects 1,2,5] [--batches 1,200] [--threads T]\n"
       "                    [--torch-threads 1,2] [--min-time S] [--max-runs R] [--budget S]\n"
       "                    [--weights W.pgnw] [--seed N] [--no-torch] [--no-reference]\n"
-      "                    [--no-aggregation] [--no-process]\n"
+      "                    [--no-aggregation] [--no-process] [--cpu-clock]\n"
       "Times the paper model (random weights unless --weights) on one scene of N objects with B\n"
       "candidate pushes: pushgn fp32/bf16 on T threads (default all cores), LibTorch with each\n"
       "thread count (best reported), the reference forward; the best of repeated runs each.\n"
       "gflops counts the FLOPs pushgn executes for the batch (the first core layers split per\n"
       "node and graph) for every implementation: a rate of useful work; peak_fraction divides it\n"
-      "by the FMA peak (bf16 rows: the bf16 peak) measured in the same race: the microbenchmark runs\n"
-      "interleaved with the implementations, under the same load.\n",
+      "by the FMA peak (bf16 rows: the bf16 peak): the best of the microbenchmark, which runs in\n"
+      "every race, interleaved with the implementations. --cpu-clock runs everything on one\n"
+      "thread and times it by that thread's CPU time, which leaves out the time slices other\n"
+      "processes take on a shared machine (peak: one core).\n",
       code == 0 ? stdout : stderr);
   return code;
 }
@@ -240,6 +248,8 @@ bool parse(int argc, char** argv, Settings& s) {
       s.aggregation = false;
     else if (a == "--no-process")
       s.process = false;
+    else if (a == "--cpu-clock")
+      s.cpu_clock = true;
     else if (a == "--help" || a == "-h")
       std::exit(usage(0));
     else
@@ -249,6 +259,7 @@ bool parse(int argc, char** argv, Settings& s) {
     if (x < 1) return false;
   for (int x : s.batches)
     if (x < 1) return false;
+  if (s.cpu_clock) s.threads = 1, s.torch_threads = {1};
   return s.threads >= 0 && s.max_runs >= 1;
 }
 
@@ -298,7 +309,7 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
         race_of.push_back({"reference", 1, [&] { reference.predict_graphs(batch, out_ref); }});
       }
       Peak peak;
-      add_peak_entrants(race_of, peak, cores);
+      add_peak_entrants(race_of, peak, s.cpu_clock ? 1 : cores, s.cpu_clock);
       race(race_of, s);
       std::fprintf(stderr, "  %d objects, batch %d done\n", n, b);
       // One row per implementation: the best thread count for LibTorch.
@@ -337,7 +348,7 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
   return rows;
 }
 
-void print_rows(const std::vector<Row>& rows) {
+void print_rows(const std::vector<Row>& rows, const Peak& machine) {
   std::printf("\n%7s %6s  %-12s %3s %11s %13s %8s %6s %9s\n", "objects", "batch", "impl", "thr", "ms/batch",
               "candidates/s", "GFLOP/s", "peak", "vs torch");
   for (const Row& r : rows) {
@@ -349,7 +360,8 @@ void print_rows(const std::vector<Row>& rows) {
     if (torch_seconds > 0 && r.impl != "libtorch")
       std::snprintf(ratio, sizeof ratio, "%.2fx", torch_seconds / r.seconds);
     char frac[16] = "-";
-    if (!std::isnan(r.peak_fraction())) std::snprintf(frac, sizeof frac, "%.0f%%", 100 * r.peak_fraction());
+    if (!std::isnan(r.peak_fraction(machine)))
+      std::snprintf(frac, sizeof frac, "%.0f%%", 100 * r.peak_fraction(machine));
     std::printf("%7d %6d  %-12s %3d %11.3f %13.0f %8.1f %6s %9s\n", r.objects, r.batch, r.impl.c_str(), r.threads,
                 r.seconds * 1e3, r.batch / r.seconds, r.gflops(), frac, ratio);
   }
@@ -378,7 +390,7 @@ std::vector<Row> process_rows(int cores, int threads, const Settings& s) {
       std::vector<Entrant> pair{{"10 steps", threads, [&] { a.predict_graphs(batch, out); }},
                                 {"1 step", threads, [&] { c.predict_graphs(batch, out); }}};
       Peak peak;
-      add_peak_entrants(pair, peak, cores);
+      add_peak_entrants(pair, peak, s.cpu_clock ? 1 : cores, s.cpu_clock);
       race(pair, s);
       const bool half = precision == Precision::bf16;
       rows.push_back({5, b, threads, half ? "pushgn-bf16-process" : "pushgn-fp32-process", pair[0].best - pair[1].best,
@@ -390,12 +402,12 @@ std::vector<Row> process_rows(int cores, int threads, const Settings& s) {
   return rows;
 }
 
-void print_process_rows(const std::vector<Row>& rows) {
+void print_process_rows(const std::vector<Row>& rows, const Peak& machine) {
   std::printf("\nprocess block alone (time of the 10-step model minus the 1-step model, 5 objects):\n");
   std::printf("%6s  %-20s %13s %8s %6s\n", "batch", "impl", "ms (9 steps)", "GFLOP/s", "peak");
   for (const Row& r : rows) {
     std::printf("%6d  %-20s %13.3f %8.1f %5.0f%%\n", r.batch, r.impl.c_str(), r.seconds * 1e3, r.gflops(),
-                100 * r.peak_fraction());
+                100 * r.peak_fraction(machine));
   }
 }
 
@@ -481,22 +493,25 @@ int main(int argc, char** argv) {
     std::vector<Row> process;
     if (s.process) process = process_rows(cores, threads, s);
     Peak best;
-    for (const Row& r : rows) best.merge(r.peak);
-    for (const Row& r : process) best.merge(r.peak);
+    for (const Row& r : rows) best.merge(r.race_peak);
+    for (const Row& r : process) best.merge(r.race_peak);
+    std::printf("clock: %s\n",
+                s.cpu_clock ? "each run timed by the calling thread's CPU time (all single-threaded)" : "wall clock");
     std::printf(
         "FMA peak on %d threads, measured in every race (best seen): fp32 %.1f GFLOP/s (%s), bf16 %.1f GFLOP/s\n",
-        cores, best.fp32, fma_instruction(), best.bf16);
-    print_rows(rows);
-    if (s.process) print_process_rows(process);
-    json doc = {{"cores", cores},
+        s.cpu_clock ? 1 : cores, best.fp32, fma_instruction(), best.bf16);
+    print_rows(rows, best);
+    if (s.process) print_process_rows(process, best);
+    json doc = {{"clock", s.cpu_clock ? "thread-cpu" : "wall"},
+                {"cores", cores},
                 {"threads", threads},
                 {"isa", isa_name(best_isa())},
                 {"peak_fp32_gflops", best.fp32},
                 {"peak_bf16_gflops", best.bf16},
                 {"rows", json::array()},
                 {"process_block", json::array()}};
-    for (const Row& r : rows) doc["rows"].push_back(r.to_json());
-    for (const Row& r : process) doc["process_block"].push_back(r.to_json());
+    for (const Row& r : rows) doc["rows"].push_back(r.to_json(best));
+    for (const Row& r : process) doc["process_block"].push_back(r.to_json(best));
     if (s.aggregation) doc["aggregation"] = aggregation_rows(s);
     if (!s.json_path.empty()) {
       std::ofstream f(s.json_path);

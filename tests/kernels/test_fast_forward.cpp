@@ -15,9 +15,10 @@ namespace {
 // Errors are relative to max(|reference value|, RMS of the reference tensor)
 // (test::relative_error). fp32 paths differ from the reference only in summation order.
 constexpr double kFp32Tolerance = 1e-4;
-// bf16 paths round weights and core activations to 8 significant bits (docs/performance.md):
-// the documented bound is 0.1 for the worst element and 0.02 for the RMS error (measured on
-// these models: at most 0.046 and 0.008).
+// bf16 paths round weights and process-block activations to 8 significant bits
+// (docs/performance.md): the documented bound is 0.1 for the worst element and 0.02 for the RMS
+// error (measured on these models, every ISA: at most 0.079 and 0.015; on the trained paper
+// model the mean position error does not change measurably).
 constexpr double kBf16Worst = 0.1;
 constexpr double kBf16Rms = 0.02;
 
