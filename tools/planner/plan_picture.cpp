@@ -44,9 +44,9 @@ std::string plan_svg(const PlanningScene& ps, const Goal& goal, const Plan& plan
   }
   svg.frame(goal.frame);
   svg.caption(std::string(plan.satisfied ? "goal reached (predicted)" : "goal NOT reached") + " with " +
-              std::to_string(plan.pushes.size()) + (plan.pushes.size() == 1 ? " push" : " pushes") +
-              "; solid: now, translucent: predicted end" +
-              (plan.pushes.size() > 1 ? ", outline: after earlier pushes" : ""));
+              std::to_string(plan.pushes.size()) + (plan.pushes.size() == 1 ? " push" : " pushes"));
+  svg.caption(std::string("solid: now; translucent: predicted end") +
+              (plan.pushes.size() > 1 ? "; outline: after earlier pushes" : ""));
   for (std::size_t i = 0; i < goal.relations.size() && i < plan.result.relations.size(); ++i) {
     const RelationResult& r = plan.result.relations[i];
     const bool deg = is_directional(goal.relations[i].kind);

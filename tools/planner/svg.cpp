@@ -155,8 +155,9 @@ std::string TopDownSvg::str() const {
     x0 -= grow, x1 += grow;
   }
   const double width = (x1 - x0) * scale, height = (y1 - y0) * scale;
-  // Captions and the frame's compass share a band under the picture.
-  const double text_height = std::max(18.0 * static_cast<double>(captions_.size()) + 10, frame_ ? 80.0 : 0.0);
+  // Under the picture: the captions, then the frame's compass.
+  const double captions_height = 18.0 * static_cast<double>(captions_.size()) + 10;
+  const double text_height = captions_height + (frame_ ? 100.0 : 0.0);
   const auto sx = [&](double x) { return (x - x0) * scale; };
   const auto sy = [&](double y) { return (y1 - y) * scale; };
   std::string out;
@@ -194,8 +195,8 @@ std::string TopDownSvg::str() const {
            escape(l.text) + "</text>\n";
   }
   if (frame_) {
-    // The viewer's axes at the right of the caption band, 45 px long.
-    const double cx = width - 90, cy = height + 60, len = 40;
+    // The viewer's axes under the captions, 40 px long.
+    const double cx = 60, cy = height + captions_height + 50, len = 40;
     const auto axis = [&](const Vec3& v, const char* name) {
       const double ex = cx + len * v[0], ey = cy - len * v[1];
       out += "<line x1=\"" + num(cx) + "\" y1=\"" + num(cy) + "\" x2=\"" + num(ex) + "\" y2=\"" + num(ey) +
