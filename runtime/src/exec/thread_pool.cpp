@@ -1,4 +1,6 @@
-// Thread pool (see thread_pool.hpp): one generation per run(); workers sleep between runs.
+// Thread pool (see thread_pool.hpp). Indices are handed out through one atomic ticket that
+// carries the generation, so a worker waking late cannot take work of a newer run, and run()
+// waits for the tasks, not for the workers.
 #include "exec/thread_pool.hpp"
 
 namespace pushgn::detail {
@@ -16,10 +18,20 @@ ThreadPool::~ThreadPool() {
   for (std::thread& w : workers_) w.join();
 }
 
-void ThreadPool::drain(int thread) {
-  for (int i = next_.fetch_add(1, std::memory_order_relaxed); i < count_;
-       i = next_.fetch_add(1, std::memory_order_relaxed)) {
-    task_(context_, i, thread);
+void ThreadPool::drain(int thread, std::uint32_t generation) {
+  for (;;) {
+    std::uint64_t t = ticket_.load(std::memory_order_acquire);
+    do {
+      if (static_cast<std::uint32_t>(t >> 32) != generation ||
+          static_cast<int>(t & 0xFFFFFFFFu) >= count_.load(std::memory_order_relaxed)) {
+        return;
+      }
+    } while (!ticket_.compare_exchange_weak(t, t + 1, std::memory_order_acq_rel, std::memory_order_acquire));
+    task_(context_, static_cast<int>(t & 0xFFFFFFFFu), thread);
+    if (finished_.fetch_add(1, std::memory_order_acq_rel) + 1 == count_.load(std::memory_order_relaxed)) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_.notify_all();
+    }
   }
 }
 
@@ -29,34 +41,35 @@ void ThreadPool::run(int count, int use, Task task, void* context) {
     for (int i = 0; i < count; ++i) task(context, i, 0);
     return;
   }
+  std::uint32_t generation;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     task_ = task;
     context_ = context;
-    count_ = count;
+    count_.store(count, std::memory_order_relaxed);
     use_ = use;
-    next_.store(0, std::memory_order_relaxed);
-    busy_ = static_cast<int>(workers_.size());
-    ++generation_;
+    generation = ++generation_;
+    finished_.store(0, std::memory_order_relaxed);
+    ticket_.store(static_cast<std::uint64_t>(generation) << 32, std::memory_order_release);
   }
   wake_.notify_all();
-  drain(0);
+  drain(0, generation);
   std::unique_lock<std::mutex> lock(mutex_);
-  done_.wait(lock, [this] { return busy_ == 0; });
+  done_.wait(lock, [&] { return finished_.load(std::memory_order_acquire) >= count; });
 }
 
 void ThreadPool::work(int thread) {
-  std::uint64_t seen = 0;
+  std::uint32_t seen = 0;
   for (;;) {
+    std::uint32_t generation;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
       if (stop_) return;
-      seen = generation_;
+      seen = generation = generation_;
+      if (thread >= use_) continue;
     }
-    if (thread < use_) drain(thread);
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (--busy_ == 0) done_.notify_one();
+    drain(thread, generation);
   }
 }
 

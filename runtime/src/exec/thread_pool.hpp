@@ -24,23 +24,26 @@ class ThreadPool {
 
   int threads() const { return static_cast<int>(workers_.size()) + 1; }
   // Runs task for every index in [0, count) on threads [0, use) and returns when all are done.
-  // Tasks must not throw.
+  // A worker that has not woken up yet when the others finished is not waited for. Tasks must
+  // not throw.
   void run(int count, int use, Task task, void* context);
 
  private:
   void work(int thread);
-  void drain(int thread);
+  // Takes and runs indices of generation `generation` until none are left.
+  void drain(int thread, std::uint32_t generation);
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  std::uint64_t generation_ = 0;
-  bool stop_ = false;
-  int busy_ = 0;  // workers not yet finished with the current generation
-  Task task_ = nullptr;
-  void* context_ = nullptr;
-  int count_ = 0, use_ = 0;
-  std::atomic<int> next_{0};
+  std::uint32_t generation_ = 0;          // guarded by mutex_
+  bool stop_ = false;                     // guarded by mutex_
+  int use_ = 0;                           // guarded by mutex_
+  Task task_ = nullptr;                   // set before the generation's ticket is published, read by
+  void* context_ = nullptr;               // ticket holders only
+  std::atomic<int> count_{0};             // read by workers that may be a generation behind
+  std::atomic<std::uint64_t> ticket_{0};  // generation << 32 | next index
+  std::atomic<int> finished_{0};          // tasks of the current generation completed
 };
 
 }  // namespace pushgn::detail
