@@ -1,13 +1,23 @@
 // Planner test helpers: boxes, scenes, and an analytic outcome model whose behaviour is known.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "pushgn/planner.hpp"
 
 namespace pushgn::test {
+
+// A temporary file path private to the running test (ctest runs tests in parallel processes and
+// the temporary folder is shared): <tmp>/planner_<suite>_<test>_<name>.
+inline std::string temp_path(const std::string& name) {
+  const testing::TestInfo* t = testing::UnitTest::GetInstance()->current_test_info();
+  return testing::TempDir() + "/planner_" + t->test_suite_name() + "_" + t->name() + "_" + name;
+}
 
 // An upright box on the table with yaw `yaw_deg`.
 inline Object box(const std::string& name, double x, double y, double sx, double sy, double sz, double yaw_deg = 0) {

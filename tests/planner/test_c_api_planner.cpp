@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "planner/planner_test_support.hpp"
 #include "pushgn/model.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.h"
@@ -15,7 +16,7 @@
 namespace {
 
 std::string weights() {
-  const std::string path = testing::TempDir() + "/planner_c_api.pgnw";
+  const std::string path = pushgn::test::temp_path("model.pgnw");
   pushgn::write_weights(path, pushgn::ModelParams::random(pushgn::test::small_architecture(16, 2), 5));
   return path;
 }

@@ -29,7 +29,11 @@ Result run(const std::string& args) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-std::string temp(const std::string& name) { return testing::TempDir() + "/" + name; }
+// A temporary path private to the running test (tests run in parallel and share the folder).
+std::string temp(const std::string& name) {
+  const testing::TestInfo* t = testing::UnitTest::GetInstance()->current_test_info();
+  return testing::TempDir() + "/planner_" + t->test_suite_name() + "_" + t->name() + "_" + name;
+}
 
 std::string slurp(const std::string& path) {
   std::ifstream f(path);

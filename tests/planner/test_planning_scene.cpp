@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "planner/planner_test_support.hpp"
 #include "pushgn/io.hpp"
 #include "pushgn/planner.hpp"
 
@@ -38,14 +39,16 @@ TEST(PlanningScene, DefaultsWithoutExtras) {
 
 TEST(PlanningScene, FrameReachableAndObstacles) {
   const std::string dir = testing::TempDir();
-  std::ofstream(dir + "/tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const std::string mesh = test::temp_path("tri.obj");
+  std::ofstream(mesh) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   const std::string text = doc(R"(  "frame": {"right": [0, 2, 0], "forward": [-1, 0, 0]},
   "reachable": {"min": [-0.5, -0.2], "max": [0.6, 0.9]},
   "obstacles": [
     {"box": {"position": [0.5, 0, 0.1], "rotation": [1,0,0, 0,1,0, 0,0,1], "size": [0.02, 1, 0.2]}},
-    {"mesh": "tri.obj"}
+    {"mesh": ")" + mesh.substr(dir.size() + 1) +
+                               R"("}
   ])");
-  const std::string path = dir + "/planning_scene.json";
+  const std::string path = test::temp_path("scene.json");
   std::ofstream(path) << text;
   const PlanningScene ps = load_planning_scene(path);
   EXPECT_NEAR(ps.frame.right[1], 1.0, 1e-15);  // normalised

@@ -150,7 +150,7 @@ TEST(Prefilter, StaticObstaclesInThePath) {
   c.obstacles.boxes.push_back(box("post", -0.09, 0.035, 0.02, 0.02, 0.2));
   EXPECT_EQ(c.run(), Verdict::obstacle_in_path);
   // The same post as an OBJ mesh (quads, negative indices).
-  const std::string path = testing::TempDir() + "/post.obj";
+  const std::string path = test::temp_path("post.obj");
   {
     std::ofstream obj(path);
     obj << "# post\no post\n";
@@ -171,7 +171,7 @@ TEST(Prefilter, StaticObstaclesInThePath) {
 
 TEST(ObjFiles, BadRecordsNameTheirLine) {
   const auto error_of = [](const std::string& text) {
-    const std::string path = testing::TempDir() + "/bad.obj";
+    const std::string path = test::temp_path("bad.obj");
     std::ofstream(path) << text;
     try {
       load_obj(path);
