@@ -15,7 +15,6 @@ struct KernelTable {
   Bf16GemmFn bf16_gemm;
   int bf16_gemm_mr, bf16_gemm_nr;  // tile of bf16_gemm (KPACK 2)
   Bf16GemmFn bf16_gemm_one_row;    // for mr = 1, same packing and the same results as bf16_gemm
-  bool bf16_native;                // bf16_gemm uses bf16 dot-product instructions (else emulated, slow)
   F32SegsumFn f32_segsum;
   F32GatherAddFn f32_gather_add;
   F32VaddFn f32_vadd;
