@@ -32,6 +32,7 @@ add_dependencies(cli_tests pushgn_cli)
 pushgn_add_test(dataset_tests
   SOURCES
     datagen/test_dataset_format.cpp
+    datagen/test_dataset_stats.cpp
   LIBS pushgn_dataset)
 pushgn_add_test(datagen_tests
   SOURCES

@@ -50,9 +50,13 @@ nlohmann::json summary_json(const MotionSummary& m) {
           {"steps_per_push", {{"mean", m.steps.mean()}, {"std", m.steps.stddev()}}}};
 }
 
+// Column widths shared by the header and the rows.
+constexpr const char* kHeaderFormat = "%-8s %10s  %-20s  %-24s  %13s  %7s  %7s\n";
+constexpr const char* kRowFormat = "%-8s %10llu  %7.2f +/- %6.2f       %7.2f +/- %6.2f     %11.1f %%  %5.1f %%  %7.1f\n";
+
 std::string summary_row(const std::string& label, const MotionSummary& m) {
   char line[256];
-  std::snprintf(line, sizeof line, "%-8s %10llu  %7.2f +/- %6.2f  %7.2f +/- %6.2f  %8.1f %%  %6.1f %%  %7.1f\n", label.c_str(),
+  std::snprintf(line, sizeof line, kRowFormat, label.c_str(),
                 static_cast<unsigned long long>(m.pushes), m.position_cm.mean(), m.position_cm.stddev(), m.orientation_deg.mean(),
                 m.orientation_deg.stddev(), 100.0 * share(m.moved_nothing, m.pushes), 100.0 * share(m.tipped, m.pushes),
                 m.steps.mean());
@@ -88,7 +92,10 @@ std::string stats_to_json(const DatasetStats& stats) {
 }
 
 std::string stats_to_table(const DatasetStats& stats) {
-  std::string out = "objects      pushes  position change (cm)  orientation change (deg)  moved nothing  tipped  steps\n";
+  char header[256];
+  std::snprintf(header, sizeof header, kHeaderFormat, "objects", "pushes", "position change (cm)", "orientation change (deg)",
+                "moved nothing", "tipped", "steps");
+  std::string out = header;
   for (const auto& [n, m] : stats.by_object_count) out += summary_row(std::to_string(n), m);
   out += summary_row("all", stats.all);
   return out;
