@@ -65,6 +65,26 @@ TEST(Planner, FindsASinglePushInOneBatchPlusRefinement) {
   EXPECT_NEAR(std::hypot(p.push.direction[0], p.push.direction[1]), 1.0, 1e-12);
 }
 
+TEST(Planner, PrefersRobustSuccesses) {
+  SlideModel model;
+  Planner planner(model);
+  const Scene scene = corner_scene();
+  const Goal goal = parse_goal("right_of(a, b)", scene);
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  const Plan plan = planner.plan(scene, goal, opt);
+  ASSERT_TRUE(plan.satisfied);
+  EXPECT_TRUE(plan.robust);
+  EXPECT_GE(plan.result.relations[0].margin, opt.robust_margin_deg);
+  // Margins no push can give: still a success, not a robust one.
+  opt.robust_margin_deg = 45;
+  const Plan strict = planner.plan(scene, goal, opt);
+  EXPECT_TRUE(strict.satisfied);
+  EXPECT_FALSE(strict.robust);
+  opt.robust_margin_m = -1;
+  EXPECT_THROW(planner.plan(scene, goal, opt), Error);
+}
+
 TEST(Planner, RefinementDoesNotLowerTheChosenUtility) {
   SlideModel model;
   Planner planner(model);
@@ -79,7 +99,10 @@ TEST(Planner, RefinementDoesNotLowerTheChosenUtility) {
   const Plan b = planner.plan(scene, goal, refined);
   ASSERT_TRUE(a.satisfied && b.satisfied);
   // Same seed: the first 200 candidates are the same, refinement only adds.
-  EXPECT_GE(b.utility, a.utility);
+  EXPECT_GE(b.robust, a.robust);
+  if (b.robust == a.robust) {
+    EXPECT_GE(b.utility, a.utility);
+  }
 }
 
 TEST(Planner, SameSeedSamePlanOtherSeedOtherPlan) {

@@ -146,6 +146,11 @@ TEST(Relations, NearAndApartByFootprintGap) {
   EXPECT_TRUE(near.holds);
   EXPECT_NEAR(near.margin, 0.04, 1e-12);
   EXPECT_FALSE(apart.holds);
+  // Overlapping is no nearer than touching: the margin stops at the threshold.
+  near = evaluate_relation(pair_at(0, 0.08), {RelationKind::near, 1, 0}, frame);
+  EXPECT_TRUE(near.holds);
+  EXPECT_NEAR(near.gap, -0.02, 1e-12);
+  EXPECT_NEAR(near.margin, 0.10, 1e-12);
   // Exactly at the threshold both hold (<= and >=).
   RelationThresholds th;
   th.near_gap = th.apart_gap =

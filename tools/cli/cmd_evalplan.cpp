@@ -49,7 +49,26 @@ struct Outcome {
   bool predicted = false, success = false;
   int pushes = 0;
   double plan_ms = 0;
+  double predicted_margin = 0;  // smallest normalised relation margin the first plan predicted
+  std::string failed;           // "relation", "stay_put" or "" (what MuJoCo's result broke)
 };
+
+// What a simulated result breaks: a relation, the stay-put constraint, or nothing.
+std::string broken(const GoalResult& r) {
+  for (const RelationResult& x : r.relations) {
+    if (!x.holds) return "relation";
+  }
+  for (const StayPutResult& x : r.stay_put) {
+    if (!x.ok) return "stay_put";
+  }
+  return "";
+}
+
+double smallest_margin(const GoalResult& r) {
+  double m = 1e300;
+  for (const RelationResult& x : r.relations) m = std::min(m, x.normalized_margin);
+  return r.relations.empty() ? 0.0 : m;
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -80,7 +99,10 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
     const auto t0 = Clock::now();
     const Plan plan = planner.plan(now, task.goal, opt, origin);
     o.plan_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-    if (pushes.empty()) o.predicted = plan.satisfied;  // the claim made before acting
+    if (pushes.empty()) {  // the claim made before acting
+      o.predicted = plan.satisfied;
+      o.predicted_margin = smallest_margin(plan.result);
+    }
     if (!plan.satisfied || plan.pushes.empty()) break;
     const std::size_t take = closed_loop ? 1 : plan.pushes.size();
     for (std::size_t k = 0; k < take; ++k) {
@@ -93,7 +115,9 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
     if (evaluate_goal(initial, now, task.goal, origin.pushed).satisfied) break;
   }
   o.pushes = static_cast<int>(pushes.size());
-  o.success = evaluate_goal(initial, now, task.goal, origin.pushed).satisfied;
+  const GoalResult result = evaluate_goal(initial, now, task.goal, origin.pushed);
+  o.success = result.satisfied;
+  o.failed = broken(result);
   return o;
 }
 
@@ -197,13 +221,18 @@ int run_evalplan(const std::vector<std::string>& argv) {
     mo.seed = o.seed;
     const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop);
     add(model, mr, feasible);
-    nlohmann::json row = {
-        {"task", t},
-        {"objects", task.scene.objects.size()},
-        {"goal", relation_to_string(task.goal.relations[0], task.scene)},
-        {"feasible", feasible},
-        {"oracle_pushes", oracle.pushes.size()},
-        {"model", {{"predicted", mr.predicted}, {"success", mr.success}, {"pushes", mr.pushes}, {"ms", mr.plan_ms}}}};
+    nlohmann::json row = {{"task", t},
+                          {"objects", task.scene.objects.size()},
+                          {"goal", relation_to_string(task.goal.relations[0], task.scene)},
+                          {"feasible", feasible},
+                          {"oracle_pushes", oracle.pushes.size()},
+                          {"model",
+                           {{"predicted", mr.predicted},
+                            {"predicted_margin", mr.predicted_margin},
+                            {"success", mr.success},
+                            {"failed", mr.failed},
+                            {"pushes", mr.pushes},
+                            {"ms", mr.plan_ms}}}};
     std::string line = "task " + std::to_string(t) + ": " + std::to_string(task.scene.objects.size()) + " boxes, " +
                        relation_to_string(task.goal.relations[0], task.scene) + ", feasible " +
                        (feasible ? "yes" : "no") + "; model: predicted " + (mr.predicted ? "yes" : "no") + ", MuJoCo " +
@@ -211,8 +240,11 @@ int run_evalplan(const std::vector<std::string>& argv) {
     if (args.has("physics")) {
       const Outcome pr = run_planner(physics_planner, task, config, mo, closed_loop);
       add(physics, pr, feasible);
-      row["physics"] = {
-          {"predicted", pr.predicted}, {"success", pr.success}, {"pushes", pr.pushes}, {"ms", pr.plan_ms}};
+      row["physics"] = {{"predicted", pr.predicted},
+                        {"success", pr.success},
+                        {"failed", pr.failed},
+                        {"pushes", pr.pushes},
+                        {"ms", pr.plan_ms}};
       line += std::string("; physics: ") + (pr.success ? "yes" : "no");
     }
     if (args.has("heuristic")) {

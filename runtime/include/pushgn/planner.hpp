@@ -281,6 +281,14 @@ struct PlanOptions {
   std::uint64_t seed = 1;
   double weight_disturbance = 0.25;  // utility = margin - w_d * disturbance - w_l * push length
   double weight_length = 0.5;        // per metre of pusher travel
+  // A predicted success is robust when it would survive a model error of this size: every
+  // direction at least robust_margin_deg inside its sector, every near/apart gap robust_margin_m
+  // inside its threshold, every stay-put object predicted within robust_stay_fraction of its
+  // limits, and no two footprints overlapping by more than robust_margin_m. Robust successes rank
+  // before the others.
+  double robust_margin_deg = 5.0;
+  double robust_margin_m = 0.01;
+  double robust_stay_fraction = 0.5;
 };
 
 // How many candidates each stage removed (summed over the plan's expansions).
@@ -313,6 +321,7 @@ struct PlanTiming {
 // A plan: the pushes to execute in order and why.
 struct Plan {
   bool satisfied = false;           // the final predicted scene satisfies the goal
+  bool robust = false;              // ... with the PlanOptions' robustness margins
   std::vector<PlannedPush> pushes;  // empty if the goal already holds or nothing was found
   GoalResult result;                // the goal on the final (predicted) scene
   FilterCounts filtered;

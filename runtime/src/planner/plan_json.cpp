@@ -64,6 +64,7 @@ std::string plan_to_json(const Plan& plan, const Scene& scene, const Goal& goal,
   }
   const json doc = {
       {"satisfied", plan.satisfied},
+      {"robust", plan.robust},
       {"pushes", pushes},
       {"relations", relations},
       {"stay_put", {{"enabled", goal.stay_put}, {"objects", stay}}},

@@ -80,9 +80,9 @@ void check_options(const PlanOptions& o) {
   in(o.elite, 1, 100000, "elite");
   in(o.beam_width, 1, 64, "beam_width");
   in(o.clearing_width, 0, 64, "clearing_width");
-  if (!std::isfinite(o.weight_disturbance) || !std::isfinite(o.weight_length) || o.weight_disturbance < 0 ||
-      o.weight_length < 0) {
-    throw Error("plan: weights must be finite and >= 0");
+  for (double v :
+       {o.weight_disturbance, o.weight_length, o.robust_margin_deg, o.robust_margin_m, o.robust_stay_fraction}) {
+    if (!std::isfinite(v) || v < 0) throw Error("plan: weights and robustness margins must be finite and >= 0");
   }
 }
 
@@ -279,7 +279,7 @@ struct Planner::Impl {
   }
 
   // The plan ending at `end` (the root itself: no pushes).
-  Plan finish(const Node& end, double utility, const Goal& goal) const {
+  Plan finish(const Node& end, const Outcome& outcome, const Goal& goal) const {
     Plan plan;
     for (const Step& s : end.steps) {
       PlannedPush p;
@@ -293,7 +293,8 @@ struct Planner::Impl {
     }
     plan.result = evaluate_goal(*initial, end.scene, goal, end.movable);
     plan.satisfied = plan.result.satisfied;
-    plan.utility = utility;
+    plan.utility = outcome.utility;
+    plan.robust = outcome.robust;
     return plan;
   }
 };
@@ -380,7 +381,7 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
   };
   {
     const Outcome now = detail::score_outcome(*im.initial, scene, goal, root.movable, 0.0, opt);
-    if (now.satisfied) return done(im.finish(root, now.utility, goal));
+    if (now.satisfied) return done(im.finish(root, now, goal));
   }
 
   std::vector<Node> beam = {root};
@@ -418,7 +419,7 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     std::vector<Candidate> cands = im.expand(beam, groups, opt.refine_rounds, goal, opt, rng);
     std::stable_sort(cands.begin(), cands.end(), ranks_before);
     if (!cands.empty() && cands.front().outcome.satisfied) {
-      return done(im.finish(im.child(beam, cands.front()), cands.front().outcome.utility, goal));
+      return done(im.finish(im.child(beam, cands.front()), cands.front().outcome, goal));
     }
 
     if (clearing && depth == 1) {
@@ -432,7 +433,7 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
       cands.insert(cands.end(), more.begin(), more.end());
       std::stable_sort(cands.begin(), cands.end(), ranks_before);
       if (!cands.empty() && cands.front().outcome.satisfied) {
-        return done(im.finish(im.child(beam, cands.front()), cands.front().outcome.utility, goal));
+        return done(im.finish(im.child(beam, cands.front()), cands.front().outcome, goal));
       }
     }
     if (!cands.empty() && (!have_attempt || ranks_before(cands.front(), best_attempt))) {
@@ -488,8 +489,8 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     if (beam.empty()) break;
   }
 
-  if (!have_attempt) return done(im.finish(root, 0.0, goal));
-  return done(im.finish(best_end, best_attempt.outcome.utility, goal));
+  if (!have_attempt) return done(im.finish(root, Outcome{}, goal));
+  return done(im.finish(best_end, best_attempt.outcome, goal));
 }
 
 }  // namespace pushgn

@@ -1,6 +1,7 @@
 // Spatial relations in the viewer frame and the stay-put constraint (docs/relations.md).
 #include "planner/relations.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "pushgn/geometry.hpp"
@@ -106,7 +107,8 @@ RelationResult evaluate_relation(const Scene& scene, const Relation& r, const Vi
     // Coincident centres have no direction; such footprints overlap anyway.
     out.holds = out.margin >= 0 && out.gap >= 0 && (x != 0 || y != 0);
   } else if (r.kind == RelationKind::near) {
-    out.margin = th.near_gap - out.gap;
+    // Touching is as near as boxes get: overlapping footprints earn no extra margin.
+    out.margin = th.near_gap - std::max(out.gap, 0.0);
     out.normalized_margin = out.margin / th.near_gap;
     out.holds = out.margin >= 0;
   } else {

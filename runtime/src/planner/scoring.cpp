@@ -12,10 +12,11 @@ Outcome score_outcome(const Scene& initial, const Scene& after, const Goal& goal
                       double length, const PlanOptions& options) {
   Outcome o;
   o.margin = std::numeric_limits<double>::infinity();
-  bool holds = true;
+  bool holds = true, robust = true;
   for (const Relation& r : goal.relations) {
     const RelationResult res = evaluate_relation(after, r, goal.frame, goal.thresholds);
     holds = holds && res.holds;
+    robust = robust && res.margin >= (is_directional(r.kind) ? options.robust_margin_deg : options.robust_margin_m);
     o.margin = std::min(o.margin, res.normalized_margin);
     o.violation += std::max(0.0, -res.normalized_margin);
     // Overlapping footprints break a directional relation however good the angle is.
@@ -30,10 +31,20 @@ Outcome score_outcome(const Scene& initial, const Scene& after, const Goal& goal
     o.disturbance += std::max(moved, turned);
     if (goal.stay_put) {
       still = still && s.ok;
+      robust = robust && moved <= options.robust_stay_fraction && turned <= options.robust_stay_fraction;
       o.violation += std::max(0.0, moved - 1.0) + std::max(0.0, turned - 1.0) + (s.ok ? 0.0 : 1e-3);
     }
   }
   o.satisfied = holds && still;
+  // Boxes cannot interpenetrate: a prediction where two footprints overlap by more than the
+  // margin is a model error, not an outcome to rely on.
+  for (std::size_t i = 0; robust && o.satisfied && i < after.objects.size(); ++i) {
+    const Footprint fi = footprint(after.objects[i]);
+    for (std::size_t j = i + 1; robust && j < after.objects.size(); ++j) {
+      robust = footprint_gap(fi, footprint(after.objects[j])) >= -options.robust_margin_m;
+    }
+  }
+  o.robust = o.satisfied && robust;
   if (o.satisfied) o.violation = 0;
   o.length = length;
   o.utility = o.margin - options.weight_disturbance * o.disturbance - options.weight_length * length;
@@ -42,6 +53,7 @@ Outcome score_outcome(const Scene& initial, const Scene& after, const Goal& goal
 
 bool better(const Outcome& a, const Outcome& b) {
   if (a.satisfied != b.satisfied) return a.satisfied;
+  if (a.robust != b.robust) return a.robust;
   if (!a.satisfied && a.violation != b.violation) return a.violation < b.violation;
   return a.utility > b.utility;
 }
