@@ -134,9 +134,9 @@ TEST(DatasetFormat, UnfinishedFilesAreRejectedUnlessAllowed) {
   for (int i = 0; i < 4; ++i) expect_same(got[i], written[i]);
 
   // A torn last record ends the readable prefix instead of failing.
-  auto bytes = file_bytes(path);
-  bytes.resize(bytes.size() - 7);
-  write_bytes(path, bytes);
+  const auto bytes = file_bytes(path);
+  ASSERT_GT(bytes.size(), 7u);
+  write_bytes(path, std::vector<char>(bytes.begin(), bytes.end() - 7));
   got = read_all(path, OpenMode::allow_unfinished);
   EXPECT_EQ(got.size(), 3u);
 }

@@ -140,9 +140,9 @@ TEST(Generate, ResumesAfterAHardKillInTheMiddleOfAScene) {
     const auto second = generate_scene(c, 1).samples;
     w.write(second[0]);
   }
-  auto bytes = file_bytes(out + ".partial");
-  bytes.resize(bytes.size() - 3);
-  test::write_bytes(out + ".partial", bytes);
+  const auto bytes = file_bytes(out + ".partial");
+  ASSERT_GT(bytes.size(), 3u);
+  test::write_bytes(out + ".partial", std::vector<char>(bytes.begin(), bytes.end() - 3));
   const RunResult r = run(c, out, 2);
   EXPECT_EQ(r.scenes_resumed, 1u);
   EXPECT_EQ(file_bytes(out), file_bytes(whole));
