@@ -29,6 +29,7 @@ const char* const kUsage =
     "  --schedule S            constant | cosine (to --lr-min over all epochs, default) | step\n"
     "  --lr-min X              cosine floor (default 1e-5)\n"
     "  --schedule-steps N      cosine length in steps instead of all epochs (then --lr-min)\n"
+    "  --clip-grad X           rescale gradients whose global L2 norm exceeds X (default 0: off)\n"
     "  --lr-decay X            step schedule factor (default 0.5) every --lr-step-epochs N (default 5)\n"
     "  --seed N                initialisation and shuffling (default 1)\n"
     "  --threads N             LibTorch / OpenBLAS threads (default 2)\n"
@@ -62,6 +63,7 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
                                    {"lr", true},
                                    {"schedule", true},
                                    {"lr-min", true},
+                                   {"clip-grad", true},
                                    {"schedule-steps", true},
                                    {"lr-decay", true},
                                    {"lr-step-epochs", true},
@@ -87,6 +89,7 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
   s.lr = a.number("lr", s.lr);
   s.schedule = a.get("schedule", s.schedule);
   s.lr_min = a.number("lr-min", s.lr_min);
+  s.clip_grad_norm = a.number("clip-grad", s.clip_grad_norm);
   s.schedule_steps = a.integer("schedule-steps", s.schedule_steps);
   s.lr_decay = a.number("lr-decay", s.lr_decay);
   s.lr_step_epochs = static_cast<int>(a.integer("lr-step-epochs", s.lr_step_epochs));

@@ -217,6 +217,7 @@ nlohmann::json settings_json(const TrainSettings& s) {
           {"lr_min", s.lr_min},
           {"lr_decay", s.lr_decay},
           {"lr_step_epochs", s.lr_step_epochs},
+          {"clip_grad_norm", s.clip_grad_norm},
           {"seed", s.seed},
           {"threads", s.threads},
           {"time_budget_s", s.time_budget_s},
@@ -265,6 +266,7 @@ void check_settings(const TrainSettings& s) {
   if (s.schedule != "constant" && s.schedule != "cosine" && s.schedule != "step") {
     throw Error("train: unknown schedule '" + s.schedule + "' (constant, cosine, step)");
   }
+  if (!(s.clip_grad_norm >= 0)) throw Error("train: --clip-grad must be 0 (off) or positive");
   if (s.threads < 1) throw Error("train: threads must be at least 1");
   if (s.resume && s.checkpoint_dir.empty()) throw Error("train: --resume needs a checkpoint directory");
   s.arch.validate();
@@ -342,6 +344,7 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
       const torch::Tensor loss = loss_of(net->forward(b.input), net->targets(b.input, b.after_nodes, b.after_edges));
       opt.zero_grad();
       loss.backward();
+      if (s.clip_grad_norm > 0) torch::nn::utils::clip_grad_norm_(net->parameters(), s.clip_grad_norm);
       opt.step();
       ++p.step;
       samples_this_run += batch;

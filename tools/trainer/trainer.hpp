@@ -26,6 +26,7 @@ struct TrainSettings {
   double lr_min = 1e-5;             // cosine floor
   double lr_decay = 0.5;            // step schedule: factor every lr_step_epochs
   int lr_step_epochs = 5;
+  double clip_grad_norm = 0;  // rescale gradients whose global L2 norm exceeds this (0: never)
   std::uint64_t seed = 1;    // initialisation and shuffling
   int threads = 2;           // intra-op threads (LibTorch and OpenBLAS)
   double time_budget_s = 0;  // stop cleanly after this many seconds of this run (0: none)
