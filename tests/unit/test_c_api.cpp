@@ -55,6 +55,66 @@ TEST(CApi, LoadPredictAndErrors) {
   pushgn_model_free(nullptr);
 }
 
+TEST(CApi, PredictorOptionsMatchTheCppOptions) {
+  const ModelParams params = ModelParams::random(test::small_architecture(16, 3), 5);
+  const std::string path = testing::TempDir() + "/c_api_options.pgnw";
+  write_weights(path, params);
+  pushgn_model* model = nullptr;
+  ASSERT_EQ(pushgn_model_load(path.c_str(), &model), PUSHGN_OK) << pushgn_last_error();
+
+  const pushgn_object objects[2] = {{{0.5, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
+                                    {{0.62, 0.05, 0.04}, {0, -1, 0, 1, 0, 0, 0, 0, 1}, {0.08, 0.12, 0.08}}};
+  const pushgn_push push = {{1, 0.3, 0}, {0.5, 0.01, 0.065}};
+  const auto run = [&](const pushgn_predictor_options* options) {
+    pushgn_predictor* p = nullptr;
+    EXPECT_EQ(pushgn_predictor_create_with_options(model, options, &p), PUSHGN_OK) << pushgn_last_error();
+    std::vector<pushgn_object> out(2);
+    EXPECT_EQ(pushgn_predict(p, objects, 2, &push, 1, out.data()), PUSHGN_OK) << pushgn_last_error();
+    pushgn_predictor_free(p);
+    return out;
+  };
+  const std::vector<pushgn_object> defaults = run(nullptr);
+  const pushgn_predictor_options one_thread = {1, PUSHGN_ISA_SCALAR, 0};
+  const std::vector<pushgn_object> scalar = run(&one_thread);
+  const pushgn_predictor_options bf16 = {2, PUSHGN_ISA_AUTOMATIC, 1};
+  const std::vector<pushgn_object> low = run(&bf16);
+
+  // The same options through the C++ API give the same bytes.
+  PredictorOptions o;
+  o.threads = 1;
+  o.isa = Isa::scalar;
+  Predictor cpp(Model(params), o);
+  Scene scene;
+  for (const auto& x : objects) {
+    Object y;
+    std::copy(x.position, x.position + 3, y.position.begin());
+    std::copy(x.rotation, x.rotation + 9, y.rotation.begin());
+    std::copy(x.size, x.size + 3, y.size.begin());
+    scene.objects.push_back(y);
+  }
+  std::vector<Scene> expect;
+  cpp.predict(scene, std::vector<Push>{{{1, 0.3, 0}, {0.5, 0.01, 0.065}}}, expect);
+  for (int i = 0; i < 2; ++i) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(scalar[i].position[c], expect[0].objects[i].position[c]);
+      EXPECT_NEAR(defaults[i].position[c], scalar[i].position[c], 1e-4);  // fp32 paths agree to rounding
+      EXPECT_NEAR(low[i].position[c], scalar[i].position[c], 0.1);        // bf16: a coarser bound
+    }
+  }
+
+  pushgn_predictor* p = nullptr;
+  const pushgn_predictor_options negative = {-1, PUSHGN_ISA_AUTOMATIC, 0};
+  EXPECT_EQ(pushgn_predictor_create_with_options(model, &negative, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("threads"), std::string::npos);
+  pushgn_predictor_options unknown = {0, PUSHGN_ISA_AUTOMATIC, 0};
+  unknown.isa = static_cast<pushgn_isa>(9);
+  EXPECT_EQ(pushgn_predictor_create_with_options(model, &unknown, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("unknown isa 9"), std::string::npos);
+  EXPECT_EQ(p, nullptr);
+  EXPECT_EQ(pushgn_predictor_create_with_options(nullptr, nullptr, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
+  pushgn_model_free(model);
+}
+
 TEST(CApi, CorruptFileIsAFormatError) {
   const std::string path = testing::TempDir() + "/corrupt.pgnw";
   std::vector<std::byte> bytes = serialize_weights(ModelParams::random(test::small_architecture(4, 1), 2));

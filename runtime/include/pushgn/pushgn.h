@@ -51,6 +51,21 @@ typedef struct pushgn_push {
   double endpoint[3];  /* pusher centre where the push stops */
 } pushgn_push;
 
+/* How a predictor runs the model; zero-initialised means the fast fp32 path on all cores. */
+typedef enum pushgn_isa {
+  PUSHGN_ISA_AUTOMATIC = 0, /* $PUSHGN_ISA if set, else the best this CPU has */
+  PUSHGN_ISA_SCALAR = 1,
+  PUSHGN_ISA_AVX2 = 2,
+  PUSHGN_ISA_AVX512 = 3,
+  PUSHGN_ISA_AVX512BF16 = 4
+} pushgn_isa;
+
+typedef struct pushgn_predictor_options {
+  int threads;    /* threads over graphs, the caller's included; 0: all cores */
+  pushgn_isa isa; /* kernel family; one this CPU lacks is an error */
+  int bf16;       /* non-zero: process block in bf16 with fp32 sums (fast with AVX512_BF16) */
+} pushgn_predictor_options;
+
 typedef struct pushgn_model pushgn_model;         /* immutable loaded weights */
 typedef struct pushgn_predictor pushgn_predictor; /* per-thread workspace */
 
@@ -60,6 +75,9 @@ pushgn_status pushgn_model_load(const char* path, pushgn_model** out);
 void pushgn_model_free(pushgn_model* model);
 /* Creates a predictor (workspace) bound to a model. */
 pushgn_status pushgn_predictor_create(const pushgn_model* model, pushgn_predictor** out);
+/* Creates a predictor with options (NULL: the defaults); results are the same bytes for any threads. */
+pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, const pushgn_predictor_options* options,
+                                                   pushgn_predictor** out);
 /* Frees a predictor (NULL is allowed). */
 void pushgn_predictor_free(pushgn_predictor* predictor);
 /* Predicts the scene after each push: out[p * n_objects + i] is object i after push p. */

@@ -1,11 +1,13 @@
 // The C API: C++ exceptions become status codes plus a thread-local message.
 #include <cstring>
 #include <fstream>
-#include <new>
 #include <string>
+#include <utility>
 
 #include "pushgn/model.hpp"
 #include "pushgn/pushgn.h"
+
+#include "api/c_status.hpp"
 
 struct pushgn_model {
   pushgn::Model model;
@@ -23,23 +25,12 @@ namespace {
 thread_local std::string last_error;
 
 pushgn_status fail(pushgn_status status, const std::string& message) {
-  last_error = message;
-  return status;
+  return pushgn::detail::fail(last_error, status, message);
 }
 
 template <class F>
 pushgn_status guarded(pushgn_status on_error, F&& f) {
-  try {
-    f();
-    last_error.clear();
-    return PUSHGN_OK;
-  } catch (const pushgn::Error& e) {
-    return fail(on_error, e.what());
-  } catch (const std::bad_alloc&) {
-    return fail(PUSHGN_ERROR_INTERNAL, "out of memory");
-  } catch (const std::exception& e) {
-    return fail(PUSHGN_ERROR_INTERNAL, e.what());
-  }
+  return pushgn::detail::guarded(last_error, on_error, std::forward<F>(f));
 }
 
 }  // namespace
@@ -60,6 +51,28 @@ pushgn_status pushgn_predictor_create(const pushgn_model* model, pushgn_predicto
   if (out == nullptr || model == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predictor_create: NULL argument");
   *out = nullptr;
   return guarded(PUSHGN_ERROR_INTERNAL, [&] { *out = new pushgn_predictor{pushgn::Predictor(model->model), {}, {}, {}}; });
+}
+
+pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, const pushgn_predictor_options* options,
+                                                   pushgn_predictor** out) {
+  if (out == nullptr || model == nullptr) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predictor_create_with_options: NULL argument");
+  }
+  *out = nullptr;
+  if (options == nullptr) return pushgn_predictor_create(model, out);
+  if (options->threads < 0) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predictor_create_with_options: threads must be >= 0 (0: all cores)");
+  }
+  if (options->isa < PUSHGN_ISA_AUTOMATIC || options->isa > PUSHGN_ISA_AVX512BF16) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
+                "pushgn_predictor_create_with_options: unknown isa " + std::to_string(static_cast<int>(options->isa)));
+  }
+  pushgn::PredictorOptions o;
+  o.threads = options->threads;
+  o.isa = static_cast<pushgn::Isa>(options->isa);
+  o.precision = options->bf16 != 0 ? pushgn::Precision::bf16 : pushgn::Precision::fp32;
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT,
+                 [&] { *out = new pushgn_predictor{pushgn::Predictor(model->model, o), {}, {}, {}}; });
 }
 
 void pushgn_predictor_free(pushgn_predictor* predictor) { delete predictor; }

@@ -3,12 +3,14 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
-#include <new>
 #include <string>
+#include <utility>
 
 #include "pushgn/io.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.h"
+
+#include "api/c_status.hpp"
 
 struct pushgn_planner {
   pushgn::Model model;
@@ -26,23 +28,12 @@ namespace {
 thread_local std::string planner_error;
 
 pushgn_status fail(pushgn_status status, const std::string& message) {
-  planner_error = message;
-  return status;
+  return pushgn::detail::fail(planner_error, status, message);
 }
 
 template <class F>
 pushgn_status guarded(pushgn_status on_error, F&& f) {
-  try {
-    f();
-    planner_error.clear();
-    return PUSHGN_OK;
-  } catch (const pushgn::Error& e) {
-    return fail(on_error, e.what());
-  } catch (const std::bad_alloc&) {
-    return fail(PUSHGN_ERROR_INTERNAL, "out of memory");
-  } catch (const std::exception& e) {
-    return fail(PUSHGN_ERROR_INTERNAL, e.what());
-  }
+  return pushgn::detail::guarded(planner_error, on_error, std::forward<F>(f));
 }
 
 pushgn::Object to_object(const pushgn_object& o) {
