@@ -1,36 +1,21 @@
 // The dataset commands of the pushgn CLI end to end: datagen, merge, convert, datastats.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "dataset_test_support.hpp"
+#include "cli_runner.hpp"
 
 namespace pushgn::test {
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = CliResult;
 
-// Runs the CLI (path from PUSHGN_CLI, set by CTest) with stderr merged into stdout.
-Result cli(const std::string& args) {
-  const char* exe = std::getenv("PUSHGN_CLI");
-  EXPECT_NE(exe, nullptr);
-  const std::string cmd = std::string(exe ? exe : "pushgn") + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+// Runs the CLI with stderr merged into stdout.
+Result cli(const std::string& args) { return run_cli(args); }
 
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 

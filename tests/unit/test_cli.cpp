@@ -1,31 +1,17 @@
 // The pushgn command line: exit codes, one-line errors, --help, predict and info end to end.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <string>
 
+#include "cli_runner.hpp"
+
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
+using Result = pushgn::test::CliResult;
 
-// Runs the CLI (path from PUSHGN_CLI, set by CTest) with stderr merged into stdout.
-Result run(const std::string& args) {
-  const char* cli = std::getenv("PUSHGN_CLI");
-  EXPECT_NE(cli, nullptr);
-  const std::string cmd = std::string(cli ? cli : "pushgn") + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+// Runs the CLI with stderr merged into stdout.
+Result run(const std::string& args) { return pushgn::test::run_cli(args); }
 
 std::string temp(const std::string& name) { return testing::TempDir() + "/" + name; }
 
