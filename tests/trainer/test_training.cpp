@@ -2,9 +2,12 @@
 // run resumes from its checkpoint.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <string>
 
+#include "dataset.hpp"
 #include "pushgn/pushgn.hpp"
 #include "trainer.hpp"
 #include "trainer/synthetic_pushes.hpp"
@@ -80,12 +83,57 @@ TEST_F(TrainingTest, TimeBudgetStopsCleanlyAndExports) {
   EXPECT_TRUE(fs::exists(dir / "ckpt" / "checkpoint.pt"));
 }
 
+// Everything written to a log file so far.
+std::string log_text(std::FILE* log) {
+  std::rewind(log);
+  std::string text;
+  for (int c; (c = std::fgetc(log)) != EOF;) text += static_cast<char>(c);
+  return text;
+}
+
+TEST_F(TrainingTest, TippedPushesAreLeftOutUnlessKept) {
+  std::vector<PushRecord> pushes = test::synthetic_pushes(60, 5, 4);
+  const double t = 0.5;  // tilt the first box of every 10th push about x by about 29 degrees
+  int expected = 0;
+  for (std::size_t k = 0; k < pushes.size(); k += 10) {
+    Mat3& r = pushes[k].after.objects[0].rotation;
+    const Mat3 rx = {1, 0, 0, 0, std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t)};
+    Mat3 tilted{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        for (int m = 0; m < 3; ++m) tilted[3 * i + j] += rx[3 * i + m] * r[3 * m + j];
+    r = tilted;
+    if (data::split_of_scene(static_cast<std::uint64_t>(pushes[k].scene_id)) != data::Split::test) ++expected;
+  }
+  ASSERT_GT(expected, 0);
+  test::write_jsonl((dir / "tipped.jsonl").string(), pushes);
+  TrainSettings s = settings();
+  s.data = {(dir / "tipped.jsonl").string()};
+  s.epochs = 1;
+
+  std::FILE* log = std::tmpfile();
+  train(s, log);
+  EXPECT_NE(log_text(log).find("data: " + std::to_string(expected) + " training/validation pushes with a tipped object left out"),
+            std::string::npos)
+      << log_text(log);
+  std::fclose(log);
+
+  s.keep_tipped = true;
+  log = std::tmpfile();
+  train(s, log);
+  EXPECT_EQ(log_text(log).find("tipped object left out"), std::string::npos) << log_text(log);
+  std::fclose(log);
+}
+
 TEST_F(TrainingTest, RejectsBadSettings) {
   TrainSettings s = settings();
   s.batch = 1;
   EXPECT_THROW(train(s, stderr), Error);
   s = settings();
   s.schedule = "sawtooth";
+  EXPECT_THROW(train(s, stderr), Error);
+  s = settings();
+  s.clip_grad_norm = -1;
   EXPECT_THROW(train(s, stderr), Error);
   s = settings();
   s.data = {(dir / "missing.pgnd").string()};

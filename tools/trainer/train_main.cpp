@@ -39,6 +39,7 @@ const char* const kUsage =
     "  --max-train N           use at most N training pushes (default: all)\n"
     "  --max-validation N      validate on at most N pushes (default 20000)\n"
     "  --objects MIN-MAX       keep only pushes with MIN..MAX objects (Table IV: 2-3)\n"
+    "  --keep-tipped           also train on pushes in which an object tipped (default: left out)\n"
     "  --process-steps N       core applications (default 10)\n"
     "  --output MODE           delta (default) | absolute\n"
     "  --progress-every S      seconds between progress lines (default 30)\n";
@@ -58,6 +59,7 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
                                    {"out", true},
                                    {"checkpoint-dir", true},
                                    {"resume", false},
+                                   {"keep-tipped", false},
                                    {"epochs", true},
                                    {"batch", true},
                                    {"lr", true},
@@ -84,6 +86,7 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
   s.out = a.required("out");
   s.checkpoint_dir = a.get("checkpoint-dir", "");
   s.resume = a.has("resume");
+  s.keep_tipped = a.has("keep-tipped");
   s.epochs = static_cast<int>(a.integer("epochs", s.epochs));
   s.batch = static_cast<int>(a.integer("batch", s.batch));
   s.lr = a.number("lr", s.lr);

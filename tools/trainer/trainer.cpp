@@ -10,6 +10,7 @@
 #include <numeric>
 #include <random>
 
+#include "motion.hpp"
 #include "push_graphs.hpp"
 #include "push_source.hpp"
 #include "pushgn/geometry.hpp"
@@ -42,7 +43,7 @@ struct Data {
 Data load_data(const TrainSettings& s, std::FILE* log) {
   Data d;
   PushRecord record;
-  std::int64_t skipped = 0;
+  std::int64_t skipped = 0, tipped = 0;
   for (const std::string& path : s.data) {
     eval::PushSource source(path, std::nullopt, data::OpenMode::allow_unfinished);
     std::int64_t train = 0, validation = 0, test = 0;
@@ -52,6 +53,14 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
       const int n = static_cast<int>(record.before.objects.size());
       if (n < s.min_objects || n > s.max_objects) {
         ++skipped;
+        continue;
+      }
+      // One tipped box in a whole dataset is enough to wreck a run: its up-axis rotation entries
+      // change by ~0.1 where every other push changes them by ~1e-4, so their normalised targets
+      // reach ~1e3 and that batch's loss ~1e4 (seen as periodic loss spikes and a stalled run).
+      if (!s.keep_tipped && data::split_of_scene(static_cast<std::uint64_t>(record.scene_id)) != data::Split::test &&
+          data::any_tipped(record)) {
+        ++tipped;
         continue;
       }
       switch (data::split_of_scene(static_cast<std::uint64_t>(record.scene_id))) {
@@ -83,6 +92,10 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
                  static_cast<long long>(train), static_cast<long long>(validation), static_cast<long long>(test));
   }
   if (skipped) std::fprintf(log, "data: %lld pushes outside --objects left out\n", static_cast<long long>(skipped));
+  if (tipped) {
+    std::fprintf(log, "data: %lld training/validation pushes with a tipped object left out (--keep-tipped keeps them)\n",
+                 static_cast<long long>(tipped));
+  }
   if (d.train.size() < 2) throw Error("training data: fewer than 2 training pushes");
   if (d.validation.size() < 1)
     throw Error("training data: no validation pushes (the split is by scene; use more scenes)");
@@ -225,6 +238,7 @@ nlohmann::json settings_json(const TrainSettings& s) {
           {"max_validation_pushes", s.max_validation_pushes},
           {"min_objects", s.min_objects},
           {"max_objects", s.max_objects},
+          {"keep_tipped", s.keep_tipped},
           {"process_steps", s.arch.steps},
           {"latent", {s.arch.node_latent, s.arch.edge_latent, s.arch.global_latent}},
           {"output", s.arch.output == OutputMode::delta ? "delta" : "absolute"},
