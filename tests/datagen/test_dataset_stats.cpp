@@ -44,6 +44,16 @@ TEST(DatasetStats, MotionMeasures) {
   EXPECT_FALSE(data::moved_nothing(one_box_push({0, 0, 0}, rotation_ypr(0.03, 0, 0), 0).record));
   EXPECT_TRUE(data::any_tipped(one_box_push({0, 0, 0}, roll90, 0).record));
   EXPECT_FALSE(data::any_tipped(one_box_push({0.1, 0, 0}, yaw90, 0).record));
+
+  // Off its base: tipped by this push, or lying on another face from before and only turned.
+  EXPECT_TRUE(data::any_off_base(one_box_push({0, 0, 0}, roll90, 0).record));
+  data::Sample lying = one_box_push({0.01, 0, 0}, roll90, 0);
+  lying.record.before.objects[0].rotation = roll90;
+  lying.record.after.objects[0].rotation = rotation_ypr(0.3, 0, M_PI / 2);
+  EXPECT_FALSE(data::any_tipped(lying.record));
+  EXPECT_TRUE(data::any_off_base(lying.record));
+  EXPECT_FALSE(data::any_off_base(one_box_push({0.1, 0, 0}, yaw90, 0).record));
+  EXPECT_FALSE(data::any_off_base(one_box_push({0, 0, 0}, pitch3, 0).record)) << "3 degrees is within 5";
 }
 
 TEST(DatasetStats, TableIIFigures) {

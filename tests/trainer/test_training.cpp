@@ -113,7 +113,7 @@ TEST_F(TrainingTest, TippedPushesAreLeftOutUnlessKept) {
 
   std::FILE* log = std::tmpfile();
   train(s, log);
-  EXPECT_NE(log_text(log).find("data: " + std::to_string(expected) + " training/validation pushes with a tipped object left out"),
+  EXPECT_NE(log_text(log).find("data: " + std::to_string(expected) + " training/validation pushes with a tipped box left out"),
             std::string::npos)
       << log_text(log);
   std::fclose(log);
@@ -121,7 +121,7 @@ TEST_F(TrainingTest, TippedPushesAreLeftOutUnlessKept) {
   s.keep_tipped = true;
   log = std::tmpfile();
   train(s, log);
-  EXPECT_EQ(log_text(log).find("tipped object left out"), std::string::npos) << log_text(log);
+  EXPECT_EQ(log_text(log).find("tipped box left out"), std::string::npos) << log_text(log);
   std::fclose(log);
 }
 

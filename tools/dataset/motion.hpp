@@ -22,5 +22,8 @@ double tilt_change(const Object& before, const Object& after);
 bool moved_nothing(const PushRecord& record);
 // True if some object tilted by more than kTippedTilt.
 bool any_tipped(const PushRecord& record);
+// True if some object's z axis is more than kTippedTilt from world up, before or after the push:
+// a box that has tipped at some earlier push and lies on another face.
+bool any_off_base(const PushRecord& record);
 
 }  // namespace pushgn::data

@@ -39,7 +39,8 @@ const char* const kUsage =
     "  --max-train N           use at most N training pushes (default: all)\n"
     "  --max-validation N      validate on at most N pushes (default 20000)\n"
     "  --objects MIN-MAX       keep only pushes with MIN..MAX objects (Table IV: 2-3)\n"
-    "  --keep-tipped           also train on pushes in which an object tipped (default: left out)\n"
+    "  --keep-tipped           also train on pushes with a tipped box, one off its base face before or\n"
+    "                          after the push (default: left out)\n"
     "  --process-steps N       core applications (default 10)\n"
     "  --output MODE           delta (default) | absolute\n"
     "  --progress-every S      seconds between progress lines (default 30)\n";

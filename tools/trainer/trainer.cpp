@@ -55,11 +55,12 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
         ++skipped;
         continue;
       }
-      // One tipped box in a whole dataset is enough to wreck a run: its up-axis rotation entries
+      // One tipped box in a whole dataset is enough to wreck a run: while it lies on another face
+      // (the push that tipped it and every later push of its scene) its up-axis rotation entries
       // change by ~0.1 where every other push changes them by ~1e-4, so their normalised targets
-      // reach ~1e3 and that batch's loss ~1e4 (seen as periodic loss spikes and a stalled run).
+      // reach ~1e3 and a batch's loss ~1e4 (seen as loss spikes and a stalled run).
       if (!s.keep_tipped && data::split_of_scene(static_cast<std::uint64_t>(record.scene_id)) != data::Split::test &&
-          data::any_tipped(record)) {
+          data::any_off_base(record)) {
         ++tipped;
         continue;
       }
@@ -93,7 +94,7 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
   }
   if (skipped) std::fprintf(log, "data: %lld pushes outside --objects left out\n", static_cast<long long>(skipped));
   if (tipped) {
-    std::fprintf(log, "data: %lld training/validation pushes with a tipped object left out (--keep-tipped keeps them)\n",
+    std::fprintf(log, "data: %lld training/validation pushes with a tipped box left out (--keep-tipped keeps them)\n",
                  static_cast<long long>(tipped));
   }
   if (d.train.size() < 2) throw Error("training data: fewer than 2 training pushes");

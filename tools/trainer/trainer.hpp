@@ -35,7 +35,7 @@ struct TrainSettings {
   std::int64_t max_train_pushes = 0;      // use at most this many training pushes (0: all)
   std::int64_t max_validation_pushes = 20000;
   int min_objects = 1, max_objects = 1000;  // keep only pushes with this many objects
-  bool keep_tipped = false;  // train on pushes in which an object tipped (rare outliers with our pusher)
+  bool keep_tipped = false;  // train on pushes with a box off its base face (rare outliers with our pusher)
   double progress_every_s = 30;
 };
 

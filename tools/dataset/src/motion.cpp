@@ -36,4 +36,13 @@ bool any_tipped(const PushRecord& r) {
   return false;
 }
 
+bool any_off_base(const PushRecord& r) {
+  // Entry (2, 2) of a world-from-object rotation is the cosine of the object z axis' angle to world up.
+  const double min_cos = std::cos(kTippedTilt);
+  for (std::size_t i = 0; i < r.before.objects.size(); ++i) {
+    if (r.before.objects[i].rotation[8] < min_cos || r.after.objects[i].rotation[8] < min_cos) return true;
+  }
+  return false;
+}
+
 }  // namespace pushgn::data
