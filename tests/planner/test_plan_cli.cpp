@@ -93,6 +93,9 @@ TEST_F(PlanCli, SameSeedSameBytesBesidesTiming) {
   const std::string first = plan("7");
   EXPECT_EQ(first, plan("7"));
   EXPECT_NE(first, plan("8"));
+  EXPECT_EQ(first, plan("7 --threads 1")) << "the thread count changes no byte";
+  EXPECT_EQ(run(base() + "--goal 'right_of(a, b)' --bf16 --json -").code, 0);
+  EXPECT_EQ(run("plan --physics --scene x.json --goal 'near(a, b)' --bf16").code, 2);
 }
 
 TEST_F(PlanCli, BadGoalsAndScenesAreOneLineErrors) {

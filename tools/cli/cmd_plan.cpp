@@ -17,7 +17,7 @@ namespace pushgn::cli {
 const char* const kPlanUsage =
     "usage: pushgn plan (--weights W.pgnw | --physics) --scene S.json --goal \"right_of(a, b)\" [--goal ...]\n"
     "                   [--candidates 200] [--max-pushes 3] [--refine-rounds 2] [--seed 1] [--no-stay-put]\n"
-    "                   [--json OUT.json] [--svg OUT.svg]\n"
+    "                   [--bf16] [--threads T] [--json OUT.json] [--svg OUT.svg]\n"
     "\n"
     "Plans up to --max-pushes pushes that make every goal relation true (docs/planner.md).\n"
     "  --weights W        model weight file (.pgnw)\n"
@@ -30,6 +30,8 @@ const char* const kPlanUsage =
     "  --refine-rounds R  cross-entropy rounds per expansion (default 2)\n"
     "  --seed S           random seed (default 1); same inputs and seed give the same plan\n"
     "  --no-stay-put      let objects that are no subject move\n"
+    "  --bf16             run the model's process block in bf16 (fast with AVX512_BF16; docs/performance.md)\n"
+    "  --threads T        model threads (default 0: all cores); plans are the same for any T\n"
     "  --json OUT         write the plan as JSON (\"-\": standard output)\n"
     "  --svg OUT          draw the plan top-down\n"
     "  --repeat N         plan N times and print the fastest and median time (timing)\n"
@@ -123,6 +125,8 @@ int run_plan(const std::vector<std::string>& argv_in) {
                          {"refine-rounds", true},
                          {"seed", true},
                          {"no-stay-put", false},
+                         {"bf16", false},
+                         {"threads", true},
                          {"json", true},
                          {"svg", true},
                          {"repeat", true}});
@@ -136,6 +140,11 @@ int run_plan(const std::vector<std::string>& argv_in) {
   if (seed < 0) throw UsageError{"--seed must be >= 0"};
   options.seed = static_cast<std::uint64_t>(seed);
   if (args.has("physics") == args.has("weights")) throw UsageError{"give either --weights or --physics"};
+  if (args.has("physics") && (args.has("bf16") || args.has("threads")))
+    throw UsageError{"--bf16 and --threads choose how the model runs; --physics has no model"};
+  PredictorOptions run;
+  run.threads = bounded(args, "threads", 0, 0, 1024);
+  if (args.has("bf16")) run.precision = Precision::bf16;
 
   const PlanningScene ps = load_planning_scene(args.required("scene"));
   Goal goal;
@@ -149,6 +158,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
   if (ps.reachable) setup.reachable = *ps.reachable;
   const datagen::GeneratorConfig physics;  // the generator's defaults
   std::unique_ptr<MujocoOutcomeModel> mujoco;
+  std::unique_ptr<PredictorOutcomeModel> learned;
   std::unique_ptr<Planner> owned;
   if (args.has("physics")) {
     const datagen::ScenePhysics p = fixed_physics(physics);
@@ -156,7 +166,8 @@ int run_plan(const std::vector<std::string>& argv_in) {
     mujoco = std::make_unique<MujocoOutcomeModel>(p, physics.settle, physics.shortcuts);
     owned = std::make_unique<Planner>(*mujoco, setup);
   } else {
-    owned = std::make_unique<Planner>(Model::load(args.get("weights", "")), setup);
+    learned = std::make_unique<PredictorOutcomeModel>(Model::load(args.get("weights", "")), run);
+    owned = std::make_unique<Planner>(*learned, setup);
   }
   Planner& planner = *owned;
   const Plan plan = planner.plan(ps.scene, goal, options);
