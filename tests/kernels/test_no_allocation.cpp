@@ -66,9 +66,9 @@ TEST_P(NoAllocation, PredictGraphsInSteadyState) {
   EXPECT_EQ(count([&] { pred.predict_graphs(small, out); }), 0);
 }
 
-// Scene prediction: what the candidate pushes need allocates nothing; the allocations left are
-// the per-object input checks (their error context strings), the same for 5 pushes or 400.
-TEST_P(NoAllocation, ScenePredictionDoesNotAllocatePerPush) {
+// Scene prediction in steady state allocates nothing either: not per push (5 or 400 pushes), and
+// not per object (the input checks build their message strings only for a bad object).
+TEST_P(NoAllocation, ScenePredictionInSteadyState) {
   std::mt19937_64 rng(42);
   const Model model(ModelParams::random(Architecture::paper(), 43));
   const Scene s = test::random_scene(5, rng);
@@ -83,7 +83,8 @@ TEST_P(NoAllocation, ScenePredictionDoesNotAllocatePerPush) {
     pred.predict(s, some, out);
     counts[i++] = count([&] { pred.predict(s, some, out); });
   }
-  EXPECT_EQ(counts[0], counts[1]);
+  EXPECT_EQ(counts[0], 0);
+  EXPECT_EQ(counts[1], 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Precision, NoAllocation, ::testing::Values(Precision::fp32, Precision::bf16),

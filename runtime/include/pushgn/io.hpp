@@ -46,6 +46,8 @@ class PushRecordReader {
 // Validates one object (finite values, proper orthonormal rotation, positive size); `where`
 // prefixes the message.
 void validate_object(const Object& object, const std::string& where);
+// True when validate_object accepts the object; allocates nothing (for per-call checks).
+bool is_valid_object(const Object& object);
 // Validates a rotation: finite, orthonormal within 1e-3, determinant +1.
 void validate_rotation(const Mat3& rotation, const std::string& where);
 // Validates a box size: finite and every edge > 0.

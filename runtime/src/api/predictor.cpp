@@ -64,8 +64,9 @@ void decode(const GraphPrediction& pred, const GraphBatch& batch, int g, const S
 
 void check_scene(const Scene& scene) {
   if (scene.objects.empty()) throw Error("predict: scene has no objects");
-  for (std::size_t i = 0; i < scene.objects.size(); ++i)
-    validate_object(scene.objects[i], "predict: object " + std::to_string(i));
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (!is_valid_object(scene.objects[i])) validate_object(scene.objects[i], "predict: object " + std::to_string(i));
+  }
 }
 
 }  // namespace

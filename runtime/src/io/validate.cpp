@@ -25,7 +25,20 @@ std::string fixed(double x) {
   return buf;
 }
 
+bool rotation_ok(const Mat3& r) {
+  return finite(r) && orthonormality_error(r) <= kOrthonormalTolerance && determinant(r) >= 0;
+}
+
+bool size_ok(const Vec3& size) {
+  for (double s : size) {
+    if (!(s > 0) || !std::isfinite(s)) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+bool is_valid_object(const Object& o) { return finite(o.position) && rotation_ok(o.rotation) && size_ok(o.size); }
 
 void validate_rotation(const Mat3& r, const std::string& where) {
   if (!finite(r)) throw Error(where + ": not finite");
@@ -42,6 +55,7 @@ void validate_size(const Vec3& size, const std::string& where) {
 }
 
 void validate_object(const Object& o, const std::string& where) {
+  if (is_valid_object(o)) return;  // the common case builds no message strings
   if (!finite(o.position)) throw Error(where + " position: not finite");
   validate_rotation(o.rotation, where + " rotation");
   validate_size(o.size, where + " size");
