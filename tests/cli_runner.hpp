@@ -17,11 +17,12 @@ struct CliResult {
   std::string out;
 };
 
-// Runs the CLI (path from PUSHGN_CLI, set by CTest) with stderr merged into stdout.
-inline CliResult run_cli(const std::string& args) {
+// Runs the CLI (path from PUSHGN_CLI, set by CTest) with stderr merged into stdout, or with
+// stderr left alone (for output that must parse, such as --json).
+inline CliResult run_cli(const std::string& args, bool merge_stderr = true) {
   const char* cli = std::getenv("PUSHGN_CLI");
   EXPECT_NE(cli, nullptr);
-  const std::string cmd = std::string(cli ? cli : "pushgn") + " " + args + " 2>&1";
+  const std::string cmd = std::string(cli ? cli : "pushgn") + " " + args + (merge_stderr ? " 2>&1" : "");
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;

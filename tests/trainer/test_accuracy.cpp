@@ -1,13 +1,12 @@
 // Table III statistics on hand-checkable pushes, and `pushgn eval` end to end.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "accuracy.hpp"
+#include "cli_runner.hpp"
 #include "dataset.hpp"
 #include "pushgn/pushgn.hpp"
 #include "trainer/synthetic_pushes.hpp"
@@ -56,21 +55,8 @@ TEST(Accuracy, RejectsMismatchedObjectCounts) {
   EXPECT_THROW(t.add(Scene{{box(0, 0)}}, Scene{{box(0, 0), box(1, 0)}}, Scene{{box(0, 0)}}), Error);
 }
 
-struct CliResult {
-  int code;
-  std::string out;
-};
-
-CliResult run_cli(const std::string& args) {
-  const char* cli = std::getenv("PUSHGN_CLI");
-  EXPECT_NE(cli, nullptr);
-  FILE* p = popen((std::string(cli ? cli : "pushgn") + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using pushgn::test::CliResult;
+using pushgn::test::run_cli;
 
 struct EvalCli : ::testing::Test {
   fs::path dir = fs::temp_directory_path() / ("pushgn_eval_" + std::to_string(::getpid()));

@@ -3,11 +3,11 @@
 // weights were shipped). Fails when preprocessing, kernels or weights break.
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "cli_runner.hpp"
 
 namespace {
 
@@ -16,15 +16,9 @@ namespace fs = std::filesystem;
 constexpr double kTolerance = 0.05;
 
 nlohmann::json eval_json(const std::string& weights, const std::string& data) {
-  const char* cli = std::getenv("PUSHGN_CLI");
-  EXPECT_NE(cli, nullptr);
-  FILE* p =
-      popen((std::string(cli ? cli : "pushgn") + " eval --json --weights " + weights + " --data " + data).c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  EXPECT_EQ(p ? pclose(p) : -1, 0) << out;
-  return nlohmann::json::parse(out);
+  const pushgn::test::CliResult r = pushgn::test::run_cli("eval --json --weights " + weights + " --data " + data, false);
+  EXPECT_EQ(r.code, 0) << r.out;
+  return nlohmann::json::parse(r.out);
 }
 
 void expect_within(const nlohmann::json& got, const nlohmann::json& want, const std::string& what) {
