@@ -106,8 +106,7 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   const pushgn_predictor_options negative = {-1, PUSHGN_ISA_AUTOMATIC, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &negative, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("threads"), std::string::npos);
-  pushgn_predictor_options unknown = {0, PUSHGN_ISA_AUTOMATIC, 0};
-  unknown.isa = static_cast<pushgn_isa>(9);
+  const pushgn_predictor_options unknown = {0, 9, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &unknown, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("unknown isa 9"), std::string::npos);
   EXPECT_EQ(p, nullptr);

@@ -62,7 +62,7 @@ typedef enum pushgn_isa {
 
 typedef struct pushgn_predictor_options {
   int threads;    /* threads over graphs, the caller's included; 0: all cores */
-  pushgn_isa isa; /* kernel family; one this CPU lacks is an error */
+  int isa;        /* a pushgn_isa value (kernel family); one this CPU lacks is an error */
   int bf16;       /* non-zero: process block in bf16 with fp32 sums (fast with AVX512_BF16) */
 } pushgn_predictor_options;
 

@@ -65,7 +65,7 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
   }
   if (options->isa < PUSHGN_ISA_AUTOMATIC || options->isa > PUSHGN_ISA_AVX512BF16) {
     return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
-                "pushgn_predictor_create_with_options: unknown isa " + std::to_string(static_cast<int>(options->isa)));
+                "pushgn_predictor_create_with_options: unknown isa " + std::to_string(options->isa));
   }
   pushgn::PredictorOptions o;
   o.threads = options->threads;
