@@ -62,8 +62,10 @@ TEST(PlannerCApi, PlansAndReportsJson) {
   pushgn_plan_options_default(&options);
   EXPECT_EQ(options.candidates, 200u);
   EXPECT_EQ(options.max_pushes, 3u);
+  EXPECT_EQ(options.extra_rounds, 4u);
   options.candidates = 40;
   options.max_pushes = 1;
+  options.extra_rounds = 0;  // exactly the asked-for rounds: 40 samples, then 2 x 100
   pushgn_plan* plan = nullptr;
   ASSERT_EQ(pushgn_plan_goal(planner, kObjects, kNames, 2, "right_of(a, b)", &options, &plan), PUSHGN_OK)
       << pushgn_planner_last_error();

@@ -81,6 +81,10 @@ TEST(Planner, PrefersRobustSuccesses) {
   const Plan strict = planner.plan(scene, goal, opt);
   EXPECT_TRUE(strict.satisfied);
   EXPECT_FALSE(strict.robust);
+  // Without a robust success the expansion refines extra_rounds (4) more rounds of 100.
+  EXPECT_EQ(strict.filtered.sampled, 200 + (2 + 4) * 100);
+  opt.extra_rounds = 0;
+  EXPECT_EQ(planner.plan(scene, goal, opt).filtered.sampled, 400);
   opt.robust_margin_m = -1;
   EXPECT_THROW(planner.plan(scene, goal, opt), Error);
 }

@@ -16,7 +16,8 @@ namespace pushgn::cli {
 
 const char* const kPlanUsage =
     "usage: pushgn plan (--weights W.pgnw | --physics) --scene S.json --goal \"right_of(a, b)\" [--goal ...]\n"
-    "                   [--candidates 200] [--max-pushes 3] [--refine-rounds 2] [--seed 1] [--no-stay-put]\n"
+    "                   [--candidates 200] [--max-pushes 3] [--refine-rounds 2] [--extra-rounds 4] [--seed 1]\n"
+    "                   [--no-stay-put]\n"
     "                   [--bf16] [--threads T] [--json OUT.json] [--svg OUT.svg]\n"
     "\n"
     "Plans up to --max-pushes pushes that make every goal relation true (docs/planner.md).\n"
@@ -28,6 +29,7 @@ const char* const kPlanUsage =
     "  --candidates N     candidate pushes per model batch (default 200)\n"
     "  --max-pushes K     longest plan, 1..5 (default 3)\n"
     "  --refine-rounds R  cross-entropy rounds per expansion (default 2)\n"
+    "  --extra-rounds X   up to X more rounds while no candidate robustly reaches the goal (default 4)\n"
     "  --seed S           random seed (default 1); same inputs and seed give the same plan\n"
     "  --no-stay-put      let objects that are no subject move\n"
     "  --bf16             run the model's process block in bf16 (fast with AVX512_BF16; docs/performance.md)\n"
@@ -123,6 +125,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
                          {"candidates", true},
                          {"max-pushes", true},
                          {"refine-rounds", true},
+                         {"extra-rounds", true},
                          {"seed", true},
                          {"no-stay-put", false},
                          {"bf16", false},
@@ -136,6 +139,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
   options.candidates = bounded(args, "candidates", options.candidates, 1, 100000);
   options.max_pushes = bounded(args, "max-pushes", options.max_pushes, 1, 5);
   options.refine_rounds = bounded(args, "refine-rounds", options.refine_rounds, 0, 20);
+  options.extra_rounds = bounded(args, "extra-rounds", options.extra_rounds, 0, 20);
   const long long seed = args.integer("seed", 1);
   if (seed < 0) throw UsageError{"--seed must be >= 0"};
   options.seed = static_cast<std::uint64_t>(seed);

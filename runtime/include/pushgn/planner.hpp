@@ -275,6 +275,7 @@ struct PlanOptions {
   int max_pushes = 3;     // 1..5
   int refine_rounds = 2;  // cross-entropy rounds after each expansion
   int refine_candidates = 100;
+  int extra_rounds = 4;   // further rounds while no candidate is a robust predicted success
   int elite = 20;          // candidates the cross-entropy fit uses
   int beam_width = 3;      // partial plans that move the subjects, kept per depth
   int clearing_width = 2;  // partial plans that push another object out of the way

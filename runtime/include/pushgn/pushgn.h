@@ -110,6 +110,7 @@ typedef struct pushgn_plan_options {
   size_t candidates;       /* candidates per model batch (default 200) */
   size_t max_pushes;       /* 1..5 (default 3) */
   size_t refine_rounds;    /* cross-entropy rounds (default 2) */
+  size_t extra_rounds;     /* up to this many more while no candidate robustly reaches the goal (default 4) */
   unsigned long long seed; /* same seed and inputs: same plan (default 1) */
   int stay_put;            /* nonzero: other objects must stay put (default 1) */
   double right[3];         /* viewer frame, horizontal (default 1,0,0) */

@@ -54,6 +54,7 @@ void pushgn_plan_options_default(pushgn_plan_options* options) {
   *options = {static_cast<size_t>(d.candidates),
               static_cast<size_t>(d.max_pushes),
               static_cast<size_t>(d.refine_rounds),
+              static_cast<size_t>(d.extra_rounds),
               d.seed,
               1,
               {1, 0, 0},
@@ -135,6 +136,7 @@ pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* obj
     po.candidates = narrow(o.candidates);
     po.max_pushes = narrow(o.max_pushes);
     po.refine_rounds = narrow(o.refine_rounds);
+    po.extra_rounds = narrow(o.extra_rounds);
     po.seed = o.seed;
     if (!planner->planner) planner->planner = std::make_unique<pushgn::Planner>(planner->model, planner->setup);
     auto plan = std::make_unique<pushgn_plan>();

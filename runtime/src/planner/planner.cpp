@@ -76,6 +76,7 @@ void check_options(const PlanOptions& o) {
   in(o.candidates, 1, 100000, "candidates");
   in(o.max_pushes, 1, 5, "max_pushes");
   in(o.refine_rounds, 0, 20, "refine_rounds");
+  in(o.extra_rounds, 0, 20, "extra_rounds");
   in(o.refine_candidates, 1, 100000, "refine_candidates");
   in(o.elite, 1, 100000, "elite");
   in(o.beam_width, 1, 64, "beam_width");
@@ -217,7 +218,16 @@ struct Planner::Impl {
     timing->prefilter += ms_between(t0, Clock::now());
     predict_and_score(nodes, goal, opt, cands, 0);
 
-    for (int round = 0; round < rounds && !cands.empty(); ++round) {
+    // The rounds asked for, then up to extra_rounds more while no candidate is predicted to reach
+    // the goal robustly: effort goes where the goal is hard, not into every plan.
+    const auto robust_success = [&] {
+      for (const Candidate& c : cands) {
+        if (c.outcome.satisfied && c.outcome.robust) return true;
+      }
+      return false;
+    };
+    for (int round = 0; !cands.empty(); ++round) {
+      if (round >= rounds && (rounds == 0 || round >= rounds + opt.extra_rounds || robust_success())) break;
       t0 = Clock::now();
       // Elites: the best candidates so far, grouped by (node, target) in group order.
       std::vector<int> order(cands.size());
