@@ -113,7 +113,8 @@ TEST_F(TrainingTest, TippedPushesAreLeftOutUnlessKept) {
 
   std::FILE* log = std::tmpfile();
   train(s, log);
-  EXPECT_NE(log_text(log).find("data: " + std::to_string(expected) + " training/validation pushes with a tipped box left out"),
+  EXPECT_NE(log_text(log).find("data: " + std::to_string(expected) +
+                               " training/validation pushes with a tipped box left out"),
             std::string::npos)
       << log_text(log);
   std::fclose(log);

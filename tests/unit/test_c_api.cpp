@@ -24,7 +24,8 @@ TEST(CApi, LoadPredictAndErrors) {
 
   pushgn_object objects[2] = {{{0.5, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
                               {{0.7, 0.1, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}}};
-  pushgn_push pushes[3] = {{{1, 0, 0}, {0.5, 0, 0.065}}, {{0, 1, 0}, {0.5, 0.02, 0.065}}, {{1, 1, 0}, {0.48, 0, 0.065}}};
+  pushgn_push pushes[3] = {
+      {{1, 0, 0}, {0.5, 0, 0.065}}, {{0, 1, 0}, {0.5, 0.02, 0.065}}, {{1, 1, 0}, {0.48, 0, 0.065}}};
   pushgn_object out[6];
   ASSERT_EQ(pushgn_predict(predictor, objects, 2, pushes, 3, out), PUSHGN_OK) << pushgn_last_error();
 
@@ -39,7 +40,9 @@ TEST(CApi, LoadPredictAndErrors) {
     scene.objects.push_back(x);
   }
   std::vector<Push> cpp_pushes;
-  for (const auto& p : pushes) cpp_pushes.push_back({{p.direction[0], p.direction[1], p.direction[2]}, {p.endpoint[0], p.endpoint[1], p.endpoint[2]}});
+  for (const auto& p : pushes)
+    cpp_pushes.push_back(
+        {{p.direction[0], p.direction[1], p.direction[2]}, {p.endpoint[0], p.endpoint[1], p.endpoint[2]}});
   std::vector<Scene> expect;
   cpp.predict(scene, cpp_pushes, expect);
   for (int k = 0; k < 3; ++k) {

@@ -4,10 +4,9 @@
 #include <string>
 #include <utility>
 
+#include "api/c_status.hpp"
 #include "pushgn/model.hpp"
 #include "pushgn/pushgn.h"
-
-#include "api/c_status.hpp"
 
 struct pushgn_model {
   pushgn::Model model;
@@ -41,16 +40,20 @@ pushgn_status pushgn_model_load(const char* path, pushgn_model** out) {
   if (out == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_model_load: out is NULL");
   *out = nullptr;
   if (path == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_model_load: path is NULL");
-  if (!std::ifstream(path, std::ios::binary)) return fail(PUSHGN_ERROR_IO, std::string(path) + ": cannot open weight file");
+  if (!std::ifstream(path, std::ios::binary))
+    return fail(PUSHGN_ERROR_IO, std::string(path) + ": cannot open weight file");
   return guarded(PUSHGN_ERROR_FORMAT, [&] { *out = new pushgn_model{pushgn::Model::load(path)}; });
 }
 
 void pushgn_model_free(pushgn_model* model) { delete model; }
 
 pushgn_status pushgn_predictor_create(const pushgn_model* model, pushgn_predictor** out) {
-  if (out == nullptr || model == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predictor_create: NULL argument");
+  if (out == nullptr || model == nullptr)
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predictor_create: NULL argument");
   *out = nullptr;
-  return guarded(PUSHGN_ERROR_INTERNAL, [&] { *out = new pushgn_predictor{pushgn::Predictor(model->model), {}, {}, {}}; });
+  return guarded(PUSHGN_ERROR_INTERNAL, [&] {
+    *out = new pushgn_predictor{pushgn::Predictor(model->model), {}, {}, {}};
+  });
 }
 
 pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, const pushgn_predictor_options* options,
@@ -61,7 +64,8 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
   *out = nullptr;
   if (options == nullptr) return pushgn_predictor_create(model, out);
   if (options->threads < 0) {
-    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predictor_create_with_options: threads must be >= 0 (0: all cores)");
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
+                "pushgn_predictor_create_with_options: threads must be >= 0 (0: all cores)");
   }
   if (options->isa < PUSHGN_ISA_AUTOMATIC || options->isa > PUSHGN_ISA_AVX512BF16) {
     return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
@@ -71,14 +75,15 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
   o.threads = options->threads;
   o.isa = static_cast<pushgn::Isa>(options->isa);
   o.precision = options->bf16 != 0 ? pushgn::Precision::bf16 : pushgn::Precision::fp32;
-  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT,
-                 [&] { *out = new pushgn_predictor{pushgn::Predictor(model->model, o), {}, {}, {}}; });
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
+    *out = new pushgn_predictor{pushgn::Predictor(model->model, o), {}, {}, {}};
+  });
 }
 
 void pushgn_predictor_free(pushgn_predictor* predictor) { delete predictor; }
 
-pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, size_t n_objects, const pushgn_push* pushes,
-                             size_t n_pushes, pushgn_object* out) {
+pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, size_t n_objects,
+                             const pushgn_push* pushes, size_t n_pushes, pushgn_object* out) {
   if (p == nullptr || objects == nullptr || pushes == nullptr || out == nullptr) {
     return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predict: NULL argument");
   }

@@ -43,7 +43,8 @@ bool is_valid_object(const Object& o) { return finite(o.position) && rotation_ok
 void validate_rotation(const Mat3& r, const std::string& where) {
   if (!finite(r)) throw Error(where + ": not finite");
   const double err = orthonormality_error(r);
-  if (err > kOrthonormalTolerance) throw Error(where + ": not orthonormal (max |R^T R - I| = " + fixed(err) + " > 1e-3)");
+  if (err > kOrthonormalTolerance)
+    throw Error(where + ": not orthonormal (max |R^T R - I| = " + fixed(err) + " > 1e-3)");
   if (determinant(r) < 0) throw Error(where + ": a reflection (determinant -1), not a rotation");
 }
 

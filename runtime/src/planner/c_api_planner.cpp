@@ -6,11 +6,10 @@
 #include <string>
 #include <utility>
 
+#include "api/c_status.hpp"
 #include "pushgn/io.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.h"
-
-#include "api/c_status.hpp"
 
 struct pushgn_planner {
   pushgn::Model model;
