@@ -1,11 +1,26 @@
 // The C API: status codes, messages, caller-owned output, agreement with the C++ API.
 #include <gtest/gtest.h>
 
+#include <span>
+
 #include "pushgn/pushgn.h"
 #include "unit/test_support.hpp"
 
 namespace pushgn {
 namespace {
+
+// The C API's objects as a C++ scene.
+Scene scene_of(std::span<const pushgn_object> objects) {
+  Scene scene;
+  for (const pushgn_object& o : objects) {
+    Object x;
+    std::copy(o.position, o.position + 3, x.position.begin());
+    std::copy(o.rotation, o.rotation + 9, x.rotation.begin());
+    std::copy(o.size, o.size + 3, x.size.begin());
+    scene.objects.push_back(x);
+  }
+  return scene;
+}
 
 TEST(CApi, LoadPredictAndErrors) {
   const std::string path = testing::TempDir() + "/c_api.pgnw";
@@ -31,14 +46,7 @@ TEST(CApi, LoadPredictAndErrors) {
 
   // Same answer through the C++ API.
   Predictor cpp{Model(params)};
-  Scene scene;
-  for (const auto& o : objects) {
-    Object x;
-    std::copy(o.position, o.position + 3, x.position.begin());
-    std::copy(o.rotation, o.rotation + 9, x.rotation.begin());
-    std::copy(o.size, o.size + 3, x.size.begin());
-    scene.objects.push_back(x);
-  }
+  const Scene scene = scene_of(objects);
   std::vector<Push> cpp_pushes;
   for (const auto& p : pushes)
     cpp_pushes.push_back(
@@ -87,14 +95,7 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   o.threads = 1;
   o.isa = Isa::scalar;
   Predictor cpp(Model(params), o);
-  Scene scene;
-  for (const auto& x : objects) {
-    Object y;
-    std::copy(x.position, x.position + 3, y.position.begin());
-    std::copy(x.rotation, x.rotation + 9, y.rotation.begin());
-    std::copy(x.size, x.size + 3, y.size.begin());
-    scene.objects.push_back(y);
-  }
+  const Scene scene = scene_of(objects);
   std::vector<Scene> expect;
   cpp.predict(scene, std::vector<Push>{{{1, 0.3, 0}, {0.5, 0.01, 0.065}}}, expect);
   for (int i = 0; i < 2; ++i) {
