@@ -41,6 +41,9 @@ pushgn_add_test(datagen_tests
   LIBS pushgn_datagen nlohmann_json::nlohmann_json)
 pushgn_add_test(datagen_cli_tests SOURCES datagen/test_datagen_cli.cpp LIBS pushgn_dataset nlohmann_json::nlohmann_json)
 add_dependencies(datagen_cli_tests pushgn_cli)
+pushgn_add_test(noise_floor_tests SOURCES datagen/test_noise_floor_cli.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(noise_floor_tests PRIVATE PUSHGN_NOISE_FLOOR_BIN="$<TARGET_FILE:pushgn-bench-noise-floor>")
+add_dependencies(noise_floor_tests pushgn-bench-noise-floor)
 
 # Accuracy evaluation (`pushgn eval`, Table III) and the regression check of the shipped weights.
 pushgn_add_test(accuracy_tests
@@ -54,6 +57,7 @@ add_dependencies(accuracy_tests pushgn_cli)
 if(TARGET pushgn_trainer)
   pushgn_add_test(trainer_tests
     SOURCES
+      trainer/test_push_graphs.cpp
       trainer/test_torch_export.cpp
       trainer/test_training.cpp
     LIBS pushgn_trainer)

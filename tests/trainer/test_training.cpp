@@ -137,6 +137,9 @@ TEST_F(TrainingTest, RejectsBadSettings) {
   s.clip_grad_norm = -1;
   EXPECT_THROW(train(s, stderr), Error);
   s = settings();
+  s.min_std = -1e-3;
+  EXPECT_THROW(train(s, stderr), Error);
+  s = settings();
   s.data = {(dir / "missing.pgnd").string()};
   EXPECT_THROW(train(s, stderr), Error);
 }

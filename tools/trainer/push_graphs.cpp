@@ -11,10 +11,11 @@ namespace pushgn::train {
 namespace {
 
 // Features whose std is below this are constant in the data (e.g. size deltas): std 1 instead.
-constexpr double kMinStd = 1e-6;
+constexpr double kConstantStd = 1e-6;
 
 // Mean and std per column of `rows` rows of width `cols`; `minus` (same shape) is subtracted first.
-FeatureNorm column_stats(const std::vector<float>& x, const std::vector<float>* minus, int cols) {
+// A varying column's std is at least `min_std`.
+FeatureNorm column_stats(const std::vector<float>& x, const std::vector<float>* minus, int cols, double min_std) {
   const std::size_t rows = x.size() / cols;
   std::vector<double> sum(cols, 0.0), sum_sq(cols, 0.0);
   for (std::size_t r = 0; r < rows; ++r) {
@@ -30,12 +31,22 @@ FeatureNorm column_stats(const std::vector<float>& x, const std::vector<float>* 
     const double var = rows ? std::max(0.0, sum_sq[c] / rows - mean * mean) : 0.0;
     const double std = std::sqrt(var);
     n.mean.push_back(static_cast<float>(mean));
-    n.std.push_back(static_cast<float>(std < kMinStd ? 1.0 : std));
+    n.std.push_back(static_cast<float>(std < kConstantStd ? 1.0 : std::max(std, min_std)));
   }
   return n;
 }
 
 }  // namespace
+
+void mirror_push_features(std::span<float> nodes, std::span<float> edges) {
+  // Node features: position 0-2, rotation 3-11 row-major; entry (i, j) flips sign when exactly one
+  // of i, j is the y axis: (0,1), (1,0), (1,2), (2,1).
+  constexpr int kFlippedNode[] = {1, 3 + 1, 3 + 3, 3 + 5, 3 + 7};
+  for (std::size_t r = 0; r + kNodeFeatures <= nodes.size(); r += kNodeFeatures) {
+    for (int c : kFlippedNode) nodes[r + c] = -nodes[r + c];
+  }
+  for (std::size_t r = 0; r + kEdgeFeatures <= edges.size(); r += kEdgeFeatures) edges[r + 1] = -edges[r + 1];
+}
 
 void PushGraphs::add(const PushRecord& record) {
   if (record.before.objects.size() != record.after.objects.size()) {
@@ -49,7 +60,8 @@ void PushGraphs::add(const PushRecord& record) {
   after_edges_.insert(after_edges_.end(), scratch_.edges.begin(), scratch_.edges.end());
 }
 
-TrainingBatch PushGraphs::batch(std::span<const std::int64_t> indices) const {
+TrainingBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror) const {
+  if (!mirror.empty() && mirror.size() != indices.size()) throw Error("push graphs: one mirror flag per push expected");
   std::int64_t nodes = 0, edges = 0;
   for (std::int64_t p : indices) {
     nodes += before_.node_offset[p + 1] - before_.node_offset[p];
@@ -80,6 +92,12 @@ TrainingBatch PushGraphs::batch(std::span<const std::int64_t> indices) const {
     std::copy(&after_nodes_[n0 * kNodeFeatures], &after_nodes_[n1 * kNodeFeatures], yn + node_base * kNodeFeatures);
     std::copy(&before_.edges[e0 * kEdgeFeatures], &before_.edges[e1 * kEdgeFeatures], xe + edge_base * kEdgeFeatures);
     std::copy(&after_edges_[e0 * kEdgeFeatures], &after_edges_[e1 * kEdgeFeatures], ye + edge_base * kEdgeFeatures);
+    if (!mirror.empty() && mirror[k]) {
+      const std::size_t nf = static_cast<std::size_t>(n1 - n0) * kNodeFeatures;
+      const std::size_t ef = static_cast<std::size_t>(e1 - e0) * kEdgeFeatures;
+      mirror_push_features({xn + node_base * kNodeFeatures, nf}, {xe + edge_base * kEdgeFeatures, ef});
+      mirror_push_features({yn + node_base * kNodeFeatures, nf}, {ye + edge_base * kEdgeFeatures, ef});
+    }
     for (std::int32_t i = n0; i < n1; ++i) ng[node_base + i - n0] = static_cast<std::int64_t>(k);
     for (std::int32_t j = e0; j < e1; ++j) {
       snd[edge_base + j - e0] = before_.senders[j] - n0 + node_base;
@@ -105,11 +123,12 @@ std::uint32_t PushGraphs::checksum() const {
   return crc;
 }
 
-Normalisation PushGraphs::normalisation(OutputMode output) const {
+Normalisation PushGraphs::normalisation(OutputMode output, double min_std) const {
   const bool delta = output == OutputMode::delta;
-  return {column_stats(before_.nodes, nullptr, kNodeFeatures), column_stats(before_.edges, nullptr, kEdgeFeatures),
-          column_stats(after_nodes_, delta ? &before_.nodes : nullptr, kNodeFeatures),
-          column_stats(after_edges_, delta ? &before_.edges : nullptr, kEdgeFeatures)};
+  return {column_stats(before_.nodes, nullptr, kNodeFeatures, min_std),
+          column_stats(before_.edges, nullptr, kEdgeFeatures, min_std),
+          column_stats(after_nodes_, delta ? &before_.nodes : nullptr, kNodeFeatures, min_std),
+          column_stats(after_edges_, delta ? &before_.edges : nullptr, kEdgeFeatures, min_std)};
 }
 
 }  // namespace pushgn::train

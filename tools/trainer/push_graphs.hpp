@@ -17,6 +17,12 @@ struct TrainingBatch {
   torch::Tensor after_edges;  // [m x 3]
 };
 
+// Mirrors graph features in place across the push frame's x-z plane (the vertical plane through
+// the push line): y -> -y for positions and relative positions, R -> M R M with M = diag(1, -1, 1)
+// for rotations (still proper rotations; a box is its own mirror image). The mirrored push is as
+// valid a push as the original: physics, pusher and box shapes are mirror-symmetric.
+void mirror_push_features(std::span<float> nodes, std::span<float> edges);
+
 // Pushes stored back to back: for each push the graph of the scene before and of the scene after,
 // both built by append_push_graph with the same push (same frame, same edge order).
 class PushGraphs {
@@ -27,15 +33,16 @@ class PushGraphs {
   std::int64_t size() const { return before_.graphs(); }
   // Objects of push i.
   int objects(std::int64_t i) const { return before_.node_offset[i + 1] - before_.node_offset[i]; }
-  // The pushes `indices`, in that order, as one batch.
-  TrainingBatch batch(std::span<const std::int64_t> indices) const;
+  // The pushes `indices`, in that order, as one batch; where `mirror` (empty, or one flag per
+  // index) is set, the push is mirrored as by mirror_push_features.
+  TrainingBatch batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror = {}) const;
   // Pushes [first, first + count) as one batch.
   TrainingBatch range(std::int64_t first, std::int64_t count) const;
   // CRC-32 over the stored features of all pushes (the data checksum of a training run).
   std::uint32_t checksum() const;
   // Feature normalisation from these pushes: inputs and targets (after - before in delta mode);
-  // features without variance get std 1.
-  Normalisation normalisation(OutputMode output) const;
+  // features without variance get std 1, the others a std of at least `min_std`.
+  Normalisation normalisation(OutputMode output, double min_std) const;
 
  private:
   GraphBatch before_;

@@ -30,6 +30,10 @@ const char* const kUsage =
     "  --lr-min X              cosine floor (default 1e-5)\n"
     "  --schedule-steps N      cosine length in steps instead of all epochs (then --lr-min)\n"
     "  --clip-grad X           rescale gradients whose global L2 norm exceeds X (default 0: off)\n"
+    "  --min-std X             floor on each feature's normalisation std, metres and rotation entries\n"
+    "                          (default 1e-3: solver jitter is not blown up to unit variance)\n"
+    "  --mirror on|off         also train on each push's mirror image across the push line,\n"
+    "                          alternating by epoch (default on)\n"
     "  --lr-decay X            step schedule factor (default 0.5) every --lr-step-epochs N (default 5)\n"
     "  --seed N                initialisation and shuffling (default 1)\n"
     "  --threads N             LibTorch / OpenBLAS threads (default 2)\n"
@@ -67,6 +71,8 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
                                    {"schedule", true},
                                    {"lr-min", true},
                                    {"clip-grad", true},
+                                   {"min-std", true},
+                                   {"mirror", true},
                                    {"schedule-steps", true},
                                    {"lr-decay", true},
                                    {"lr-step-epochs", true},
@@ -94,6 +100,10 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
   s.schedule = a.get("schedule", s.schedule);
   s.lr_min = a.number("lr-min", s.lr_min);
   s.clip_grad_norm = a.number("clip-grad", s.clip_grad_norm);
+  s.min_std = a.number("min-std", s.min_std);
+  const std::string mirror = a.get("mirror", s.mirror ? "on" : "off");
+  if (mirror != "on" && mirror != "off") throw UsageError{"--mirror expects on or off, got '" + mirror + "'"};
+  s.mirror = mirror == "on";
   s.schedule_steps = a.integer("schedule-steps", s.schedule_steps);
   s.lr_decay = a.number("lr-decay", s.lr_decay);
   s.lr_step_epochs = static_cast<int>(a.integer("lr-step-epochs", s.lr_step_epochs));

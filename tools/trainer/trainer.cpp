@@ -232,6 +232,8 @@ nlohmann::json settings_json(const TrainSettings& s) {
           {"lr_decay", s.lr_decay},
           {"lr_step_epochs", s.lr_step_epochs},
           {"clip_grad_norm", s.clip_grad_norm},
+          {"min_std", s.min_std},
+          {"mirror", s.mirror},
           {"seed", s.seed},
           {"threads", s.threads},
           {"time_budget_s", s.time_budget_s},
@@ -282,6 +284,7 @@ void check_settings(const TrainSettings& s) {
     throw Error("train: unknown schedule '" + s.schedule + "' (constant, cosine, step)");
   }
   if (!(s.clip_grad_norm >= 0)) throw Error("train: --clip-grad must be 0 (off) or positive");
+  if (!(s.min_std >= 0) || !std::isfinite(s.min_std)) throw Error("train: --min-std must be 0 (no floor) or positive");
   if (s.threads < 1) throw Error("train: threads must be at least 1");
   if (s.resume && s.checkpoint_dir.empty()) throw Error("train: --resume needs a checkpoint directory");
   s.arch.validate();
@@ -304,7 +307,7 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
                static_cast<long long>(d.train.size()), static_cast<long long>(d.validation.size()),
                seconds_since(start), static_cast<long long>(steps_per_epoch));
 
-  GraphNetwork net(s.arch, d.train.normalisation(s.arch.output));
+  GraphNetwork net(s.arch, d.train.normalisation(s.arch.output, s.min_std));
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(s.lr));
   Progress p;
   p.data_checksum = d.train.checksum();
@@ -352,10 +355,17 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
 
   while (p.epoch < s.epochs && !out_of_time) {
     const std::vector<std::int64_t> order = epoch_order(d.train.size(), s.seed, p.epoch);
+    std::vector<std::uint8_t> mirror;
+    if (s.mirror) {
+      for (std::int64_t i : order) mirror.push_back(static_cast<std::uint8_t>((i + p.epoch) & 1));
+    }
     for (; p.step_in_epoch < steps_per_epoch; ++p.step_in_epoch) {
       const double lr = learning_rate(s, p.step, schedule_steps, p.epoch);
       for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
-      const TrainingBatch b = d.train.batch(std::span(order).subspan(p.step_in_epoch * batch, batch));
+      const std::int64_t first = p.step_in_epoch * batch;
+      const TrainingBatch b =
+          d.train.batch(std::span(order).subspan(first, batch),
+                        s.mirror ? std::span(mirror).subspan(first, batch) : std::span<const std::uint8_t>{});
       const torch::Tensor loss = loss_of(net->forward(b.input), net->targets(b.input, b.after_nodes, b.after_edges));
       opt.zero_grad();
       loss.backward();

@@ -27,14 +27,20 @@ struct TrainSettings {
   double lr_decay = 0.5;            // step schedule: factor every lr_step_epochs
   int lr_step_epochs = 5;
   double clip_grad_norm = 0;  // rescale gradients whose global L2 norm exceeds this (0: never)
-  std::uint64_t seed = 1;    // initialisation and shuffling
-  int threads = 2;           // intra-op threads (LibTorch and OpenBLAS)
-  double time_budget_s = 0;  // stop cleanly after this many seconds of this run (0: none)
+  std::uint64_t seed = 1;     // initialisation and shuffling
+  int threads = 2;            // intra-op threads (LibTorch and OpenBLAS)
+  double time_budget_s = 0;   // stop cleanly after this many seconds of this run (0: none)
   double checkpoint_every_s = 300;
   std::int64_t validate_every_steps = 0;  // extra validations inside an epoch (0: once per epoch)
   std::int64_t max_train_pushes = 0;      // use at most this many training pushes (0: all)
   std::int64_t max_validation_pushes = 20000;
   int min_objects = 1, max_objects = 1000;  // keep only pushes with this many objects
+  // Floor on a feature's normalisation std (metres, rotation-matrix entries): solver jitter
+  // (heights ~1e-5 m, tilts ~1e-4) must not be blown up to unit variance and dominate the loss.
+  double min_std = 1e-3;
+  // Train on each push and its mirror image (mirror_push_features), alternating by epoch: push p is
+  // mirrored in epoch e when p + e is odd, so every two epochs see both versions once.
+  bool mirror = true;
   bool keep_tipped = false;  // train on pushes with a box off its base face (rare outliers with our pusher)
   double progress_every_s = 30;
 };

@@ -1,0 +1,110 @@
+// PushGraphs: the feature normalisation (the std floor keeps solver jitter from being blown up to
+// unit variance, constant features get std 1, features that vary more keep their own std) and the
+// mirror augmentation (checked against mirroring the scene itself in world coordinates).
+#include <gtest/gtest.h>
+
+#include "push_graphs.hpp"
+#include "trainer/synthetic_pushes.hpp"
+
+namespace pushgn::train {
+namespace {
+
+constexpr int kZ = 2;             // node feature: position z
+constexpr int kSizeX = 12;        // node feature: box size x (never changes)
+constexpr double kJitter = 2e-5;  // metres, the size of MuJoCo's contact jitter in box heights
+
+// Synthetic pushes whose after-push heights jitter by +-kJitter (the synthetic physics keeps them exact).
+PushGraphs jittered_pushes() {
+  PushGraphs g;
+  int k = 0;
+  for (PushRecord r : test::synthetic_pushes(40, 10, 5)) {
+    for (Object& o : r.after.objects) o.position[2] += (k++ % 2 ? kJitter : -kJitter);
+    g.add(r);
+  }
+  return g;
+}
+
+TEST(PushGraphsNormalisation, FloorsJitterKeepsRealVariationAndConstants) {
+  const PushGraphs g = jittered_pushes();
+  const Normalisation floored = g.normalisation(OutputMode::delta, 1e-3);
+  const Normalisation raw = g.normalisation(OutputMode::delta, 0);
+
+  EXPECT_NEAR(raw.node_out.std[kZ], kJitter, 0.1 * kJitter);  // the jitter's own std without a floor
+  EXPECT_FLOAT_EQ(floored.node_out.std[kZ], 1e-3f);           // the floor with one
+  EXPECT_FLOAT_EQ(floored.node_out.std[kSizeX], 1.0f);        // size deltas are always 0: std 1
+  EXPECT_FLOAT_EQ(raw.node_out.std[kSizeX], 1.0f);
+  for (int c : {0, 1}) {  // x, y deltas vary by centimetres: the floor leaves them alone
+    EXPECT_GT(raw.node_out.std[c], 1e-2f);
+    EXPECT_FLOAT_EQ(floored.node_out.std[c], raw.node_out.std[c]);
+  }
+  // Input positions vary by decimetres and are not touched either.
+  EXPECT_FLOAT_EQ(floored.node_in.std[0], raw.node_in.std[0]);
+}
+
+// The scene mirrored in world coordinates across the vertical plane through the push line:
+// p -> H p about the endpoint, H = I - 2 n n^T with n the horizontal normal of d, and R -> H R S:
+// H R maps the box onto its mirror image but is improper; S = diag(1, -1, 1), a reflection of the
+// box's own y axis that maps the box onto itself, makes it a rotation again.
+Scene mirrored_scene(const Scene& scene, const Push& push) {
+  const Vec3 n = {-push.direction[1], push.direction[0], 0};
+  Mat3 h{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) h[i * 3 + j] = (i == j ? 1.0 : 0.0) - 2 * n[i] * n[j];
+  Scene out = scene;
+  for (Object& o : out.objects) {
+    double along = 0;
+    for (int i = 0; i < 3; ++i) along += (o.position[i] - push.endpoint[i]) * n[i];
+    for (int i = 0; i < 3; ++i) o.position[i] -= 2 * along * n[i];
+    Mat3 hrs{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        for (int k = 0; k < 3; ++k) hrs[i * 3 + j] += h[i * 3 + k] * o.rotation[k * 3 + j];
+        if (j == 1) hrs[i * 3 + j] = -hrs[i * 3 + j];
+      }
+    o.rotation = hrs;
+  }
+  return out;
+}
+
+TEST(PushGraphsMirror, MatchesMirroringTheSceneItself) {
+  PushGraphs original, mirrored;
+  const std::vector<PushRecord> records = test::synthetic_pushes(6, 4, 11);
+  for (const PushRecord& r : records) {
+    original.add(r);
+    PushRecord m = r;
+    m.before = mirrored_scene(r.before, r.push);
+    m.after = mirrored_scene(r.after, r.push);
+    mirrored.add(m);
+  }
+  std::vector<std::int64_t> all(records.size());
+  std::vector<std::uint8_t> flags(records.size());
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    all[i] = static_cast<std::int64_t>(i);
+    flags[i] = i % 2;
+  }
+  const TrainingBatch plain = original.batch(all), augmented = original.batch(all, flags);
+  const TrainingBatch reference = mirrored.batch(all);
+  auto rows_of = [](const TrainingBatch& b, std::int64_t first, std::int64_t count, bool edges, bool after) {
+    const torch::Tensor& t = edges ? (after ? b.after_edges : b.input.edges) : (after ? b.after_nodes : b.input.nodes);
+    return t.narrow(0, first, count);
+  };
+  std::int64_t node = 0, edge = 0;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const std::int64_t n = original.objects(static_cast<std::int64_t>(i)), m = n * (n - 1);
+    const TrainingBatch& want = flags[i] ? reference : plain;
+    for (bool edges : {false, true}) {
+      for (bool after : {false, true}) {
+        const std::int64_t first = edges ? edge : node, count = edges ? m : n;
+        EXPECT_TRUE(torch::allclose(rows_of(augmented, first, count, edges, after),
+                                    rows_of(want, first, count, edges, after), 1e-5, 1e-6))
+            << "push " << i << (edges ? " edges" : " nodes") << (after ? " after" : " before");
+      }
+    }
+    node += n;
+    edge += m;
+  }
+  EXPECT_THROW(original.batch(all, std::span(flags).first(1)), Error);
+}
+
+}  // namespace
+}  // namespace pushgn::train
