@@ -1,0 +1,240 @@
+// pushgn-bench-noise-floor: the accuracy no model of the paper's input can beat on our physics.
+//
+// The model sees a push in the push frame only. Turning the whole scene and the push about the
+// vertical through the push endpoint leaves that input unchanged, yet MuJoCo's outcome changes:
+// its default pyramidal friction cones are anisotropic in world directions, and the push itself
+// is chaotic (docs/datagen.md). For two outcomes A, B of the same input and any prediction m,
+// |A - B| <= |A - m| + |m - B|, so every model's mean error is at least half the mean distance
+// between two such outcomes (positions; the geodesic angle for orientations, also a metric).
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "config.hpp"
+#include "motion.hpp"
+#include "planner/mujoco_outcome.hpp"
+#include "push_source.hpp"
+#include "pushgn/geometry.hpp"
+
+namespace {
+
+using namespace pushgn;
+
+int usage(int code) {
+  std::fputs(
+      "usage: pushgn-bench-noise-floor --data D [--split S] [--pushes N] [--yaws K] [--seed X]\n"
+      "                                [--elliptic-cones] [--json]\n"
+      "Re-simulates N pushes of D (default 300, spread evenly over split S, default test) in MuJoCo\n"
+      "with the generator's default physics: once as recorded and K times (default 3) with scene\n"
+      "and push turned about the vertical through the push endpoint by a random yaw. In the push\n"
+      "frame all K + 1 have the same model input, so half their mean pairwise distance is a lower\n"
+      "bound on any model's mean error (position and orientation), printed beside the data's mean\n"
+      "change: the relative-error floor. Also: how well the yaw-0 re-simulation reproduces the\n"
+      "recorded outcome, and the error of predicting each outcome by the mean of the others.\n"
+      "--elliptic-cones simulates with isotropic friction instead (not the data's physics).\n",
+      code == 0 ? stdout : stderr);
+  return code;
+}
+
+// The scene and push turned by `yaw` about the vertical through the push endpoint.
+std::pair<Scene, Push> turned(const Scene& scene, const Push& push, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  Push p = push;
+  p.direction = {c * push.direction[0] - s * push.direction[1], s * push.direction[0] + c * push.direction[1], 0};
+  const Frame from = push_frame(push), to = push_frame(p);
+  Scene out = scene;
+  for (Object& o : out.objects) o = from_frame(to, to_frame(from, o));
+  return {out, p};
+}
+
+struct Sums {
+  double n = 0, position = 0, orientation = 0;  // metres, radians
+  void add(double dp, double da, double weight = 1) {
+    n += weight, position += weight * dp, orientation += weight * da;
+  }
+  nlohmann::json json(double change_cm, double change_deg) const {
+    const double cm = n ? 100 * position / n : 0, deg = n ? orientation / n * 180 / M_PI : 0;
+    return {{"position_cm", cm},
+            {"orientation_deg", deg},
+            {"relative_position", change_cm > 0 ? cm / change_cm : 0},
+            {"relative_orientation", change_deg > 0 ? deg / change_deg : 0}};
+  }
+};
+
+struct Group {
+  Sums change, floor, leave_one_out, reproduction;
+  nlohmann::json json() const {
+    const double cm = change.n ? 100 * change.position / change.n : 0;
+    const double deg = change.n ? change.orientation / change.n * 180 / M_PI : 0;
+    return {{"objects", change.n},
+            {"mean_change", {{"position_cm", cm}, {"orientation_deg", deg}}},
+            {"lower_bound", floor.json(cm, deg)},
+            {"leave_one_out_mean", leave_one_out.json(cm, deg)},
+            {"yaw0_vs_recorded", reproduction.json(cm, deg)}};
+  }
+};
+
+// Mean of positions and the nearest rotation to the mean rotation matrix of `objects`.
+Object mean_object(const std::vector<const Object*>& objects) {
+  Object m = *objects[0];
+  m.position = {};
+  Mat3 r{};
+  for (const Object* o : objects) {
+    for (int i = 0; i < 3; ++i) m.position[i] += o->position[i] / static_cast<double>(objects.size());
+    for (int i = 0; i < 9; ++i) r[i] += o->rotation[i];
+  }
+  m.rotation = nearest_rotation(r);
+  return m;
+}
+
+double distance(const Object& a, const Object& b) { return data::position_change(a, b); }
+double angle(const Object& a, const Object& b) { return data::orientation_change(a, b); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string data, split_name = "test";
+  long long pushes = 300, yaws = 3, seed = 1;
+  bool json = false, elliptic = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) std::exit(usage(2));
+      return argv[++i];
+    };
+    if (a == "--data")
+      data = value();
+    else if (a == "--split")
+      split_name = value();
+    else if (a == "--pushes")
+      pushes = std::atoll(value().c_str());
+    else if (a == "--yaws")
+      yaws = std::atoll(value().c_str());
+    else if (a == "--seed")
+      seed = std::atoll(value().c_str());
+    else if (a == "--elliptic-cones")
+      elliptic = true;
+    else if (a == "--json")
+      json = true;
+    else if (a == "--help" || a == "-h")
+      return usage(0);
+    else
+      return usage(2);
+  }
+  if (data.empty() || pushes < 1 || yaws < 1) return usage(2);
+
+  try {
+    // Count the split's pushes first, to spread the N chosen ones evenly over it.
+    const std::optional<data::Split> split = eval::parse_split_option(split_name);
+    long long available = 0;
+    PushRecord record;
+    for (eval::PushSource count(data, split); count.next(record);) ++available;
+    if (available == 0) throw Error("no pushes in split '" + split_name + "' of " + data);
+    pushes = std::min(pushes, available);
+
+    datagen::GeneratorConfig config;
+    config.physics.elliptic_cones = elliptic;
+    cli::MujocoOutcomeModel mujoco(cli::fixed_physics(config), config.settle, config.shortcuts);
+    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+    std::uniform_real_distribution<double> yaw(-M_PI, M_PI);
+
+    // "all", "moved_over_1cm" (objects whose recorded centre travelled more than 1 cm) and one
+    // group per object count of the scene.
+    std::map<std::string, Group> groups;
+    eval::PushSource source(data, split);
+    long long index = 0, done = 0;
+    while (done < pushes && source.next(record)) {
+      if (index++ * pushes / available != done) continue;  // every (available / N)-th push
+      ++done;
+      if (!json) std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);
+      // Outcomes in the push frame of their own push: the model's view of each.
+      std::vector<std::vector<Object>> outcomes;
+      for (long long k = 0; k <= yaws; ++k) {
+        const auto [scene, push] = turned(record.before, record.push, k == 0 ? 0.0 : yaw(rng));
+        const Scene after = mujoco.simulate(scene, push);
+        const Frame f = push_frame(push);
+        std::vector<Object> local;
+        for (const Object& o : after.objects) local.push_back(to_frame(f, o));
+        outcomes.push_back(std::move(local));
+      }
+      const Frame f = push_frame(record.push);
+      for (std::size_t j = 0; j < record.before.objects.size(); ++j) {
+        const Object& before = record.before.objects[j];
+        const Object recorded = to_frame(f, record.after.objects[j]);
+        const double change = distance(before, record.after.objects[j]);
+        std::vector<Group*> of_object = {&groups["all"],
+                                         &groups[std::to_string(record.before.objects.size()) + " objects"]};
+        if (change > 0.01) of_object.push_back(&groups["moved_over_1cm"]);
+        for (Group* g : of_object) {
+          g->change.add(change, angle(before, record.after.objects[j]));
+          g->reproduction.add(distance(outcomes[0][j], recorded), angle(outcomes[0][j], recorded));
+          const double pairs = static_cast<double>(yaws * (yaws + 1) / 2);
+          for (long long a = 0; a <= yaws; ++a) {
+            std::vector<const Object*> others;
+            for (long long b = 0; b <= yaws; ++b) {
+              if (b != a) others.push_back(&outcomes[b][j]);
+              if (b > a)
+                g->floor.add(distance(outcomes[a][j], outcomes[b][j]) / 2, angle(outcomes[a][j], outcomes[b][j]) / 2,
+                             1 / pairs);
+            }
+            const Object m = mean_object(others);
+            g->leave_one_out.add(distance(outcomes[a][j], m), angle(outcomes[a][j], m),
+                                 1 / static_cast<double>(yaws + 1));
+          }
+        }
+      }
+    }
+    if (!json) std::fprintf(stderr, "\n");
+    nlohmann::json out = {{"data", data},
+                          {"split", split_name},
+                          {"pushes", done},
+                          {"yaws", yaws},
+                          {"seed", seed},
+                          {"cones", elliptic ? "elliptic" : "pyramidal"},
+                          {"groups", nlohmann::json::object()}};
+    nlohmann::json& rows = out["groups"];
+    for (const auto& [name, g] : groups) rows[name] = g.json();
+    if (json) {
+      std::printf("%s\n", out.dump(2).c_str());
+      return 0;
+    }
+    std::printf("%lld pushes of %s (%s split), %lld random yaws each, %s cones\n", done, data.c_str(),
+                split_name.c_str(), yaws, elliptic ? "elliptic" : "pyramidal");
+    std::printf("%-18s %8s | %22s | %22s | %22s | %22s\n", "objects", "count", "mean change", "floor (lower bound)",
+                "leave-one-out mean", "yaw 0 vs recorded");
+    std::vector<std::string> order = {"all", "moved_over_1cm"};
+    for (const auto& [name, g] : groups) {
+      if (name != "all" && name != "moved_over_1cm") order.push_back(name);
+    }
+    for (const std::string& key : order) {
+      if (!rows.contains(key)) continue;
+      const nlohmann::json& g = rows[key];
+      auto cell = [&](const char* k) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%6.3f cm %6.3f deg", g[k]["position_cm"].get<double>(),
+                      g[k]["orientation_deg"].get<double>());
+        return std::string(buf);
+      };
+      auto rel = [&](const char* k) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%5.1f %% %5.1f %%", 100 * g[k]["relative_position"].get<double>(),
+                      100 * g[k]["relative_orientation"].get<double>());
+        return std::string(buf);
+      };
+      std::printf("%-18s %8.0f | %22s | %22s | %22s | %22s\n", key.c_str(), g["objects"].get<double>(),
+                  cell("mean_change").c_str(), cell("lower_bound").c_str(), cell("leave_one_out_mean").c_str(),
+                  cell("yaw0_vs_recorded").c_str());
+      std::printf("%-18s %8s | %22s | %22s | %22s | %22s\n", "  of mean change", "", "", rel("lower_bound").c_str(),
+                  rel("leave_one_out_mean").c_str(), rel("yaw0_vs_recorded").c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pushgn-bench-noise-floor: %s\n", e.what());
+    return 1;
+  }
+}
