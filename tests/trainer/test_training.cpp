@@ -54,6 +54,16 @@ TEST_F(TrainingTest, LossFallsAndBestModelIsExported) {
   EXPECT_NE(model.metadata_json().find("\"lr\""), std::string::npos);
 }
 
+TEST_F(TrainingTest, LearnsWithMirrorAugmentation) {
+  TrainSettings s = settings();
+  s.mirror = true;
+  std::FILE* log = std::tmpfile();
+  const TrainResult r = train(s, log);
+  std::fclose(log);
+  EXPECT_LT(r.last_loss, 0.5 * r.first_loss) << "first " << r.first_loss << ", last " << r.last_loss;
+  EXPECT_NE(Model::load(s.out).metadata_json().find("\"mirror\":true"), std::string::npos);
+}
+
 TEST_F(TrainingTest, ResumesFromCheckpoint) {
   TrainSettings s = settings();
   s.checkpoint_dir = (dir / "ckpt").string();

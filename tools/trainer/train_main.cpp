@@ -33,7 +33,7 @@ const char* const kUsage =
     "  --min-std X             floor on each feature's normalisation std, metres and rotation entries\n"
     "                          (default 1e-3: solver jitter is not blown up to unit variance)\n"
     "  --mirror on|off         also train on each push's mirror image across the push line,\n"
-    "                          alternating by epoch (default on)\n"
+    "                          alternating by epoch (default off)\n"
     "  --lr-decay X            step schedule factor (default 0.5) every --lr-step-epochs N (default 5)\n"
     "  --seed N                initialisation and shuffling (default 1)\n"
     "  --threads N             LibTorch / OpenBLAS threads (default 2)\n"

@@ -40,7 +40,7 @@ struct TrainSettings {
   double min_std = 1e-3;
   // Train on each push and its mirror image (mirror_push_features), alternating by epoch: push p is
   // mirrored in epoch e when p + e is odd, so every two epochs see both versions once.
-  bool mirror = true;
+  bool mirror = false;
   bool keep_tipped = false;  // train on pushes with a box off its base face (rare outliers with our pusher)
   double progress_every_s = 30;
 };
