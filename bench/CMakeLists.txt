@@ -5,7 +5,8 @@ add_executable(pushgn-bench-physics physics_bench.cpp)
 target_link_libraries(pushgn-bench-physics PRIVATE pushgn_datagen nlohmann_json::nlohmann_json)
 
 # The accuracy floor of our physics: what no model of the push-frame input can beat (docs/accuracy.md, "The accuracy floor").
-add_executable(pushgn-bench-noise-floor pushgn_bench_noise_floor.cpp)
+add_executable(pushgn-bench-noise-floor pushgn_bench_noise_floor.cpp ${PROJECT_SOURCE_DIR}/tools/cli/args.cpp)
+target_include_directories(pushgn-bench-noise-floor PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)
 target_link_libraries(pushgn-bench-noise-floor PRIVATE pushgn_planner_tools pushgn_accuracy pushgn_dataset)
 
 # The model benchmark against LibTorch and the reference (docs/performance.md).

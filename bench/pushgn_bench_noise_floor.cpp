@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "args.hpp"
 #include "config.hpp"
 #include "motion.hpp"
 #include "planner/mujoco_outcome.hpp"
@@ -98,35 +99,31 @@ double angle(const Object& a, const Object& b) { return data::orientation_change
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data, split_name = "test";
-  long long pushes = 300, yaws = 3, seed = 1;
+  std::string data, split_name;
+  long long pushes = 0, yaws = 0, seed = 0;
   bool json = false, elliptic = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) std::exit(usage(2));
-      return argv[++i];
-    };
-    if (a == "--data")
-      data = value();
-    else if (a == "--split")
-      split_name = value();
-    else if (a == "--pushes")
-      pushes = std::atoll(value().c_str());
-    else if (a == "--yaws")
-      yaws = std::atoll(value().c_str());
-    else if (a == "--seed")
-      seed = std::atoll(value().c_str());
-    else if (a == "--elliptic-cones")
-      elliptic = true;
-    else if (a == "--json")
-      json = true;
-    else if (a == "--help" || a == "-h")
-      return usage(0);
-    else
-      return usage(2);
+  try {
+    const cli::Args a(std::vector<std::string>(argv + 1, argv + argc), {{"data", true},
+                                                                        {"split", true},
+                                                                        {"pushes", true},
+                                                                        {"yaws", true},
+                                                                        {"seed", true},
+                                                                        {"elliptic-cones", false},
+                                                                        {"json", false}});
+    data = a.required("data");
+    split_name = a.get("split", "test");
+    pushes = a.integer("pushes", 300);
+    yaws = a.integer("yaws", 3);
+    seed = a.integer("seed", 1);
+    elliptic = a.has("elliptic-cones");
+    json = a.has("json");
+    if (pushes < 1 || yaws < 1) throw cli::UsageError{"--pushes and --yaws must be at least 1"};
+  } catch (const cli::HelpRequested&) {
+    return usage(0);
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "pushgn-bench-noise-floor: %s\n", e.message.c_str());
+    return usage(2);
   }
-  if (data.empty() || pushes < 1 || yaws < 1) return usage(2);
 
   try {
     // Count the split's pushes first, to spread the N chosen ones evenly over it.

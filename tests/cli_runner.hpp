@@ -1,4 +1,4 @@
-// Runs the pushgn command line from a test: shared by the CLI tests of every layer.
+// Runs the pushgn command line (or another tool) from a test: shared by the CLI tests of every layer.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -17,18 +17,23 @@ struct CliResult {
   std::string out;
 };
 
-// Runs the CLI (path from PUSHGN_CLI, set by CTest) with stderr merged into stdout, or with
-// stderr left alone (for output that must parse, such as --json).
-inline CliResult run_cli(const std::string& args, bool merge_stderr = true) {
-  const char* cli = std::getenv("PUSHGN_CLI");
-  EXPECT_NE(cli, nullptr);
-  const std::string cmd = std::string(cli ? cli : "pushgn") + " " + args + (merge_stderr ? " 2>&1" : "");
+// Runs `program` with `args`, stderr merged into stdout, or left alone (for output that must
+// parse, such as --json).
+inline CliResult run_program(const std::string& program, const std::string& args, bool merge_stderr = true) {
+  const std::string cmd = program + " " + args + (merge_stderr ? " 2>&1" : "");
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
   while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
   const int status = p ? pclose(p) : -1;
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+// Runs the CLI (path from PUSHGN_CLI, set by CTest); see run_program.
+inline CliResult run_cli(const std::string& args, bool merge_stderr = true) {
+  const char* cli = std::getenv("PUSHGN_CLI");
+  EXPECT_NE(cli, nullptr);
+  return run_program(cli ? cli : "pushgn", args, merge_stderr);
 }
 
 }  // namespace pushgn::test

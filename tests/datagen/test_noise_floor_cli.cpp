@@ -1,32 +1,20 @@
 // pushgn-bench-noise-floor on the committed regression pushes: the yaw-0 re-simulation reproduces
 // the recorded outcomes, pyramidal cones leave a floor that elliptic ones remove, bad input is named.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_runner.hpp"
+
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result run(const std::string& args, bool merge_stderr) {
-  const std::string cmd = std::string(PUSHGN_NOISE_FLOOR_BIN) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (p && fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = p ? pclose(p) : -1;
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+pushgn::test::CliResult run(const std::string& args, bool merge_stderr) {
+  return pushgn::test::run_program(PUSHGN_NOISE_FLOOR_BIN, args, merge_stderr);
 }
 
 nlohmann::json floor_of(const std::string& extra) {
-  const Result r = run("--data tests/data/regression-test.pgnd --split all --pushes 8 --yaws 2 --json " + extra, false);
+  const auto r = run("--data tests/data/regression-test.pgnd --split all --pushes 8 --yaws 2 --json " + extra, false);
   EXPECT_EQ(r.code, 0) << r.out;
   return nlohmann::json::parse(r.out)["groups"]["all"];
 }
@@ -47,7 +35,7 @@ TEST(NoiseFloorCli, PyramidalConesLeaveAFloorEllipticOnesDoNot) {
 
 TEST(NoiseFloorCli, BadInputIsNamed) {
   EXPECT_EQ(run("", true).code, 2);
-  const Result missing = run("--data no/such/file.pgnd", true);
+  const auto missing = run("--data no/such/file.pgnd", true);
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.out.find("no/such/file.pgnd"), std::string::npos) << missing.out;
 }
