@@ -11,7 +11,6 @@
 #include <cstdlib>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -21,6 +20,7 @@
 #include "planner/mujoco_outcome.hpp"
 #include "push_source.hpp"
 #include "pushgn/geometry.hpp"
+#include "random.hpp"
 
 namespace {
 
@@ -137,8 +137,6 @@ int main(int argc, char** argv) {
     datagen::GeneratorConfig config;
     config.physics.elliptic_cones = elliptic;
     cli::MujocoOutcomeModel mujoco(cli::fixed_physics(config), config.settle, config.shortcuts);
-    std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
-    std::uniform_real_distribution<double> yaw(-M_PI, M_PI);
 
     // "all", "moved_over_1cm" (objects whose recorded centre travelled more than 1 cm) and one
     // group per object count of the scene.
@@ -149,10 +147,12 @@ int main(int argc, char** argv) {
       if (index++ * pushes / available != done) continue;  // every (available / N)-th push
       ++done;
       if (!json) std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);
-      // Outcomes in the push frame of their own push: the model's view of each.
+      // Outcomes in the push frame of their own push: the model's view of each. The yaws of a
+      // push depend only on (seed, push index): the same on every platform.
+      datagen::Rng rng(static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(index - 1));
       std::vector<std::vector<Object>> outcomes;
       for (long long k = 0; k <= yaws; ++k) {
-        const auto [scene, push] = turned(record.before, record.push, k == 0 ? 0.0 : yaw(rng));
+        const auto [scene, push] = turned(record.before, record.push, k == 0 ? 0.0 : rng.uniform(-M_PI, M_PI));
         const Scene after = mujoco.simulate(scene, push);
         const Frame f = push_frame(push);
         std::vector<Object> local;
