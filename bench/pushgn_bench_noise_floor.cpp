@@ -2,8 +2,8 @@
 //
 // The model sees a push in the push frame only. Turning the whole scene and the push about the
 // vertical through the push endpoint leaves that input unchanged, yet MuJoCo's outcome changes:
-// its default pyramidal friction cones are anisotropic in world directions, and the push itself
-// is chaotic (docs/datagen.md). For two outcomes A, B of the same input and any prediction m,
+// its default pyramidal friction cones are anisotropic in world directions (docs/datagen.md). For
+// two outcomes A, B of the same input and any prediction m,
 // |A - B| <= |A - m| + |m - B|, so every model's mean error is at least half the mean distance
 // between two such outcomes (positions; the geodesic angle for orientations, also a metric).
 #include <cmath>
@@ -58,6 +58,7 @@ struct Sums {
   void add(double dp, double da, double weight = 1) {
     n += weight, position += weight * dp, orientation += weight * da;
   }
+  void add(const Sums& o) { n += o.n, position += o.position, orientation += o.orientation; }
   nlohmann::json json(double change_cm, double change_deg) const {
     const double cm = n ? 100 * position / n : 0, deg = n ? orientation / n * 180 / M_PI : 0;
     return {{"position_cm", cm},
@@ -69,6 +70,9 @@ struct Sums {
 
 struct Group {
   Sums change, floor, leave_one_out, reproduction;
+  void add(const Group& o) {
+    change.add(o.change), floor.add(o.floor), leave_one_out.add(o.leave_one_out), reproduction.add(o.reproduction);
+  }
   nlohmann::json json() const {
     const double cm = change.n ? 100 * change.position / change.n : 0;
     const double deg = change.n ? change.orientation / change.n * 180 / M_PI : 0;
@@ -164,26 +168,27 @@ int main(int argc, char** argv) {
         const Object& before = record.before.objects[j];
         const Object recorded = to_frame(f, record.after.objects[j]);
         const double change = distance(before, record.after.objects[j]);
+        // This object's figures, computed once and added to each of its groups.
+        Group one;
+        one.change.add(change, angle(before, record.after.objects[j]));
+        one.reproduction.add(distance(outcomes[0][j], recorded), angle(outcomes[0][j], recorded));
+        const double pairs = static_cast<double>(yaws * (yaws + 1) / 2);
+        for (long long a = 0; a <= yaws; ++a) {
+          std::vector<const Object*> others;
+          for (long long b = 0; b <= yaws; ++b) {
+            if (b != a) others.push_back(&outcomes[b][j]);
+            if (b > a)
+              one.floor.add(distance(outcomes[a][j], outcomes[b][j]) / 2, angle(outcomes[a][j], outcomes[b][j]) / 2,
+                            1 / pairs);
+          }
+          const Object m = mean_object(others);
+          one.leave_one_out.add(distance(outcomes[a][j], m), angle(outcomes[a][j], m),
+                                1 / static_cast<double>(yaws + 1));
+        }
         std::vector<Group*> of_object = {&groups["all"],
                                          &groups[std::to_string(record.before.objects.size()) + " objects"]};
         if (change > 0.01) of_object.push_back(&groups["moved_over_1cm"]);
-        for (Group* g : of_object) {
-          g->change.add(change, angle(before, record.after.objects[j]));
-          g->reproduction.add(distance(outcomes[0][j], recorded), angle(outcomes[0][j], recorded));
-          const double pairs = static_cast<double>(yaws * (yaws + 1) / 2);
-          for (long long a = 0; a <= yaws; ++a) {
-            std::vector<const Object*> others;
-            for (long long b = 0; b <= yaws; ++b) {
-              if (b != a) others.push_back(&outcomes[b][j]);
-              if (b > a)
-                g->floor.add(distance(outcomes[a][j], outcomes[b][j]) / 2, angle(outcomes[a][j], outcomes[b][j]) / 2,
-                             1 / pairs);
-            }
-            const Object m = mean_object(others);
-            g->leave_one_out.add(distance(outcomes[a][j], m), angle(outcomes[a][j], m),
-                                 1 / static_cast<double>(yaws + 1));
-          }
-        }
+        for (Group* g : of_object) g->add(one);
       }
     }
     if (!json) std::fprintf(stderr, "\n");
