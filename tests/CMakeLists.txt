@@ -18,6 +18,7 @@ pushgn_add_test(runtime_tests
   SOURCES
     unit/test_geometry.cpp
     unit/test_graph.cpp
+    unit/test_box_axes.cpp
     unit/test_weights.cpp
     unit/test_reference_forward.cpp
     unit/test_predictor.cpp

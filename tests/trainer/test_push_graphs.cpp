@@ -3,6 +3,8 @@
 // mirror augmentation (checked against mirroring the scene itself in world coordinates).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "push_graphs.hpp"
 #include "trainer/synthetic_pushes.hpp"
 
@@ -104,6 +106,40 @@ TEST(PushGraphsMirror, MatchesMirroringTheSceneItself) {
     edge += m;
   }
   EXPECT_THROW(original.batch(all, std::span(flags).first(1)), Error);
+}
+
+// A box with a square footprint turning from 44 to 46 degrees to the push crosses the canonical
+// tie at 45: alone, the scene after would be relabelled by a quarter turn. The targets must keep
+// the relabelling of the scene before, so the rotation change stays the 2 degrees it is.
+TEST(PushGraphsCanonicalFrames, TargetsKeepTheRelabellingOfTheSceneBefore) {
+  auto box_at = [](double degrees) {
+    const double a = degrees * 3.14159265358979323846 / 180, c = std::cos(a), s = std::sin(a);
+    Object o;
+    o.position = {0.1, 0.0, 0.025};
+    o.rotation = {c, -s, 0, s, c, 0, 0, 0, 1};
+    o.size = {0.1, 0.1, 0.05};
+    return o;
+  };
+  PushRecord r;
+  r.before.objects = {box_at(44)};
+  r.after.objects = {box_at(46)};
+  r.push = {{1, 0, 0}, {0.03, 0.0, 0.065}};
+  PushGraphs g(BoxFrames::canonical);
+  g.add(r);
+  const TrainingBatch b = g.range(0, 1);
+  const float* x = b.input.nodes.data_ptr<float>();
+  const float* y = b.after_nodes.data_ptr<float>();
+  GraphBatch before, after_alone;
+  append_push_graph(before, r.before, r.push, BoxFrames::canonical);
+  append_push_graph(after_alone, r.after, r.push, BoxFrames::canonical);
+  double change = 0, alone = 0;
+  for (int c = 0; c < kNodeFeatures; ++c) EXPECT_EQ(x[c], before.nodes[c]) << "input feature " << c;
+  for (int c = 3; c < 12; ++c) {
+    change = std::max(change, std::abs(double(y[c]) - double(x[c])));
+    alone = std::max(alone, std::abs(double(after_alone.nodes[c]) - double(x[c])));
+  }
+  EXPECT_LT(change, 0.04);  // 2 degrees: |cos 46 - cos 44| ~ 0.025
+  EXPECT_GT(alone, 0.5);    // the quarter turn the targets must not contain
 }
 
 }  // namespace

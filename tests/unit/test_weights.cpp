@@ -105,9 +105,15 @@ TEST(Weights, BadMagicVersionAndTrailingData) {
   EXPECT_NE(error_of(b).find("bad magic"), std::string::npos);
 
   b = valid_bytes();
+  put_u32(b, pgnw::kOffVersion, 3);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("unsupported format version 3"), std::string::npos);
+
+  // A version 1 file relabelled version 2 lacks the box_frames field.
+  b = valid_bytes();
   put_u32(b, pgnw::kOffVersion, 2);
   fix_crc(b);
-  EXPECT_NE(error_of(b).find("unsupported format version 2"), std::string::npos);
+  EXPECT_NE(error_of(b).find("descriptor"), std::string::npos) << error_of(b);
 
   b = valid_bytes();
   b.push_back(std::byte{0});
@@ -129,6 +135,20 @@ TEST(Weights, DimensionallyInconsistentDescriptorIsRejected) {
   put_u32(b, desc + 7 * 4, 4);  // steps 3 -> 4: per-step tensors have the wrong shape
   fix_crc(b);
   EXPECT_NE(error_of(b).find("shape"), std::string::npos) << error_of(b);
+}
+
+TEST(Weights, BoxFramesFieldMustBeZeroOrOne) {
+  Architecture arch = test::small_architecture(8, 3);
+  arch.box_frames = BoxFrames::canonical;
+  std::vector<std::byte> b = serialize_weights(ModelParams::random(arch, 5));
+  const std::uint64_t desc = get_u64(b, pgnw::kOffDescOffset), size = get_u64(b, pgnw::kOffDescSize);
+  ASSERT_EQ(get_u32(b, desc + size - 4), 1u);  // the last descriptor field
+  put_u32(b, desc + size - 4, 2);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("box_frames"), std::string::npos) << error_of(b);
+  put_u32(b, desc + size - 4, 0);
+  fix_crc(b);
+  EXPECT_EQ(parse_weights(b).arch.box_frames, BoxFrames::given);
 }
 
 TEST(Weights, NonFiniteValuesAndBadStdAreRejected) {

@@ -36,6 +36,9 @@ int run_info(const std::vector<std::string>& argv) {
   std::printf("aggregation:     sum; activation: ReLU\n");
   std::printf("normalisation:   %s\n", a.batch_norm ? "batch norm per step, folded into per-step scale/shift" : "none");
   std::printf("output:          %s\n", a.output == OutputMode::delta ? "delta (after - before, push frame)" : "absolute (push frame)");
+  std::printf("box frames:      %s\n", a.box_frames == BoxFrames::canonical
+                                           ? "canonical (each box relabelled: up axis z, longer footprint edge x)"
+                                           : "given (rotations and sizes as described)");
   for (int m = 0; m < kMlpCount; ++m) std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
   std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());
   std::printf("metadata:        %s\n", nlohmann::json::parse(model.metadata_json()).dump(2).c_str());

@@ -8,18 +8,24 @@
 namespace pushgn::cli {
 
 const char* const kRandomWeightsUsage =
-    "usage: pushgn random-weights --out W.pgnw [--seed S] [--width N] [--steps K]\n"
+    "usage: pushgn random-weights --out W.pgnw [--seed S] [--width N] [--steps K] [--box-frames F]\n"
     "\n"
     "Writes a model of the paper's architecture with deterministic random weights. It is\n"
     "untrained: its predictions are meaningless; use it to test and benchmark.\n"
     "  --seed S    random seed (default 1)\n"
     "  --width N   use N for every latent and hidden width instead of the paper's sizes\n"
-    "  --steps K   process steps (default 10)\n";
+    "  --steps K   process steps (default 10)\n"
+    "  --box-frames F  given (default) or canonical: the model's input convention\n";
 
 int run_random_weights(const std::vector<std::string>& argv) {
-  const Args args(argv, {{"out", true}, {"seed", true}, {"width", true}, {"steps", true}});
+  const Args args(argv, {{"out", true}, {"seed", true}, {"width", true}, {"steps", true}, {"box-frames", true}});
   Architecture a = Architecture::paper();
   a.steps = static_cast<int>(args.integer("steps", a.steps));
+  const std::string frames = args.get("box-frames", "given");
+  if (frames != "given" && frames != "canonical") {
+    throw UsageError{"--box-frames expects given or canonical, got '" + frames + "'"};
+  }
+  a.box_frames = frames == "canonical" ? BoxFrames::canonical : BoxFrames::given;
   if (args.has("width")) {
     const long long w = args.integer("width", 0);
     if (w < 1 || w > 4096) throw UsageError{"--width must be in [1, 4096]"};

@@ -53,9 +53,10 @@ void PushGraphs::add(const PushRecord& record) {
     throw Error("push record: " + std::to_string(record.before.objects.size()) + " objects before but " +
                 std::to_string(record.after.objects.size()) + " after");
   }
+  const std::size_t first_node = before_.node_axes.size();
+  append_push_graph(before_, record.before, record.push, frames_);
   scratch_.clear();
-  append_push_graph(scratch_, record.after, record.push);
-  append_push_graph(before_, record.before, record.push);
+  append_push_graph(scratch_, record.after, record.push, std::span(before_.node_axes).subspan(first_node));
   after_nodes_.insert(after_nodes_.end(), scratch_.nodes.begin(), scratch_.nodes.end());
   after_edges_.insert(after_edges_.end(), scratch_.edges.begin(), scratch_.edges.end());
 }

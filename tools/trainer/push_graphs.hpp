@@ -24,9 +24,12 @@ struct TrainingBatch {
 void mirror_push_features(std::span<float> nodes, std::span<float> edges);
 
 // Pushes stored back to back: for each push the graph of the scene before and of the scene after,
-// both built by append_push_graph with the same push (same frame, same edge order).
+// both built by append_push_graph with the same push (same frame, same edge order, and each box
+// relabelled as it was before the push).
 class PushGraphs {
  public:
+  // Graphs with boxes as given or in their canonical frames (the model's input convention).
+  explicit PushGraphs(BoxFrames frames = BoxFrames::given) : frames_(frames) {}
   // Adds one push record. Throws Error if before and after differ in object count.
   void add(const PushRecord& record);
   // Number of pushes.
@@ -45,6 +48,7 @@ class PushGraphs {
   Normalisation normalisation(OutputMode output, double min_std) const;
 
  private:
+  BoxFrames frames_;
   GraphBatch before_;
   std::vector<float> after_nodes_, after_edges_;
   GraphBatch scratch_;

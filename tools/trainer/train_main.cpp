@@ -47,6 +47,8 @@ const char* const kUsage =
     "                          after the push (default: left out)\n"
     "  --process-steps N       core applications (default 10)\n"
     "  --output MODE           delta (default) | absolute\n"
+    "  --box-frames F          canonical (default: each box in its canonical frame, docs/model.md)\n"
+    "                          | given (rotations and sizes as recorded, the v1 models)\n"
     "  --progress-every S      seconds between progress lines (default 30)\n";
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -86,6 +88,7 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
                                    {"objects", true},
                                    {"process-steps", true},
                                    {"output", true},
+                                   {"box-frames", true},
                                    {"progress-every", true}});
   if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
   pushgn::train::TrainSettings s;
@@ -129,6 +132,11 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
   const std::string output = a.get("output", "delta");
   if (output != "delta" && output != "absolute") throw UsageError{"--output expects delta or absolute"};
   s.arch.output = output == "delta" ? pushgn::OutputMode::delta : pushgn::OutputMode::absolute;
+  const std::string frames = a.get("box-frames", "canonical");
+  if (frames != "canonical" && frames != "given") {
+    throw UsageError{"--box-frames expects canonical or given, got '" + frames + "'"};
+  }
+  s.arch.box_frames = frames == "canonical" ? pushgn::BoxFrames::canonical : pushgn::BoxFrames::given;
   return s;
 }
 

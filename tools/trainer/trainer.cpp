@@ -41,7 +41,7 @@ struct Data {
 };
 
 Data load_data(const TrainSettings& s, std::FILE* log) {
-  Data d;
+  Data d{PushGraphs(s.arch.box_frames), PushGraphs(s.arch.box_frames)};
   PushRecord record;
   std::int64_t skipped = 0, tipped = 0;
   for (const std::string& path : s.data) {
@@ -245,6 +245,7 @@ nlohmann::json settings_json(const TrainSettings& s) {
           {"process_steps", s.arch.steps},
           {"latent", {s.arch.node_latent, s.arch.edge_latent, s.arch.global_latent}},
           {"output", s.arch.output == OutputMode::delta ? "delta" : "absolute"},
+          {"box_frames", s.arch.box_frames == BoxFrames::canonical ? "canonical" : "given"},
           {"loss", "MSE(node features without size) + MSE(edge features), normalised targets"},
           {"optimizer", "Adam"}};
 }

@@ -11,13 +11,20 @@
 
 namespace pushgn::train {
 
+// Architecture::paper() reading boxes in their canonical frames (docs/model.md).
+inline Architecture canonical_paper() {
+  Architecture a = Architecture::paper();
+  a.box_frames = BoxFrames::canonical;
+  return a;
+}
+
 // Every hyperparameter and setting of a run (pushgn-train's options).
 struct TrainSettings {
   std::vector<std::string> data;  // .pgnd or .jsonl files; pushes split by scene 70/20/10
   std::string out;                // .pgnw of the best model (lowest validation loss)
   std::string checkpoint_dir;     // checkpoints (empty: none)
   bool resume = false;            // continue from checkpoint_dir/checkpoint.pt if it exists
-  Architecture arch = Architecture::paper();
+  Architecture arch = canonical_paper();  // the paper's network on canonical box frames
   int epochs = 20;
   int batch = 256;                  // graphs per step
   double lr = 1e-3;                 // Adam learning rate

@@ -1,6 +1,9 @@
 // The push frame (origin at the push endpoint, x along the push, z up) and rotation helpers.
 #pragma once
 
+#include <array>
+#include <cstdint>
+
 #include "pushgn/types.hpp"
 
 namespace pushgn {
@@ -20,6 +23,25 @@ Object to_frame(const Frame& frame, const Object& world);
 
 // Inverse of to_frame: a frame-local object back in world coordinates.
 Object from_frame(const Frame& frame, const Object& local);
+
+// A relabelling of a box's axes, one of the 24 proper signed permutations: axis j of the
+// relabelled box is sign(a[j]) times axis |a[j]| - 1 of the given one, and so is its size j
+// (without the sign). {1, 2, 3} keeps the box as given.
+struct AxisMap {
+  std::array<std::int8_t, 3> a{1, 2, 3};
+  bool operator==(const AxisMap&) const = default;
+};
+
+// The relabelling that puts a box, given in the push frame, into its canonical frame: z the axis
+// closest to vertical, pointing up; x the longer footprint edge, towards +x (docs/model.md,
+// "Canonical box frames", for the tie rules).
+AxisMap canonical_axes(const Object& local);
+
+// `o` with its axes relabelled by `map` (rotation R P, sizes permuted, position unchanged); exact.
+Object relabel_axes(const Object& o, const AxisMap& map);
+
+// A rotation of the relabelled box expressed in the axes of the box as given (R P^T); exact.
+Mat3 unrelabel_rotation(const Mat3& relabelled, const AxisMap& map);
 
 // The proper rotation (det = +1) nearest to m in the Frobenius norm, via SVD.
 Mat3 nearest_rotation(const Mat3& m);

@@ -1,6 +1,7 @@
 // Scenes as graphs: one complete directed graph per (scene, push), batched without padding.
 //
-// Node features (15, push frame): [t(3), R row-major(9), s(3)].
+// Node features (15, push frame): [t(3), R row-major(9), s(3)], of each box as given or in its
+// canonical frame (docs/model.md, "Canonical box frames").
 // Edge features (3, push frame): t_receiver - t_sender.
 // Edge order inside a graph of N nodes is receiver-major: for receiver r = 0..N-1, senders
 // s = 0..N-1 with s != r, ascending. The incoming edges of local node r are therefore the
@@ -11,12 +12,19 @@
 #include <span>
 #include <vector>
 
+#include "pushgn/geometry.hpp"
 #include "pushgn/types.hpp"
 
 namespace pushgn {
 
 inline constexpr int kNodeFeatures = 15;
 inline constexpr int kEdgeFeatures = 3;
+
+// A model's input convention for box rotations and sizes (weight-file descriptor field).
+enum class BoxFrames : std::uint32_t {
+  given = 0,      // as the caller described each box
+  canonical = 1,  // each box relabelled to its canonical frame in the push frame
+};
 
 // Graphs of different sizes packed back to back (struct of arrays).
 struct GraphBatch {
@@ -26,6 +34,7 @@ struct GraphBatch {
   std::vector<float> edges;                  // [total edges x kEdgeFeatures]
   std::vector<std::int32_t> senders;         // [total edges]; batch-global node index
   std::vector<std::int32_t> receivers;       // [total edges]; batch-global node index
+  std::vector<AxisMap> node_axes;            // [total nodes]; the relabelling behind each node's features
 
   int graphs() const { return static_cast<int>(node_offset.size()) - 1; }
   int total_nodes() const { return node_offset.back(); }
@@ -41,11 +50,17 @@ void object_features(const Object& local, float out[kNodeFeatures]);
 // proper rotation.
 Object object_from_features(const float features[kNodeFeatures]);
 
-// Appends the graph of `world_scene` seen in the push frame of `push`. Throws Error on an
-// invalid push or an empty scene.
-void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push);
+// Appends the graph of `world_scene` seen in the push frame of `push`, each box as given or in its
+// canonical frame. Throws Error on an invalid push or an empty scene.
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
+                       BoxFrames frames = BoxFrames::given);
+
+// The same with the relabelling of every object fixed by the caller (one per object): the scene
+// after a push, relabelled as it was before, for training targets.
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes);
 
 // One graph per push, all of the same scene.
-GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes);
+GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes,
+                             BoxFrames frames = BoxFrames::given);
 
 }  // namespace pushgn

@@ -56,6 +56,7 @@ struct Architecture {
   bool batch_norm_folded = true;  // folded into per-step scale/shift (required by v1)
   bool residual = true;           // core updates add to the latents
   OutputMode output = OutputMode::delta;
+  BoxFrames box_frames = BoxFrames::given;  // input convention (docs/model.md, "Canonical box frames")
   std::array<MlpSpec, kMlpCount> mlps;
 
   // The paper's sizes (encoders [64,64], core edge [128,96], node [256,192,96], global [64,64]).
@@ -165,7 +166,7 @@ class Predictor {
   void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out);
   // The world-frame scene after pushes[i] applied to scenes[i] (equal lengths).
   void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out);
-  // Network output for an already built batch.
+  // Network output for an already built batch (built with the model's architecture().box_frames).
   void predict_graphs(const GraphBatch& batch, GraphPrediction& out);
 
   const Model& model() const { return model_; }

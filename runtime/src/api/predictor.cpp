@@ -45,19 +45,20 @@ void forward(std::optional<detail::Executor>& executor, const ModelParams& param
   }
 }
 
-// Decodes graph g of the prediction into a world-frame scene; names and sizes come from the
-// input. Assigns field by field so that a reused `out` keeps its strings' memory.
+// Decodes graph g of the prediction into a world-frame scene, each box in the caller's own
+// description (names and sizes from the input, rotations un-relabelled). Assigns field by field
+// so that a reused `out` keeps its strings' memory.
 void decode(const GraphPrediction& pred, const GraphBatch& batch, int g, const Scene& input, const Push& push,
             Scene& out) {
   const Frame frame = push_frame(push);
   out.objects.resize(input.objects.size());
   for (std::size_t i = 0; i < input.objects.size(); ++i) {
-    const float* f = &pred.nodes[(batch.node_offset[g] + i) * kNodeFeatures];
-    const Object o = from_frame(frame, object_from_features(f));
+    const std::size_t node = static_cast<std::size_t>(batch.node_offset[g]) + i;
+    const Object o = from_frame(frame, object_from_features(&pred.nodes[node * kNodeFeatures]));
     Object& r = out.objects[i];
     r.name = input.objects[i].name;
     r.position = o.position;
-    r.rotation = o.rotation;
+    r.rotation = unrelabel_rotation(o.rotation, batch.node_axes[node]);
     r.size = input.objects[i].size;
   }
 }
@@ -78,7 +79,7 @@ void Predictor::predict_graphs(const GraphBatch& batch, GraphPrediction& out) {
 void Predictor::predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) {
   check_scene(scene);
   ws_->batch.clear();
-  for (const Push& p : pushes) append_push_graph(ws_->batch, scene, p);
+  for (const Push& p : pushes) append_push_graph(ws_->batch, scene, p, model_.architecture().box_frames);
   out.resize(pushes.size());
   if (pushes.empty()) return;
   forward(ws_->executor, model_.params(), ws_->batch, ws_->prediction, false);
@@ -93,7 +94,7 @@ void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pus
   ws_->batch.clear();
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     check_scene(scenes[i]);
-    append_push_graph(ws_->batch, scenes[i], pushes[i]);
+    append_push_graph(ws_->batch, scenes[i], pushes[i], model_.architecture().box_frames);
   }
   out.resize(pushes.size());
   if (pushes.empty()) return;

@@ -13,6 +13,7 @@ void GraphBatch::clear() {
   edges.clear();
   senders.clear();
   receivers.clear();
+  node_axes.clear();
 }
 
 void object_features(const Object& local, float out[kNodeFeatures]) {
@@ -31,7 +32,12 @@ Object object_from_features(const float f[kNodeFeatures]) {
   return o;
 }
 
-void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push) {
+namespace {
+
+// The graph of `world_scene` in the push frame; object i relabelled by axes[i], or by its
+// canonical axes when `axes` is empty.
+void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, BoxFrames frames,
+                  std::span<const AxisMap> axes) {
   const int n = static_cast<int>(world_scene.objects.size());
   if (n == 0) throw Error("graph: scene has no objects");
   const Frame frame = push_frame(push);
@@ -40,14 +46,22 @@ void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& 
   const std::size_t node_base = batch.nodes.size();
   batch.nodes.resize(node_base + static_cast<std::size_t>(n) * kNodeFeatures);
   for (int i = 0; i < n; ++i) {
-    object_features(to_frame(frame, world_scene.objects[i]), &batch.nodes[node_base + i * kNodeFeatures]);
+    const Object local = to_frame(frame, world_scene.objects[i]);
+    AxisMap map;
+    if (!axes.empty()) {
+      map = axes[i];
+    } else if (frames == BoxFrames::canonical) {
+      map = canonical_axes(local);
+    }
+    batch.node_axes.push_back(map);
+    object_features(relabel_axes(local, map), &batch.nodes[node_base + i * kNodeFeatures]);
   }
-  const float* local = &batch.nodes[node_base];
+  const float* features = &batch.nodes[node_base];
   for (int r = 0; r < n; ++r) {
     for (int s = 0; s < n; ++s) {
       if (s == r) continue;
       for (int k = 0; k < kEdgeFeatures; ++k) {
-        batch.edges.push_back(local[r * kNodeFeatures + k] - local[s * kNodeFeatures + k]);
+        batch.edges.push_back(features[r * kNodeFeatures + k] - features[s * kNodeFeatures + k]);
       }
       batch.senders.push_back(first + s);
       batch.receivers.push_back(first + r);
@@ -57,9 +71,23 @@ void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& 
   batch.edge_offset.push_back(batch.total_edges() + n * (n - 1));
 }
 
-GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes) {
+}  // namespace
+
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, BoxFrames frames) {
+  append_graph(batch, world_scene, push, frames, {});
+}
+
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes) {
+  if (axes.size() != world_scene.objects.size()) {
+    throw Error("graph: " + std::to_string(axes.size()) + " axis relabellings for " +
+                std::to_string(world_scene.objects.size()) + " objects");
+  }
+  append_graph(batch, world_scene, push, BoxFrames::given, axes);
+}
+
+GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes, BoxFrames frames) {
   GraphBatch batch;
-  for (const Push& p : pushes) append_push_graph(batch, world_scene, p);
+  for (const Push& p : pushes) append_push_graph(batch, world_scene, p, frames);
   return batch;
 }
 

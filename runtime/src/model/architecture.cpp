@@ -52,6 +52,8 @@ void Architecture::validate() const {
   require(!batch_norm || batch_norm_folded, "batch norm must be folded into per-step scale/shift");
   require(output == OutputMode::absolute || output == OutputMode::delta,
           "unknown output mode " + std::to_string(static_cast<unsigned>(output)));
+  require(box_frames == BoxFrames::given || box_frames == BoxFrames::canonical,
+          "unknown box frames " + std::to_string(static_cast<unsigned>(box_frames)));
 
   const int v = node_latent, e = edge_latent, u = global_latent;
   const int want_in[kMlpCount] = {node_in, edge_in, e + 2 * v + u, v + e + u, u + v + e, v, e};

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "weights/byte_io.hpp"
+#include "weights/pgnw_layout.hpp"
 
 namespace pushgn::pgnw {
 namespace {
@@ -21,6 +22,10 @@ bool as_bool(std::uint32_t v, const char* field) {
 }
 
 }  // namespace
+
+std::uint32_t format_version(const Architecture& a) {
+  return a.box_frames == BoxFrames::given ? kVersionGiven : kVersionLatest;
+}
 
 std::vector<std::byte> encode_descriptor(const Architecture& a) {
   detail::ByteWriter w;
@@ -40,10 +45,11 @@ std::vector<std::byte> encode_descriptor(const Architecture& a) {
     w.u32(static_cast<std::uint32_t>(m.layers.size()));
     for (int width : m.layers) w.u32(static_cast<std::uint32_t>(width));
   }
+  if (format_version(a) >= 2) w.u32(static_cast<std::uint32_t>(a.box_frames));
   return std::move(w.bytes());
 }
 
-Architecture decode_descriptor(std::span<const std::byte> block) {
+Architecture decode_descriptor(std::span<const std::byte> block, std::uint32_t version) {
   detail::ByteReader r(block, "weights: architecture descriptor");
   Architecture a;
   a.node_in = as_int(r.u32(), "node_in");
@@ -73,6 +79,11 @@ Architecture decode_descriptor(std::span<const std::byte> block) {
     }
     m.layers.resize(layers);
     for (int& width : m.layers) width = as_int(r.u32(), "layer width");
+  }
+  if (version >= 2) {
+    const std::uint32_t frames = r.u32();
+    if (frames > 1) throw Error("weights: descriptor box_frames must be 0 or 1, got " + std::to_string(frames));
+    a.box_frames = static_cast<BoxFrames>(frames);
   }
   if (r.remaining() != 0) throw Error("weights: descriptor has " + std::to_string(r.remaining()) + " trailing bytes");
   try {

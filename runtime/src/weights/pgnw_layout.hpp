@@ -12,7 +12,9 @@
 namespace pushgn::pgnw {
 
 inline constexpr char kMagic[4] = {'P', 'G', 'N', 'W'};
-inline constexpr std::uint32_t kVersion = 1;
+// Version 1: no box_frames field (boxes as given); version 2 adds it (docs/weight-format.md).
+inline constexpr std::uint32_t kVersionGiven = 1;
+inline constexpr std::uint32_t kVersionLatest = 2;
 inline constexpr std::size_t kHeaderSize = 64;
 inline constexpr std::size_t kTableEntrySize = 128;
 inline constexpr std::size_t kNameSize = 64;

@@ -81,9 +81,9 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
   const std::uint64_t desc_offset = h.u64(), desc_size = h.u64();
   const std::uint64_t meta_offset = h.u64(), meta_size = h.u64();
   const std::uint32_t tensor_count = h.u32();
-  if (version != pgnw::kVersion) {
-    fail(source, "unsupported format version " + std::to_string(version) + " (this build reads version " +
-                     std::to_string(pgnw::kVersion) + ")");
+  if (version < pgnw::kVersionGiven || version > pgnw::kVersionLatest) {
+    fail(source, "unsupported format version " + std::to_string(version) + " (this build reads versions " +
+                     std::to_string(pgnw::kVersionGiven) + " to " + std::to_string(pgnw::kVersionLatest) + ")");
   }
   if (file_size > bytes.size()) {
     fail(source, "truncated: header says " + std::to_string(file_size) + " bytes, file has " + std::to_string(bytes.size()));
@@ -103,7 +103,7 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
   if (!in_file(meta_offset, meta_size, file_size) || meta_offset < table_end) fail(source, "metadata block out of bounds");
 
   ModelParams params;
-  params.arch = pgnw::decode_descriptor(bytes.subspan(desc_offset, desc_size));
+  params.arch = pgnw::decode_descriptor(bytes.subspan(desc_offset, desc_size), version);
   params.metadata_json.assign(reinterpret_cast<const char*>(bytes.data() + meta_offset), meta_size);
   const auto meta = nlohmann::json::parse(params.metadata_json, nullptr, false);
   if (meta.is_discarded() || !meta.is_object()) fail(source, "metadata block is not a JSON object");

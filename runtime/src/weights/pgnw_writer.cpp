@@ -27,7 +27,7 @@ std::vector<std::byte> serialize_weights(const ModelParams& params) {
 
   detail::ByteWriter w;
   w.raw(std::as_bytes(std::span(pgnw::kMagic)));
-  w.u32(pgnw::kVersion);
+  w.u32(pgnw::format_version(params.arch));
   w.u64(0);  // file size, patched below
   w.u32(0);  // crc, patched below
   w.u32(pgnw::kHeaderSize);
