@@ -10,11 +10,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "args.hpp"
+#include "cone_option.hpp"
 #include "config.hpp"
 #include "motion.hpp"
 #include "planner/mujoco_outcome.hpp"
@@ -29,15 +31,15 @@ using namespace pushgn;
 int usage(int code) {
   std::fputs(
       "usage: pushgn-bench-noise-floor --data D [--split S] [--pushes N] [--yaws K] [--seed X]\n"
-      "                                [--elliptic-cones] [--json]\n"
+      "                                [--cone C] [--json]\n"
       "Re-simulates N pushes of D (default 300, spread evenly over split S, default test) in MuJoCo\n"
-      "with the generator's default physics: once as recorded and K times (default 3) with scene\n"
+      "with the physics D's metadata records (friction, density, pusher, cones): once as recorded and K times (default 3) with scene\n"
       "and push turned about the vertical through the push endpoint by a random yaw. In the push\n"
       "frame all K + 1 have the same model input, so half their mean pairwise distance is a lower\n"
       "bound on any model's mean error (position and orientation), printed beside the data's mean\n"
       "change: the relative-error floor. Also: how well the yaw-0 re-simulation reproduces the\n"
       "recorded outcome, and the error of predicting each outcome by the mean of the others.\n"
-      "--elliptic-cones simulates with isotropic friction instead (not the data's physics).\n",
+      "--cone pyramidal|elliptic simulates with those friction cones instead of D's.\n",
       code == 0 ? stdout : stderr);
   return code;
 }
@@ -105,21 +107,22 @@ double angle(const Object& a, const Object& b) { return data::orientation_change
 int main(int argc, char** argv) {
   std::string data, split_name;
   long long pushes = 0, yaws = 0, seed = 0;
-  bool json = false, elliptic = false;
+  bool json = false;
+  std::optional<bool> elliptic;
   try {
     const cli::Args a(std::vector<std::string>(argv + 1, argv + argc), {{"data", true},
                                                                         {"split", true},
                                                                         {"pushes", true},
                                                                         {"yaws", true},
                                                                         {"seed", true},
-                                                                        {"elliptic-cones", false},
+                                                                        {"cone", true},
                                                                         {"json", false}});
     data = a.required("data");
     split_name = a.get("split", "test");
     pushes = a.integer("pushes", 300);
     yaws = a.integer("yaws", 3);
     seed = a.integer("seed", 1);
-    elliptic = a.has("elliptic-cones");
+    if (a.has("cone")) elliptic = cli::parse_cone_option(a.get("cone", ""));
     json = a.has("json");
     if (pushes < 1 || yaws < 1) throw cli::UsageError{"--pushes and --yaws must be at least 1"};
   } catch (const cli::HelpRequested&) {
@@ -138,8 +141,13 @@ int main(int argc, char** argv) {
     if (available == 0) throw Error("no pushes in split '" + split_name + "' of " + data);
     pushes = std::min(pushes, available);
 
-    datagen::GeneratorConfig config;
-    config.physics.elliptic_cones = elliptic;
+    // The data's own physics (JSON Lines carry no metadata: the generator's defaults).
+    datagen::GeneratorConfig config = datagen::config_from_metadata(eval::PushSource(data, split).metadata_json());
+    if (elliptic) config.physics.elliptic_cones = *elliptic;
+    if (config.randomization.any()) {
+      throw Error(data + ": physics randomised per scene; the floor needs one fixed physics (the draws are not recorded)");
+    }
+    const char* cone = config.physics.elliptic_cones ? "elliptic" : "pyramidal";
     cli::MujocoOutcomeModel mujoco(cli::fixed_physics(config), config.settle, config.shortcuts);
 
     // "all", "moved_over_1cm" (objects whose recorded centre travelled more than 1 cm) and one
@@ -197,7 +205,7 @@ int main(int argc, char** argv) {
                           {"pushes", done},
                           {"yaws", yaws},
                           {"seed", seed},
-                          {"cones", elliptic ? "elliptic" : "pyramidal"},
+                          {"cones", cone},
                           {"groups", nlohmann::json::object()}};
     nlohmann::json& rows = out["groups"];
     for (const auto& [name, g] : groups) rows[name] = g.json();
@@ -206,7 +214,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::printf("%lld pushes of %s (%s split), %lld random yaws each, %s cones\n", done, data.c_str(),
-                split_name.c_str(), yaws, elliptic ? "elliptic" : "pyramidal");
+                split_name.c_str(), yaws, cone);
     std::printf("%-18s %8s | %22s | %22s | %22s | %22s\n", "objects", "count", "mean change", "floor (lower bound)",
                 "leave-one-out mean", "yaw 0 vs recorded");
     std::vector<std::string> order = {"all", "moved_over_1cm"};

@@ -216,6 +216,7 @@ TEST(Generate, RegressionSetIsReproduced) {
   GeneratorConfig c;
   c.seed = 1000;
   c.scenes = 10;
+  c.physics.elliptic_cones = false;  // the set was generated with the v1 data's pyramidal cones
   data::Reader r("tests/data/regression-test.pgnd");
   auto stored = nlohmann::json::parse(r.metadata_json()), current = nlohmann::json::parse(metadata_json(c, {}));
   stored["generator"].erase("version");  // the project version may move on; the revision may not

@@ -1,5 +1,6 @@
 // pushgn-bench-noise-floor on the committed regression pushes: the yaw-0 re-simulation reproduces
-// the recorded outcomes, pyramidal cones leave a floor that elliptic ones remove, bad input is named.
+// the recorded outcomes, pyramidal cones (this data's, read from its metadata) leave a floor that
+// elliptic ones remove, bad input is named.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -16,11 +17,14 @@ pushgn::test::CliResult run(const std::string& args, bool merge_stderr) {
 nlohmann::json floor_of(const std::string& extra) {
   const auto r = run("--data tests/data/regression-test.pgnd --split all --pushes 8 --yaws 2 --json " + extra, false);
   EXPECT_EQ(r.code, 0) << r.out;
-  return nlohmann::json::parse(r.out)["groups"]["all"];
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  // Without --cone the data's own cones, from its metadata (the regression pushes are pyramidal).
+  EXPECT_EQ(doc["cones"], extra.empty() ? "pyramidal" : "elliptic");
+  return doc["groups"]["all"];
 }
 
 TEST(NoiseFloorCli, PyramidalConesLeaveAFloorEllipticOnesDoNot) {
-  const nlohmann::json pyramidal = floor_of(""), elliptic = floor_of("--elliptic-cones");
+  const nlohmann::json pyramidal = floor_of(""), elliptic = floor_of("--cone elliptic");
   ASSERT_GT(pyramidal["objects"].get<double>(), 8);
   const double change = pyramidal["mean_change"]["position_cm"].get<double>();
   const double floor = pyramidal["lower_bound"]["position_cm"].get<double>();

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "args.hpp"
+#include "cone_option.hpp"
 #include "commands.hpp"
 #include "config.hpp"
 #include "generate.hpp"
@@ -35,9 +36,10 @@ const char* const kDatagenUsage =
     "  --timestep DT        simulation time step, s (0.002)\n"
     "  --friction MU        sliding friction (0.6)\n"
     "  --density RHO        box density, kg/m^3 (400)\n"
-    "  --cone C             friction cones: pyramidal (MuJoCo's default) or elliptic (isotropic,\n"
-    "                       about 1.5x slower)\n"
-    "  --pusher-depth L     pusher extent along the push, m (0.03)\n"
+    "  --cone C             friction cones: elliptic (isotropic, the default) or pyramidal\n"
+    "                       (MuJoCo's default, direction-dependent; the v1 data)\n"
+    "  --off-base F         each box starts on one of its 4 side faces with chance F (default 0:\n"
+    "                       upright), for evaluation on boxes lying on another face\n"    "  --pusher-depth L     pusher extent along the push, m (0.03)\n"
     "  --pusher-width W     pusher extent across the push, m (0.08)\n"
     "  --pusher-height H    m (0.12)\n"
     "  --pusher-clearance C pusher bottom above the table, m (0.005)\n"
@@ -152,7 +154,8 @@ int run_datagen(const std::vector<std::string>& argv) {
                          {"pusher-speed", true},  {"pusher-approach", true}, {"rest-linear", true},    {"rest-angular", true},
                          {"settle-time", true},   {"dr-friction", true},     {"dr-density", true},     {"dr-pusher-width", true},
                          {"dr-pusher-depth", true}, {"no-fast-forward", false}, {"no-sleep", false},
-                         {"cone", true},           {"status-every", true}});
+                         {"cone", true},           {"status-every", true},
+                         {"off-base", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   datagen::GeneratorConfig c;
   const std::string out = args.required("out");
@@ -208,9 +211,11 @@ int run_datagen(const std::vector<std::string>& argv) {
   c.randomization.density = optional_range(args, "dr-density");
   c.randomization.pusher_width = optional_range(args, "dr-pusher-width");
   c.randomization.pusher_depth = optional_range(args, "dr-pusher-depth");
-  const std::string cone = args.get("cone", "pyramidal");
-  if (cone != "pyramidal" && cone != "elliptic") throw UsageError{"--cone expects pyramidal or elliptic, got '" + cone + "'"};
-  c.physics.elliptic_cones = cone == "elliptic";
+  if (args.has("off-base")) {
+    c.scene.off_base = args.number("off-base", 0);
+    if (!(c.scene.off_base >= 0 && c.scene.off_base <= 1)) throw UsageError{"--off-base must be in [0, 1]"};
+  }
+  if (args.has("cone")) c.physics.elliptic_cones = parse_cone_option(args.get("cone", ""));
   c.shortcuts.fast_forward = !args.has("no-fast-forward");
   c.shortcuts.sleep = !args.has("no-sleep");
   datagen::validate(c);

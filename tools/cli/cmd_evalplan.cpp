@@ -6,9 +6,11 @@
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
+#include "cone_option.hpp"
 #include "commands.hpp"
 #include "planner/eval_tasks.hpp"
 #include "planner/mujoco_outcome.hpp"
+#include "planner/training_physics.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.hpp"
 
@@ -16,7 +18,8 @@ namespace pushgn::cli {
 
 const char* const kEvalplanUsage =
     "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
-    "                       [--physics] [--heuristic] [--open-loop] [--first T] [--json OUT.json] [--quiet]\n"
+    "                       [--physics] [--heuristic] [--open-loop] [--first T] [--cone C] [--json OUT.json]\n"
+    "                       [--quiet]\n"
     "\n"
     "Random scenes of the generator's distribution (2-5 boxes) and random relation goals that do\n"
     "not hold yet. A task is feasible when the planner driven by MuJoCo, sampling without\n"
@@ -29,6 +32,8 @@ const char* const kEvalplanUsage =
     "  --candidates C  candidates per batch, for every planner (default 200)\n"
     "  --physics       also run the planner driven by MuJoCo instead of the model (slow baseline)\n"
     "  --heuristic     also run the no-model floor: push the subject straight towards the goal\n"
+    "  --cone C        friction cones of the simulation, pyramidal or elliptic (default: those of the\n"
+    "                  model's training data, recorded in its metadata; elliptic for an untrained one)\n"
     "  --open-loop     execute each whole plan blindly (default: execute its first push, observe\n"
     "                  the simulated scene, replan with the pushes left)\n"
     "  --json OUT      write the figures and every task as JSON\n"
@@ -179,7 +184,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
                          {"heuristic", false},
                          {"json", true},
                          {"quiet", false},
-                         {"open-loop", false}});
+                         {"open-loop", false},
+                         {"cone", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const long long tasks = args.integer("tasks", -1), seed = args.integer("seed", -1), first = args.integer("first", 0);
   if (tasks < 1) throw UsageError{"--tasks must be >= 1"};
@@ -196,11 +202,17 @@ int run_evalplan(const std::vector<std::string>& argv) {
   options.refine_candidates = std::max(1, options.candidates / 2);
   PlanOptions oracle_options = options;
   oracle_options.refine_rounds = 0;
-  const datagen::GeneratorConfig config;
+  Model learned = Model::load(args.required("weights"));
+  datagen::GeneratorConfig config;
+  // The model is checked in the physics it learned, unless asked otherwise.
+  config.physics.elliptic_cones = args.has("cone") ? parse_cone_option(args.get("cone", ""))
+                                                   : trained_on_elliptic_cones(learned.params().metadata_json)
+                                                         .value_or(config.physics.elliptic_cones);
+  const char* cone = config.physics.elliptic_cones ? "elliptic" : "pyramidal";
   PlannerSetup setup;
   setup.pusher = planner_pusher(config.pusher);
   setup.reachable = {{-2.0, -2.0}, {2.0, 2.0}};  // the evaluation has no robot: everything is in reach
-  Planner model_planner(Model::load(args.required("weights")), setup);
+  Planner model_planner(std::move(learned), setup);
 
   MethodStats model, physics, floor;
   model.name = "model", physics.name = "physics", floor.name = "heuristic";
@@ -260,9 +272,9 @@ int run_evalplan(const std::vector<std::string>& argv) {
   }
 
   std::printf(
-      "\n%lld tasks (seed %lld, max %lld push%s, %lld candidates, %s), %d feasible (confirmed in MuJoCo); %lld pushes "
-      "simulated for feasibility and the physics planner\n",
-      tasks, seed, max_pushes, max_pushes == 1 ? "" : "es", candidates, closed_loop ? "closed loop" : "open loop",
+      "\n%lld tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones), %d feasible (confirmed in MuJoCo); "
+      "%lld pushes simulated for feasibility and the physics planner\n",
+      tasks, seed, max_pushes, max_pushes == 1 ? "" : "es", candidates, closed_loop ? "closed loop" : "open loop", cone,
       feasible_tasks, simulated);
   std::printf("%-10s %22s %14s %26s %18s\n", "method", "success among feasible", "success (all)",
               "predicted success, failed", "plan ms mean/med");
@@ -278,6 +290,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                           {"first", first},
                           {"max_pushes", max_pushes},
                           {"closed_loop", closed_loop},
+                          {"cone", cone},
                           {"candidates", candidates},
                           {"feasible", feasible_tasks},
                           {"methods", nlohmann::json::array()},

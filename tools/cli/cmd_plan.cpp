@@ -6,8 +6,10 @@
 #include <memory>
 
 #include "args.hpp"
+#include "cone_option.hpp"
 #include "commands.hpp"
 #include "planner/mujoco_outcome.hpp"
+#include "planner/training_physics.hpp"
 #include "planner/plan_picture.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.hpp"
@@ -23,6 +25,7 @@ const char* const kPlanUsage =
     "Plans up to --max-pushes pushes that make every goal relation true (docs/planner.md).\n"
     "  --weights W        model weight file (.pgnw)\n"
     "  --physics          predict with MuJoCo (the data generator's physics) instead: slow ground truth\n"
+    "  --cone C           with --physics: friction cones, elliptic (the generator's default) or pyramidal\n"
     "  --scene S          scene file; may also give \"frame\", \"reachable\" and \"obstacles\"\n"
     "  --goal G           right_of, left_of, behind, in_front_of, near, apart (subject, reference),\n"
     "                     objects by name or index; several --goal or \"and\" make a conjunction\n"
@@ -121,6 +124,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
   const std::vector<std::string> goals = take_goals(argv);
   const Args args(argv, {{"weights", true},
                          {"physics", false},
+                         {"cone", true},
                          {"scene", true},
                          {"candidates", true},
                          {"max-pushes", true},
@@ -144,6 +148,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
   if (seed < 0) throw UsageError{"--seed must be >= 0"};
   options.seed = static_cast<std::uint64_t>(seed);
   if (args.has("physics") == args.has("weights")) throw UsageError{"give either --weights or --physics"};
+  if (args.has("cone") && !args.has("physics")) throw UsageError{"--cone sets the physics of --physics"};
   if (args.has("physics") && (args.has("bf16") || args.has("threads")))
     throw UsageError{"--bf16 and --threads choose how the model runs; --physics has no model"};
   PredictorOptions run;
@@ -160,7 +165,8 @@ int run_plan(const std::vector<std::string>& argv_in) {
   PlannerSetup setup;
   setup.obstacles = ps.obstacles;
   if (ps.reachable) setup.reachable = *ps.reachable;
-  const datagen::GeneratorConfig physics;  // the generator's defaults
+  datagen::GeneratorConfig physics;  // the generator's defaults
+  if (args.has("cone")) physics.physics.elliptic_cones = parse_cone_option(args.get("cone", ""));
   std::unique_ptr<MujocoOutcomeModel> mujoco;
   std::unique_ptr<PredictorOutcomeModel> learned;
   std::unique_ptr<Planner> owned;

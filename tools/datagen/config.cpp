@@ -47,6 +47,8 @@ void validate(const GeneratorConfig& c) {
   require_positive(c.scene.region_y, "region y");
   require_range(c.scene.size, "box size", true);
   require(c.scene.pushes >= 1, "pushes per scene must be at least 1");
+  require(std::isfinite(c.scene.off_base) && c.scene.off_base >= 0 && c.scene.off_base <= 1,
+          "off-base start fraction must be in [0, 1]");
   require_positive(c.physics.timestep, "time step");
   require(c.physics.timestep <= 0.05, "time step must be at most 0.05 s");
   require_positive(c.physics.friction, "friction");
@@ -103,8 +105,93 @@ std::string metadata_json(const GeneratorConfig& c, const Shard& shard) {
         {"pusher_depth", optional_range(c.randomization.pusher_depth)}}},
       {"shortcuts", {{"fast_forward", c.shortcuts.fast_forward}, {"sleep", c.shortcuts.sleep}}},
   };
+  // Only when used, so that the metadata (and resuming) of every other generation is unchanged.
+  if (c.scene.off_base > 0) j["scene"]["off_base"] = c.scene.off_base;
   if (shard.count > 1) j["shard"] = {{"index", shard.index}, {"count", shard.count}};
   return j.dump();
+}
+
+namespace {
+
+// Reads `key` of object `j` into `out` when present; names the key when its type is wrong.
+template <typename T>
+void read(const json& j, const char* key, T& out, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return;
+  try {
+    out = j[key].get<T>();
+  } catch (const json::exception&) {
+    throw Error("dataset metadata: " + where + "." + key + " has the wrong type");
+  }
+}
+
+void read_range(const json& j, const char* key, Range& out, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return;
+  const json& r = j[key];
+  if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number()) {
+    throw Error("dataset metadata: " + where + "." + key + " must be a range [lo, hi]");
+  }
+  out = {r[0].get<double>(), r[1].get<double>()};
+}
+
+void read_optional_range(const json& j, const char* key, std::optional<Range>& out, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || j[key].is_null()) return;
+  Range r;
+  read_range(j, key, r, where);
+  out = r;
+}
+
+}  // namespace
+
+GeneratorConfig config_from_metadata(const std::string& text) {
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw Error("dataset metadata is not a JSON object");
+  GeneratorConfig c;
+  read(j, "seed", c.seed, "metadata");
+  read(j, "scenes", c.scenes, "metadata");
+  read(j, "pushes_per_scene", c.scene.pushes, "metadata");
+  if (j.contains("scene")) {
+    const json& s = j["scene"];
+    Range objects{static_cast<double>(c.scene.min_objects), static_cast<double>(c.scene.max_objects)};
+    read_range(s, "objects", objects, "scene");
+    c.scene.min_objects = static_cast<int>(objects.lo);
+    c.scene.max_objects = static_cast<int>(objects.hi);
+    Range region{c.scene.region_x, c.scene.region_y};
+    read_range(s, "region", region, "scene");
+    c.scene.region_x = region.lo;
+    c.scene.region_y = region.hi;
+    read_range(s, "size", c.scene.size, "scene");
+    read(s, "off_base", c.scene.off_base, "scene");
+  }
+  const json physics = j.value("physics", json::object());
+  read(physics, "timestep", c.physics.timestep, "physics");
+  read(physics, "friction", c.physics.friction, "physics");
+  read(physics, "density", c.physics.density, "physics");
+  std::string cone = "pyramidal";
+  read(physics, "cone", cone, "physics");
+  if (cone != "pyramidal" && cone != "elliptic") throw Error("dataset metadata: unknown friction cone '" + cone + "'");
+  c.physics.elliptic_cones = cone == "elliptic";
+  const json pusher = j.value("pusher", json::object());
+  read(pusher, "depth", c.pusher.depth, "pusher");
+  read(pusher, "width", c.pusher.width, "pusher");
+  read(pusher, "height", c.pusher.height, "pusher");
+  read(pusher, "clearance", c.pusher.clearance, "pusher");
+  read(pusher, "speed", c.pusher.speed, "pusher");
+  read(pusher, "approach", c.pusher.approach, "pusher");
+  const json settle = j.value("settle", json::object());
+  read(settle, "rest_linear", c.settle.rest_linear, "settle");
+  read(settle, "rest_angular", c.settle.rest_angular, "settle");
+  read(settle, "rest_steps", c.settle.rest_steps, "settle");
+  read(settle, "max_time", c.settle.max_time, "settle");
+  const json dr = j.value("randomization", json::object());
+  read_optional_range(dr, "friction", c.randomization.friction, "randomization");
+  read_optional_range(dr, "density", c.randomization.density, "randomization");
+  read_optional_range(dr, "pusher_width", c.randomization.pusher_width, "randomization");
+  read_optional_range(dr, "pusher_depth", c.randomization.pusher_depth, "randomization");
+  const json shortcuts = j.value("shortcuts", json::object());
+  read(shortcuts, "fast_forward", c.shortcuts.fast_forward, "shortcuts");
+  read(shortcuts, "sleep", c.shortcuts.sleep, "shortcuts");
+  validate(c);
+  return c;
 }
 
 }  // namespace pushgn::datagen

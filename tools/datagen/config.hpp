@@ -20,6 +20,7 @@ struct SceneParams {
   double region_x = 1.0, region_y = 1.0; // box centres uniform in this rectangle around the origin (m)
   Range size{0.05, 0.20};                // every full edge length, uniform (m)
   int pushes = 200;                      // pushes per scene, executed one after another
+  double off_base = 0;                   // chance that a box starts on one of its 4 other faces
 };
 
 struct PhysicsParams {
@@ -29,7 +30,7 @@ struct PhysicsParams {
   // MuJoCo's default pyramidal friction cones make sliding friction depend on the direction
   // relative to the world axes (a centred push drifts sideways by up to about 20 % of its length);
   // elliptic cones are isotropic and about 1.5x slower.
-  bool elliptic_cones = false;
+  bool elliptic_cones = true;
 };
 
 struct PusherParams {
@@ -84,5 +85,9 @@ void validate(const GeneratorConfig& config);
 // The dataset metadata: a canonical JSON object (sorted keys), so equal settings give equal bytes.
 // The "shard" member is present only for a real shard (count > 1).
 std::string metadata_json(const GeneratorConfig& config, const Shard& shard);
+// The settings a dataset's metadata records, the inverse of metadata_json (shard aside). Keys it
+// lacks keep the defaults, except the friction cone: data recorded without one predates elliptic
+// cones and was pyramidal. Throws Error naming a malformed value.
+GeneratorConfig config_from_metadata(const std::string& metadata_json);
 
 }  // namespace pushgn::datagen

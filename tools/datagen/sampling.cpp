@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "planar.hpp"
+#include "pushgn/geometry.hpp"
 
 namespace pushgn::datagen {
 namespace {
@@ -22,13 +23,26 @@ Mat3 yaw_rotation(double yaw) {
   return {c, -s, 0, s, c, 0, 0, 0, 1};
 }
 
-// The box axis closest to world up; the other two span the footprint.
-int up_axis(const Mat3& r) {
-  int best = 0;
-  for (int a = 1; a < 3; ++a) {
-    if (std::abs(r[6 + a]) > std::abs(r[6 + best])) best = a;
+// The box axis closest to world up (the canonical frame's choice); the other two span the footprint.
+int up_axis(const Object& box) { return std::abs(canonical_axes(box).a[2]) - 1; }
+
+// A box resting on face `face` of its 4 side faces before its yaw: its own x (faces 0, 1) or y
+// (faces 2, 3) axis up or down. Columns are the box axes in world coordinates.
+Mat3 side_face_rotation(int face) {
+  switch (face) {
+    case 0: return {0, 0, -1, 0, 1, 0, 1, 0, 0};   // +x up, z along -x
+    case 1: return {0, 0, 1, 0, 1, 0, -1, 0, 0};   // -x up, z along +x
+    case 2: return {1, 0, 0, 0, 0, -1, 0, 1, 0};   // +y up, z along -y
+    default: return {1, 0, 0, 0, 0, 1, 0, -1, 0};  // -y up, z along +y
   }
-  return best;
+}
+
+Mat3 multiply(const Mat3& a, const Mat3& b) {
+  Mat3 out{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      for (int k = 0; k < 3; ++k) out[i * 3 + j] += a[i * 3 + k] * b[k * 3 + j];
+  return out;
 }
 
 }  // namespace
@@ -57,12 +71,21 @@ std::vector<Object> sample_boxes(const SceneParams& scene, Rng& rng) {
         const double yaw = rng.uniform(-std::numbers::pi, std::numbers::pi);
         const double x = rng.uniform(-scene.region_x / 2, scene.region_x / 2);
         const double y = rng.uniform(-scene.region_y / 2, scene.region_y / 2);
-        const Rect r{{x, y}, yaw, box.size[0], box.size[1]};
+        // Drawn only when asked for, so that every other generation keeps its random stream.
+        Mat3 face{1, 0, 0, 0, 1, 0, 0, 0, 1};
+        if (scene.off_base > 0 && rng.uniform(0, 1) < scene.off_base) {
+          face = side_face_rotation(static_cast<int>(rng.integer(0, 3)));
+        }
+        box.rotation = multiply(yaw_rotation(yaw), face);
+        const int up = up_axis(box);
+        // The footprint before the yaw: the extents of the box along world x and y.
+        const double wx = std::abs(face[0]) * box.size[0] + std::abs(face[1]) * box.size[1] + std::abs(face[2]) * box.size[2];
+        const double wy = std::abs(face[3]) * box.size[0] + std::abs(face[4]) * box.size[1] + std::abs(face[5]) * box.size[2];
+        const Rect r{{x, y}, yaw, wx, wy};
         bool free = true;
         for (const Rect& other : footprints) free = free && !rectangles_overlap(r, other);
         if (!free) continue;
-        box.position = {x, y, box.size[2] / 2};
-        box.rotation = yaw_rotation(yaw);
+        box.position = {x, y, box.size[up] / 2};
         boxes.push_back(box);
         footprints.push_back(r);
         break;
@@ -82,7 +105,7 @@ PlannedPush plan_push(const std::vector<Object>& objects, const PusherParams& pu
     p.target = static_cast<std::uint32_t>(rng.integer(0, objects.size() - 1));
     const Object& t = objects[p.target];
     // The footprint in the target's own frame: its two axes other than the (nearly) vertical one.
-    const int up = up_axis(t.rotation);
+    const int up = up_axis(t);
     const int a = (up + 1) % 3, b = (up + 2) % 3;
     const double u = rng.uniform(-0.5, 0.5) * t.size[a], v = rng.uniform(-0.5, 0.5) * t.size[b];
     const double yaw = rng.uniform(-std::numbers::pi, std::numbers::pi);

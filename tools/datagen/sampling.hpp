@@ -22,9 +22,9 @@ struct PlannedPush {
 // The scene's physics: the fixed values, or draws from the randomisation ranges.
 ScenePhysics draw_physics(const GeneratorConfig& config, Rng& rng);
 
-// Upright boxes resting on the table (z = height / 2), centres uniform in the region, yaw and every
-// edge length uniform, no two footprints overlapping (rejection sampling). Throws Error if the
-// boxes cannot be placed.
+// Boxes resting on the table, centres uniform in the region, yaw and every edge length uniform, no
+// two footprints overlapping (rejection sampling); upright, or with chance scene.off_base on one of
+// their 4 side faces (uniform). Throws Error if the boxes cannot be placed.
 std::vector<Object> sample_boxes(const SceneParams& scene, Rng& rng);
 
 // A push on the current scene: a target chosen uniformly, an endpoint uniform in its footprint (in

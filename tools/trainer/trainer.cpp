@@ -84,11 +84,15 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
     }
     if (!source.finished())
       std::fprintf(log, "data %s: unfinished file (generation running?): read its complete records\n", path.c_str());
+    nlohmann::json generator = nlohmann::json::parse(source.metadata_json(), nullptr, false);
+    if (!generator.is_object()) generator = nlohmann::json::object();
     d.description.push_back({{"file", std::filesystem::path(path).filename().string()},
                              {"finished", source.finished()},
                              {"train_pushes_used", train},
                              {"validation_pushes_used", validation},
-                             {"test_pushes_seen", test}});
+                             {"test_pushes_seen", test},
+                             // The generator's settings: the physics the model learned (evalplan reads it).
+                             {"metadata", generator}});
     std::fprintf(log, "data %s: %lld training, %lld validation pushes used (%lld test pushes left out)\n", path.c_str(),
                  static_cast<long long>(train), static_cast<long long>(validation), static_cast<long long>(test));
   }
