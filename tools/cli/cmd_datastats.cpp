@@ -5,7 +5,9 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "config.hpp"
 #include "dataset.hpp"
+#include "physics_text.hpp"
 #include "stats.hpp"
 
 namespace pushgn::cli {
@@ -37,8 +39,10 @@ int run_datastats(const std::vector<std::string>& argv) {
     std::printf("%s\n", data::stats_to_json(stats).c_str());
     return 0;
   }
-  std::printf("%s: %llu scenes, %llu pushes%s\n\n", args.positional()[0].c_str(), static_cast<unsigned long long>(stats.scenes),
+  std::printf("%s: %llu scenes, %llu pushes%s\n", args.positional()[0].c_str(), static_cast<unsigned long long>(stats.scenes),
               static_cast<unsigned long long>(stats.all.pushes), split ? (std::string(", split ") + data::split_name(*split)).c_str() : "");
+  const data::Reader reader(args.positional()[0]);
+  std::printf("physics: %s\n\n", physics_text(datagen::config_from_metadata(reader.metadata_json())).c_str());
   std::fputs(data::stats_to_table(stats).c_str(), stdout);
   return 0;
 }

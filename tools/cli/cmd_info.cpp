@@ -1,10 +1,12 @@
 // pushgn info: what a weight file holds.
 #include <cstdio>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "planner/training_physics.hpp"
 #include "pushgn/pushgn.hpp"
 
 namespace pushgn::cli {
@@ -41,6 +43,10 @@ int run_info(const std::vector<std::string>& argv) {
                                            : "given (rotations and sizes as described)");
   for (int m = 0; m < kMlpCount; ++m) std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
   std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());
+  const std::optional<bool> elliptic = trained_on_elliptic_cones(model.metadata_json());
+  std::printf("training data:   %s\n", !elliptic ? "none recorded"
+                                      : *elliptic ? "elliptic friction cones (evalplan simulates with them)"
+                                                  : "pyramidal friction cones (evalplan simulates with them)");
   std::printf("metadata:        %s\n", nlohmann::json::parse(model.metadata_json()).dump(2).c_str());
   return 0;
 }
