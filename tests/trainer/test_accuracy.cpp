@@ -129,5 +129,28 @@ TEST_F(EvalCli, ClearErrors) {
   EXPECT_NE(r.out.find("missing.pgnd"), std::string::npos) << r.out;
 }
 
+TEST_F(EvalCli, BoxesSelectsPushesWithABoxOnAnotherFace) {
+  // Every third push: its first box lies on its side (own y axis down) before and after.
+  std::vector<PushRecord> mixed = records;
+  long long off_base = 0;
+  for (std::size_t k = 0; k < mixed.size(); k += 3) {
+    for (Scene* s : {&mixed[k].before, &mixed[k].after}) s->objects[0].rotation = {1, 0, 0, 0, 0, -1, 0, 1, 0};
+    ++off_base;
+  }
+  test::write_jsonl((dir / "mixed.jsonl").string(), mixed);
+  const std::string cmd = "eval --json --weights " + (dir / "w.pgnw").string() + " --data " + (dir / "mixed.jsonl").string();
+  auto pushes = [&](const std::string& boxes) {
+    const CliResult r = run_cli(cmd + " --boxes " + boxes);
+    EXPECT_EQ(r.code, 0) << r.out;
+    return nlohmann::json::parse(r.out)["pushes"].get<long long>();
+  };
+  EXPECT_EQ(pushes("off-base"), off_base);
+  EXPECT_EQ(pushes("base"), static_cast<long long>(mixed.size()) - off_base);
+  EXPECT_EQ(pushes("all"), static_cast<long long>(mixed.size()));
+  const CliResult bad = run_cli(cmd + " --boxes sideways");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.out.find("--boxes"), std::string::npos) << bad.out;
+}
+
 }  // namespace
 }  // namespace pushgn::eval

@@ -5,6 +5,7 @@
 #include "accuracy.hpp"
 #include "args.hpp"
 #include "commands.hpp"
+#include "motion.hpp"
 #include "push_source.hpp"
 #include "pushgn/pushgn.hpp"
 
@@ -12,7 +13,7 @@ namespace pushgn::cli {
 
 const char* const kEvalUsage =
     "usage: pushgn eval --weights W.pgnw --data D [--split all|train|validation|test] [--json]\n"
-    "                   [--allow-unfinished]\n"
+    "                   [--boxes all|off-base|base] [--allow-unfinished]\n"
     "\n"
     "Predicts every recorded push of D with the runtime and compares with what really happened\n"
     "(docs/accuracy.md): mean and std of the position error (cm, box centres) and orientation error\n"
@@ -22,6 +23,8 @@ const char* const kEvalUsage =
     "  --weights W   model weight file (.pgnw)\n"
     "  --data D      .pgnd dataset or .jsonl push records (JSON Lines need \"scene\" keys for --split)\n"
     "  --split S     only pushes of scenes in split S (70/20/10 by scene); default all\n"
+    "  --boxes B     off-base: only pushes whose scene before has a box lying on another face (its\n"
+    "                z axis over 5 degrees from up); base: only the others; default all\n"
     "  --json        print one JSON object instead of the table\n"
     "  --allow-unfinished  read a dataset still being generated up to its last complete record\n";
 
@@ -33,7 +36,12 @@ constexpr std::size_t kChunk = 512;  // pushes predicted per call
 
 int run_eval(const std::vector<std::string>& argv) {
   const Args args(argv,
-                  {{"weights", true}, {"data", true}, {"split", true}, {"json", false}, {"allow-unfinished", false}});
+                  {{"weights", true},
+                   {"data", true},
+                   {"split", true},
+                   {"boxes", true},
+                   {"json", false},
+                   {"allow-unfinished", false}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const std::string weights = args.required("weights"), data = args.required("data"), split = args.get("split", "all");
   std::optional<data::Split> which;
@@ -41,6 +49,10 @@ int run_eval(const std::vector<std::string>& argv) {
     which = eval::parse_split_option(split);
   } catch (const Error&) {
     throw UsageError{"--split expects all, train, validation or test, got '" + split + "'"};
+  }
+  const std::string boxes = args.get("boxes", "all");
+  if (boxes != "all" && boxes != "off-base" && boxes != "base") {
+    throw UsageError{"--boxes expects all, off-base or base, got '" + boxes + "'"};
   }
   Predictor predictor(Model::load(weights));
   eval::PushSource source(
@@ -62,22 +74,28 @@ int run_eval(const std::vector<std::string>& argv) {
     records.clear();
   };
   for (PushRecord r; source.next(r);) {
+    if (boxes != "all" && data::any_off_base(r.before) != (boxes == "off-base")) continue;
     records.push_back(std::move(r));
     if (records.size() == kChunk) flush();
   }
   if (!records.empty()) flush();
-  if (table.pushes() == 0) throw Error(data + ": no pushes" + (which ? " in split " + split : std::string()));
+  if (table.pushes() == 0) {
+    throw Error(data + ": no pushes" + (which ? " in split " + split : std::string()) +
+                (boxes != "all" ? " with --boxes " + boxes : std::string()));
+  }
 
   if (args.has("json")) {
     nlohmann::json j = table.to_json();
     j["weights"] = weights;
     j["data"] = data;
     j["split"] = split;
+    j["boxes"] = boxes;
     j["data_finished"] = source.finished();
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("weights: %s\ndata: %s (split %s%s)\n%s", weights.c_str(), data.c_str(), split.c_str(),
-                source.finished() ? "" : ", unfinished file", table.to_text().c_str());
+    std::printf("weights: %s\ndata: %s (split %s%s%s)\n%s", weights.c_str(), data.c_str(), split.c_str(),
+                boxes == "all" ? "" : (", boxes " + boxes).c_str(), source.finished() ? "" : ", unfinished file",
+                table.to_text().c_str());
   }
   return 0;
 }

@@ -25,5 +25,7 @@ bool any_tipped(const PushRecord& record);
 // True if some object's z axis is more than kTippedTilt from world up, before or after the push:
 // a box that has tipped at some earlier push and lies on another face.
 bool any_off_base(const PushRecord& record);
+// True if some object's z axis is more than kTippedTilt from world up in `scene`.
+bool any_off_base(const Scene& scene);
 
 }  // namespace pushgn::data

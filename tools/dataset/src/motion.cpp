@@ -36,13 +36,15 @@ bool any_tipped(const PushRecord& r) {
   return false;
 }
 
-bool any_off_base(const PushRecord& r) {
+bool any_off_base(const Scene& s) {
   // Entry (2, 2) of a world-from-object rotation is the cosine of the object z axis' angle to world up.
   const double min_cos = std::cos(kTippedTilt);
-  for (std::size_t i = 0; i < r.before.objects.size(); ++i) {
-    if (r.before.objects[i].rotation[8] < min_cos || r.after.objects[i].rotation[8] < min_cos) return true;
+  for (const Object& o : s.objects) {
+    if (o.rotation[8] < min_cos) return true;
   }
   return false;
 }
+
+bool any_off_base(const PushRecord& r) { return any_off_base(r.before) || any_off_base(r.after); }
 
 }  // namespace pushgn::data
