@@ -23,6 +23,7 @@
 #include "push_source.hpp"
 #include "pushgn/geometry.hpp"
 #include "random.hpp"
+#include "scene_generator.hpp"
 
 namespace {
 
@@ -33,7 +34,8 @@ int usage(int code) {
       "usage: pushgn-bench-noise-floor --data D [--split S] [--pushes N] [--yaws K] [--seed X]\n"
       "                                [--cone C] [--json]\n"
       "Re-simulates N pushes of D (default 300, spread evenly over split S, default test) in MuJoCo\n"
-      "with the physics D's metadata records (friction, density, pusher, cones): once as recorded and K times (default 3) with scene\n"
+      "with the physics D's metadata records (friction, density, pusher, cones; per-scene draws of\n"
+      "randomised physics re-derived from seed and scene): once as recorded and K times (default 3) with scene\n"
       "and push turned about the vertical through the push endpoint by a random yaw. In the push\n"
       "frame all K + 1 have the same model input, so half their mean pairwise distance is a lower\n"
       "bound on any model's mean error (position and orientation), printed beside the data's mean\n"
@@ -144,11 +146,7 @@ int main(int argc, char** argv) {
     // The data's own physics (JSON Lines carry no metadata: the generator's defaults).
     datagen::GeneratorConfig config = datagen::config_from_metadata(eval::PushSource(data, split).metadata_json());
     if (elliptic) config.physics.elliptic_cones = *elliptic;
-    if (config.randomization.any()) {
-      throw Error(data + ": physics randomised per scene; the floor needs one fixed physics (the draws are not recorded)");
-    }
     const char* cone = config.physics.elliptic_cones ? "elliptic" : "pyramidal";
-    cli::MujocoOutcomeModel mujoco(cli::fixed_physics(config), config.settle, config.shortcuts);
 
     // "all", "moved_over_1cm" (objects whose recorded centre travelled more than 1 cm) and one
     // group per object count of the scene.
@@ -162,6 +160,10 @@ int main(int argc, char** argv) {
       // Outcomes in the push frame of their own push: the model's view of each. The yaws of a
       // push depend only on (seed, push index): the same on every platform.
       datagen::Rng rng(static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(index - 1));
+      // The scene's own physics, re-derived when randomised per scene (the yaw-0 row checks it).
+      const cli::MujocoOutcomeModel mujoco(
+          datagen::scene_physics(config, static_cast<std::uint64_t>(std::max(0LL, record.scene_id))), config.settle,
+          config.shortcuts);
       std::vector<std::vector<Object>> outcomes;
       for (long long k = 0; k <= yaws; ++k) {
         const auto [scene, push] = turned(record.before, record.push, k == 0 ? 0.0 : rng.uniform(-M_PI, M_PI));

@@ -1,5 +1,5 @@
-// The shipped weights on the committed regression set must stay within 5 % of the figures the
-// model card states (weights/regression-figures.json, written by `pushgn eval --json` when the
+// The shipped weights on the committed regression sets must stay within 5 % of the figures the
+// model card states (weights/regression-figures*.json, written by `pushgn eval --json` when the
 // weights were shipped). Fails when preprocessing, kernels or weights break.
 #include <gtest/gtest.h>
 
@@ -15,8 +15,9 @@ namespace fs = std::filesystem;
 
 constexpr double kTolerance = 0.05;
 
-nlohmann::json eval_json(const std::string& weights, const std::string& data) {
-  const pushgn::test::CliResult r = pushgn::test::run_cli("eval --json --weights " + weights + " --data " + data, false);
+nlohmann::json eval_json(const std::string& weights, const std::string& data, const std::string& boxes) {
+  const pushgn::test::CliResult r =
+      pushgn::test::run_cli("eval --json --weights " + weights + " --data " + data + " --boxes " + boxes, false);
   EXPECT_EQ(r.code, 0) << r.out;
   return nlohmann::json::parse(r.out);
 }
@@ -26,21 +27,51 @@ void expect_within(const nlohmann::json& got, const nlohmann::json& want, const 
   EXPECT_LE(std::abs(g - w), kTolerance * std::abs(w)) << what << ": measured " << g << ", model card " << w;
 }
 
+// Every weights/regression-figures*.json: `pushgn eval --json` of the weights and data it names
+// (and its --boxes selection), recorded when the weights were shipped.
 TEST(RegressionAccuracy, ShippedWeightsMatchModelCard) {
-  const fs::path figures = "weights/regression-figures.json";
-  const fs::path data = "tests/data/regression-test.pgnd";
-  if (!fs::exists(figures) || !fs::exists(data)) GTEST_SKIP() << "needs " << figures << " and " << data;
-  nlohmann::json card;
-  std::ifstream(figures) >> card;
-  const nlohmann::json got = eval_json(card.at("weights").get<std::string>(), data.string());
-  EXPECT_EQ(got["pushes"], card["pushes"]);
-  for (const char* group : {"position_error_cm", "orientation_error_deg"}) {
-    expect_within(got[group]["mean"], card[group]["mean"], std::string(group) + " mean");
-    expect_within(got["moved_over_1cm"][group]["mean"], card["moved_over_1cm"][group]["mean"],
-                  std::string("moved > 1 cm ") + group + " mean");
-    expect_within(got["baseline_no_change"][group]["mean"], card["baseline_no_change"][group]["mean"],
-                  std::string("no-change baseline ") + group + " mean");
+  int cards = 0;
+  for (const fs::directory_entry& e : fs::directory_iterator("weights")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("regression-figures", 0) != 0 || e.path().extension() != ".json") continue;
+    SCOPED_TRACE(name);
+    nlohmann::json card;
+    std::ifstream(e.path()) >> card;
+    const std::string data = card.at("data").get<std::string>();
+    if (!fs::exists(data)) {
+      ADD_FAILURE() << name << " names missing data " << data;
+      continue;
+    }
+    ++cards;
+    const nlohmann::json got = eval_json(card.at("weights").get<std::string>(), data, card.value("boxes", "all"));
+    EXPECT_EQ(got["pushes"], card["pushes"]);
+    for (const char* group : {"position_error_cm", "orientation_error_deg"}) {
+      expect_within(got[group]["mean"], card[group]["mean"], std::string(group) + " mean");
+      expect_within(got["moved_over_1cm"][group]["mean"], card["moved_over_1cm"][group]["mean"],
+                    std::string("moved > 1 cm ") + group + " mean");
+      expect_within(got["baseline_no_change"][group]["mean"], card["baseline_no_change"][group]["mean"],
+                    std::string("no-change baseline ") + group + " mean");
+    }
   }
+  if (cards == 0) GTEST_SKIP() << "no weights/regression-figures*.json";
+}
+
+// A model trained with canonical box frames predicts pushes of scenes with a box lying on another
+// face (tests/data/offbase-test.pgnd, MuJoCo, never trained on) about as well as ordinary ones:
+// relative position error within 1.3x of that on the regression pushes of the same physics.
+TEST(RegressionAccuracy, CanonicalModelPredictsBoxesOnAnyFace) {
+  const std::string weights = "weights/pushgn-paper-v2.pgnw", off = "tests/data/offbase-test.pgnd",
+                    ordinary = "tests/data/regression-v2.pgnd";
+  for (const std::string& f : {weights, off, ordinary}) {
+    if (!fs::exists(f)) GTEST_SKIP() << "needs " << f;
+  }
+  const nlohmann::json on_side = eval_json(weights, off, "off-base"), upright = eval_json(weights, ordinary, "all");
+  ASSERT_GT(on_side["pushes"].get<long long>(), 50);
+  const double side = on_side["relative_to_mean_change"]["position"].get<double>();
+  const double base = upright["relative_to_mean_change"]["position"].get<double>();
+  EXPECT_LE(side, 1.3 * base) << "off-base " << side << " vs ordinary " << base;
+  EXPECT_LE(on_side["relative_to_mean_change"]["orientation"].get<double>(),
+            1.3 * upright["relative_to_mean_change"]["orientation"].get<double>());
 }
 
 }  // namespace

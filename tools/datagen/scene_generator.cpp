@@ -33,6 +33,11 @@ std::vector<data::Sample> simulate_scene(const GeneratorConfig& config, std::uin
 
 }  // namespace
 
+ScenePhysics scene_physics(const GeneratorConfig& config, std::uint64_t scene, int attempt) {
+  Rng rng(config.seed, scene, static_cast<std::uint64_t>(attempt));
+  return draw_physics(config, rng);  // the first draws of a scene's stream (see simulate_scene)
+}
+
 SceneResult generate_scene(const GeneratorConfig& config, std::uint64_t scene, const std::function<bool()>& stop) {
   for (int attempt = 0;; ++attempt) {
     try {

@@ -7,6 +7,7 @@
 
 #include "config.hpp"
 #include "dataset.hpp"
+#include "scene_model.hpp"
 
 namespace pushgn::datagen {
 
@@ -22,5 +23,9 @@ struct SceneResult {
 // The config.scene.pushes samples of scene `scene`, a function of (config, scene) alone. Stops
 // early (no samples) if `stop` turns true between pushes; throws Error after kSceneAttempts failures.
 SceneResult generate_scene(const GeneratorConfig& config, std::uint64_t scene, const std::function<bool()>& stop = {});
+
+// The physics scene `scene` was simulated with: the fixed values, or its per-scene draws from the
+// randomisation ranges (they are not stored; they follow from seed, scene and `attempt`).
+ScenePhysics scene_physics(const GeneratorConfig& config, std::uint64_t scene, int attempt = 0);
 
 }  // namespace pushgn::datagen
