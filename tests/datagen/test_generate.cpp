@@ -235,7 +235,7 @@ TEST(Generate, RegressionSetsAreReproduced) {
   c.scenes = 10;
   c.physics.elliptic_cones = false;  // the v1 set: pyramidal cones, as the v1 data
   expect_reproduced(c, "tests/data/regression-test.pgnd");
-  c.physics.elliptic_cones = true;   // the v2 set: the same command with today's defaults
+  c.physics.elliptic_cones = true;  // the v2 set: the same command with today's defaults
   expect_reproduced(c, "tests/data/regression-v2.pgnd");
   GeneratorConfig off;  // boxes on side faces: pushgn datagen --scenes 4 --pushes 100 --seed 1001 --off-base 0.5
   off.seed = 1001;

@@ -138,7 +138,8 @@ TEST_F(EvalCli, BoxesSelectsPushesWithABoxOnAnotherFace) {
     ++off_base;
   }
   test::write_jsonl((dir / "mixed.jsonl").string(), mixed);
-  const std::string cmd = "eval --json --weights " + (dir / "w.pgnw").string() + " --data " + (dir / "mixed.jsonl").string();
+  const std::string cmd =
+      "eval --json --weights " + (dir / "w.pgnw").string() + " --data " + (dir / "mixed.jsonl").string();
   auto pushes = [&](const std::string& boxes) {
     const CliResult r = run_cli(cmd + " --boxes " + boxes);
     EXPECT_EQ(r.code, 0) << r.out;

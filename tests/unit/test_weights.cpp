@@ -12,7 +12,9 @@
 namespace pushgn {
 namespace {
 
-std::vector<std::byte> valid_bytes() { return serialize_weights(ModelParams::random(test::small_architecture(8, 3), 5)); }
+std::vector<std::byte> valid_bytes() {
+  return serialize_weights(ModelParams::random(test::small_architecture(8, 3), 5));
+}
 
 void put_u32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) b[at + i] = std::byte(v >> (8 * i));

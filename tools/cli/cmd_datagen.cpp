@@ -11,8 +11,8 @@
 #include <thread>
 
 #include "args.hpp"
-#include "cone_option.hpp"
 #include "commands.hpp"
+#include "cone_option.hpp"
 #include "config.hpp"
 #include "generate.hpp"
 
@@ -39,7 +39,8 @@ const char* const kDatagenUsage =
     "  --cone C             friction cones: elliptic (isotropic, the default) or pyramidal\n"
     "                       (MuJoCo's default, direction-dependent; the v1 data)\n"
     "  --off-base F         each box starts on one of its 4 side faces with chance F (default 0:\n"
-    "                       upright), for evaluation on boxes lying on another face\n"    "  --pusher-depth L     pusher extent along the push, m (0.03)\n"
+    "                       upright), for evaluation on boxes lying on another face\n"
+    "  --pusher-depth L     pusher extent along the push, m (0.03)\n"
     "  --pusher-width W     pusher extent across the push, m (0.08)\n"
     "  --pusher-height H    m (0.12)\n"
     "  --pusher-clearance C pusher bottom above the table, m (0.005)\n"
@@ -111,7 +112,8 @@ datagen::Shard parse_shard(const std::string& text) {
     if (slash == std::string::npos) throw std::invalid_argument("shard");
     std::size_t used_k = 0, used_n = 0;
     const long long k = std::stoll(text.substr(0, slash), &used_k), n = std::stoll(text.substr(slash + 1), &used_n);
-    if (used_k != slash || used_n != text.size() - slash - 1 || n < 1 || k < 1 || k > n) throw std::invalid_argument("shard");
+    if (used_k != slash || used_n != text.size() - slash - 1 || n < 1 || k < 1 || k > n)
+      throw std::invalid_argument("shard");
     return {static_cast<std::uint64_t>(k - 1), static_cast<std::uint64_t>(n)};
   } catch (const std::exception&) {
     throw UsageError{"--shard expects k/K with 1 <= k <= K, got '" + text + "'"};
@@ -121,8 +123,10 @@ datagen::Shard parse_shard(const std::string& text) {
 std::string duration_text(double seconds) {
   const long long s = static_cast<long long>(seconds + 0.5);
   char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%lldh%02lldm", s / 3600, s / 60 % 60);
-  else std::snprintf(buf, sizeof buf, "%lldm%02llds", s / 60, s % 60);
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%lldh%02lldm", s / 3600, s / 60 % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%lldm%02llds", s / 60, s % 60);
   return buf;
 }
 
@@ -133,13 +137,14 @@ void print_progress(const datagen::Progress& p, bool bar) {
   if (bar) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(share * kWidth);
-    std::fprintf(stderr, "\r[%s%s] %5.1f%%  %llu/%llu pushes  %.0f pushes/s  ETA %s   ", std::string(filled, '#').c_str(),
-                 std::string(kWidth - filled, ' ').c_str(), 100.0 * share, static_cast<unsigned long long>(p.pushes_done),
-                 static_cast<unsigned long long>(p.pushes_total), rate, duration_text(left).c_str());
+    std::fprintf(stderr, "\r[%s%s] %5.1f%%  %llu/%llu pushes  %.0f pushes/s  ETA %s   ",
+                 std::string(filled, '#').c_str(), std::string(kWidth - filled, ' ').c_str(), 100.0 * share,
+                 static_cast<unsigned long long>(p.pushes_done), static_cast<unsigned long long>(p.pushes_total), rate,
+                 duration_text(left).c_str());
   } else {
     std::fprintf(stderr, "progress: %llu/%llu pushes (%.1f%%), %.0f pushes/s, elapsed %s, ETA %s\n",
-                 static_cast<unsigned long long>(p.pushes_done), static_cast<unsigned long long>(p.pushes_total), 100.0 * share, rate,
-                 duration_text(p.seconds).c_str(), duration_text(left).c_str());
+                 static_cast<unsigned long long>(p.pushes_done), static_cast<unsigned long long>(p.pushes_total),
+                 100.0 * share, rate, duration_text(p.seconds).c_str(), duration_text(left).c_str());
   }
   std::fflush(stderr);
 }
@@ -147,14 +152,35 @@ void print_progress(const datagen::Progress& p, bool bar) {
 }  // namespace
 
 int run_datagen(const std::vector<std::string>& argv) {
-  const Args args(argv, {{"out", true},           {"scenes", true},          {"seed", true},           {"threads", true},
-                         {"shard", true},         {"pushes", true},          {"objects", true},        {"region", true},
-                         {"size", true},          {"timestep", true},        {"friction", true},       {"density", true},
-                         {"pusher-depth", true},  {"pusher-width", true},    {"pusher-height", true},  {"pusher-clearance", true},
-                         {"pusher-speed", true},  {"pusher-approach", true}, {"rest-linear", true},    {"rest-angular", true},
-                         {"settle-time", true},   {"dr-friction", true},     {"dr-density", true},     {"dr-pusher-width", true},
-                         {"dr-pusher-depth", true}, {"no-fast-forward", false}, {"no-sleep", false},
-                         {"cone", true},           {"status-every", true},
+  const Args args(argv, {{"out", true},
+                         {"scenes", true},
+                         {"seed", true},
+                         {"threads", true},
+                         {"shard", true},
+                         {"pushes", true},
+                         {"objects", true},
+                         {"region", true},
+                         {"size", true},
+                         {"timestep", true},
+                         {"friction", true},
+                         {"density", true},
+                         {"pusher-depth", true},
+                         {"pusher-width", true},
+                         {"pusher-height", true},
+                         {"pusher-clearance", true},
+                         {"pusher-speed", true},
+                         {"pusher-approach", true},
+                         {"rest-linear", true},
+                         {"rest-angular", true},
+                         {"settle-time", true},
+                         {"dr-friction", true},
+                         {"dr-density", true},
+                         {"dr-pusher-width", true},
+                         {"dr-pusher-depth", true},
+                         {"no-fast-forward", false},
+                         {"no-sleep", false},
+                         {"cone", true},
+                         {"status-every", true},
                          {"off-base", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   datagen::GeneratorConfig c;
@@ -241,19 +267,23 @@ int run_datagen(const std::vector<std::string>& argv) {
   if (bar) std::fputc('\n', stderr);
   const double rate = r.seconds > 0 ? static_cast<double>(r.pushes_new) / r.seconds : 0.0;
   if (!r.complete) {
-    std::fprintf(stderr, "pushgn datagen: interrupted: %s holds %llu complete scenes (%llu pushes); rerun the same command to resume\n",
-                 r.partial_path.c_str(), static_cast<unsigned long long>(r.scenes_written),
-                 static_cast<unsigned long long>(r.pushes_written));
+    std::fprintf(
+        stderr,
+        "pushgn datagen: interrupted: %s holds %llu complete scenes (%llu pushes); rerun the same command to resume\n",
+        r.partial_path.c_str(), static_cast<unsigned long long>(r.scenes_written),
+        static_cast<unsigned long long>(r.pushes_written));
     return 130;
   }
   if (r.scenes_redrawn) {
     std::fprintf(stderr, "note: %llu scenes failed to simulate and were redrawn from their next random stream\n",
                  static_cast<unsigned long long>(r.scenes_redrawn));
   }
-  std::printf("wrote %s: %llu scenes, %llu pushes (%llu resumed scenes); %llu new pushes in %.1f s = %.1f pushes/s with %d threads\n",
-              out.c_str(), static_cast<unsigned long long>(r.scenes_written), static_cast<unsigned long long>(r.pushes_written),
-              static_cast<unsigned long long>(r.scenes_resumed), static_cast<unsigned long long>(r.pushes_new), r.seconds, rate,
-              options.threads);
+  std::printf(
+      "wrote %s: %llu scenes, %llu pushes (%llu resumed scenes); %llu new pushes in %.1f s = %.1f pushes/s with %d "
+      "threads\n",
+      out.c_str(), static_cast<unsigned long long>(r.scenes_written), static_cast<unsigned long long>(r.pushes_written),
+      static_cast<unsigned long long>(r.scenes_resumed), static_cast<unsigned long long>(r.pushes_new), r.seconds, rate,
+      options.threads);
   return 0;
 }
 

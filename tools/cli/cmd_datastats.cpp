@@ -39,8 +39,9 @@ int run_datastats(const std::vector<std::string>& argv) {
     std::printf("%s\n", data::stats_to_json(stats).c_str());
     return 0;
   }
-  std::printf("%s: %llu scenes, %llu pushes%s\n", args.positional()[0].c_str(), static_cast<unsigned long long>(stats.scenes),
-              static_cast<unsigned long long>(stats.all.pushes), split ? (std::string(", split ") + data::split_name(*split)).c_str() : "");
+  std::printf("%s: %llu scenes, %llu pushes%s\n", args.positional()[0].c_str(),
+              static_cast<unsigned long long>(stats.scenes), static_cast<unsigned long long>(stats.all.pushes),
+              split ? (std::string(", split ") + data::split_name(*split)).c_str() : "");
   const data::Reader reader(args.positional()[0]);
   std::printf("physics: %s\n\n", physics_text(datagen::config_from_metadata(reader.metadata_json())).c_str());
   std::fputs(data::stats_to_table(stats).c_str(), stdout);

@@ -35,13 +35,12 @@ constexpr std::size_t kChunk = 512;  // pushes predicted per call
 }  // namespace
 
 int run_eval(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  {{"weights", true},
-                   {"data", true},
-                   {"split", true},
-                   {"boxes", true},
-                   {"json", false},
-                   {"allow-unfinished", false}});
+  const Args args(argv, {{"weights", true},
+                         {"data", true},
+                         {"split", true},
+                         {"boxes", true},
+                         {"json", false},
+                         {"allow-unfinished", false}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const std::string weights = args.required("weights"), data = args.required("data"), split = args.get("split", "all");
   std::optional<data::Split> which;

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
-#include "cone_option.hpp"
 #include "commands.hpp"
+#include "cone_option.hpp"
 #include "planner/eval_tasks.hpp"
 #include "planner/mujoco_outcome.hpp"
 #include "planner/training_physics.hpp"
@@ -205,9 +205,10 @@ int run_evalplan(const std::vector<std::string>& argv) {
   Model learned = Model::load(args.required("weights"));
   datagen::GeneratorConfig config;
   // The model is checked in the physics it learned, unless asked otherwise.
-  config.physics.elliptic_cones = args.has("cone") ? parse_cone_option(args.get("cone", ""))
-                                                   : trained_on_elliptic_cones(learned.params().metadata_json)
-                                                         .value_or(config.physics.elliptic_cones);
+  config.physics.elliptic_cones =
+      args.has("cone")
+          ? parse_cone_option(args.get("cone", ""))
+          : trained_on_elliptic_cones(learned.params().metadata_json).value_or(config.physics.elliptic_cones);
   const char* cone = config.physics.elliptic_cones ? "elliptic" : "pyramidal";
   PlannerSetup setup;
   setup.pusher = planner_pusher(config.pusher);

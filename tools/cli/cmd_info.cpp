@@ -1,8 +1,7 @@
 // pushgn info: what a weight file holds.
 #include <cstdio>
-#include <optional>
-
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -34,19 +33,22 @@ int run_info(const std::vector<std::string>& argv) {
   const Architecture& a = model.architecture();
   std::printf("file:            %s\n", args.positional()[0].c_str());
   std::printf("latent sizes:    node %d, edge %d, global %d\n", a.node_latent, a.edge_latent, a.global_latent);
-  std::printf("process steps:   %d (core weights shared, %s)\n", a.steps, a.residual ? "residual updates" : "latents replaced");
+  std::printf("process steps:   %d (core weights shared, %s)\n", a.steps,
+              a.residual ? "residual updates" : "latents replaced");
   std::printf("aggregation:     sum; activation: ReLU\n");
   std::printf("normalisation:   %s\n", a.batch_norm ? "batch norm per step, folded into per-step scale/shift" : "none");
-  std::printf("output:          %s\n", a.output == OutputMode::delta ? "delta (after - before, push frame)" : "absolute (push frame)");
+  std::printf("output:          %s\n",
+              a.output == OutputMode::delta ? "delta (after - before, push frame)" : "absolute (push frame)");
   std::printf("box frames:      %s\n", a.box_frames == BoxFrames::canonical
                                            ? "canonical (each box relabelled: up axis z, longer footprint edge x)"
                                            : "given (rotations and sizes as described)");
-  for (int m = 0; m < kMlpCount; ++m) std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
+  for (int m = 0; m < kMlpCount; ++m)
+    std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
   std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());
   const std::optional<bool> elliptic = trained_on_elliptic_cones(model.metadata_json());
-  std::printf("training data:   %s\n", !elliptic ? "none recorded"
-                                      : *elliptic ? "elliptic friction cones (evalplan simulates with them)"
-                                                  : "pyramidal friction cones (evalplan simulates with them)");
+  std::printf("training data:   %s\n", !elliptic   ? "none recorded"
+                                       : *elliptic ? "elliptic friction cones (evalplan simulates with them)"
+                                                   : "pyramidal friction cones (evalplan simulates with them)");
   std::printf("metadata:        %s\n", nlohmann::json::parse(model.metadata_json()).dump(2).c_str());
   return 0;
 }

@@ -6,11 +6,11 @@
 #include <memory>
 
 #include "args.hpp"
-#include "cone_option.hpp"
 #include "commands.hpp"
+#include "cone_option.hpp"
 #include "planner/mujoco_outcome.hpp"
-#include "planner/training_physics.hpp"
 #include "planner/plan_picture.hpp"
+#include "planner/training_physics.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.hpp"
 

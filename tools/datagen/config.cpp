@@ -27,7 +27,9 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw Error("invalid generator setting: " + what);
 }
 
-void require_positive(double v, const std::string& name) { require(std::isfinite(v) && v > 0, name + " must be positive"); }
+void require_positive(double v, const std::string& name) {
+  require(std::isfinite(v) && v > 0, name + " must be positive");
+}
 
 void require_range(const Range& r, const std::string& name, bool positive) {
   require(std::isfinite(r.lo) && std::isfinite(r.hi) && r.lo <= r.hi, name + " must be a range lo:hi with lo <= hi");
@@ -71,7 +73,11 @@ void validate(const GeneratorConfig& c) {
 
 std::string metadata_json(const GeneratorConfig& c, const Shard& shard) {
   json j = {
-      {"generator", {{"name", "pushgn datagen"}, {"version", kVersion}, {"revision", kGeneratorRevision}, {"mujoco", mj_versionString()}}},
+      {"generator",
+       {{"name", "pushgn datagen"},
+        {"version", kVersion},
+        {"revision", kGeneratorRevision},
+        {"mujoco", mj_versionString()}}},
       {"seed", c.seed},
       {"scenes", c.scenes},
       {"pushes_per_scene", c.scene.pushes},

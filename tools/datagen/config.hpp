@@ -16,11 +16,11 @@ struct Range {
 };
 
 struct SceneParams {
-  int min_objects = 1, max_objects = 5;  // object count, uniform
-  double region_x = 1.0, region_y = 1.0; // box centres uniform in this rectangle around the origin (m)
-  Range size{0.05, 0.20};                // every full edge length, uniform (m)
-  int pushes = 200;                      // pushes per scene, executed one after another
-  double off_base = 0;                   // chance that a box starts on one of its 4 other faces
+  int min_objects = 1, max_objects = 5;   // object count, uniform
+  double region_x = 1.0, region_y = 1.0;  // box centres uniform in this rectangle around the origin (m)
+  Range size{0.05, 0.20};                 // every full edge length, uniform (m)
+  int pushes = 200;                       // pushes per scene, executed one after another
+  double off_base = 0;                    // chance that a box starts on one of its 4 other faces
 };
 
 struct PhysicsParams {

@@ -30,10 +30,14 @@ int up_axis(const Object& box) { return std::abs(canonical_axes(box).a[2]) - 1; 
 // (faces 2, 3) axis up or down. Columns are the box axes in world coordinates.
 Mat3 side_face_rotation(int face) {
   switch (face) {
-    case 0: return {0, 0, -1, 0, 1, 0, 1, 0, 0};   // +x up, z along -x
-    case 1: return {0, 0, 1, 0, 1, 0, -1, 0, 0};   // -x up, z along +x
-    case 2: return {1, 0, 0, 0, 0, -1, 0, 1, 0};   // +y up, z along -y
-    default: return {1, 0, 0, 0, 0, 1, 0, -1, 0};  // -y up, z along +y
+    case 0:
+      return {0, 0, -1, 0, 1, 0, 1, 0, 0};  // +x up, z along -x
+    case 1:
+      return {0, 0, 1, 0, 1, 0, -1, 0, 0};  // -x up, z along +x
+    case 2:
+      return {1, 0, 0, 0, 0, -1, 0, 1, 0};  // +y up, z along -y
+    default:
+      return {1, 0, 0, 0, 0, 1, 0, -1, 0};  // -y up, z along +y
   }
 }
 
@@ -79,8 +83,10 @@ std::vector<Object> sample_boxes(const SceneParams& scene, Rng& rng) {
         box.rotation = multiply(yaw_rotation(yaw), face);
         const int up = up_axis(box);
         // The footprint before the yaw: the extents of the box along world x and y.
-        const double wx = std::abs(face[0]) * box.size[0] + std::abs(face[1]) * box.size[1] + std::abs(face[2]) * box.size[2];
-        const double wy = std::abs(face[3]) * box.size[0] + std::abs(face[4]) * box.size[1] + std::abs(face[5]) * box.size[2];
+        const double wx =
+            std::abs(face[0]) * box.size[0] + std::abs(face[1]) * box.size[1] + std::abs(face[2]) * box.size[2];
+        const double wy =
+            std::abs(face[3]) * box.size[0] + std::abs(face[4]) * box.size[1] + std::abs(face[5]) * box.size[2];
         const Rect r{{x, y}, yaw, wx, wy};
         bool free = true;
         for (const Rect& other : footprints) free = free && !rectangles_overlap(r, other);
@@ -94,8 +100,8 @@ std::vector<Object> sample_boxes(const SceneParams& scene, Rng& rng) {
     }
     if (static_cast<int>(boxes.size()) == n) return boxes;
   }
-  throw Error("cannot place " + std::to_string(n) + " boxes without overlap in a " + std::to_string(scene.region_x) + " x " +
-              std::to_string(scene.region_y) + " m region; enlarge --region");
+  throw Error("cannot place " + std::to_string(n) + " boxes without overlap in a " + std::to_string(scene.region_x) +
+              " x " + std::to_string(scene.region_y) + " m region; enlarge --region");
 }
 
 PlannedPush plan_push(const std::vector<Object>& objects, const PusherParams& pusher, Rng& rng) {
@@ -110,8 +116,8 @@ PlannedPush plan_push(const std::vector<Object>& objects, const PusherParams& pu
     const double u = rng.uniform(-0.5, 0.5) * t.size[a], v = rng.uniform(-0.5, 0.5) * t.size[b];
     const double yaw = rng.uniform(-std::numbers::pi, std::numbers::pi);
     const Vec3 d{std::cos(yaw), std::sin(yaw), 0};
-    const Vec3 e{t.position[0] + t.rotation[a] * u + t.rotation[b] * v, t.position[1] + t.rotation[3 + a] * u + t.rotation[3 + b] * v,
-                 centre_height};
+    const Vec3 e{t.position[0] + t.rotation[a] * u + t.rotation[b] * v,
+                 t.position[1] + t.rotation[3 + a] * u + t.rotation[3 + b] * v, centre_height};
     p.push = {d, e};
     // Nearest point of the target's footprint along d, relative to e.
     double near = 0;

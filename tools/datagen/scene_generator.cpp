@@ -26,7 +26,8 @@ std::vector<data::Sample> simulate_scene(const GeneratorConfig& config, std::uin
     sim.read_objects(s.record.after.objects);
     s.record.push = plan.push;
     s.record.scene_id = static_cast<long long>(scene);
-    s.info = {scene, static_cast<std::uint32_t>(i), plan.target, outcome.steps, outcome.target_touched, data::any_tipped(s.record)};
+    s.info = {scene,         static_cast<std::uint32_t>(i), plan.target,
+              outcome.steps, outcome.target_touched,        data::any_tipped(s.record)};
   }
   return samples;
 }
@@ -44,7 +45,8 @@ SceneResult generate_scene(const GeneratorConfig& config, std::uint64_t scene, c
       return {simulate_scene(config, scene, attempt, stop), attempt};
     } catch (const Error& e) {
       if (attempt + 1 == kSceneAttempts) {
-        throw Error("scene " + std::to_string(scene) + ": " + e.what() + " (in all " + std::to_string(kSceneAttempts) + " attempts)");
+        throw Error("scene " + std::to_string(scene) + ": " + e.what() + " (in all " + std::to_string(kSceneAttempts) +
+                    " attempts)");
       }
     }
   }

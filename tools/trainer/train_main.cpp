@@ -62,34 +62,20 @@ std::vector<std::string> split_list(const std::string& s) {
 
 pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
   using pushgn::cli::UsageError;
-  const pushgn::cli::Args a(argv, {{"data", true},
-                                   {"out", true},
-                                   {"checkpoint-dir", true},
-                                   {"resume", false},
-                                   {"keep-tipped", false},
-                                   {"epochs", true},
-                                   {"batch", true},
-                                   {"lr", true},
-                                   {"schedule", true},
-                                   {"lr-min", true},
-                                   {"clip-grad", true},
-                                   {"min-std", true},
-                                   {"mirror", true},
-                                   {"schedule-steps", true},
-                                   {"lr-decay", true},
-                                   {"lr-step-epochs", true},
-                                   {"seed", true},
-                                   {"threads", true},
-                                   {"time-budget", true},
-                                   {"checkpoint-every", true},
-                                   {"validate-every", true},
-                                   {"max-train", true},
-                                   {"max-validation", true},
-                                   {"objects", true},
-                                   {"process-steps", true},
-                                   {"output", true},
-                                   {"box-frames", true},
-                                   {"progress-every", true}});
+  const pushgn::cli::Args a(argv, {{"data", true},           {"out", true},
+                                   {"checkpoint-dir", true}, {"resume", false},
+                                   {"keep-tipped", false},   {"epochs", true},
+                                   {"batch", true},          {"lr", true},
+                                   {"schedule", true},       {"lr-min", true},
+                                   {"clip-grad", true},      {"min-std", true},
+                                   {"mirror", true},         {"schedule-steps", true},
+                                   {"lr-decay", true},       {"lr-step-epochs", true},
+                                   {"seed", true},           {"threads", true},
+                                   {"time-budget", true},    {"checkpoint-every", true},
+                                   {"validate-every", true}, {"max-train", true},
+                                   {"max-validation", true}, {"objects", true},
+                                   {"process-steps", true},  {"output", true},
+                                   {"box-frames", true},     {"progress-every", true}});
   if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
   pushgn::train::TrainSettings s;
   s.data = split_list(a.required("data"));

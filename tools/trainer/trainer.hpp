@@ -20,10 +20,10 @@ inline Architecture canonical_paper() {
 
 // Every hyperparameter and setting of a run (pushgn-train's options).
 struct TrainSettings {
-  std::vector<std::string> data;  // .pgnd or .jsonl files; pushes split by scene 70/20/10
-  std::string out;                // .pgnw of the best model (lowest validation loss)
-  std::string checkpoint_dir;     // checkpoints (empty: none)
-  bool resume = false;            // continue from checkpoint_dir/checkpoint.pt if it exists
+  std::vector<std::string> data;          // .pgnd or .jsonl files; pushes split by scene 70/20/10
+  std::string out;                        // .pgnw of the best model (lowest validation loss)
+  std::string checkpoint_dir;             // checkpoints (empty: none)
+  bool resume = false;                    // continue from checkpoint_dir/checkpoint.pt if it exists
   Architecture arch = canonical_paper();  // the paper's network on canonical box frames
   int epochs = 20;
   int batch = 256;                  // graphs per step

@@ -6,7 +6,7 @@
 namespace pushgn {
 
 const char* mlp_name(MlpId id) {
-  static const char* const names[kMlpCount] = {"encoder.node", "encoder.edge", "core.edge", "core.node",
+  static const char* const names[kMlpCount] = {"encoder.node", "encoder.edge", "core.edge",   "core.node",
                                                "core.global",  "decoder.node", "decoder.edge"};
   return (id >= 0 && id < kMlpCount) ? names[id] : "invalid";
 }
@@ -61,12 +61,13 @@ void Architecture::validate() const {
   for (int m = 0; m < kMlpCount; ++m) {
     const MlpSpec& s = mlps[m];
     const std::string name = mlp_name(static_cast<MlpId>(m));
-    require(s.input == want_in[m], name + " input width " + std::to_string(s.input) + ", expected " +
-                                       std::to_string(want_in[m]));
+    require(s.input == want_in[m],
+            name + " input width " + std::to_string(s.input) + ", expected " + std::to_string(want_in[m]));
     require(!s.layers.empty() && s.layers.size() <= kMaxLayers, name + " needs 1 to 16 layers");
-    for (int w : s.layers) require(w >= 1 && w <= kMaxWidth, name + " layer width " + std::to_string(w) + " outside [1, 4096]");
-    require(s.layers.back() == want_out[m], name + " output width " + std::to_string(s.layers.back()) +
-                                                ", expected " + std::to_string(want_out[m]));
+    for (int w : s.layers)
+      require(w >= 1 && w <= kMaxWidth, name + " layer width " + std::to_string(w) + " outside [1, 4096]");
+    require(s.layers.back() == want_out[m],
+            name + " output width " + std::to_string(s.layers.back()) + ", expected " + std::to_string(want_out[m]));
   }
 }
 

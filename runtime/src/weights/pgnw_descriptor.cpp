@@ -12,12 +12,14 @@ namespace {
 constexpr std::uint32_t kMaxLayers = 16;
 
 int as_int(std::uint32_t v, const char* field) {
-  if (v > 1u << 20) throw Error("weights: descriptor field " + std::string(field) + " = " + std::to_string(v) + " is out of range");
+  if (v > 1u << 20)
+    throw Error("weights: descriptor field " + std::string(field) + " = " + std::to_string(v) + " is out of range");
   return static_cast<int>(v);
 }
 
 bool as_bool(std::uint32_t v, const char* field) {
-  if (v > 1) throw Error("weights: descriptor flag " + std::string(field) + " must be 0 or 1, got " + std::to_string(v));
+  if (v > 1)
+    throw Error("weights: descriptor flag " + std::string(field) + " must be 0 or 1, got " + std::to_string(v));
   return v == 1;
 }
 

@@ -24,9 +24,8 @@ inline constexpr std::size_t kMaxDims = 4;
 inline constexpr std::uint32_t kDtypeF32 = 0;
 
 // Header field offsets.
-inline constexpr std::size_t kOffVersion = 4, kOffFileSize = 8, kOffCrc = 16, kOffHeaderSize = 20,
-                             kOffDescOffset = 24, kOffDescSize = 32, kOffMetaOffset = 40, kOffMetaSize = 48,
-                             kOffTensorCount = 56;
+inline constexpr std::size_t kOffVersion = 4, kOffFileSize = 8, kOffCrc = 16, kOffHeaderSize = 20, kOffDescOffset = 24,
+                             kOffDescSize = 32, kOffMetaOffset = 40, kOffMetaSize = 48, kOffTensorCount = 56;
 
 // A tensor the architecture requires: its name, shape, and where it lives in ModelParams.
 struct TensorSlot {

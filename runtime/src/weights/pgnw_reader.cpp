@@ -3,7 +3,6 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-
 #include <nlohmann/json.hpp>
 
 #include "pushgn/checksum.hpp"
@@ -37,16 +36,19 @@ TableEntry read_entry(std::span<const std::byte> bytes, std::size_t at, const st
   TableEntry e;
   const char* name = reinterpret_cast<const char*>(bytes.data() + at);
   const std::size_t len = strnlen(name, pgnw::kNameSize);
-  if (len == 0 || len == pgnw::kNameSize) fail(source, "tensor table entry at byte " + std::to_string(at) + " has no valid name");
+  if (len == 0 || len == pgnw::kNameSize)
+    fail(source, "tensor table entry at byte " + std::to_string(at) + " has no valid name");
   e.name.assign(name, len);
   for (char c : e.name) {
-    if (c < 0x21 || c > 0x7e) fail(source, "tensor name at byte " + std::to_string(at) + " has a non-printable character");
+    if (c < 0x21 || c > 0x7e)
+      fail(source, "tensor name at byte " + std::to_string(at) + " has a non-printable character");
   }
   detail::ByteReader r(bytes.subspan(at + pgnw::kNameSize, pgnw::kTableEntrySize - pgnw::kNameSize), source);
   const std::uint32_t dtype = r.u32();
   const std::uint32_t ndim = r.u32();
   if (dtype != pgnw::kDtypeF32) fail(source, "tensor " + e.name + " has unsupported dtype " + std::to_string(dtype));
-  if (ndim == 0 || ndim > pgnw::kMaxDims) fail(source, "tensor " + e.name + " has " + std::to_string(ndim) + " dimensions");
+  if (ndim == 0 || ndim > pgnw::kMaxDims)
+    fail(source, "tensor " + e.name + " has " + std::to_string(ndim) + " dimensions");
   std::uint64_t count = 1;
   for (std::size_t d = 0; d < pgnw::kMaxDims; ++d) {
     const std::uint64_t dim = r.u64();
@@ -60,7 +62,8 @@ TableEntry read_entry(std::span<const std::byte> bytes, std::size_t at, const st
   e.offset = r.u64();
   e.nbytes = r.u64();
   if (e.nbytes != count * sizeof(float)) {
-    fail(source, "tensor " + e.name + " size " + std::to_string(e.nbytes) + " bytes does not match its shape " + shape_text(e.shape));
+    fail(source, "tensor " + e.name + " size " + std::to_string(e.nbytes) + " bytes does not match its shape " +
+                     shape_text(e.shape));
   }
   if (e.offset % pgnw::kAlignment != 0) fail(source, "tensor " + e.name + " is not 64-byte aligned");
   return e;
@@ -86,10 +89,12 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
                      std::to_string(pgnw::kVersionGiven) + " to " + std::to_string(pgnw::kVersionLatest) + ")");
   }
   if (file_size > bytes.size()) {
-    fail(source, "truncated: header says " + std::to_string(file_size) + " bytes, file has " + std::to_string(bytes.size()));
+    fail(source,
+         "truncated: header says " + std::to_string(file_size) + " bytes, file has " + std::to_string(bytes.size()));
   }
   if (file_size < bytes.size()) {
-    fail(source, "header says " + std::to_string(file_size) + " bytes, file has " + std::to_string(bytes.size()) + " (trailing data)");
+    fail(source, "header says " + std::to_string(file_size) + " bytes, file has " + std::to_string(bytes.size()) +
+                     " (trailing data)");
   }
   std::vector<std::byte> zeroed(bytes.begin(), bytes.end());
   std::fill_n(zeroed.begin() + pgnw::kOffCrc, 4, std::byte{0});
@@ -99,8 +104,10 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
 
   const std::uint64_t table_end = pgnw::kHeaderSize + std::uint64_t{tensor_count} * pgnw::kTableEntrySize;
   if (table_end > file_size) fail(source, "truncated tensor table");
-  if (!in_file(desc_offset, desc_size, file_size) || desc_offset < table_end) fail(source, "descriptor block out of bounds");
-  if (!in_file(meta_offset, meta_size, file_size) || meta_offset < table_end) fail(source, "metadata block out of bounds");
+  if (!in_file(desc_offset, desc_size, file_size) || desc_offset < table_end)
+    fail(source, "descriptor block out of bounds");
+  if (!in_file(meta_offset, meta_size, file_size) || meta_offset < table_end)
+    fail(source, "metadata block out of bounds");
 
   ModelParams params;
   params.arch = pgnw::decode_descriptor(bytes.subspan(desc_offset, desc_size), version);
@@ -113,7 +120,8 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
   std::vector<std::pair<std::uint64_t, std::uint64_t>> ranges;
   for (std::uint32_t i = 0; i < tensor_count; ++i) {
     TableEntry e = read_entry(bytes, pgnw::kHeaderSize + i * pgnw::kTableEntrySize, source);
-    if (e.offset < data_start || !in_file(e.offset, e.nbytes, file_size)) fail(source, "tensor " + e.name + " lies outside the data area");
+    if (e.offset < data_start || !in_file(e.offset, e.nbytes, file_size))
+      fail(source, "tensor " + e.name + " lies outside the data area");
     ranges.emplace_back(e.offset, e.nbytes);
     const std::string name = e.name;
     if (!entries.emplace(name, std::move(e)).second) fail(source, "tensor " + name + " appears twice");

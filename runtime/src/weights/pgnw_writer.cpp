@@ -1,7 +1,6 @@
 // Writes .pgnw: header, tensor table, descriptor, metadata, then 64-byte aligned tensors.
 #include <cstring>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "pushgn/checksum.hpp"
