@@ -85,5 +85,31 @@ TEST(Graph, EmptySceneIsAnError) {
   EXPECT_EQ(b.graphs(), 0);
 }
 
+TEST(Graph, AbsurdObjectCountsAreNamedNotBuilt) {
+  // 3,000 boxes once ran for a minute and grew to 9 GiB: the complete graph is quadratic.
+  Scene s;
+  Object box;
+  box.size = {0.1, 0.1, 0.1};
+  box.position = {0, 0, 0.05};
+  s.objects.assign(kMaxObjects, box);
+  GraphBatch b;
+  append_push_graph(b, s, Push{{1, 0, 0}, {0, 0, 0.065}});
+  EXPECT_EQ(b.total_edges(), kMaxObjects * (kMaxObjects - 1));
+  s.objects.assign(3000, box);
+  b.clear();
+  try {
+    append_push_graph(b, s, Push{{1, 0, 0}, {0, 0, 0.065}});
+    FAIL() << "3000 objects accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("3000 objects"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(b.graphs(), 0);
+  EXPECT_TRUE(b.nodes.empty());
+  Predictor p(Model(ModelParams::random(test::small_architecture(4, 1), 1)));
+  std::vector<Scene> out;
+  const Push push{{1, 0, 0}, {0, 0, 0.065}};
+  EXPECT_THROW(p.predict(s, std::span(&push, 1), out), Error);
+}
+
 }  // namespace
 }  // namespace pushgn

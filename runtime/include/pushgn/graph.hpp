@@ -19,6 +19,9 @@ namespace pushgn {
 
 inline constexpr int kNodeFeatures = 15;
 inline constexpr int kEdgeFeatures = 3;
+// The most objects a scene graph may have: a complete graph of N objects has N(N-1) edges, so the
+// work and memory of one push grow with N^2 (a table holds tens of boxes; the models saw <= 10).
+inline constexpr int kMaxObjects = 256;
 
 // A model's input convention for box rotations and sizes (weight-file descriptor field).
 enum class BoxFrames : std::uint32_t {
@@ -51,7 +54,7 @@ void object_features(const Object& local, float out[kNodeFeatures]);
 Object object_from_features(const float features[kNodeFeatures]);
 
 // Appends the graph of `world_scene` seen in the push frame of `push`, each box as given or in its
-// canonical frame. Throws Error on an invalid push or an empty scene.
+// canonical frame. Throws Error on an invalid push, an empty scene or one of over kMaxObjects.
 void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
                        BoxFrames frames = BoxFrames::given);
 
