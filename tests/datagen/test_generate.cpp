@@ -237,10 +237,9 @@ TEST(Generate, RegressionSetsAreReproduced) {
   expect_reproduced(c, "tests/data/regression-test.pgnd");
   c.physics.elliptic_cones = true;  // the v2 set: the same command with today's defaults
   expect_reproduced(c, "tests/data/regression-v2.pgnd");
-  GeneratorConfig off;  // boxes on side faces: pushgn datagen --scenes 4 --pushes 100 --seed 1001 --off-base 0.5
+  GeneratorConfig off;  // boxes on side faces: pushgn datagen --scenes 10 --seed 1001 --off-base 0.5
   off.seed = 1001;
-  off.scenes = 4;
-  off.scene.pushes = 100;
+  off.scenes = 10;
   off.scene.off_base = 0.5;
   expect_reproduced(off, "tests/data/offbase-test.pgnd");
 }
