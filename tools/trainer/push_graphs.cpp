@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numeric>
 #include <string>
+#include <utility>
 
 #include "pushgn/checksum.hpp"
 
@@ -89,10 +90,19 @@ TrainingBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span
     const std::int64_t p = indices[k];
     const std::int32_t n0 = before_.node_offset[p], n1 = before_.node_offset[p + 1];
     const std::int32_t e0 = before_.edge_offset[p], e1 = before_.edge_offset[p + 1];
-    std::copy(&before_.nodes[n0 * kNodeFeatures], &before_.nodes[n1 * kNodeFeatures], xn + node_base * kNodeFeatures);
-    std::copy(&after_nodes_[n0 * kNodeFeatures], &after_nodes_[n1 * kNodeFeatures], yn + node_base * kNodeFeatures);
-    std::copy(&before_.edges[e0 * kEdgeFeatures], &before_.edges[e1 * kEdgeFeatures], xe + edge_base * kEdgeFeatures);
-    std::copy(&after_edges_[e0 * kEdgeFeatures], &after_edges_[e1 * kEdgeFeatures], ye + edge_base * kEdgeFeatures);
+    // Pointer ranges, not &v[i]: a batch of one-object graphs has no edges, and v[i] of an empty
+    // (or one-past-the-end) element is undefined.
+    auto rows = [](const std::vector<float>& v, std::int32_t first, std::int32_t end, int width) {
+      return std::pair(v.data() + std::size_t(first) * width, v.data() + std::size_t(end) * width);
+    };
+    const auto [bn0, bn1] = rows(before_.nodes, n0, n1, kNodeFeatures);
+    const auto [an0, an1] = rows(after_nodes_, n0, n1, kNodeFeatures);
+    const auto [be0, be1] = rows(before_.edges, e0, e1, kEdgeFeatures);
+    const auto [ae0, ae1] = rows(after_edges_, e0, e1, kEdgeFeatures);
+    std::copy(bn0, bn1, xn + node_base * kNodeFeatures);
+    std::copy(an0, an1, yn + node_base * kNodeFeatures);
+    std::copy(be0, be1, xe + edge_base * kEdgeFeatures);
+    std::copy(ae0, ae1, ye + edge_base * kEdgeFeatures);
     if (!mirror.empty() && mirror[k]) {
       const std::size_t nf = static_cast<std::size_t>(n1 - n0) * kNodeFeatures;
       const std::size_t ef = static_cast<std::size_t>(e1 - e0) * kEdgeFeatures;
