@@ -5,6 +5,7 @@ add_library(pushgn_kernels STATIC
   src/dispatch/isa.cpp
   src/dispatch/table.cpp
   src/pack/pack.cpp
+  src/threads/thread_pool.cpp
   src/f32-gemm/f32-gemm-4x8-scalar.cpp
   src/bf16-gemm/bf16-gemm-4x8-scalar.cpp
   src/f32-segsum/f32-segsum-scalar.cpp

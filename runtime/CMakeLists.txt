@@ -12,7 +12,6 @@ add_library(pushgn
   src/exec/forward_flops.cpp
   src/exec/packed_model.cpp
   src/exec/predictor_options.cpp
-  src/exec/thread_pool.cpp
   src/geometry/box_axes.cpp
   src/geometry/frame.cpp
   src/graph/graph_batch.cpp

@@ -55,10 +55,15 @@ pushgn_add_test(accuracy_tests
   LIBS pushgn_accuracy nlohmann_json::nlohmann_json)
 add_dependencies(accuracy_tests pushgn_cli)
 
-# The LibTorch trainer and exporter, built only where LibTorch was found.
+# The native trainer's network, Adam and export (no Torch).
+pushgn_add_test(native_trainer_tests SOURCES trainer/test_native_network.cpp LIBS pushgn_native_trainer)
+
+# The LibTorch trainer and exporter, built only where LibTorch was found; the native trainer
+# against LibTorch autograd.
 if(TARGET pushgn_trainer)
   pushgn_add_test(trainer_tests
     SOURCES
+      trainer/test_native_gradients.cpp
       trainer/test_push_graphs.cpp
       trainer/test_torch_export.cpp
       trainer/test_training.cpp

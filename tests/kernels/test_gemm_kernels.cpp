@@ -279,6 +279,22 @@ TEST(Pack, LayoutAndPadding) {
   }
 }
 
+TEST(Pack, RowsLayoutEqualsPackOfTranspose) {
+  // A [k x n] = 7 x 5 matrix with a row stride of 6, packed directly and through its transpose.
+  const std::size_t k = 7, n = 5, nr = 4, stride = 6;
+  std::vector<float> b(k * stride, -1.0f), t(n * k);
+  for (std::size_t i = 0; i < k; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      b[i * stride + j] = static_cast<float>(10 * i + j);
+      t[j * k + i] = b[i * stride + j];
+    }
+  }
+  std::vector<float> direct(packed_gemm_size(k, n, nr, 1), 99.0f), via(direct.size(), 77.0f);
+  pack_f32_gemm_rows(k, n, nr, b.data(), stride, direct.data());
+  pack_f32_gemm(k, n, nr, t.data(), k, via.data());
+  EXPECT_EQ(direct, via);
+}
+
 INSTANTIATE_TEST_SUITE_P(Isa, GemmKernels, ::testing::ValuesIn(test::supported_kernel_isas()),
                          [](const ::testing::TestParamInfo<Isa>& i) { return std::string(isa_name(i.param)); });
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "push_graphs.hpp"
+#include "torch_model.hpp"
 #include "trainer/synthetic_pushes.hpp"
 
 namespace pushgn::train {
@@ -84,8 +85,8 @@ TEST(PushGraphsMirror, MatchesMirroringTheSceneItself) {
     all[i] = static_cast<std::int64_t>(i);
     flags[i] = i % 2;
   }
-  const TrainingBatch plain = original.batch(all), augmented = original.batch(all, flags);
-  const TrainingBatch reference = mirrored.batch(all);
+  const TrainingBatch plain = to_tensors(original.batch(all)), augmented = to_tensors(original.batch(all, flags));
+  const TrainingBatch reference = to_tensors(mirrored.batch(all));
   auto rows_of = [](const TrainingBatch& b, std::int64_t first, std::int64_t count, bool edges, bool after) {
     const torch::Tensor& t = edges ? (after ? b.after_edges : b.input.edges) : (after ? b.after_nodes : b.input.nodes);
     return t.narrow(0, first, count);
@@ -126,7 +127,7 @@ TEST(PushGraphsCanonicalFrames, TargetsKeepTheRelabellingOfTheSceneBefore) {
   r.push = {{1, 0, 0}, {0.03, 0.0, 0.065}};
   PushGraphs g(BoxFrames::canonical);
   g.add(r);
-  const TrainingBatch b = g.range(0, 1);
+  const TrainingBatch b = to_tensors(g.range(0, 1));
   const float* x = b.input.nodes.data_ptr<float>();
   const float* y = b.after_nodes.data_ptr<float>();
   GraphBatch before, after_alone;

@@ -3,6 +3,18 @@ add_library(pushgn_accuracy STATIC accuracy.cpp push_source.cpp)
 target_include_directories(pushgn_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushgn_accuracy PUBLIC pushgn pushgn_dataset nlohmann_json::nlohmann_json)
 
+# Training data in memory: push graphs, batching, normalisation statistics (no Torch).
+add_library(pushgn_train_data STATIC push_graphs.cpp)
+target_include_directories(pushgn_train_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_train_data PUBLIC pushgn)
+
+# The native training backend: the network's forward and backward on pushgn's kernels. No Torch:
+# it builds (and trains) on any machine the runtime builds on.
+add_library(pushgn_native_trainer STATIC native/network.cpp native/eigen_dense.cpp native/kernel_dense.cpp
+            native/adam.cpp)
+target_include_directories(pushgn_native_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_native_trainer PUBLIC pushgn_train_data pushgn_kernels PRIVATE Eigen3::Eigen)
+
 # The trainer is built whenever LibTorch is found (Debian: libtorch-dev). The runtime never links it.
 # GLOBAL: the tests (a sibling directory) link the imported torch targets too.
 find_package(Torch QUIET GLOBAL PATHS /usr/lib/x86_64-linux-gnu/cmake/Torch)
@@ -19,8 +31,8 @@ target_include_directories(pushgn_torch_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(pushgn_torch_model PUBLIC pushgn ${TORCH_LIBRARIES})
 
 # Data preparation and the training loop, shared by pushgn-train and the tests.
-add_library(pushgn_trainer STATIC push_graphs.cpp trainer.cpp)
-target_link_libraries(pushgn_trainer PUBLIC pushgn_torch_model pushgn_accuracy nlohmann_json::nlohmann_json)
+add_library(pushgn_trainer STATIC trainer.cpp)
+target_link_libraries(pushgn_trainer PUBLIC pushgn_torch_model pushgn_train_data pushgn_native_trainer pushgn_accuracy nlohmann_json::nlohmann_json)
 
 add_executable(pushgn_train train_main.cpp ${PROJECT_SOURCE_DIR}/tools/cli/args.cpp)
 target_include_directories(pushgn_train PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)

@@ -62,28 +62,27 @@ void PushGraphs::add(const PushRecord& record) {
   after_edges_.insert(after_edges_.end(), scratch_.edges.begin(), scratch_.edges.end());
 }
 
-TrainingBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror) const {
+PushBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror) const {
   if (!mirror.empty() && mirror.size() != indices.size()) throw Error("push graphs: one mirror flag per push expected");
   std::int64_t nodes = 0, edges = 0;
   for (std::int64_t p : indices) {
     nodes += before_.node_offset[p + 1] - before_.node_offset[p];
     edges += before_.edge_offset[p + 1] - before_.edge_offset[p];
   }
-  TrainingBatch b;
-  GraphTensors& g = b.input;
-  g.graphs = static_cast<std::int64_t>(indices.size());
-  g.nodes = torch::empty({nodes, kNodeFeatures});
-  g.edges = torch::empty({edges, kEdgeFeatures});
-  b.after_nodes = torch::empty({nodes, kNodeFeatures});
-  b.after_edges = torch::empty({edges, kEdgeFeatures});
-  g.senders = torch::empty({edges}, torch::kInt64);
-  g.receivers = torch::empty({edges}, torch::kInt64);
-  g.node_graph = torch::empty({nodes}, torch::kInt64);
-  g.edge_graph = torch::empty({edges}, torch::kInt64);
-  float *xn = g.nodes.data_ptr<float>(), *xe = g.edges.data_ptr<float>();
-  float *yn = b.after_nodes.data_ptr<float>(), *ye = b.after_edges.data_ptr<float>();
-  std::int64_t *snd = g.senders.data_ptr<std::int64_t>(), *rcv = g.receivers.data_ptr<std::int64_t>();
-  std::int64_t *ng = g.node_graph.data_ptr<std::int64_t>(), *eg = g.edge_graph.data_ptr<std::int64_t>();
+  PushBatch b;
+  b.graphs = static_cast<std::int32_t>(indices.size());
+  b.nodes.resize(static_cast<std::size_t>(nodes) * kNodeFeatures);
+  b.after_nodes.resize(b.nodes.size());
+  b.edges.resize(static_cast<std::size_t>(edges) * kEdgeFeatures);
+  b.after_edges.resize(b.edges.size());
+  b.senders.resize(static_cast<std::size_t>(edges));
+  b.receivers.resize(static_cast<std::size_t>(edges));
+  b.node_graph.resize(static_cast<std::size_t>(nodes));
+  b.edge_graph.resize(static_cast<std::size_t>(edges));
+  float *xn = b.nodes.data(), *xe = b.edges.data();
+  float *yn = b.after_nodes.data(), *ye = b.after_edges.data();
+  std::int32_t *snd = b.senders.data(), *rcv = b.receivers.data();
+  std::int32_t *ng = b.node_graph.data(), *eg = b.edge_graph.data();
 
   std::int64_t node_base = 0, edge_base = 0;
   for (std::size_t k = 0; k < indices.size(); ++k) {
@@ -109,11 +108,11 @@ TrainingBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span
       mirror_push_features({xn + node_base * kNodeFeatures, nf}, {xe + edge_base * kEdgeFeatures, ef});
       mirror_push_features({yn + node_base * kNodeFeatures, nf}, {ye + edge_base * kEdgeFeatures, ef});
     }
-    for (std::int32_t i = n0; i < n1; ++i) ng[node_base + i - n0] = static_cast<std::int64_t>(k);
+    for (std::int32_t i = n0; i < n1; ++i) ng[node_base + i - n0] = static_cast<std::int32_t>(k);
     for (std::int32_t j = e0; j < e1; ++j) {
-      snd[edge_base + j - e0] = before_.senders[j] - n0 + node_base;
-      rcv[edge_base + j - e0] = before_.receivers[j] - n0 + node_base;
-      eg[edge_base + j - e0] = static_cast<std::int64_t>(k);
+      snd[edge_base + j - e0] = static_cast<std::int32_t>(before_.senders[j] - n0 + node_base);
+      rcv[edge_base + j - e0] = static_cast<std::int32_t>(before_.receivers[j] - n0 + node_base);
+      eg[edge_base + j - e0] = static_cast<std::int32_t>(k);
     }
     node_base += n1 - n0;
     edge_base += e1 - e0;
@@ -121,7 +120,7 @@ TrainingBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span
   return b;
 }
 
-TrainingBatch PushGraphs::range(std::int64_t first, std::int64_t count) const {
+PushBatch PushGraphs::range(std::int64_t first, std::int64_t count) const {
   std::vector<std::int64_t> indices(static_cast<std::size_t>(count));
   std::iota(indices.begin(), indices.end(), first);
   return batch(indices);

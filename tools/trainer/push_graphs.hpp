@@ -4,18 +4,12 @@
 #include <cstdint>
 #include <span>
 
+#include "normalisation.hpp"
+#include "push_batch.hpp"
 #include "pushgn/graph.hpp"
 #include "pushgn/types.hpp"
-#include "torch_model.hpp"
 
 namespace pushgn::train {
-
-// Graphs of a set of pushes with the matching after-push features (targets).
-struct TrainingBatch {
-  GraphTensors input;         // scene before the push, raw features
-  torch::Tensor after_nodes;  // [n x 15] raw features of the scene after, same frame and order
-  torch::Tensor after_edges;  // [m x 3]
-};
 
 // Mirrors graph features in place across the push frame's x-z plane (the vertical plane through
 // the push line): y -> -y for positions and relative positions, R -> M R M with M = diag(1, -1, 1)
@@ -38,9 +32,9 @@ class PushGraphs {
   int objects(std::int64_t i) const { return before_.node_offset[i + 1] - before_.node_offset[i]; }
   // The pushes `indices`, in that order, as one batch; where `mirror` (empty, or one flag per
   // index) is set, the push is mirrored as by mirror_push_features.
-  TrainingBatch batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror = {}) const;
+  PushBatch batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror = {}) const;
   // Pushes [first, first + count) as one batch.
-  TrainingBatch range(std::int64_t first, std::int64_t count) const;
+  PushBatch range(std::int64_t first, std::int64_t count) const;
   // CRC-32 over the stored features of all pushes (the data checksum of a training run).
   std::uint32_t checksum() const;
   // Feature normalisation from these pushes: inputs and targets (after - before in delta mode);

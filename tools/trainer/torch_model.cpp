@@ -15,6 +15,10 @@ std::vector<float> tensor_vector(const torch::Tensor& t) {
   return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
 }
 
+torch::Tensor float_rows(const std::vector<float>& v, std::int64_t cols) {
+  return torch::tensor(v, torch::kFloat32).reshape({static_cast<std::int64_t>(v.size()) / cols, cols});
+}
+
 torch::Tensor index_tensor(const std::vector<std::int32_t>& v) {
   return torch::tensor(std::vector<std::int64_t>(v.begin(), v.end()), torch::kInt64);
 }
@@ -40,6 +44,20 @@ GraphTensors to_tensors(const GraphBatch& batch) {
   g.node_graph = owners(batch.node_offset);
   g.edge_graph = owners(batch.edge_offset);
   return g;
+}
+
+TrainingBatch to_tensors(const PushBatch& b) {
+  TrainingBatch t;
+  t.input.graphs = b.graphs;
+  t.input.nodes = float_rows(b.nodes, kNodeFeatures);
+  t.input.edges = float_rows(b.edges, kEdgeFeatures);
+  t.input.senders = index_tensor(b.senders);
+  t.input.receivers = index_tensor(b.receivers);
+  t.input.node_graph = index_tensor(b.node_graph);
+  t.input.edge_graph = index_tensor(b.edge_graph);
+  t.after_nodes = float_rows(b.after_nodes, kNodeFeatures);
+  t.after_edges = float_rows(b.after_edges, kEdgeFeatures);
+  return t;
 }
 
 // ---- MLP ----

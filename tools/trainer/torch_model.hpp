@@ -24,6 +24,8 @@
 #include <array>
 #include <vector>
 
+#include "normalisation.hpp"
+#include "push_batch.hpp"
 #include "pushgn/graph.hpp"
 #include "pushgn/model.hpp"
 
@@ -43,15 +45,20 @@ struct GraphTensors {
 // Copies a GraphBatch into tensors.
 GraphTensors to_tensors(const GraphBatch& batch);
 
+// A training batch as tensors: the graphs before the push and the raw features after (targets).
+struct TrainingBatch {
+  GraphTensors input;         // scene before the push, raw features
+  torch::Tensor after_nodes;  // [n x 15] raw features of the scene after, same frame and order
+  torch::Tensor after_edges;  // [m x 3]
+};
+
+// Copies a PushBatch into tensors.
+TrainingBatch to_tensors(const PushBatch& batch);
+
 // The network's outputs before denormalisation (what the loss compares with normalised targets).
 struct NetworkOutput {
   torch::Tensor nodes;  // [n x node_out]
   torch::Tensor edges;  // [m x edge_out]
-};
-
-// The four feature normalisations of a model (docs/model.md), as in ModelParams.
-struct Normalisation {
-  FeatureNorm node_in, edge_in, node_out, edge_out;
 };
 
 // One trainable MLP: shared Linear layers; BatchNorm1d after every hidden layer, `sets` of them.

@@ -128,7 +128,7 @@ Validation validate(GraphNetwork& net, const PushGraphs& val) {
   std::int64_t objects = 0;
   for (std::int64_t first = 0; first < val.size(); first += kEvalBatch) {
     const std::int64_t count = std::min(kEvalBatch, val.size() - first);
-    const TrainingBatch b = val.range(first, count);
+    const TrainingBatch b = to_tensors(val.range(first, count));
     const NetworkOutput y = net->forward(b.input);
     loss_sum += loss_of(y, net->targets(b.input, b.after_nodes, b.after_edges)).item<double>() * count;
     const NetworkOutput pred = net->predict(b.input);
@@ -368,9 +368,9 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
       const double lr = learning_rate(s, p.step, schedule_steps, p.epoch);
       for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
       const std::int64_t first = p.step_in_epoch * batch;
-      const TrainingBatch b =
+      const TrainingBatch b = to_tensors(
           d.train.batch(std::span(order).subspan(first, batch),
-                        s.mirror ? std::span(mirror).subspan(first, batch) : std::span<const std::uint8_t>{});
+                        s.mirror ? std::span(mirror).subspan(first, batch) : std::span<const std::uint8_t>{}));
       const torch::Tensor loss = loss_of(net->forward(b.input), net->targets(b.input, b.after_nodes, b.after_edges));
       opt.zero_grad();
       loss.backward();

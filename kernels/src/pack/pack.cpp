@@ -39,6 +39,21 @@ void pack_f32_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w,
   pack(k, n, nr, 1, w, w_stride, packed, [](float x) { return x; });
 }
 
+void pack_f32_gemm_rows(std::size_t k, std::size_t n, std::size_t nr, const float* b, std::size_t b_stride,
+                        float* packed) {
+  const std::size_t np = round_up(n, nr);
+  for (std::size_t p = 0; p < np; p += nr) {
+    float* panel = packed + p * k;
+    const std::size_t width = n - p < nr ? n - p : nr;
+    for (std::size_t i = 0; i < k; ++i) {
+      const float* row = b + i * b_stride + p;
+      float* out = panel + i * nr;
+      for (std::size_t j = 0; j < width; ++j) out[j] = row[j];
+      for (std::size_t j = width; j < nr; ++j) out[j] = 0.0f;
+    }
+  }
+}
+
 void pack_bf16_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w, std::size_t w_stride, bf16* packed) {
   pack(k, n, nr, 2, w, w_stride, packed, [](float x) { return scalar::to_bf16(x); });
 }

@@ -8,7 +8,7 @@
 #include "exec/batch_plan.hpp"
 #include "exec/chunk_workspace.hpp"
 #include "exec/packed_model.hpp"
-#include "exec/thread_pool.hpp"
+#include "pushgn/kernels/thread_pool.hpp"
 
 namespace pushgn::detail {
 
@@ -40,7 +40,7 @@ class Executor {
 
   ExecutorConfig config_;
   PackedModel model_;
-  ThreadPool pool_;
+  kernels::ThreadPool pool_;
   std::vector<ChunkWorkspace> workspaces_;
   std::vector<Chunk> chunks_;
   const GraphBatch* batch_ = nullptr;  // of the run in progress

@@ -21,6 +21,11 @@ std::size_t packed_gemm_size(std::size_t k, std::size_t n, std::size_t nr, std::
 // Packs an [n x k] matrix (a layer's weight [out x in]; element (j, i) at w[j * w_stride + i])
 // for a fp32 kernel with NR = nr; `packed` holds packed_gemm_size(k, n, nr, 1) floats.
 void pack_f32_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w, std::size_t w_stride, float* packed);
+// Packs a [k x n] matrix stored by rows (element (i, j) at b[i * b_stride + j]: the right-hand
+// operand of a product as it lies in memory, e.g. activations in the weight gradient X^T dY) for a
+// fp32 kernel with NR = nr; the same layout as pack_f32_gemm of its transpose.
+void pack_f32_gemm_rows(std::size_t k, std::size_t n, std::size_t nr, const float* b, std::size_t b_stride,
+                        float* packed);
 // As pack_f32_gemm, rounding to bf16, for a bf16 kernel (KPACK = 2).
 void pack_bf16_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w, std::size_t w_stride, bf16* packed);
 

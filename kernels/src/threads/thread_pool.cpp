@@ -1,9 +1,9 @@
 // Thread pool (see thread_pool.hpp). Indices are handed out through one atomic ticket that
 // carries the generation, so a worker waking late cannot take work of a newer run, and run()
 // waits for the tasks, not for the workers.
-#include "exec/thread_pool.hpp"
+#include "pushgn/kernels/thread_pool.hpp"
 
-namespace pushgn::detail {
+namespace pushgn::kernels {
 
 ThreadPool::ThreadPool(int threads) {
   for (int t = 1; t < threads; ++t) workers_.emplace_back([this, t] { work(t); });
@@ -73,4 +73,4 @@ void ThreadPool::work(int thread) {
   }
 }
 
-}  // namespace pushgn::detail
+}  // namespace pushgn::kernels

@@ -1,4 +1,6 @@
-// A fixed set of worker threads that run indexed tasks; the calling thread works too.
+// A fixed set of worker threads that run indexed tasks; the calling thread works too. Workers
+// sleep between runs (no spinning: a loaded 2-core machine stays usable). The runtime's executor
+// and the native trainer run their kernels on one.
 // Which thread runs which index is not fixed, so tasks must not depend on it for their results.
 #pragma once
 
@@ -9,7 +11,7 @@
 #include <thread>
 #include <vector>
 
-namespace pushgn::detail {
+namespace pushgn::kernels {
 
 class ThreadPool {
  public:
@@ -46,4 +48,4 @@ class ThreadPool {
   std::atomic<int> finished_{0};          // tasks of the current generation completed
 };
 
-}  // namespace pushgn::detail
+}  // namespace pushgn::kernels

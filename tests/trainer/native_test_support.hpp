@@ -1,0 +1,51 @@
+// Batches and architectures for the native trainer's tests.
+#pragma once
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "push_graphs.hpp"
+#include "pushgn/model.hpp"
+#include "trainer/synthetic_pushes.hpp"
+
+namespace pushgn::test {
+
+// A batch of pushes with the given object counts (one push each), boxes in canonical frames.
+inline train::PushBatch native_batch(const std::vector<int>& objects, std::uint64_t seed,
+                                     train::Normalisation* norm = nullptr) {
+  std::mt19937_64 rng(seed);
+  train::PushGraphs graphs(BoxFrames::canonical);
+  for (std::size_t i = 0; i < objects.size(); ++i) graphs.add(synthetic_push(objects[i], static_cast<long long>(i), rng));
+  if (norm != nullptr) *norm = graphs.normalisation(OutputMode::delta, 1e-3);
+  return graphs.range(0, graphs.size());
+}
+
+// A network a few units wide with 3 process steps and batch norm: cheap enough for finite
+// differences over every parameter.
+inline Architecture tiny_architecture() {
+  Architecture a = Architecture::paper();
+  a.node_latent = 4;
+  a.edge_latent = 3;
+  a.global_latent = 2;
+  a.steps = 3;
+  const int v = a.node_latent, e = a.edge_latent, u = a.global_latent;
+  a.mlps[kEncoderNode] = {a.node_in, {5, v}, true};
+  a.mlps[kEncoderEdge] = {a.edge_in, {5, e}, true};
+  a.mlps[kCoreEdge] = {e + 2 * v + u, {6, e}, false};
+  a.mlps[kCoreNode] = {v + e + u, {6, 5, v}, false};
+  a.mlps[kCoreGlobal] = {u + v + e, {5, u}, false};
+  a.mlps[kDecoderNode] = {v, {5, a.node_out}, false};
+  a.mlps[kDecoderEdge] = {e, {5, a.edge_out}, false};
+  return a;
+}
+
+// The largest |x| of a range.
+template <class Range>
+double max_abs(const Range& r) {
+  double m = 0;
+  for (auto x : r) m = std::max(m, std::abs(static_cast<double>(x)));
+  return m;
+}
+
+}  // namespace pushgn::test

@@ -1,0 +1,200 @@
+// The native trainer's network without LibTorch: finite differences in fp64, the fp32 kernel path
+// against the fp64 reference, determinism across thread counts, Adam, and the export.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <memory>
+
+#include "native/adam.hpp"
+#include "native/eigen_dense.hpp"
+#include "native/kernel_dense.hpp"
+#include "native/network.hpp"
+#include "pushgn/kernels/isa.hpp"
+#include "pushgn/kernels/table.hpp"
+#include "trainer.hpp"
+#include "trainer/native_test_support.hpp"
+
+namespace pushgn::train::native {
+namespace {
+
+using test::max_abs;
+using test::native_batch;
+
+// Parameters copied (and rounded) from one network into another of the same shape.
+template <class To, class From>
+void copy_parameters(Network<To>& to, const Network<From>& from) {
+  ASSERT_EQ(to.parameters().size(), from.parameters().size());
+  for (std::size_t i = 0; i < from.parameters().size(); ++i) to.parameters()[i] = To(from.parameters()[i]);
+}
+
+// Gradients compared per parameter array (weight, bias, gamma, beta of every layer) relative to
+// the largest gradient of the array; arrays with no gradient to speak of (the biases before a batch
+// norm, whose gradient is zero up to rounding) relative to the largest gradient overall.
+template <class A, class B>
+void expect_same_gradients(const Network<A>& a, const Network<B>& b, double tolerance, const char* what) {
+  const double overall = max_abs(b.gradients());
+  ASSERT_GT(overall, 0);
+  for (int m = 0; m < kMlpCount; ++m) {
+    for (std::size_t l = 0; l < b.layers(static_cast<MlpId>(m)).size(); ++l) {
+      const LayerSlots& s = b.layers(static_cast<MlpId>(m))[l];
+      const std::size_t io = std::size_t(s.in) * s.out, so = std::size_t(s.sets) * s.out;
+      struct Part {
+        const char* name;
+        std::size_t offset, size;
+      };
+      std::vector<Part> parts = {{"weight", s.weight, io}, {"bias", s.bias, std::size_t(s.out)}};
+      if (s.batch_norm) {
+        parts.push_back({"gamma", s.gamma, so});
+        parts.push_back({"beta", s.beta, so});
+      }
+      for (const Part& p : parts) {
+        double scale = 0, worst = 0;
+        for (std::size_t i = 0; i < p.size; ++i) {
+          scale = std::max(scale, std::abs(double(b.gradients()[p.offset + i])));
+          worst = std::max(worst, std::abs(double(a.gradients()[p.offset + i]) - double(b.gradients()[p.offset + i])));
+        }
+        const double ref = scale > 1e-6 * overall ? scale : overall;
+        EXPECT_LE(worst / ref, tolerance) << what << ": " << mlp_name(static_cast<MlpId>(m)) << " layer " << l << " "
+                                          << p.name << " (largest gradient " << scale << ")";
+      }
+    }
+  }
+}
+
+TEST(NativeNetwork, GradientsMatchFiniteDifferencesInDouble) {
+  Normalisation norm;
+  const PushBatch batch = native_batch({1, 3, 2, 4, 1, 2}, 11, &norm);
+  Network<double> net(test::tiny_architecture(), norm, std::make_unique<EigenDense<double>>());
+  net.initialise(5);
+  // Move gamma and beta away from 1 and 0 so that their gradients are generic.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
+  for (double& p : net.parameters()) p += jitter(rng);
+  net.train_step(batch);
+  const std::vector<double> grad(net.gradients().begin(), net.gradients().end());
+  const double h = 1e-6, scale = max_abs(grad);
+  ASSERT_GT(scale, 0);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < net.parameters().size(); ++i) {
+    const double p = net.parameters()[i];
+    net.parameters()[i] = p + h;
+    const double up = net.train_step(batch);
+    net.parameters()[i] = p - h;
+    const double down = net.train_step(batch);
+    net.parameters()[i] = p;
+    const double fd = (up - down) / (2 * h);
+    EXPECT_NEAR(grad[i], fd, 1e-6 * scale + 1e-9) << "parameter " << i;
+    ++checked;
+  }
+  EXPECT_GT(checked, 500u);
+}
+
+TEST(NativeNetwork, KernelPathMatchesTheDoubleReference) {
+  Normalisation norm;
+  const PushBatch batch = native_batch({1, 5, 3, 10, 2, 1, 4, 7}, 12, &norm);
+  Network<double> reference(canonical_paper(), norm, std::make_unique<EigenDense<double>>());
+  reference.initialise(7);
+  const double want = reference.train_step(batch);
+  for (kernels::Isa isa : {kernels::Isa::scalar, kernels::Isa::avx2, kernels::Isa::avx512}) {
+    if (!kernels::isa_supported(isa)) continue;
+    Network<float> fast(canonical_paper(), norm,
+                        std::make_unique<KernelDense>(2, kernels::kernel_table(isa)));
+    copy_parameters(fast, reference);
+    const double loss = fast.train_step(batch);
+    EXPECT_NEAR(loss, want, 1e-5 * want) << kernels::isa_name(isa);
+    expect_same_gradients(fast, reference, 2e-3, kernels::isa_name(isa));
+  }
+}
+
+TEST(NativeNetwork, SameBytesForOneAndTwoThreads) {
+  Normalisation norm;
+  const PushBatch batch = native_batch({2, 5, 3, 1, 4, 9, 2, 3, 5, 5, 1, 4}, 13, &norm);
+  auto run = [&](int threads) {
+    Network<float> net(canonical_paper(), norm, std::make_unique<KernelDense>(threads));
+    net.initialise(9);
+    Adam<float> adam(net.parameters().size());
+    for (int step = 0; step < 3; ++step) {
+      net.train_step(batch);
+      adam.step(net.parameters(), net.gradients(), 1e-3, 1.0);
+    }
+    std::vector<float> out(net.parameters().begin(), net.parameters().end());
+    out.insert(out.end(), net.running_statistics().begin(), net.running_statistics().end());
+    return out;
+  };
+  const std::vector<float> one = run(1), two = run(2);
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_EQ(0, std::memcmp(one.data(), two.data(), one.size() * sizeof(float)));
+}
+
+TEST(NativeNetwork, OneObjectGraphsHaveNoEdgesAndStillTrain) {
+  Normalisation norm;
+  const PushBatch batch = native_batch({1, 1, 1}, 14, &norm);
+  ASSERT_EQ(batch.total_edges(), 0);
+  Network<double> net(test::tiny_architecture(), norm, std::make_unique<EigenDense<double>>());
+  const double loss = net.train_step(batch);
+  EXPECT_TRUE(std::isfinite(loss));
+  // No edges: the edge MLPs get no gradient, the node path does.
+  const LayerSlots& edge_enc = net.layers(kEncoderEdge)[0];
+  for (int i = 0; i < edge_enc.in * edge_enc.out; ++i) EXPECT_EQ(net.gradients()[edge_enc.weight + i], 0.0);
+  const LayerSlots& node_enc = net.layers(kEncoderNode)[0];
+  double sum = 0;
+  for (int i = 0; i < node_enc.in * node_enc.out; ++i) sum += std::abs(net.gradients()[node_enc.weight + i]);
+  EXPECT_GT(sum, 0);
+}
+
+TEST(NativeNetwork, RejectsBatchesTooSmallForBatchNorm) {
+  Normalisation norm;
+  const PushBatch batch = native_batch({3}, 15, &norm);
+  Network<double> net(test::tiny_architecture(), norm, std::make_unique<EigenDense<double>>());
+  EXPECT_THROW(net.train_step(batch), Error);
+}
+
+TEST(NativeNetwork, ExportFoldsBatchNormIntoAModelThatLoads) {
+  Normalisation norm;
+  const PushBatch batch = native_batch({2, 3, 4}, 16, &norm);
+  Network<float> net(canonical_paper(), norm, std::make_unique<KernelDense>(1));
+  net.train_step(batch);  // moves the running statistics
+  const ModelParams p = net.export_params("{}");
+  EXPECT_EQ(p.arch.box_frames, BoxFrames::canonical);
+  // The encoder's first layer: scale = gamma / sqrt(var + eps), shift = scale (b - mean) + beta.
+  const LayerSlots& s = net.layers(kEncoderNode)[0];
+  ASSERT_TRUE(s.batch_norm);
+  const double var = net.running_statistics()[s.running_var], mean = net.running_statistics()[s.running_mean];
+  EXPECT_NE(mean, 0.0);
+  const double scale = net.parameters()[s.gamma] / std::sqrt(var + kBatchNormEps);
+  EXPECT_NEAR(p.mlps[kEncoderNode][0].scale[0], scale, 1e-6 * std::abs(scale));
+  EXPECT_NEAR(p.mlps[kEncoderNode][0].shift[0], scale * (net.parameters()[s.bias] - mean) + net.parameters()[s.beta],
+              1e-5);
+  EXPECT_NO_THROW(Model{p});
+}
+
+TEST(Adam, MatchesTheTorchUpdateRuleByHand) {
+  // Two steps on one parameter, written out: m, v, bias corrections, eps outside the root.
+  Adam<double> adam(1);
+  std::vector<double> p = {1.0};
+  const double lr = 0.1, b1 = 0.9, b2 = 0.999, eps = 1e-8;
+  double m = 0, v = 0, want = 1.0;
+  for (int t = 1; t <= 2; ++t) {
+    const double g = t == 1 ? 0.5 : -2.0;
+    const std::vector<double> grad = {g};
+    adam.step(p, grad, lr);
+    m = b1 * m + (1 - b1) * g;
+    v = b2 * v + (1 - b2) * g * g;
+    want -= lr / (1 - std::pow(b1, t)) * m / (std::sqrt(v) / std::sqrt(1 - std::pow(b2, t)) + eps);
+    EXPECT_NEAR(p[0], want, 1e-15);
+  }
+}
+
+TEST(Adam, ClipsTheGlobalNorm) {
+  Adam<double> clipped(2), scaled(2);
+  std::vector<double> a = {0, 0}, b = {0, 0};
+  const std::vector<double> g = {3, 4};  // norm 5
+  const std::vector<double> g_unit = {3.0 / (5 + 1e-6), 4.0 / (5 + 1e-6)};
+  EXPECT_DOUBLE_EQ(clipped.step(a, g, 0.01, 1.0), 5.0);
+  scaled.step(b, g_unit, 0.01);
+  EXPECT_DOUBLE_EQ(a[0], b[0]);
+  EXPECT_DOUBLE_EQ(a[1], b[1]);
+}
+
+}  // namespace
+}  // namespace pushgn::train::native

@@ -1,0 +1,28 @@
+// The three products of a dense layer in training, on row-major matrices (strides in elements):
+//   forward          y  (+)= x W^T      x [rows x in], W [out x in], y [rows x out]
+//   backward_data    dx (+)= dy W       dy [rows x out], dx [rows x in]
+//   backward_weight  dW  += dy^T x      dW [out x in]
+// The network (network.hpp) is written once against this interface; EigenDense is the plain
+// reference for any scalar type, KernelDense the fp32 fast path on pushgn's micro-kernels.
+#pragma once
+
+#include <cstddef>
+
+namespace pushgn::train::native {
+
+template <class T>
+class DenseOps {
+ public:
+  virtual ~DenseOps() = default;
+  // y = x W^T, or y += x W^T when `accumulate`.
+  virtual void forward(std::size_t rows, std::size_t in, std::size_t out, const T* x, std::size_t ldx, const T* w,
+                       std::size_t ldw, T* y, std::size_t ldy, bool accumulate) = 0;
+  // dx = dy W, or dx += dy W when `accumulate`.
+  virtual void backward_data(std::size_t rows, std::size_t in, std::size_t out, const T* dy, std::size_t lddy,
+                             const T* w, std::size_t ldw, T* dx, std::size_t lddx, bool accumulate) = 0;
+  // dW += dy^T x.
+  virtual void backward_weight(std::size_t rows, std::size_t in, std::size_t out, const T* dy, std::size_t lddy,
+                               const T* x, std::size_t ldx, T* dw, std::size_t lddw) = 0;
+};
+
+}  // namespace pushgn::train::native

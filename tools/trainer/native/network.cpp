@@ -1,0 +1,565 @@
+// Training-mode forward and backward of the graph network (docs/model.md; layout in network.hpp).
+#include "native/network.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "pushgn/types.hpp"
+
+namespace pushgn::train::native {
+namespace {
+
+constexpr int kLossNodeFeatures = kNodeFeatures - 3;  // the loss leaves out the box size
+
+// A row-major matrix whose storage only grows: reshaping to a size seen before allocates nothing.
+template <class T>
+struct Rows {
+  std::vector<T> data;
+  std::size_t rows = 0, cols = 0;
+
+  void shape(std::size_t r, std::size_t c) {
+    rows = r;
+    cols = c;
+    if (data.size() < r * c) data.resize(r * c);
+  }
+  void zero(std::size_t r, std::size_t c) {
+    shape(r, c);
+    std::fill_n(data.begin(), r * c, T(0));
+  }
+  T* ptr() { return data.data(); }
+  const T* ptr() const { return data.data(); }
+  T* row(std::size_t i) { return data.data() + i * cols; }
+  const T* row(std::size_t i) const { return data.data() + i * cols; }
+};
+
+// What the backward pass needs of one layer application.
+template <class T>
+struct LayerTape {
+  Rows<T> xhat;  // batch-normalised pre-activations (batch-normed layers only)
+  Rows<T> act;   // the layer's output
+  Rows<T> grad;  // gradient of the loss with respect to act (then reused for the pre-activation)
+  std::vector<T> istd;  // 1 / sqrt(batch variance + eps) per column
+};
+
+template <class T>
+struct MlpTape {
+  std::vector<LayerTape<T>> layers;
+  std::size_t rows = 0;
+  const Rows<T>& output() const { return layers.back().act; }
+  Rows<T>& output_grad() { return layers.back().grad; }
+};
+
+// One block of a first layer's input: the rows of x times columns [col, col + x.cols) of the
+// weight, taken row for row or gathered by `index` (output row -> row of x).
+template <class T>
+struct InputBlock {
+  const Rows<T>* x = nullptr;
+  const std::int32_t* index = nullptr;
+  Rows<T>* dx = nullptr;  // where the block's input gradient accumulates; null: not needed
+};
+
+template <class T>
+void add_rows(Rows<T>& y, const Rows<T>& x) {
+  const std::size_t n = y.rows * y.cols;
+  for (std::size_t i = 0; i < n; ++i) y.data[i] += x.data[i];
+}
+
+// y[r] += x[index[r]] for every row r of y.
+template <class T>
+void add_gathered(Rows<T>& y, const Rows<T>& x, const std::int32_t* index) {
+  for (std::size_t r = 0; r < y.rows; ++r) {
+    T* out = y.row(r);
+    const T* in = x.row(static_cast<std::size_t>(index[r]));
+    for (std::size_t c = 0; c < y.cols; ++c) out[c] += in[c];
+  }
+}
+
+// y[index[r]] += x[r] for every row r of x, in ascending r (a fixed summation order).
+template <class T>
+void scatter_add(Rows<T>& y, const Rows<T>& x, const std::int32_t* index) {
+  for (std::size_t r = 0; r < x.rows; ++r) {
+    T* out = y.row(static_cast<std::size_t>(index[r]));
+    const T* in = x.row(r);
+    for (std::size_t c = 0; c < x.cols; ++c) out[c] += in[c];
+  }
+}
+
+// Applies one MLP in training mode with normalisation set `set`; its first layer reads `blocks`.
+template <class T>
+void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T* params, T* running, int set,
+                 std::span<const InputBlock<T>> blocks, std::size_t rows, MlpTape<T>& tape, Rows<T>& proj) {
+  tape.rows = rows;
+  tape.layers.resize(slots.size());
+  for (std::size_t l = 0; l < slots.size(); ++l) {
+    const LayerSlots& s = slots[l];
+    LayerTape<T>& t = tape.layers[l];
+    const std::size_t in = static_cast<std::size_t>(s.in), out = static_cast<std::size_t>(s.out);
+    Rows<T>& pre = s.batch_norm ? t.xhat : t.act;
+    pre.shape(rows, out);
+    const T* w = params + s.weight;
+    const T* b = params + s.bias;
+    for (std::size_t r = 0; r < rows; ++r) std::copy(b, b + out, pre.row(r));
+    if (l == 0) {
+      std::size_t col = 0;
+      for (const InputBlock<T>& blk : blocks) {
+        const std::size_t width = blk.x->cols;
+        if (blk.index != nullptr) {
+          proj.shape(blk.x->rows, out);
+          ops.forward(blk.x->rows, width, out, blk.x->ptr(), width, w + col, in, proj.ptr(), out, false);
+          add_gathered(pre, proj, blk.index);
+        } else {
+          ops.forward(rows, width, out, blk.x->ptr(), width, w + col, in, pre.ptr(), out, true);
+        }
+        col += width;
+      }
+    } else {
+      ops.forward(rows, in, out, tape.layers[l - 1].act.ptr(), in, w, in, pre.ptr(), out, true);
+    }
+    if (s.batch_norm) {
+      if (rows < 2) throw Error("native trainer: batch norm needs at least 2 rows per batch");
+      const T* gamma = params + s.gamma + static_cast<std::size_t>(set) * out;
+      const T* beta = params + s.beta + static_cast<std::size_t>(set) * out;
+      T* run_mean = running + s.running_mean + static_cast<std::size_t>(set) * out;
+      T* run_var = running + s.running_var + static_cast<std::size_t>(set) * out;
+      std::vector<double> mean(out, 0.0), var(out, 0.0);
+      for (std::size_t r = 0; r < rows; ++r) {
+        const T* z = pre.row(r);
+        for (std::size_t c = 0; c < out; ++c) mean[c] += double(z[c]);
+      }
+      for (std::size_t c = 0; c < out; ++c) mean[c] /= double(rows);
+      for (std::size_t r = 0; r < rows; ++r) {
+        const T* z = pre.row(r);
+        for (std::size_t c = 0; c < out; ++c) {
+          const double d = double(z[c]) - mean[c];
+          var[c] += d * d;
+        }
+      }
+      t.istd.resize(out);
+      for (std::size_t c = 0; c < out; ++c) {
+        var[c] /= double(rows);  // biased: what normalises the batch
+        t.istd[c] = T(1.0 / std::sqrt(var[c] + kBatchNormEps));
+        const double unbiased = var[c] * double(rows) / double(rows - 1);  // what the running estimate tracks
+        run_mean[c] = T((1 - kBatchNormMomentum) * double(run_mean[c]) + kBatchNormMomentum * mean[c]);
+        run_var[c] = T((1 - kBatchNormMomentum) * double(run_var[c]) + kBatchNormMomentum * unbiased);
+      }
+      t.act.shape(rows, out);
+      for (std::size_t r = 0; r < rows; ++r) {
+        T* xh = pre.row(r);
+        T* a = t.act.row(r);
+        for (std::size_t c = 0; c < out; ++c) {
+          xh[c] = T((double(xh[c]) - mean[c])) * t.istd[c];
+          const T y = gamma[c] * xh[c] + beta[c];
+          a[c] = s.relu ? std::max(y, T(0)) : y;
+        }
+      }
+    } else if (s.relu) {
+      for (std::size_t i = 0; i < rows * out; ++i) t.act.data[i] = std::max(t.act.data[i], T(0));
+    }
+  }
+}
+
+// Backward through one MLP application: expects tape.output_grad() to hold the gradient of the
+// loss with respect to the MLP's output; accumulates parameter gradients into `grads` and the
+// input gradients into the blocks' dx.
+template <class T>
+void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T* params, T* grads, int set,
+                  std::span<const InputBlock<T>> blocks, MlpTape<T>& tape, Rows<T>& scratch) {
+  const std::size_t rows = tape.rows;
+  for (std::size_t l = slots.size(); l-- > 0;) {
+    const LayerSlots& s = slots[l];
+    LayerTape<T>& t = tape.layers[l];
+    const std::size_t in = static_cast<std::size_t>(s.in), out = static_cast<std::size_t>(s.out);
+    Rows<T>& d = t.grad;
+    if (s.relu) {
+      for (std::size_t i = 0; i < rows * out; ++i) d.data[i] = t.act.data[i] > T(0) ? d.data[i] : T(0);
+    }
+    if (s.batch_norm) {
+      const T* gamma = params + s.gamma + static_cast<std::size_t>(set) * out;
+      T* dgamma = grads + s.gamma + static_cast<std::size_t>(set) * out;
+      T* dbeta = grads + s.beta + static_cast<std::size_t>(set) * out;
+      std::vector<double> sum_d(out, 0.0), sum_dx(out, 0.0);
+      for (std::size_t r = 0; r < rows; ++r) {
+        const T* dr = d.row(r);
+        const T* xr = t.xhat.row(r);
+        for (std::size_t c = 0; c < out; ++c) {
+          sum_d[c] += double(dr[c]);
+          sum_dx[c] += double(dr[c]) * double(xr[c]);
+        }
+      }
+      std::vector<T> k(out), mean_d(out), mean_dx(out);
+      for (std::size_t c = 0; c < out; ++c) {
+        dgamma[c] += T(sum_dx[c]);
+        dbeta[c] += T(sum_d[c]);
+        k[c] = gamma[c] * t.istd[c];
+        mean_d[c] = T(sum_d[c] / double(rows));
+        mean_dx[c] = T(sum_dx[c] / double(rows));
+      }
+      // d(pre-activation) = gamma istd (d - mean(d) - xhat mean(d xhat)).
+      for (std::size_t r = 0; r < rows; ++r) {
+        T* dr = d.row(r);
+        const T* xr = t.xhat.row(r);
+        for (std::size_t c = 0; c < out; ++c) dr[c] = k[c] * (dr[c] - mean_d[c] - xr[c] * mean_dx[c]);
+      }
+    }
+    T* db = grads + s.bias;
+    for (std::size_t r = 0; r < rows; ++r) {
+      const T* dr = d.row(r);
+      for (std::size_t c = 0; c < out; ++c) db[c] += dr[c];
+    }
+    const T* w = params + s.weight;
+    T* dw = grads + s.weight;
+    if (l > 0) {
+      LayerTape<T>& prev = tape.layers[l - 1];
+      ops.backward_weight(rows, in, out, d.ptr(), out, prev.act.ptr(), in, dw, in);
+      prev.grad.shape(rows, in);
+      ops.backward_data(rows, in, out, d.ptr(), out, w, in, prev.grad.ptr(), in, false);
+      continue;
+    }
+    std::size_t col = 0;
+    for (const InputBlock<T>& blk : blocks) {
+      const std::size_t width = blk.x->cols, src = blk.x->rows;
+      const Rows<T>* dy = &d;
+      if (blk.index != nullptr) {  // the adjoint of the gather: a scatter-add onto the source rows
+        scratch.zero(src, out);
+        scatter_add(scratch, d, blk.index);
+        dy = &scratch;
+      }
+      ops.backward_weight(src, width, out, dy->ptr(), out, blk.x->ptr(), width, dw + col, in);
+      if (blk.dx != nullptr) ops.backward_data(src, width, out, dy->ptr(), out, w + col, in, blk.dx->ptr(), width, true);
+      col += width;
+    }
+  }
+}
+
+// The standard uniform double of 53 random bits (the same on every platform, unlike std's
+// distributions).
+double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+}  // namespace
+
+template <class T>
+struct Network<T>::Workspace {
+  Rows<T> xn, xe, tn, te;             // normalised inputs and targets
+  std::vector<Rows<T>> v, e, u;       // latent states before each step and after the last
+  std::vector<Rows<T>> incoming;      // per step: sum of each node's incoming new edges
+  std::vector<Rows<T>> vsum, esum;    // per step: per-graph sums of the new nodes and edges
+  MlpTape<T> enc_node, enc_edge, dec_node, dec_edge;
+  std::vector<std::array<MlpTape<T>, 3>> core;  // per step: edge, node, global
+  Rows<T> dv, de, du, dincoming, dvsum, desum;
+  Rows<T> proj, scratch;
+};
+
+template <class T>
+Network<T>::Network(const Architecture& arch, const Normalisation& norm, std::unique_ptr<DenseOps<T>> ops)
+    : arch_(arch), norm_(norm), ops_(std::move(ops)), ws_(std::make_unique<Workspace>()) {
+  arch_.validate();
+  if (!ops_) throw Error("native trainer: no dense operations");
+  std::size_t offset = 0, running = 0;
+  for (int m = 0; m < kMlpCount; ++m) {
+    const MlpSpec& spec = arch_.mlps[m];  // validate() checked the widths against the graph's
+    const int sets = arch_.norm_sets(static_cast<MlpId>(m));
+    int in = spec.input;
+    for (std::size_t l = 0; l < spec.layers.size(); ++l) {
+      LayerSlots s;
+      s.in = in;
+      s.out = spec.layers[l];
+      s.sets = sets;
+      const bool hidden = l + 1 < spec.layers.size();
+      s.batch_norm = arch_.batch_norm && hidden;
+      s.relu = hidden || spec.activate_final;
+      const std::size_t io = static_cast<std::size_t>(s.in) * s.out, so = static_cast<std::size_t>(sets) * s.out;
+      s.weight = offset;
+      offset += io;
+      s.bias = offset;
+      offset += static_cast<std::size_t>(s.out);
+      if (s.batch_norm) {
+        s.gamma = offset;
+        offset += so;
+        s.beta = offset;
+        offset += so;
+        s.running_mean = running;
+        running += so;
+        s.running_var = running;
+        running += so;
+      }
+      slots_[m].push_back(s);
+      in = s.out;
+    }
+  }
+  params_.assign(offset, T(0));
+  grads_.assign(offset, T(0));
+  running_.assign(running, T(0));
+  initialise(1);
+}
+
+template <class T>
+Network<T>::~Network() = default;
+
+template <class T>
+void Network<T>::initialise(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  for (const auto& layers : slots_) {
+    for (const LayerSlots& s : layers) {
+      const double bound = 1.0 / std::sqrt(static_cast<double>(s.in));
+      const std::size_t io = static_cast<std::size_t>(s.in) * s.out, so = static_cast<std::size_t>(s.sets) * s.out;
+      for (std::size_t i = 0; i < io; ++i) params_[s.weight + i] = T((2 * uniform01(rng) - 1) * bound);
+      for (int i = 0; i < s.out; ++i) params_[s.bias + i] = T((2 * uniform01(rng) - 1) * bound);
+      if (s.batch_norm) {
+        std::fill_n(params_.begin() + s.gamma, so, T(1));
+        std::fill_n(params_.begin() + s.beta, so, T(0));
+        std::fill_n(running_.begin() + s.running_mean, so, T(0));
+        std::fill_n(running_.begin() + s.running_var, so, T(1));
+      }
+    }
+  }
+}
+
+template <class T>
+double Network<T>::train_step(const PushBatch& b) {
+  Workspace& w = *ws_;
+  DenseOps<T>& ops = *ops_;
+  const Architecture& a = arch_;
+  const std::size_t graphs = static_cast<std::size_t>(b.graphs), nodes = static_cast<std::size_t>(b.total_nodes()),
+                    edges = static_cast<std::size_t>(b.total_edges());
+  if (graphs < 2) throw Error("native trainer: a batch needs at least 2 graphs (batch norm needs statistics)");
+  if (b.nodes.size() != nodes * kNodeFeatures || b.after_nodes.size() != nodes * kNodeFeatures ||
+      b.edges.size() != edges * kEdgeFeatures || b.after_edges.size() != edges * kEdgeFeatures ||
+      b.senders.size() != edges || b.receivers.size() != edges) {
+    throw Error("native trainer: inconsistent batch arrays");
+  }
+  const std::size_t vl = static_cast<std::size_t>(a.node_latent), el = static_cast<std::size_t>(a.edge_latent),
+                    ul = static_cast<std::size_t>(a.global_latent), steps = static_cast<std::size_t>(a.steps);
+  const bool delta = a.output == OutputMode::delta, residual = a.residual;
+  T* P = params_.data();
+  T* R = running_.data();
+  std::fill(grads_.begin(), grads_.end(), T(0));
+  T* G = grads_.data();
+
+  // Normalised inputs and targets.
+  auto normalise = [](Rows<T>& out, const std::vector<float>& x, const std::vector<float>* minus, std::size_t rows,
+                      int cols, const FeatureNorm& n) {
+    out.shape(rows, static_cast<std::size_t>(cols));
+    for (std::size_t r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        const std::size_t i = r * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c);
+        const T raw = T(x[i]) - (minus ? T((*minus)[i]) : T(0));
+        out.data[i] = (raw - T(n.mean[c])) / T(n.std[c]);
+      }
+    }
+  };
+  normalise(w.xn, b.nodes, nullptr, nodes, kNodeFeatures, norm_.node_in);
+  normalise(w.xe, b.edges, nullptr, edges, kEdgeFeatures, norm_.edge_in);
+  normalise(w.tn, b.after_nodes, delta ? &b.nodes : nullptr, nodes, kNodeFeatures, norm_.node_out);
+  normalise(w.te, b.after_edges, delta ? &b.edges : nullptr, edges, kEdgeFeatures, norm_.edge_out);
+
+  using Block = InputBlock<T>;
+  const std::int32_t* senders = b.senders.data();
+  const std::int32_t* receivers = b.receivers.data();
+  const std::int32_t* node_graph = b.node_graph.data();
+  const std::int32_t* edge_graph = b.edge_graph.data();
+
+  // ---- forward ----
+  w.v.resize(steps + 1);
+  w.e.resize(steps + 1);
+  w.u.resize(steps + 1);
+  w.incoming.resize(steps);
+  w.vsum.resize(steps);
+  w.esum.resize(steps);
+  w.core.resize(steps);
+  {
+    const Block xn[] = {{&w.xn, nullptr, nullptr}};
+    mlp_forward<T>(ops, slots_[kEncoderNode], P, R, 0, xn, nodes, w.enc_node, w.proj);
+    w.v[0] = w.enc_node.output();
+    if (edges > 0) {
+      const Block xe[] = {{&w.xe, nullptr, nullptr}};
+      mlp_forward<T>(ops, slots_[kEncoderEdge], P, R, 0, xe, edges, w.enc_edge, w.proj);
+      w.e[0] = w.enc_edge.output();
+    } else {
+      w.e[0].zero(0, el);
+    }
+    w.u[0].zero(graphs, ul);
+  }
+  for (std::size_t s = 0; s < steps; ++s) {
+    const int set = static_cast<int>(s);
+    auto& tape = w.core[s];
+    w.incoming[s].zero(nodes, el);
+    w.esum[s].zero(graphs, el);
+    if (edges > 0) {
+      const Block in[] = {{&w.e[s], nullptr, nullptr},
+                          {&w.v[s], senders, nullptr},
+                          {&w.v[s], receivers, nullptr},
+                          {&w.u[s], edge_graph, nullptr}};
+      mlp_forward<T>(ops, slots_[kCoreEdge], P, R, set, in, edges, tape[0], w.proj);
+      scatter_add(w.incoming[s], tape[0].output(), receivers);
+      scatter_add(w.esum[s], tape[0].output(), edge_graph);
+    }
+    {
+      const Block in[] = {{&w.v[s], nullptr, nullptr}, {&w.incoming[s], nullptr, nullptr}, {&w.u[s], node_graph, nullptr}};
+      mlp_forward<T>(ops, slots_[kCoreNode], P, R, set, in, nodes, tape[1], w.proj);
+    }
+    w.vsum[s].zero(graphs, vl);
+    scatter_add(w.vsum[s], tape[1].output(), node_graph);
+    {
+      const Block in[] = {{&w.u[s], nullptr, nullptr}, {&w.vsum[s], nullptr, nullptr}, {&w.esum[s], nullptr, nullptr}};
+      mlp_forward<T>(ops, slots_[kCoreGlobal], P, R, set, in, graphs, tape[2], w.proj);
+    }
+    w.v[s + 1] = tape[1].output();
+    w.u[s + 1] = tape[2].output();
+    if (edges > 0) {
+      w.e[s + 1] = tape[0].output();
+    } else {
+      w.e[s + 1].zero(0, el);
+    }
+    if (residual) {
+      add_rows(w.v[s + 1], w.v[s]);
+      add_rows(w.e[s + 1], w.e[s]);
+      add_rows(w.u[s + 1], w.u[s]);
+    }
+  }
+  {
+    const Block v[] = {{&w.v[steps], nullptr, nullptr}};
+    mlp_forward<T>(ops, slots_[kDecoderNode], P, R, 0, v, nodes, w.dec_node, w.proj);
+    if (edges > 0) {
+      const Block e[] = {{&w.e[steps], nullptr, nullptr}};
+      mlp_forward<T>(ops, slots_[kDecoderEdge], P, R, 0, e, edges, w.dec_edge, w.proj);
+    }
+  }
+
+  // ---- loss: MSE over node features without size, plus MSE over edge features ----
+  double loss = 0;
+  {
+    const Rows<T>& y = w.dec_node.output();
+    Rows<T>& dy = w.dec_node.output_grad();
+    dy.zero(nodes, kNodeFeatures);
+    const double count = double(nodes) * kLossNodeFeatures;
+    double sum = 0;
+    for (std::size_t r = 0; r < nodes; ++r) {
+      for (int c = 0; c < kLossNodeFeatures; ++c) {
+        const double d = double(y.row(r)[c]) - double(w.tn.row(r)[c]);
+        sum += d * d;
+        dy.row(r)[c] = T(2 * d / count);
+      }
+    }
+    loss += sum / count;
+  }
+  if (edges > 0) {
+    const Rows<T>& y = w.dec_edge.output();
+    Rows<T>& dy = w.dec_edge.output_grad();
+    dy.shape(edges, kEdgeFeatures);
+    const double count = double(edges) * kEdgeFeatures;
+    double sum = 0;
+    for (std::size_t i = 0; i < edges * kEdgeFeatures; ++i) {
+      const double d = double(y.data[i]) - double(w.te.data[i]);
+      sum += d * d;
+      dy.data[i] = T(2 * d / count);
+    }
+    loss += sum / count;
+  }
+
+  // ---- backward ----
+  w.dv.zero(nodes, vl);
+  w.de.zero(edges, el);
+  w.du.zero(graphs, ul);
+  {
+    const Block v[] = {{&w.v[steps], nullptr, &w.dv}};
+    mlp_backward<T>(ops, slots_[kDecoderNode], P, G, 0, v, w.dec_node, w.scratch);
+    if (edges > 0) {
+      const Block e[] = {{&w.e[steps], nullptr, &w.de}};
+      mlp_backward<T>(ops, slots_[kDecoderEdge], P, G, 0, e, w.dec_edge, w.scratch);
+    }
+  }
+  for (std::size_t s = steps; s-- > 0;) {
+    const int set = static_cast<int>(s);
+    auto& tape = w.core[s];
+    // Global update: its output is the new u (all of du); without residual u[s] starts from zero.
+    tape[2].output_grad() = w.du;
+    if (!residual) w.du.zero(graphs, ul);
+    w.dvsum.zero(graphs, vl);
+    w.desum.zero(graphs, el);
+    {
+      const Block in[] = {{&w.u[s], nullptr, &w.du}, {&w.vsum[s], nullptr, &w.dvsum}, {&w.esum[s], nullptr, &w.desum}};
+      mlp_backward<T>(ops, slots_[kCoreGlobal], P, G, set, in, tape[2], w.scratch);
+    }
+    // Node update: the new v feeds the next state and the graph sum.
+    tape[1].output_grad() = w.dv;
+    add_gathered(tape[1].output_grad(), w.dvsum, node_graph);
+    if (!residual) w.dv.zero(nodes, vl);
+    w.dincoming.zero(nodes, el);
+    {
+      const Block in[] = {{&w.v[s], nullptr, &w.dv}, {&w.incoming[s], nullptr, &w.dincoming}, {&w.u[s], node_graph, &w.du}};
+      mlp_backward<T>(ops, slots_[kCoreNode], P, G, set, in, tape[1], w.scratch);
+    }
+    // Edge update: the new e feeds the next state, the graph sum and the receivers' sums.
+    if (edges > 0) {
+      Rows<T>& de_new = tape[0].output_grad();
+      de_new = w.de;
+      add_gathered(de_new, w.desum, edge_graph);
+      add_gathered(de_new, w.dincoming, receivers);
+      if (!residual) w.de.zero(edges, el);
+      const Block in[] = {{&w.e[s], nullptr, &w.de},
+                          {&w.v[s], senders, &w.dv},
+                          {&w.v[s], receivers, &w.dv},
+                          {&w.u[s], edge_graph, &w.du}};
+      mlp_backward<T>(ops, slots_[kCoreEdge], P, G, set, in, tape[0], w.scratch);
+    }
+  }
+  {
+    w.enc_node.output_grad() = w.dv;
+    const Block xn[] = {{&w.xn, nullptr, nullptr}};
+    mlp_backward<T>(ops, slots_[kEncoderNode], P, G, 0, xn, w.enc_node, w.scratch);
+    if (edges > 0) {
+      w.enc_edge.output_grad() = w.de;
+      const Block xe[] = {{&w.xe, nullptr, nullptr}};
+      mlp_backward<T>(ops, slots_[kEncoderEdge], P, G, 0, xe, w.enc_edge, w.scratch);
+    }
+  }
+  return loss;
+}
+
+template <class T>
+ModelParams Network<T>::export_params(const std::string& metadata_json) const {
+  ModelParams p;
+  p.arch = arch_;
+  p.arch.batch_norm_folded = true;
+  for (int m = 0; m < kMlpCount; ++m) {
+    p.mlps[m].clear();
+    for (const LayerSlots& s : slots_[m]) {
+      LayerParams lp;
+      lp.in = s.in;
+      lp.out = s.out;
+      lp.sets = s.sets;
+      const std::size_t io = static_cast<std::size_t>(s.in) * s.out;
+      for (std::size_t i = 0; i < io; ++i) lp.weight.push_back(static_cast<float>(params_[s.weight + i]));
+      for (int set = 0; set < s.sets; ++set) {
+        for (int c = 0; c < s.out; ++c) {
+          const double bias = double(params_[s.bias + c]);
+          if (s.batch_norm) {
+            // BN(Wx + b) = scale (Wx) + scale (b - mu) + beta, scale = gamma / sqrt(var + eps).
+            const std::size_t k = static_cast<std::size_t>(set) * s.out + c;
+            const double scale = double(params_[s.gamma + k]) / std::sqrt(double(running_[s.running_var + k]) + kBatchNormEps);
+            lp.scale.push_back(static_cast<float>(scale));
+            lp.shift.push_back(
+                static_cast<float>(scale * (bias - double(running_[s.running_mean + k])) + double(params_[s.beta + k])));
+          } else {
+            lp.scale.push_back(1.0f);
+            lp.shift.push_back(static_cast<float>(bias));
+          }
+        }
+      }
+      p.mlps[m].push_back(std::move(lp));
+    }
+  }
+  p.node_in = norm_.node_in;
+  p.edge_in = norm_.edge_in;
+  p.node_out = norm_.node_out;
+  p.edge_out = norm_.edge_out;
+  p.metadata_json = metadata_json;
+  p.validate();
+  return p;
+}
+
+template class Network<float>;
+template class Network<double>;
+
+}  // namespace pushgn::train::native
