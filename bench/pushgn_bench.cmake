@@ -33,3 +33,12 @@ if(TARGET pushgn_accuracy)
   add_executable(pushgn-bench-accuracy pushgn_bench_accuracy.cpp)
   target_link_libraries(pushgn-bench-accuracy PRIVATE pushgn_accuracy)
 endif()
+
+# Training throughput: the native trainer against LibTorch's autograd (docs/training.md).
+add_executable(pushgn-bench-train pushgn_bench_train.cpp kernel_peak.cpp)
+target_include_directories(pushgn-bench-train PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)  # forward_flops.hpp
+target_link_libraries(pushgn-bench-train PRIVATE pushgn_native_trainer nlohmann_json::nlohmann_json)
+if(TARGET pushgn_torch_model)
+  target_link_libraries(pushgn-bench-train PRIVATE pushgn_torch_model)
+  target_compile_definitions(pushgn-bench-train PRIVATE PUSHGN_BENCH_TORCH=1)
+endif()

@@ -59,10 +59,19 @@ struct InputBlock {
   Rows<T>* dx = nullptr;  // where the block's input gradient accumulates; null: not needed
 };
 
+// y = x (the used rows only; copying the vectors would copy their whole capacity).
 template <class T>
-void add_rows(Rows<T>& y, const Rows<T>& x) {
-  const std::size_t n = y.rows * y.cols;
-  for (std::size_t i = 0; i < n; ++i) y.data[i] += x.data[i];
+void assign(Rows<T>& y, const Rows<T>& x) {
+  y.shape(x.rows, x.cols);
+  std::copy_n(x.data.begin(), x.rows * x.cols, y.data.begin());
+}
+
+// y = a + b.
+template <class T>
+void assign_sum(Rows<T>& y, const Rows<T>& a, const Rows<T>& b) {
+  y.shape(a.rows, a.cols);
+  const std::size_t n = a.rows * a.cols;
+  for (std::size_t i = 0; i < n; ++i) y.data[i] = a.data[i] + b.data[i];
 }
 
 // y[r] += x[index[r]] for every row r of y.
@@ -370,11 +379,11 @@ double Network<T>::train_step(const PushBatch& b) {
   {
     const Block xn[] = {{&w.xn, nullptr, nullptr}};
     mlp_forward<T>(ops, slots_[kEncoderNode], P, R, 0, xn, nodes, w.enc_node, w.proj);
-    w.v[0] = w.enc_node.output();
+    assign(w.v[0], w.enc_node.output());
     if (edges > 0) {
       const Block xe[] = {{&w.xe, nullptr, nullptr}};
       mlp_forward<T>(ops, slots_[kEncoderEdge], P, R, 0, xe, edges, w.enc_edge, w.proj);
-      w.e[0] = w.enc_edge.output();
+      assign(w.e[0], w.enc_edge.output());
     } else {
       w.e[0].zero(0, el);
     }
@@ -404,17 +413,19 @@ double Network<T>::train_step(const PushBatch& b) {
       const Block in[] = {{&w.u[s], nullptr, nullptr}, {&w.vsum[s], nullptr, nullptr}, {&w.esum[s], nullptr, nullptr}};
       mlp_forward<T>(ops, slots_[kCoreGlobal], P, R, set, in, graphs, tape[2], w.proj);
     }
-    w.v[s + 1] = tape[1].output();
-    w.u[s + 1] = tape[2].output();
-    if (edges > 0) {
-      w.e[s + 1] = tape[0].output();
-    } else {
+    if (edges == 0) {
       w.e[s + 1].zero(0, el);
+    } else if (residual) {
+      assign_sum(w.e[s + 1], w.e[s], tape[0].output());
+    } else {
+      assign(w.e[s + 1], tape[0].output());
     }
     if (residual) {
-      add_rows(w.v[s + 1], w.v[s]);
-      add_rows(w.e[s + 1], w.e[s]);
-      add_rows(w.u[s + 1], w.u[s]);
+      assign_sum(w.v[s + 1], w.v[s], tape[1].output());
+      assign_sum(w.u[s + 1], w.u[s], tape[2].output());
+    } else {
+      assign(w.v[s + 1], tape[1].output());
+      assign(w.u[s + 1], tape[2].output());
     }
   }
   {
@@ -473,7 +484,7 @@ double Network<T>::train_step(const PushBatch& b) {
     const int set = static_cast<int>(s);
     auto& tape = w.core[s];
     // Global update: its output is the new u (all of du); without residual u[s] starts from zero.
-    tape[2].output_grad() = w.du;
+    assign(tape[2].output_grad(), w.du);
     if (!residual) w.du.zero(graphs, ul);
     w.dvsum.zero(graphs, vl);
     w.desum.zero(graphs, el);
@@ -482,7 +493,7 @@ double Network<T>::train_step(const PushBatch& b) {
       mlp_backward<T>(ops, slots_[kCoreGlobal], P, G, set, in, tape[2], w.scratch);
     }
     // Node update: the new v feeds the next state and the graph sum.
-    tape[1].output_grad() = w.dv;
+    assign(tape[1].output_grad(), w.dv);
     add_gathered(tape[1].output_grad(), w.dvsum, node_graph);
     if (!residual) w.dv.zero(nodes, vl);
     w.dincoming.zero(nodes, el);
@@ -493,7 +504,7 @@ double Network<T>::train_step(const PushBatch& b) {
     // Edge update: the new e feeds the next state, the graph sum and the receivers' sums.
     if (edges > 0) {
       Rows<T>& de_new = tape[0].output_grad();
-      de_new = w.de;
+      assign(de_new, w.de);
       add_gathered(de_new, w.desum, edge_graph);
       add_gathered(de_new, w.dincoming, receivers);
       if (!residual) w.de.zero(edges, el);
@@ -505,11 +516,11 @@ double Network<T>::train_step(const PushBatch& b) {
     }
   }
   {
-    w.enc_node.output_grad() = w.dv;
+    assign(w.enc_node.output_grad(), w.dv);
     const Block xn[] = {{&w.xn, nullptr, nullptr}};
     mlp_backward<T>(ops, slots_[kEncoderNode], P, G, 0, xn, w.enc_node, w.scratch);
     if (edges > 0) {
-      w.enc_edge.output_grad() = w.de;
+      assign(w.enc_edge.output_grad(), w.de);
       const Block xe[] = {{&w.xe, nullptr, nullptr}};
       mlp_backward<T>(ops, slots_[kEncoderEdge], P, G, 0, xe, w.enc_edge, w.scratch);
     }
