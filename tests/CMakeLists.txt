@@ -67,7 +67,7 @@ if(TARGET pushgn_trainer)
       trainer/test_push_graphs.cpp
       trainer/test_torch_export.cpp
       trainer/test_training.cpp
-    LIBS pushgn_trainer)
+    LIBS pushgn_trainer pushgn_native_trainer)
 endif()
 
 # The planner: relations, goals, pre-filters, planning with an analytic model, C API, CLI.

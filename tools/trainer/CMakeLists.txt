@@ -32,7 +32,7 @@ target_link_libraries(pushgn_torch_model PUBLIC pushgn ${TORCH_LIBRARIES})
 
 # Data preparation and the training loop, shared by pushgn-train and the tests.
 add_library(pushgn_trainer STATIC trainer.cpp)
-target_link_libraries(pushgn_trainer PUBLIC pushgn_torch_model pushgn_train_data pushgn_native_trainer pushgn_accuracy nlohmann_json::nlohmann_json)
+target_link_libraries(pushgn_trainer PUBLIC pushgn_torch_model pushgn_train_data pushgn_accuracy nlohmann_json::nlohmann_json)
 
 add_executable(pushgn_train train_main.cpp ${PROJECT_SOURCE_DIR}/tools/cli/args.cpp)
 target_include_directories(pushgn_train PRIVATE ${PROJECT_SOURCE_DIR}/tools/cli)

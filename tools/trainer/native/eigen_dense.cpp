@@ -29,11 +29,8 @@ void EigenDense<T>::forward(std::size_t rows, std::size_t in, std::size_t out, c
                             const T* w, std::size_t ldw, T* y, std::size_t ldy, bool accumulate) {
   if (rows == 0) return;
   auto Y = view(y, rows, out, ldy);
-  if (accumulate) {
-    Y.noalias() += view(x, rows, in, ldx) * view(w, out, in, ldw).transpose();
-  } else {
-    Y.noalias() = view(x, rows, in, ldx) * view(w, out, in, ldw).transpose();
-  }
+  if (!accumulate) Y.setZero();
+  Y.noalias() += view(x, rows, in, ldx) * view(w, out, in, ldw).transpose();
 }
 
 template <class T>
@@ -41,11 +38,8 @@ void EigenDense<T>::backward_data(std::size_t rows, std::size_t in, std::size_t 
                                   const T* w, std::size_t ldw, T* dx, std::size_t lddx, bool accumulate) {
   if (rows == 0) return;
   auto DX = view(dx, rows, in, lddx);
-  if (accumulate) {
-    DX.noalias() += view(dy, rows, out, lddy) * view(w, out, in, ldw);
-  } else {
-    DX.noalias() = view(dy, rows, out, lddy) * view(w, out, in, ldw);
-  }
+  if (!accumulate) DX.setZero();
+  DX.noalias() += view(dy, rows, out, lddy) * view(w, out, in, ldw);
 }
 
 template <class T>

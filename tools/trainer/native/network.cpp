@@ -40,6 +40,9 @@ struct LayerTape {
   Rows<T> act;   // the layer's output
   Rows<T> grad;  // gradient of the loss with respect to act (then reused for the pre-activation)
   std::vector<T> istd;  // 1 / sqrt(batch variance + eps) per column
+  // Per-column batch-norm sums and factors, kept here so that a warm step allocates nothing.
+  std::vector<double> sum_a, sum_b;
+  std::vector<T> k, mean_a, mean_b;
 };
 
 template <class T>
@@ -131,7 +134,10 @@ void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T
       const T* beta = params + s.beta + static_cast<std::size_t>(set) * out;
       T* run_mean = running + s.running_mean + static_cast<std::size_t>(set) * out;
       T* run_var = running + s.running_var + static_cast<std::size_t>(set) * out;
-      std::vector<double> mean(out, 0.0), var(out, 0.0);
+      std::vector<double>& mean = t.sum_a;
+      std::vector<double>& var = t.sum_b;
+      mean.assign(out, 0.0);
+      var.assign(out, 0.0);
       for (std::size_t r = 0; r < rows; ++r) {
         const T* z = pre.row(r);
         for (std::size_t c = 0; c < out; ++c) mean[c] += double(z[c]);
@@ -187,7 +193,10 @@ void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const 
       const T* gamma = params + s.gamma + static_cast<std::size_t>(set) * out;
       T* dgamma = grads + s.gamma + static_cast<std::size_t>(set) * out;
       T* dbeta = grads + s.beta + static_cast<std::size_t>(set) * out;
-      std::vector<double> sum_d(out, 0.0), sum_dx(out, 0.0);
+      std::vector<double>& sum_d = t.sum_a;
+      std::vector<double>& sum_dx = t.sum_b;
+      sum_d.assign(out, 0.0);
+      sum_dx.assign(out, 0.0);
       for (std::size_t r = 0; r < rows; ++r) {
         const T* dr = d.row(r);
         const T* xr = t.xhat.row(r);
@@ -196,7 +205,12 @@ void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const 
           sum_dx[c] += double(dr[c]) * double(xr[c]);
         }
       }
-      std::vector<T> k(out), mean_d(out), mean_dx(out);
+      std::vector<T>& k = t.k;
+      std::vector<T>& mean_d = t.mean_a;
+      std::vector<T>& mean_dx = t.mean_b;
+      k.resize(out);
+      mean_d.resize(out);
+      mean_dx.resize(out);
       for (std::size_t c = 0; c < out; ++c) {
         dgamma[c] += T(sum_dx[c]);
         dbeta[c] += T(sum_d[c]);
