@@ -55,8 +55,15 @@ pushgn_add_test(accuracy_tests
   LIBS pushgn_accuracy nlohmann_json::nlohmann_json)
 add_dependencies(accuracy_tests pushgn_cli)
 
-# The native trainer's network, Adam and export (no Torch).
-pushgn_add_test(native_trainer_tests SOURCES trainer/test_native_network.cpp LIBS pushgn_native_trainer)
+# The native trainer: network, Adam, export, checkpoints, and the training loop on it (no Torch).
+pushgn_add_test(native_trainer_tests
+  SOURCES
+    trainer/test_native_network.cpp
+    trainer/test_native_checkpoint.cpp
+    trainer/test_native_training.cpp
+    trainer/test_training.cpp
+    trainer/training_backends_native.cpp
+  LIBS pushgn_native_trainer)
 
 # The LibTorch trainer and exporter, built only where LibTorch was found; the native trainer
 # against LibTorch autograd.
@@ -67,6 +74,8 @@ if(TARGET pushgn_trainer)
       trainer/test_push_graphs.cpp
       trainer/test_torch_export.cpp
       trainer/test_training.cpp
+      trainer/test_backend_parity.cpp
+      trainer/training_backends_torch.cpp
     LIBS pushgn_trainer pushgn_native_trainer)
 endif()
 

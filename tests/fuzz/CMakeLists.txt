@@ -6,5 +6,11 @@ foreach(target fuzz_weights fuzz_json)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+# The native trainer's checkpoint reader.
+add_executable(fuzz_checkpoint fuzz_checkpoint.cpp)
+target_link_libraries(fuzz_checkpoint PRIVATE pushgn_native_trainer)
+target_compile_options(fuzz_checkpoint PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_checkpoint PRIVATE -fsanitize=fuzzer,address,undefined)
+target_compile_options(pushgn_native_trainer PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
 # The library itself is instrumented for coverage so the fuzzer sees inside the loader.
 target_compile_options(pushgn PRIVATE -fsanitize=fuzzer-no-link,address,undefined)

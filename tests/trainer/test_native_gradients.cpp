@@ -13,45 +13,12 @@
 #include "torch_model.hpp"
 #include "trainer.hpp"
 #include "trainer/native_test_support.hpp"
+#include "trainer/torch_parameter_map.hpp"
 
 namespace pushgn::train::native {
 namespace {
 
 using test::native_batch;
-
-// Torch parameter tensors by name.
-std::map<std::string, torch::Tensor> torch_parameters(GraphNetwork& net) {
-  std::map<std::string, torch::Tensor> out;
-  for (const auto& item : net->named_parameters()) out[item.key()] = item.value();
-  return out;
-}
-
-std::string module_name(int m) {
-  std::string name = mlp_name(static_cast<MlpId>(m));
-  for (char& c : name) c = c == '.' ? '_' : c;
-  return name;
-}
-
-// Calls f(torch tensor, offset into the native arrays, elements) for every parameter array.
-template <class T, class F>
-void for_each_parameter(const Network<T>& net, GraphNetwork& torch_net, F f) {
-  std::map<std::string, torch::Tensor> params = torch_parameters(torch_net);
-  for (int m = 0; m < kMlpCount; ++m) {
-    const auto& layers = net.layers(static_cast<MlpId>(m));
-    for (std::size_t l = 0; l < layers.size(); ++l) {
-      const LayerSlots& s = layers[l];
-      const std::string prefix = module_name(m) + ".linear" + std::to_string(l);
-      f(prefix + ".weight", params.at(prefix + ".weight"), s.weight);
-      f(prefix + ".bias", params.at(prefix + ".bias"), s.bias);
-      if (!s.batch_norm) continue;
-      for (int set = 0; set < s.sets; ++set) {
-        const std::string norm = module_name(m) + ".norm" + std::to_string(l) + "_" + std::to_string(set);
-        f(norm + ".weight", params.at(norm + ".weight"), s.gamma + std::size_t(set) * s.out);
-        f(norm + ".bias", params.at(norm + ".bias"), s.beta + std::size_t(set) * s.out);
-      }
-    }
-  }
-}
 
 // Torch's parameters (jittered, so that batch-norm scales and offsets are generic) into `net`.
 template <class T>

@@ -1,5 +1,7 @@
-// pushgn-train's loop on a small synthetic set: the loss falls, the best model is exported, and a
-// run resumes from its checkpoint.
+// pushgn-train's loop on a small synthetic set, for every backend this test binary is given
+// (training_backends.hpp): the loss falls, the best model is exported, a run resumes from its
+// checkpoint — for the native backend to the same bytes as an uninterrupted run, whatever the
+// thread count.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include "pushgn/pushgn.hpp"
 #include "trainer.hpp"
 #include "trainer/synthetic_pushes.hpp"
+#include "trainer/training_backends.hpp"
 #include "unit/test_support.hpp"
 
 namespace pushgn::train {
@@ -18,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct TrainingTest : ::testing::Test {
+struct TrainingTest : ::testing::TestWithParam<test::NamedBackend> {
   fs::path dir = fs::temp_directory_path() / ("pushgn_training_" + std::to_string(::getpid()));
   void SetUp() override {
     fs::create_directories(dir);
@@ -39,11 +42,12 @@ struct TrainingTest : ::testing::Test {
     s.threads = 1;  // ctest runs suites side by side; one thread each avoids OpenMP oversubscription
     return s;
   }
+  TrainResult run(const TrainSettings& s, std::FILE* log) const { return train(s, GetParam().factory, log); }
 };
 
-TEST_F(TrainingTest, LossFallsAndBestModelIsExported) {
+TEST_P(TrainingTest, LossFallsAndBestModelIsExported) {
   std::FILE* log = std::tmpfile();
-  const TrainResult r = train(settings(), log);
+  const TrainResult r = run(settings(), log);
   std::fclose(log);
   EXPECT_GE(r.steps, 300);
   EXPECT_TRUE(r.finished);
@@ -54,43 +58,43 @@ TEST_F(TrainingTest, LossFallsAndBestModelIsExported) {
   EXPECT_NE(model.metadata_json().find("\"lr\""), std::string::npos);
 }
 
-TEST_F(TrainingTest, LearnsWithMirrorAugmentation) {
+TEST_P(TrainingTest, LearnsWithMirrorAugmentation) {
   TrainSettings s = settings();
   s.mirror = true;
   std::FILE* log = std::tmpfile();
-  const TrainResult r = train(s, log);
+  const TrainResult r = run(s, log);
   std::fclose(log);
   EXPECT_LT(r.last_loss, 0.5 * r.first_loss) << "first " << r.first_loss << ", last " << r.last_loss;
   EXPECT_NE(Model::load(s.out).metadata_json().find("\"mirror\":true"), std::string::npos);
 }
 
-TEST_F(TrainingTest, ResumesFromCheckpoint) {
+TEST_P(TrainingTest, ResumesFromCheckpoint) {
   TrainSettings s = settings();
   s.checkpoint_dir = (dir / "ckpt").string();
   s.epochs = 1;
   s.max_train_pushes = 320;  // 10 steps per epoch
   std::FILE* log = std::tmpfile();
-  const TrainResult first = train(s, log);
+  const TrainResult first = run(s, log);
   s.epochs = 2;
   s.resume = true;
-  const TrainResult second = train(s, log);
+  const TrainResult second = run(s, log);
   std::fclose(log);
-  EXPECT_TRUE(fs::exists(dir / "ckpt" / "checkpoint.pt"));
+  EXPECT_TRUE(fs::exists(dir / "ckpt" / GetParam().checkpoint));
   EXPECT_EQ(second.steps, 2 * first.steps);
 }
 
-TEST_F(TrainingTest, TimeBudgetStopsCleanlyAndExports) {
+TEST_P(TrainingTest, TimeBudgetStopsCleanlyAndExports) {
   TrainSettings s = settings();
   s.epochs = 1000;
   s.time_budget_s = 1;
   s.checkpoint_dir = (dir / "ckpt").string();
   std::FILE* log = std::tmpfile();
-  const TrainResult r = train(s, log);
+  const TrainResult r = run(s, log);
   std::fclose(log);
   EXPECT_FALSE(r.finished);
   EXPECT_GT(r.steps, 0);
   EXPECT_TRUE(fs::exists(s.out));
-  EXPECT_TRUE(fs::exists(dir / "ckpt" / "checkpoint.pt"));
+  EXPECT_TRUE(fs::exists(dir / "ckpt" / GetParam().checkpoint));
 }
 
 // Everything written to a log file so far.
@@ -101,7 +105,7 @@ std::string log_text(std::FILE* log) {
   return text;
 }
 
-TEST_F(TrainingTest, TippedPushesAreLeftOutUnlessKept) {
+TEST_P(TrainingTest, TippedPushesAreLeftOutUnlessKept) {
   std::vector<PushRecord> pushes = test::synthetic_pushes(60, 5, 4);
   const double t = 0.5;  // tilt the first box of every 10th push about x by about 29 degrees
   int expected = 0;
@@ -122,7 +126,7 @@ TEST_F(TrainingTest, TippedPushesAreLeftOutUnlessKept) {
   s.epochs = 1;
 
   std::FILE* log = std::tmpfile();
-  train(s, log);
+  run(s, log);
   EXPECT_NE(log_text(log).find("data: " + std::to_string(expected) +
                                " training/validation pushes with a tipped box left out"),
             std::string::npos)
@@ -131,28 +135,31 @@ TEST_F(TrainingTest, TippedPushesAreLeftOutUnlessKept) {
 
   s.keep_tipped = true;
   log = std::tmpfile();
-  train(s, log);
+  run(s, log);
   EXPECT_EQ(log_text(log).find("tipped box left out"), std::string::npos) << log_text(log);
   std::fclose(log);
 }
 
-TEST_F(TrainingTest, RejectsBadSettings) {
+TEST_P(TrainingTest, RejectsBadSettings) {
   TrainSettings s = settings();
   s.batch = 1;
-  EXPECT_THROW(train(s, stderr), Error);
+  EXPECT_THROW(run(s, stderr), Error);
   s = settings();
   s.schedule = "sawtooth";
-  EXPECT_THROW(train(s, stderr), Error);
+  EXPECT_THROW(run(s, stderr), Error);
   s = settings();
   s.clip_grad_norm = -1;
-  EXPECT_THROW(train(s, stderr), Error);
+  EXPECT_THROW(run(s, stderr), Error);
   s = settings();
   s.min_std = -1e-3;
-  EXPECT_THROW(train(s, stderr), Error);
+  EXPECT_THROW(run(s, stderr), Error);
   s = settings();
   s.data = {(dir / "missing.pgnd").string()};
-  EXPECT_THROW(train(s, stderr), Error);
+  EXPECT_THROW(run(s, stderr), Error);
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, TrainingTest, ::testing::ValuesIn(test::training_backends()),
+                         [](const auto& info) { return info.param.name; });
 
 }  // namespace
 }  // namespace pushgn::train

@@ -49,6 +49,21 @@ void mirror_push_features(std::span<float> nodes, std::span<float> edges) {
   for (std::size_t r = 0; r + kEdgeFeatures <= edges.size(); r += kEdgeFeatures) edges[r + 1] = -edges[r + 1];
 }
 
+GraphBatch to_graph_batch(const PushBatch& b) {
+  GraphBatch g;
+  g.node_offset.assign(static_cast<std::size_t>(b.graphs) + 1, 0);
+  g.edge_offset.assign(static_cast<std::size_t>(b.graphs) + 1, 0);
+  for (std::int32_t graph : b.node_graph) ++g.node_offset[static_cast<std::size_t>(graph) + 1];
+  for (std::int32_t graph : b.edge_graph) ++g.edge_offset[static_cast<std::size_t>(graph) + 1];
+  std::partial_sum(g.node_offset.begin(), g.node_offset.end(), g.node_offset.begin());
+  std::partial_sum(g.edge_offset.begin(), g.edge_offset.end(), g.edge_offset.begin());
+  g.nodes = b.nodes;
+  g.edges = b.edges;
+  g.senders = b.senders;
+  g.receivers = b.receivers;
+  return g;
+}
+
 void PushGraphs::add(const PushRecord& record) {
   if (record.before.objects.size() != record.after.objects.size()) {
     throw Error("push record: " + std::to_string(record.before.objects.size()) + " objects before but " +

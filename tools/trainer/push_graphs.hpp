@@ -17,6 +17,10 @@ namespace pushgn::train {
 // valid a push as the original: physics, pusher and box shapes are mirror-symmetric.
 void mirror_push_features(std::span<float> nodes, std::span<float> edges);
 
+// The graphs before the push of a batch as the runtime takes them (Predictor::predict_graphs);
+// node_axes are left empty (predict_graphs does not read them).
+GraphBatch to_graph_batch(const PushBatch& batch);
+
 // Pushes stored back to back: for each push the graph of the scene before and of the scene after,
 // both built by append_push_graph with the same push (same frame, same edge order, and each box
 // relabelled as it was before the push).

@@ -1,6 +1,10 @@
 // pushgn-train: trains the paper's model on .pgnd / .jsonl push data and exports a .pgnw file.
+#ifdef PUSHGN_HAVE_TORCH
 #include <ATen/Parallel.h>
 #include <ATen/Version.h>
+
+#include "torch_backend.hpp"
+#endif
 
 #include <cstdio>
 #include <exception>
@@ -9,10 +13,17 @@
 #include <vector>
 
 #include "args.hpp"
+#include "native/native_backend.hpp"
 #include "pushgn/types.hpp"
 #include "trainer.hpp"
 
 namespace {
+
+#ifdef PUSHGN_HAVE_TORCH
+#define DEFAULT_BACKEND "torch"
+#else
+#define DEFAULT_BACKEND "native"
+#endif
 
 const char* const kUsage =
     "usage: pushgn-train --data D[,D2...] --out W.pgnw [options]\n"
@@ -20,9 +31,11 @@ const char* const kUsage =
     "Trains the encode-process-decode graph network (docs/model.md) on push data, split by scene\n"
     "70/20/10 (the test split is never read), and writes the model with the lowest validation loss.\n"
     "  --data FILES            .pgnd datasets or .jsonl push records, comma-separated\n"
+    "  --backend B             native (pushgn's kernels, checkpoint.pgnc) | torch (LibTorch,\n"
+    "                          checkpoint.pt; only in builds with LibTorch). Default: " DEFAULT_BACKEND "\n"
     "  --out W                 weight file of the best model (written at every improvement)\n"
     "  --checkpoint-dir DIR    checkpoints (model, optimizer, epoch/step) every --checkpoint-every s\n"
-    "  --resume                continue from DIR/checkpoint.pt if it exists\n"
+    "  --resume                continue from the backend's checkpoint in DIR if it exists\n"
     "  --epochs N              passes over the training split (default 20)\n"
     "  --batch N               graphs per step (default 256)\n"
     "  --lr X                  Adam learning rate (default 1e-3)\n"
@@ -36,8 +49,9 @@ const char* const kUsage =
     "                          alternating by epoch (default off)\n"
     "  --lr-decay X            step schedule factor (default 0.5) every --lr-step-epochs N (default 5)\n"
     "  --seed N                initialisation and shuffling (default 1)\n"
-    "  --threads N             LibTorch / OpenBLAS threads (default 2)\n"
+    "  --threads N             threads of the products and of validation (default 2)\n"
     "  --time-budget S         stop cleanly after S seconds, validate and export (default: none)\n"
+    "  --max-steps N           stop cleanly once N optimiser steps are taken in total (default: none)\n"
     "  --checkpoint-every S    seconds between checkpoints (default 300)\n"
     "  --validate-every N      also validate every N steps (default: once per epoch)\n"
     "  --max-train N           use at most N training pushes (default: all)\n"
@@ -60,7 +74,12 @@ std::vector<std::string> split_list(const std::string& s) {
   return out;
 }
 
-pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
+struct Options {
+  pushgn::train::TrainSettings settings;
+  std::string backend = DEFAULT_BACKEND;
+};
+
+Options parse(const std::vector<std::string>& argv) {
   using pushgn::cli::UsageError;
   const pushgn::cli::Args a(argv, {{"data", true},           {"out", true},
                                    {"checkpoint-dir", true}, {"resume", false},
@@ -75,9 +94,17 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
                                    {"validate-every", true}, {"max-train", true},
                                    {"max-validation", true}, {"objects", true},
                                    {"process-steps", true},  {"output", true},
-                                   {"box-frames", true},     {"progress-every", true}});
+                                   {"box-frames", true},     {"progress-every", true},
+                                   {"backend", true},        {"max-steps", true}});
   if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
-  pushgn::train::TrainSettings s;
+  Options o;
+  o.backend = a.get("backend", o.backend);
+  if (o.backend != "native" && o.backend != "torch")
+    throw UsageError{"--backend expects native or torch, got '" + o.backend + "'"};
+#ifndef PUSHGN_HAVE_TORCH
+  if (o.backend == "torch") throw UsageError{"--backend torch: this build has no LibTorch (use --backend native)"};
+#endif
+  pushgn::train::TrainSettings& s = o.settings;
   s.data = split_list(a.required("data"));
   s.out = a.required("out");
   s.checkpoint_dir = a.get("checkpoint-dir", "");
@@ -99,6 +126,7 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
   s.seed = static_cast<std::uint64_t>(a.integer("seed", static_cast<long long>(s.seed)));
   s.threads = static_cast<int>(a.integer("threads", s.threads));
   s.time_budget_s = a.number("time-budget", s.time_budget_s);
+  s.max_steps = a.integer("max-steps", s.max_steps);
   s.checkpoint_every_s = a.number("checkpoint-every", s.checkpoint_every_s);
   s.validate_every_steps = a.integer("validate-every", s.validate_every_steps);
   s.max_train_pushes = a.integer("max-train", s.max_train_pushes);
@@ -123,17 +151,23 @@ pushgn::train::TrainSettings parse(const std::vector<std::string>& argv) {
     throw UsageError{"--box-frames expects canonical or given, got '" + frames + "'"};
   }
   s.arch.box_frames = frames == "canonical" ? pushgn::BoxFrames::canonical : pushgn::BoxFrames::given;
-  return s;
+  return o;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   try {
-    const pushgn::train::TrainSettings s = parse(std::vector<std::string>(argv + 1, argv + argc));
-    at::set_num_threads(s.threads);
-    std::fprintf(stderr, "%s%s", at::show_config().c_str(), at::get_parallel_info().c_str());
-    pushgn::train::train(s, stderr);
+    const Options o = parse(std::vector<std::string>(argv + 1, argv + argc));
+    pushgn::train::BackendFactory factory = pushgn::train::make_native_backend;
+#ifdef PUSHGN_HAVE_TORCH
+    if (o.backend == "torch") {
+      at::set_num_threads(o.settings.threads);
+      std::fprintf(stderr, "%s%s", at::show_config().c_str(), at::get_parallel_info().c_str());
+      factory = pushgn::train::make_torch_backend;
+    }
+#endif
+    pushgn::train::train(o.settings, factory, stderr);
     return 0;
   } catch (const pushgn::cli::HelpRequested&) {
     std::fputs(kUsage, stdout);

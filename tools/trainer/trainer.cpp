@@ -1,4 +1,4 @@
-// pushgn-train's loop (docs/training.md).
+// pushgn-train's loop (docs/training.md), the same for every backend (training_backend.hpp).
 #include "trainer.hpp"
 
 #include <algorithm>
@@ -14,8 +14,8 @@
 #include "push_graphs.hpp"
 #include "push_source.hpp"
 #include "pushgn/geometry.hpp"
+#include "pushgn/model.hpp"
 #include "pushgn/version.hpp"
-#include "torch_model.hpp"
 
 namespace pushgn::train {
 namespace {
@@ -107,35 +107,30 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
   return d;
 }
 
-// The loss of docs/model.md: MSE over node features without size, plus MSE over edge features.
-torch::Tensor loss_of(const NetworkOutput& y, const NetworkOutput& target) {
-  torch::Tensor loss =
-      torch::mse_loss(y.nodes.narrow(1, 0, kLossNodeFeatures), target.nodes.narrow(1, 0, kLossNodeFeatures));
-  if (y.edges.size(0) > 0) loss = loss + torch::mse_loss(y.edges, target.edges);
-  return loss;
-}
-
-struct Validation {
-  double loss = std::numeric_limits<double>::infinity();
-  double position_cm = 0, orientation_deg = 0;
-};
-
-// Eval-mode loss and mean position / orientation errors over the validation pushes.
-Validation validate(GraphNetwork& net, const PushGraphs& val) {
-  torch::NoGradGuard no_grad;
-  net->eval();
-  double loss_sum = 0, pos_sum = 0, rot_sum = 0;
-  std::int64_t objects = 0;
+// Eval-mode loss (the training loss of docs/model.md on normalised targets: MSE over the node
+// features without the size plus MSE over the edge features) and mean position / orientation
+// errors over the validation pushes, of the exported model as the runtime predicts with it. With
+// normalised targets the loss term of a feature is ((predicted - true) / output std)^2 in either
+// output mode.
+Validation validate(const ModelParams& params, const PushGraphs& val, int threads) {
+  PredictorOptions options;
+  options.threads = threads;
+  Predictor predictor(Model(params), options);
+  const std::vector<float>& node_std = params.node_out.std;
+  const std::vector<float>& edge_std = params.edge_out.std;
+  double node_sq = 0, edge_sq = 0, pos_sum = 0, rot_sum = 0;
+  std::int64_t nodes = 0, edges = 0;
+  GraphPrediction pred;
   for (std::int64_t first = 0; first < val.size(); first += kEvalBatch) {
-    const std::int64_t count = std::min(kEvalBatch, val.size() - first);
-    const TrainingBatch b = to_tensors(val.range(first, count));
-    const NetworkOutput y = net->forward(b.input);
-    loss_sum += loss_of(y, net->targets(b.input, b.after_nodes, b.after_edges)).item<double>() * count;
-    const NetworkOutput pred = net->predict(b.input);
-    const torch::Tensor p = pred.nodes.contiguous(), t = b.after_nodes.contiguous();
-    const float *pp = p.data_ptr<float>(), *tp = t.data_ptr<float>();
-    for (std::int64_t i = 0; i < p.size(0); ++i) {
-      const float *pi = pp + i * kNodeFeatures, *ti = tp + i * kNodeFeatures;
+    const PushBatch b = val.range(first, std::min(kEvalBatch, val.size() - first));
+    predictor.predict_graphs(to_graph_batch(b), pred);
+    for (std::int32_t i = 0; i < b.total_nodes(); ++i) {
+      const float *pi = pred.nodes.data() + std::size_t(i) * kNodeFeatures;
+      const float *ti = b.after_nodes.data() + std::size_t(i) * kNodeFeatures;
+      for (int c = 0; c < kLossNodeFeatures; ++c) {
+        const double d = (double(pi[c]) - ti[c]) / node_std[c];
+        node_sq += d * d;
+      }
       pos_sum += 100 * std::hypot(pi[0] - ti[0], pi[1] - ti[1], pi[2] - ti[2]);
       Mat3 rp, rt;
       for (int k = 0; k < 9; ++k) {
@@ -144,11 +139,19 @@ Validation validate(GraphNetwork& net, const PushGraphs& val) {
       }
       rot_sum += rotation_angle(nearest_rotation(rp), nearest_rotation(rt)) * 180.0 / M_PI;
     }
-    objects += p.size(0);
+    for (std::int32_t j = 0; j < b.total_edges(); ++j) {
+      for (int c = 0; c < kEdgeFeatures; ++c) {
+        const std::size_t at = std::size_t(j) * kEdgeFeatures + c;
+        const double d = (double(pred.edges[at]) - b.after_edges[at]) / edge_std[c];
+        edge_sq += d * d;
+      }
+    }
+    nodes += b.total_nodes();
+    edges += b.total_edges();
   }
-  net->train();
-  return {loss_sum / static_cast<double>(val.size()), pos_sum / static_cast<double>(objects),
-          rot_sum / static_cast<double>(objects)};
+  double loss = node_sq / (double(nodes) * kLossNodeFeatures);
+  if (edges > 0) loss += edge_sq / (double(edges) * kEdgeFeatures);
+  return {loss, pos_sum / double(nodes), rot_sum / double(nodes)};
 }
 
 // The push order of an epoch: a seeded shuffle, the same for the same (seed, epoch).
@@ -168,66 +171,11 @@ double learning_rate(const TrainSettings& s, std::int64_t step, std::int64_t tot
   return s.lr_min + 0.5 * (s.lr - s.lr_min) * (1 + std::cos(M_PI * f));
 }
 
-// Everything a resumed run needs beyond the module and optimizer.
-struct Progress {
-  int epoch = 0;
-  std::int64_t step_in_epoch = 0, step = 0;
-  double train_seconds = 0;  // over all runs
-  Validation best;
-  std::int64_t best_step = -1;
-  std::uint32_t data_checksum = 0, validation_checksum = 0;
-};
+}  // namespace
 
-torch::Tensor scalar(double v) { return torch::tensor({v}, torch::kFloat64); }
-
-void save_checkpoint(const std::string& dir, GraphNetwork& net, torch::optim::Adam& opt, const Progress& p) {
-  torch::serialize::OutputArchive archive, model, optimizer;
-  net->save(model);
-  opt.save(optimizer);
-  archive.write("model", model);
-  archive.write("optimizer", optimizer);
-  archive.write("epoch", scalar(p.epoch));
-  archive.write("step_in_epoch", scalar(static_cast<double>(p.step_in_epoch)));
-  archive.write("step", scalar(static_cast<double>(p.step)));
-  archive.write("train_seconds", scalar(p.train_seconds));
-  archive.write("best_loss", scalar(p.best.loss));
-  archive.write("best_position_cm", scalar(p.best.position_cm));
-  archive.write("best_orientation_deg", scalar(p.best.orientation_deg));
-  archive.write("best_step", scalar(static_cast<double>(p.best_step)));
-  archive.write("data_checksum", scalar(p.data_checksum));
-  archive.write("validation_checksum", scalar(p.validation_checksum));
-  const std::string tmp = dir + "/checkpoint.pt.tmp";
-  archive.save_to(tmp);
-  std::filesystem::rename(tmp, dir + "/checkpoint.pt");  // atomic: a crash leaves the previous one
-}
-
-double read_scalar(torch::serialize::InputArchive& a, const char* key) {
-  torch::Tensor t;
-  a.read(key, t);
-  return t.item<double>();
-}
-
-void load_checkpoint(const std::string& path, GraphNetwork& net, torch::optim::Adam& opt, Progress& p) {
-  torch::serialize::InputArchive archive, model, optimizer;
-  archive.load_from(path);
-  archive.read("model", model);
-  archive.read("optimizer", optimizer);
-  net->load(model);
-  opt.load(optimizer);
-  p.epoch = static_cast<int>(read_scalar(archive, "epoch"));
-  p.step_in_epoch = static_cast<std::int64_t>(read_scalar(archive, "step_in_epoch"));
-  p.step = static_cast<std::int64_t>(read_scalar(archive, "step"));
-  p.train_seconds = read_scalar(archive, "train_seconds");
-  p.best.loss = read_scalar(archive, "best_loss");
-  p.best.position_cm = read_scalar(archive, "best_position_cm");
-  p.best.orientation_deg = read_scalar(archive, "best_orientation_deg");
-  p.best_step = static_cast<std::int64_t>(read_scalar(archive, "best_step"));
-  p.data_checksum = static_cast<std::uint32_t>(read_scalar(archive, "data_checksum"));
-  p.validation_checksum = static_cast<std::uint32_t>(read_scalar(archive, "validation_checksum"));
-}
-
-nlohmann::json settings_json(const TrainSettings& s) {
-  return {{"epochs", s.epochs},
+nlohmann::json settings_json(const TrainSettings& s, const std::string& backend) {
+  return {{"backend", backend},
+          {"epochs", s.epochs},
           {"batch", s.batch},
           {"lr", s.lr},
           {"schedule", s.schedule},
@@ -241,6 +189,7 @@ nlohmann::json settings_json(const TrainSettings& s) {
           {"seed", s.seed},
           {"threads", s.threads},
           {"time_budget_s", s.time_budget_s},
+          {"max_steps", s.max_steps},
           {"max_train_pushes", s.max_train_pushes},
           {"max_validation_pushes", s.max_validation_pushes},
           {"min_objects", s.min_objects},
@@ -254,16 +203,18 @@ nlohmann::json settings_json(const TrainSettings& s) {
           {"optimizer", "Adam"}};
 }
 
-void write_model(const std::string& path, const GraphNetwork& net, const TrainSettings& s, const Data& d,
-                 const Progress& p, const Validation& v) {
+namespace {
+
+void write_model(const std::string& path, const TrainingBackend& backend, const TrainSettings& s, const Data& d,
+                 const RunProgress& p, const Validation& v) {
   char crc[16];
   std::snprintf(crc, sizeof crc, "%08x", p.data_checksum);
   const nlohmann::json meta = {{"producer", std::string("pushgn-train ") + kVersion},
-                               {"torch", TORCH_VERSION},
+                               {"backend", backend.name()},
                                {"data", d.description},
                                {"data_crc32", crc},
                                {"train_pushes", d.train.size()},
-                               {"settings", settings_json(s)},
+                               {"settings", settings_json(s, backend.name())},
                                {"trained",
                                 {{"steps", p.step},
                                  {"epochs", static_cast<double>(p.step) / static_cast<double>(std::max<std::int64_t>(
@@ -275,7 +226,7 @@ void write_model(const std::string& path, const GraphNetwork& net, const TrainSe
                                  {"position_error_cm", v.position_cm},
                                  {"orientation_error_deg", v.orientation_deg}}}};
   const std::string tmp = path + ".tmp";
-  write_weights(tmp, net->export_params(meta.dump()));
+  write_weights(tmp, backend.export_params(meta.dump()));
   std::filesystem::rename(tmp, path);
 }
 
@@ -291,17 +242,16 @@ void check_settings(const TrainSettings& s) {
   if (!(s.clip_grad_norm >= 0)) throw Error("train: --clip-grad must be 0 (off) or positive");
   if (!(s.min_std >= 0) || !std::isfinite(s.min_std)) throw Error("train: --min-std must be 0 (no floor) or positive");
   if (s.threads < 1) throw Error("train: threads must be at least 1");
+  if (s.max_steps < 0) throw Error("train: --max-steps must be 0 (no limit) or positive");
   if (s.resume && s.checkpoint_dir.empty()) throw Error("train: --resume needs a checkpoint directory");
   s.arch.validate();
 }
 
 }  // namespace
 
-TrainResult train(const TrainSettings& s, std::FILE* log) {
+TrainResult train(const TrainSettings& s, const BackendFactory& make_backend, std::FILE* log) {
   check_settings(s);
   const Clock::time_point start = Clock::now();
-  torch::set_num_threads(s.threads);
-  torch::manual_seed(s.seed);
 
   Data d = load_data(s, log);
   const std::int64_t steps_per_epoch = std::max<std::int64_t>(1, d.train.size() / s.batch);
@@ -312,16 +262,17 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
                static_cast<long long>(d.train.size()), static_cast<long long>(d.validation.size()),
                seconds_since(start), static_cast<long long>(steps_per_epoch));
 
-  GraphNetwork net(s.arch, d.train.normalisation(s.arch.output, s.min_std));
-  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(s.lr));
-  Progress p;
+  const std::unique_ptr<TrainingBackend> backend = make_backend(s, d.train.normalisation(s.arch.output, s.min_std));
+  std::fprintf(log, "backend %s, %d threads\n", backend->name().c_str(), s.threads);
+  RunProgress p;
   p.data_checksum = d.train.checksum();
   p.validation_checksum = d.validation.checksum();
-  const std::string checkpoint = s.checkpoint_dir.empty() ? "" : s.checkpoint_dir + "/checkpoint.pt";
+  const std::string checkpoint =
+      s.checkpoint_dir.empty() ? "" : (std::filesystem::path(s.checkpoint_dir) / backend->checkpoint_name()).string();
   if (!s.checkpoint_dir.empty()) std::filesystem::create_directories(s.checkpoint_dir);
   if (s.resume && std::filesystem::exists(checkpoint)) {
     const std::uint32_t checksum = p.data_checksum, validation_checksum = p.validation_checksum;
-    load_checkpoint(checkpoint, net, opt, p);  // normalisation comes with the module buffers
+    p = backend->load_checkpoint(checkpoint);  // the checkpoint's normalisation comes with it
     std::fprintf(log, "resumed %s: epoch %d, step %lld, %.0f s trained, best validation loss %.5f\n",
                  checkpoint.c_str(), p.epoch, static_cast<long long>(p.step), p.train_seconds, p.best.loss);
     if (p.data_checksum != checksum) {
@@ -337,16 +288,15 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
       p.best_step = -1;
     }
   }
-  net->train();
-
   TrainResult result;
   std::vector<double> recent;  // losses since the last progress line
   std::vector<double> first_losses, last_losses;
   Clock::time_point last_checkpoint = Clock::now(), last_progress = Clock::now(), run_start = Clock::now();
   std::int64_t samples_this_run = 0;
   double train_seconds_at_start = p.train_seconds;
-  bool out_of_time = false;
+  bool out_of_time = s.max_steps > 0 && p.step >= s.max_steps;  // a resumed run already there
 
+  auto validate_now = [&] { return validate(backend->export_params("{}"), d.validation, s.threads); };
   auto on_validation = [&](const Validation& v) {
     const bool better = v.loss < p.best.loss;
     std::fprintf(log, "validation at step %lld: loss %.5f, position %.3f cm, orientation %.3f deg%s\n",
@@ -354,7 +304,7 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
     if (better) {
       p.best = v;
       p.best_step = p.step;
-      write_model(s.out, net, s, d, p, v);
+      write_model(s.out, *backend, s, d, p, v);
     }
   };
 
@@ -366,19 +316,13 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
     }
     for (; p.step_in_epoch < steps_per_epoch; ++p.step_in_epoch) {
       const double lr = learning_rate(s, p.step, schedule_steps, p.epoch);
-      for (auto& group : opt.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
       const std::int64_t first = p.step_in_epoch * batch;
-      const TrainingBatch b = to_tensors(
+      const double l = backend->step(
           d.train.batch(std::span(order).subspan(first, batch),
-                        s.mirror ? std::span(mirror).subspan(first, batch) : std::span<const std::uint8_t>{}));
-      const torch::Tensor loss = loss_of(net->forward(b.input), net->targets(b.input, b.after_nodes, b.after_edges));
-      opt.zero_grad();
-      loss.backward();
-      if (s.clip_grad_norm > 0) torch::nn::utils::clip_grad_norm_(net->parameters(), s.clip_grad_norm);
-      opt.step();
+                        s.mirror ? std::span(mirror).subspan(first, batch) : std::span<const std::uint8_t>{}),
+          lr);
       ++p.step;
       samples_this_run += batch;
-      const double l = loss.item<double>();
       if (!std::isfinite(l))
         throw Error("train: loss became " + std::to_string(l) + " at step " + std::to_string(p.step));
       recent.push_back(l);
@@ -402,19 +346,24 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
         last_progress = Clock::now();
       }
       if (s.validate_every_steps > 0 && p.step % s.validate_every_steps == 0 && p.step_in_epoch + 1 < steps_per_epoch) {
-        on_validation(validate(net, d.validation));
+        on_validation(validate_now());
       }
       if (!checkpoint.empty() && seconds_since(last_checkpoint) >= s.checkpoint_every_s) {
-        Progress next = p;
+        RunProgress next = p;
         ++next.step_in_epoch;
-        save_checkpoint(s.checkpoint_dir, net, opt, next);
+        backend->save_checkpoint(checkpoint, next);
         last_checkpoint = Clock::now();
       }
-      if (s.time_budget_s > 0 && seconds_since(start) >= s.time_budget_s) {
+      const bool budget_spent = s.time_budget_s > 0 && seconds_since(start) >= s.time_budget_s;
+      if (budget_spent || (s.max_steps > 0 && p.step >= s.max_steps)) {
         ++p.step_in_epoch;
         out_of_time = true;
-        std::fprintf(log, "time budget of %.0f s reached at step %lld\n", s.time_budget_s,
-                     static_cast<long long>(p.step));
+        if (budget_spent) {
+          std::fprintf(log, "time budget of %.0f s reached at step %lld\n", s.time_budget_s,
+                       static_cast<long long>(p.step));
+        } else {
+          std::fprintf(log, "--max-steps %lld reached\n", static_cast<long long>(s.max_steps));
+        }
         break;
       }
     }
@@ -422,10 +371,10 @@ TrainResult train(const TrainSettings& s, std::FILE* log) {
       ++p.epoch;
       p.step_in_epoch = 0;
     }
-    on_validation(validate(net, d.validation));
+    on_validation(validate_now());
   }
-  if (!checkpoint.empty()) save_checkpoint(s.checkpoint_dir, net, opt, p);
-  if (p.best_step < 0) on_validation(validate(net, d.validation));  // resumed after the last epoch
+  if (!checkpoint.empty()) backend->save_checkpoint(checkpoint, p);
+  if (p.best_step < 0) on_validation(validate_now());  // resumed after the last epoch
 
   result.steps = p.step;
   auto mean = [](const std::vector<double>& v) {

@@ -1,4 +1,5 @@
-// The training loop of pushgn-train: data loading, Adam, validation, checkpoints, export.
+// The training loop of pushgn-train: data loading, the schedule, validation, checkpoints, export,
+// over a TrainingBackend (training_backend.hpp).
 // docs/training.md describes the procedure and every setting.
 #pragma once
 
@@ -7,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "pushgn/model.hpp"
+#include "training_backend.hpp"
 
 namespace pushgn::train {
 
@@ -35,8 +39,9 @@ struct TrainSettings {
   int lr_step_epochs = 5;
   double clip_grad_norm = 0;  // rescale gradients whose global L2 norm exceeds this (0: never)
   std::uint64_t seed = 1;     // initialisation and shuffling
-  int threads = 2;            // intra-op threads (LibTorch and OpenBLAS)
+  int threads = 2;            // threads of the backend's products (and of validation)
   double time_budget_s = 0;   // stop cleanly after this many seconds of this run (0: none)
+  std::int64_t max_steps = 0;  // stop cleanly once this many optimiser steps are taken in total (0: none)
   double checkpoint_every_s = 300;
   std::int64_t validate_every_steps = 0;  // extra validations inside an epoch (0: once per epoch)
   std::int64_t max_train_pushes = 0;      // use at most this many training pushes (0: all)
@@ -60,11 +65,14 @@ struct TrainResult {
   double best_validation_loss = 0;
   double best_position_error_cm = 0, best_orientation_error_deg = 0;  // validation, best model
   double samples_per_s = 0;                                           // training throughput of this run
-  bool finished = false;  // all epochs done (false: stopped by the time budget)
+  bool finished = false;  // all epochs done (false: stopped by the time budget or max_steps)
 };
 
-// Runs (or resumes) training and writes the best model to settings.out; progress goes to `log`.
-// Throws Error on bad settings or data.
-TrainResult train(const TrainSettings& settings, std::FILE* log);
+// Runs (or resumes) training with the backend `make_backend` makes and writes the best model to
+// settings.out; progress goes to `log`. Throws Error on bad settings or data.
+TrainResult train(const TrainSettings& settings, const BackendFactory& make_backend, std::FILE* log);
+
+// The settings as recorded in the model metadata ("settings") and in native checkpoints.
+nlohmann::json settings_json(const TrainSettings& settings, const std::string& backend);
 
 }  // namespace pushgn::train

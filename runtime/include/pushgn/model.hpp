@@ -100,6 +100,18 @@ struct ModelParams {
   void validate() const;
 };
 
+// An architecture as the descriptor block of a .pgnw file (docs/weight-format.md) and the format
+// version that encoding belongs to; formats that embed an architecture (the native trainer's
+// checkpoints, docs/checkpoint-format.md) reuse it.
+struct ArchitectureBlock {
+  std::uint32_t format_version = 0;
+  std::vector<std::byte> bytes;
+};
+// Encodes `arch` (validated) as the descriptor block of the lowest format version that holds it.
+ArchitectureBlock encode_architecture(const Architecture& arch);
+// Decodes and validates a descriptor block of .pgnw format `format_version`; throws Error naming the problem.
+Architecture decode_architecture(std::span<const std::byte> block, std::uint32_t format_version);
+
 // Serialises to the .pgnw format (docs/weight-format.md).
 std::vector<std::byte> serialize_weights(const ModelParams& params);
 // Writes a .pgnw file; throws Error on I/O failure.

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "weights/byte_io.hpp"
+#include "pushgn/byte_io.hpp"
 #include "weights/pgnw_layout.hpp"
 
 namespace pushgn::pgnw {
@@ -30,7 +30,7 @@ std::uint32_t format_version(const Architecture& a) {
 }
 
 std::vector<std::byte> encode_descriptor(const Architecture& a) {
-  detail::ByteWriter w;
+  ByteWriter w;
   for (int v : {a.node_in, a.edge_in, a.node_out, a.edge_out, a.node_latent, a.edge_latent, a.global_latent, a.steps}) {
     w.u32(static_cast<std::uint32_t>(v));
   }
@@ -52,7 +52,7 @@ std::vector<std::byte> encode_descriptor(const Architecture& a) {
 }
 
 Architecture decode_descriptor(std::span<const std::byte> block, std::uint32_t version) {
-  detail::ByteReader r(block, "weights: architecture descriptor");
+  ByteReader r(block, "weights: architecture descriptor");
   Architecture a;
   a.node_in = as_int(r.u32(), "node_in");
   a.edge_in = as_int(r.u32(), "edge_in");
@@ -97,3 +97,19 @@ Architecture decode_descriptor(std::span<const std::byte> block, std::uint32_t v
 }
 
 }  // namespace pushgn::pgnw
+
+namespace pushgn {
+
+ArchitectureBlock encode_architecture(const Architecture& arch) {
+  arch.validate();
+  return {pgnw::format_version(arch), pgnw::encode_descriptor(arch)};
+}
+
+Architecture decode_architecture(std::span<const std::byte> block, std::uint32_t format_version) {
+  if (format_version < 1 || format_version > pgnw::kVersionLatest) {
+    throw Error("weights: no descriptor encoding for format version " + std::to_string(format_version));
+  }
+  return pgnw::decode_descriptor(block, format_version);
+}
+
+}  // namespace pushgn

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pushgn/checksum.hpp"
-#include "weights/byte_io.hpp"
+#include "pushgn/byte_io.hpp"
 #include "weights/pgnw_descriptor.hpp"
 #include "weights/pgnw_layout.hpp"
 
@@ -43,7 +43,7 @@ TableEntry read_entry(std::span<const std::byte> bytes, std::size_t at, const st
     if (c < 0x21 || c > 0x7e)
       fail(source, "tensor name at byte " + std::to_string(at) + " has a non-printable character");
   }
-  detail::ByteReader r(bytes.subspan(at + pgnw::kNameSize, pgnw::kTableEntrySize - pgnw::kNameSize), source);
+  ByteReader r(bytes.subspan(at + pgnw::kNameSize, pgnw::kTableEntrySize - pgnw::kNameSize), source);
   const std::uint32_t dtype = r.u32();
   const std::uint32_t ndim = r.u32();
   if (dtype != pgnw::kDtypeF32) fail(source, "tensor " + e.name + " has unsupported dtype " + std::to_string(dtype));
@@ -76,7 +76,7 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
     fail(source, "truncated: " + std::to_string(bytes.size()) + " bytes is shorter than the 64-byte header");
   }
   if (std::memcmp(bytes.data(), pgnw::kMagic, 4) != 0) fail(source, "not a pushgn weight file (bad magic)");
-  detail::ByteReader h(bytes.subspan(4, pgnw::kHeaderSize - 4), source);
+  ByteReader h(bytes.subspan(4, pgnw::kHeaderSize - 4), source);
   const std::uint32_t version = h.u32();
   const std::uint64_t file_size = h.u64();
   const std::uint32_t crc = h.u32();
@@ -140,7 +140,7 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
       fail(source, "tensor " + slot.name + " has shape " + shape_text(it->second.shape) + ", the architecture needs " +
                        shape_text(slot.shape));
     }
-    detail::ByteReader r(bytes.subspan(it->second.offset, it->second.nbytes), source);
+    ByteReader r(bytes.subspan(it->second.offset, it->second.nbytes), source);
     for (float& x : *slot.data) x = r.f32();
   }
   if (entries.size() != slots.size()) {

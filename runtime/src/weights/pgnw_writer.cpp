@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pushgn/checksum.hpp"
-#include "weights/byte_io.hpp"
+#include "pushgn/byte_io.hpp"
 #include "weights/pgnw_descriptor.hpp"
 #include "weights/pgnw_layout.hpp"
 
@@ -24,7 +24,7 @@ std::vector<std::byte> serialize_weights(const ModelParams& params) {
   const std::size_t meta_offset = desc_offset + descriptor.size();
   std::size_t data_offset = pgnw::align_up(meta_offset + params.metadata_json.size());
 
-  detail::ByteWriter w;
+  ByteWriter w;
   w.raw(std::as_bytes(std::span(pgnw::kMagic)));
   w.u32(pgnw::format_version(params.arch));
   w.u64(0);  // file size, patched below

@@ -26,6 +26,8 @@ class Adam {
   // The moment estimates (for checkpoints): first, then second, one per parameter.
   std::span<T> first_moments() { return m_; }
   std::span<T> second_moments() { return v_; }
+  std::span<const T> first_moments() const { return m_; }
+  std::span<const T> second_moments() const { return v_; }
   // Sets the number of steps taken (restoring a checkpoint).
   void set_steps(std::int64_t steps) { steps_ = steps; }
 

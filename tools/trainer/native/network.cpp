@@ -273,15 +273,14 @@ struct Network<T>::Workspace {
   Rows<T> proj, scratch;
 };
 
-template <class T>
-Network<T>::Network(const Architecture& arch, const Normalisation& norm, std::unique_ptr<DenseOps<T>> ops)
-    : arch_(arch), norm_(norm), ops_(std::move(ops)), ws_(std::make_unique<Workspace>()) {
-  arch_.validate();
-  if (!ops_) throw Error("native trainer: no dense operations");
-  std::size_t offset = 0, running = 0;
+ParameterLayout parameter_layout(const Architecture& arch) {
+  arch.validate();
+  ParameterLayout layout;
+  std::size_t& offset = layout.parameters;
+  std::size_t& running = layout.running_statistics;
   for (int m = 0; m < kMlpCount; ++m) {
-    const MlpSpec& spec = arch_.mlps[m];  // validate() checked the widths against the graph's
-    const int sets = arch_.norm_sets(static_cast<MlpId>(m));
+    const MlpSpec& spec = arch.mlps[m];  // validate() checked the widths against the graph's
+    const int sets = arch.norm_sets(static_cast<MlpId>(m));
     int in = spec.input;
     for (std::size_t l = 0; l < spec.layers.size(); ++l) {
       LayerSlots s;
@@ -289,7 +288,7 @@ Network<T>::Network(const Architecture& arch, const Normalisation& norm, std::un
       s.out = spec.layers[l];
       s.sets = sets;
       const bool hidden = l + 1 < spec.layers.size();
-      s.batch_norm = arch_.batch_norm && hidden;
+      s.batch_norm = arch.batch_norm && hidden;
       s.relu = hidden || spec.activate_final;
       const std::size_t io = static_cast<std::size_t>(s.in) * s.out, so = static_cast<std::size_t>(sets) * s.out;
       s.weight = offset;
@@ -306,13 +305,20 @@ Network<T>::Network(const Architecture& arch, const Normalisation& norm, std::un
         s.running_var = running;
         running += so;
       }
-      slots_[m].push_back(s);
+      layout.mlps[m].push_back(s);
       in = s.out;
     }
   }
-  params_.assign(offset, T(0));
-  grads_.assign(offset, T(0));
-  running_.assign(running, T(0));
+  return layout;
+}
+
+template <class T>
+Network<T>::Network(const Architecture& arch, const Normalisation& norm, std::unique_ptr<DenseOps<T>> ops)
+    : arch_(arch), norm_(norm), ops_(std::move(ops)), layout_(parameter_layout(arch)), ws_(std::make_unique<Workspace>()) {
+  if (!ops_) throw Error("native trainer: no dense operations");
+  params_.assign(layout_.parameters, T(0));
+  grads_.assign(layout_.parameters, T(0));
+  running_.assign(layout_.running_statistics, T(0));
   initialise(1);
 }
 
@@ -322,7 +328,7 @@ Network<T>::~Network() = default;
 template <class T>
 void Network<T>::initialise(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  for (const auto& layers : slots_) {
+  for (const auto& layers : layout_.mlps) {
     for (const LayerSlots& s : layers) {
       const double bound = 1.0 / std::sqrt(static_cast<double>(s.in));
       const std::size_t io = static_cast<std::size_t>(s.in) * s.out, so = static_cast<std::size_t>(s.sets) * s.out;
@@ -392,11 +398,11 @@ double Network<T>::train_step(const PushBatch& b) {
   w.core.resize(steps);
   {
     const Block xn[] = {{&w.xn, nullptr, nullptr}};
-    mlp_forward<T>(ops, slots_[kEncoderNode], P, R, 0, xn, nodes, w.enc_node, w.proj);
+    mlp_forward<T>(ops, layout_.mlps[kEncoderNode], P, R, 0, xn, nodes, w.enc_node, w.proj);
     assign(w.v[0], w.enc_node.output());
     if (edges > 0) {
       const Block xe[] = {{&w.xe, nullptr, nullptr}};
-      mlp_forward<T>(ops, slots_[kEncoderEdge], P, R, 0, xe, edges, w.enc_edge, w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kEncoderEdge], P, R, 0, xe, edges, w.enc_edge, w.proj);
       assign(w.e[0], w.enc_edge.output());
     } else {
       w.e[0].zero(0, el);
@@ -413,19 +419,19 @@ double Network<T>::train_step(const PushBatch& b) {
                           {&w.v[s], senders, nullptr},
                           {&w.v[s], receivers, nullptr},
                           {&w.u[s], edge_graph, nullptr}};
-      mlp_forward<T>(ops, slots_[kCoreEdge], P, R, set, in, edges, tape[0], w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kCoreEdge], P, R, set, in, edges, tape[0], w.proj);
       scatter_add(w.incoming[s], tape[0].output(), receivers);
       scatter_add(w.esum[s], tape[0].output(), edge_graph);
     }
     {
       const Block in[] = {{&w.v[s], nullptr, nullptr}, {&w.incoming[s], nullptr, nullptr}, {&w.u[s], node_graph, nullptr}};
-      mlp_forward<T>(ops, slots_[kCoreNode], P, R, set, in, nodes, tape[1], w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kCoreNode], P, R, set, in, nodes, tape[1], w.proj);
     }
     w.vsum[s].zero(graphs, vl);
     scatter_add(w.vsum[s], tape[1].output(), node_graph);
     {
       const Block in[] = {{&w.u[s], nullptr, nullptr}, {&w.vsum[s], nullptr, nullptr}, {&w.esum[s], nullptr, nullptr}};
-      mlp_forward<T>(ops, slots_[kCoreGlobal], P, R, set, in, graphs, tape[2], w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kCoreGlobal], P, R, set, in, graphs, tape[2], w.proj);
     }
     if (edges == 0) {
       w.e[s + 1].zero(0, el);
@@ -444,10 +450,10 @@ double Network<T>::train_step(const PushBatch& b) {
   }
   {
     const Block v[] = {{&w.v[steps], nullptr, nullptr}};
-    mlp_forward<T>(ops, slots_[kDecoderNode], P, R, 0, v, nodes, w.dec_node, w.proj);
+    mlp_forward<T>(ops, layout_.mlps[kDecoderNode], P, R, 0, v, nodes, w.dec_node, w.proj);
     if (edges > 0) {
       const Block e[] = {{&w.e[steps], nullptr, nullptr}};
-      mlp_forward<T>(ops, slots_[kDecoderEdge], P, R, 0, e, edges, w.dec_edge, w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kDecoderEdge], P, R, 0, e, edges, w.dec_edge, w.proj);
     }
   }
 
@@ -488,10 +494,10 @@ double Network<T>::train_step(const PushBatch& b) {
   w.du.zero(graphs, ul);
   {
     const Block v[] = {{&w.v[steps], nullptr, &w.dv}};
-    mlp_backward<T>(ops, slots_[kDecoderNode], P, G, 0, v, w.dec_node, w.scratch);
+    mlp_backward<T>(ops, layout_.mlps[kDecoderNode], P, G, 0, v, w.dec_node, w.scratch);
     if (edges > 0) {
       const Block e[] = {{&w.e[steps], nullptr, &w.de}};
-      mlp_backward<T>(ops, slots_[kDecoderEdge], P, G, 0, e, w.dec_edge, w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kDecoderEdge], P, G, 0, e, w.dec_edge, w.scratch);
     }
   }
   for (std::size_t s = steps; s-- > 0;) {
@@ -504,7 +510,7 @@ double Network<T>::train_step(const PushBatch& b) {
     w.desum.zero(graphs, el);
     {
       const Block in[] = {{&w.u[s], nullptr, &w.du}, {&w.vsum[s], nullptr, &w.dvsum}, {&w.esum[s], nullptr, &w.desum}};
-      mlp_backward<T>(ops, slots_[kCoreGlobal], P, G, set, in, tape[2], w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kCoreGlobal], P, G, set, in, tape[2], w.scratch);
     }
     // Node update: the new v feeds the next state and the graph sum.
     assign(tape[1].output_grad(), w.dv);
@@ -513,7 +519,7 @@ double Network<T>::train_step(const PushBatch& b) {
     w.dincoming.zero(nodes, el);
     {
       const Block in[] = {{&w.v[s], nullptr, &w.dv}, {&w.incoming[s], nullptr, &w.dincoming}, {&w.u[s], node_graph, &w.du}};
-      mlp_backward<T>(ops, slots_[kCoreNode], P, G, set, in, tape[1], w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kCoreNode], P, G, set, in, tape[1], w.scratch);
     }
     // Edge update: the new e feeds the next state, the graph sum and the receivers' sums.
     if (edges > 0) {
@@ -526,17 +532,17 @@ double Network<T>::train_step(const PushBatch& b) {
                           {&w.v[s], senders, &w.dv},
                           {&w.v[s], receivers, &w.dv},
                           {&w.u[s], edge_graph, &w.du}};
-      mlp_backward<T>(ops, slots_[kCoreEdge], P, G, set, in, tape[0], w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kCoreEdge], P, G, set, in, tape[0], w.scratch);
     }
   }
   {
     assign(w.enc_node.output_grad(), w.dv);
     const Block xn[] = {{&w.xn, nullptr, nullptr}};
-    mlp_backward<T>(ops, slots_[kEncoderNode], P, G, 0, xn, w.enc_node, w.scratch);
+    mlp_backward<T>(ops, layout_.mlps[kEncoderNode], P, G, 0, xn, w.enc_node, w.scratch);
     if (edges > 0) {
       assign(w.enc_edge.output_grad(), w.de);
       const Block xe[] = {{&w.xe, nullptr, nullptr}};
-      mlp_backward<T>(ops, slots_[kEncoderEdge], P, G, 0, xe, w.enc_edge, w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kEncoderEdge], P, G, 0, xe, w.enc_edge, w.scratch);
     }
   }
   return loss;
@@ -549,7 +555,7 @@ ModelParams Network<T>::export_params(const std::string& metadata_json) const {
   p.arch.batch_norm_folded = true;
   for (int m = 0; m < kMlpCount; ++m) {
     p.mlps[m].clear();
-    for (const LayerSlots& s : slots_[m]) {
+    for (const LayerSlots& s : layout_.mlps[m]) {
       LayerParams lp;
       lp.in = s.in;
       lp.out = s.out;

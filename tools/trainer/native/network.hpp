@@ -44,6 +44,14 @@ struct LayerSlots {
   std::size_t running_mean = 0, running_var = 0;          // offsets in running_statistics()
 };
 
+// Where every layer's values are, and the sizes of the two arrays, for an architecture.
+struct ParameterLayout {
+  std::array<std::vector<LayerSlots>, kMlpCount> mlps;  // the layers of every MLP, in order
+  std::size_t parameters = 0, running_statistics = 0;
+};
+// The layout of `arch` (validated). Allocates only the slot lists, so it can size a file first.
+ParameterLayout parameter_layout(const Architecture& arch);
+
 template <class T>
 class Network {
  public:
@@ -66,7 +74,7 @@ class Network {
   std::span<T> running_statistics() { return running_; }
   std::span<const T> running_statistics() const { return running_; }
   // The layers of MLP `id`, in order.
-  const std::vector<LayerSlots>& layers(MlpId id) const { return slots_[id]; }
+  const std::vector<LayerSlots>& layers(MlpId id) const { return layout_.mlps[id]; }
   const Architecture& architecture() const { return arch_; }
   const Normalisation& normalisation() const { return norm_; }
   // All parameters with batch norm folded per set from the running statistics, as the torch
@@ -78,7 +86,7 @@ class Network {
   Architecture arch_;
   Normalisation norm_;
   std::unique_ptr<DenseOps<T>> ops_;
-  std::array<std::vector<LayerSlots>, kMlpCount> slots_;
+  ParameterLayout layout_;
   std::vector<T> params_, grads_, running_;
   std::unique_ptr<Workspace> ws_;
 };
