@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 
 namespace pushgn::train::native {
 
@@ -23,6 +24,13 @@ class DenseOps {
   // dW += dy^T x.
   virtual void backward_weight(std::size_t rows, std::size_t in, std::size_t out, const T* dy, std::size_t lddy,
                                const T* x, std::size_t ldx, T* dw, std::size_t lddw) = 0;
+  // Runs body(c) for every chunk c in [0, chunks), in any order and possibly in parallel: the
+  // element-wise passes between products. Bodies must write disjoint memory; a reduction keeps
+  // one partial result per chunk and adds them in chunk order afterwards, so that the result does
+  // not depend on the thread count. The default runs them in order on the calling thread.
+  virtual void for_each_chunk(std::size_t chunks, const std::function<void(std::size_t)>& body) {
+    for (std::size_t c = 0; c < chunks; ++c) body(c);
+  }
 };
 
 }  // namespace pushgn::train::native

@@ -10,6 +10,8 @@ namespace {
 
 // Below this many multiply-adds a product runs on one thread (a fork costs more than it saves).
 constexpr std::size_t kParallelWork = 1u << 16;
+// Element-wise passes of fewer chunks than this run on one thread.
+constexpr std::size_t kParallelChunks = 4;
 
 }  // namespace
 
@@ -66,11 +68,42 @@ void KernelDense::forward(std::size_t rows, std::size_t in, std::size_t out, con
   product(rows, out, in, x, ldx, y, ldy, accumulate);
 }
 
+void KernelDense::for_each_chunk(std::size_t chunks, const std::function<void(std::size_t)>& body) {
+  if (chunks == 0) return;
+  // Waking the pool costs tens of microseconds: small passes run on the calling thread.
+  const int threads = chunks >= kParallelChunks ? pool_.threads() : 1;
+  if (threads == 1) {
+    for (std::size_t c = 0; c < chunks; ++c) body(c);
+    return;
+  }
+  pool_.run(
+      static_cast<int>(chunks), threads,
+      [](void* context, int chunk, int) {
+        (*static_cast<const std::function<void(std::size_t)>*>(context))(static_cast<std::size_t>(chunk));
+      },
+      const_cast<std::function<void(std::size_t)>*>(&body));
+}
+
+void KernelDense::pack_rows(std::size_t k, std::size_t n, const float* b, std::size_t ldb) {
+  const std::size_t nr = static_cast<std::size_t>(kt_.f32_gemm_nr);
+  float* dst = packed(k, n);
+  const std::size_t panels = (n + nr - 1) / nr;
+  if (k * n < kParallelWork / 4 || panels < 2) {
+    kernels::pack_f32_gemm_rows(k, n, nr, b, ldb, dst);
+    return;
+  }
+  // Panel p (columns [p nr, p nr + nr)) lies at dst + p nr k: panels pack independently.
+  for_each_chunk(panels, [&](std::size_t p) {
+    const std::size_t c0 = p * nr;
+    kernels::pack_f32_gemm_rows(k, std::min(nr, n - c0), nr, b + c0, ldb, dst + c0 * k);
+  });
+}
+
 void KernelDense::backward_data(std::size_t rows, std::size_t in, std::size_t out, const float* dy, std::size_t lddy,
                                 const float* w, std::size_t ldw, float* dx, std::size_t lddx, bool accumulate) {
   if (rows == 0) return;
   // B = W [out x in], stored by rows.
-  kernels::pack_f32_gemm_rows(out, in, static_cast<std::size_t>(kt_.f32_gemm_nr), w, ldw, packed(out, in));
+  pack_rows(out, in, w, ldw);
   product(rows, in, out, dy, lddy, dx, lddx, accumulate);
 }
 
@@ -80,11 +113,20 @@ void KernelDense::backward_weight(std::size_t rows, std::size_t in, std::size_t 
   // dW [out x in] = A B with A = dy^T [out x rows] (transposed here) and B = x [rows x in].
   if (transposed_.size() < out * rows) transposed_.resize(out * rows);
   float* a = transposed_.data();
-  for (std::size_t r = 0; r < rows; ++r) {
-    const float* src = dy + r * lddy;
-    for (std::size_t o = 0; o < out; ++o) a[o * rows + r] = src[o];
-  }
-  kernels::pack_f32_gemm_rows(rows, in, static_cast<std::size_t>(kt_.f32_gemm_nr), x, ldx, packed(rows, in));
+  // Blocks of kTransposeRows rows: each block reads its rows of dy once and writes a strip of
+  // every column of dy^T; blocks write disjoint memory.
+  constexpr std::size_t kTransposeRows = 256;
+  for_each_chunk((rows + kTransposeRows - 1) / kTransposeRows, [&](std::size_t block) {
+    const std::size_t r0 = block * kTransposeRows, r1 = std::min(rows, r0 + kTransposeRows);
+    for (std::size_t o0 = 0; o0 < out; o0 += 16) {
+      const std::size_t o1 = std::min(out, o0 + 16);
+      for (std::size_t r = r0; r < r1; ++r) {
+        const float* src = dy + r * lddy;
+        for (std::size_t o = o0; o < o1; ++o) a[o * rows + r] = src[o];
+      }
+    }
+  });
+  pack_rows(rows, in, x, ldx);
   product(out, in, rows, a, rows, dw, lddw, true);
 }
 

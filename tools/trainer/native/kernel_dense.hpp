@@ -22,12 +22,15 @@ class KernelDense final : public DenseOps<float> {
                      const float* w, std::size_t ldw, float* dx, std::size_t lddx, bool accumulate) override;
   void backward_weight(std::size_t rows, std::size_t in, std::size_t out, const float* dy, std::size_t lddy,
                        const float* x, std::size_t ldx, float* dw, std::size_t lddw) override;
+  void for_each_chunk(std::size_t chunks, const std::function<void(std::size_t)>& body) override;
 
  private:
   // c[rows x n] (+)= a[rows x k] B with B packed in packed_.
   void product(std::size_t rows, std::size_t n, std::size_t k, const float* a, std::size_t lda, float* c,
                std::size_t ldc, bool accumulate);
   float* packed(std::size_t k, std::size_t n);
+  // pack_f32_gemm_rows of b [k x n] into packed(k, n), column panels split over the pool.
+  void pack_rows(std::size_t k, std::size_t n, const float* b, std::size_t ldb);
 
   const kernels::KernelTable& kt_;
   kernels::ThreadPool pool_;

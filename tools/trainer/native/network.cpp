@@ -97,10 +97,45 @@ void scatter_add(Rows<T>& y, const Rows<T>& x, const std::int32_t* index) {
   }
 }
 
+// Element-wise passes run over chunks of this many rows (ops.for_each_chunk). The chunking does
+// not depend on the thread count, and column sums are kept per chunk and added in chunk order:
+// the same bytes for any number of threads.
+constexpr std::size_t kChunkRows = 256;
+
+std::size_t chunk_count(std::size_t rows) { return (rows + kChunkRows - 1) / kChunkRows; }
+
+// sums[c] = sum over rows r of f(r, c), for c < cols, through per-chunk partial sums in `partial`.
+template <class T, class F>
+void column_sums(DenseOps<T>& ops, std::size_t rows, std::size_t cols, std::vector<double>& partial, double* sums, F f) {
+  const std::size_t chunks = chunk_count(rows);
+  if (partial.size() < chunks * cols) partial.resize(chunks * cols);
+  ops.for_each_chunk(chunks, [&](std::size_t k) {
+    double* part = partial.data() + k * cols;
+    std::fill_n(part, cols, 0.0);
+    const std::size_t r1 = std::min(rows, (k + 1) * kChunkRows);
+    for (std::size_t r = k * kChunkRows; r < r1; ++r) f(r, part);
+  });
+  std::fill_n(sums, cols, 0.0);
+  for (std::size_t k = 0; k < chunks; ++k) {
+    const double* part = partial.data() + k * cols;
+    for (std::size_t c = 0; c < cols; ++c) sums[c] += part[c];
+  }
+}
+
+// f(r) for every row r < rows, chunked over the pool.
+template <class T, class F>
+void for_rows(DenseOps<T>& ops, std::size_t rows, F f) {
+  ops.for_each_chunk(chunk_count(rows), [&](std::size_t k) {
+    const std::size_t r1 = std::min(rows, (k + 1) * kChunkRows);
+    for (std::size_t r = k * kChunkRows; r < r1; ++r) f(r);
+  });
+}
+
 // Applies one MLP in training mode with normalisation set `set`; its first layer reads `blocks`.
 template <class T>
 void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T* params, T* running, int set,
-                 std::span<const InputBlock<T>> blocks, std::size_t rows, MlpTape<T>& tape, Rows<T>& proj) {
+                 std::span<const InputBlock<T>> blocks, std::size_t rows, MlpTape<T>& tape, Rows<T>& proj,
+                 std::vector<double>& partial) {
   tape.rows = rows;
   tape.layers.resize(slots.size());
   for (std::size_t l = 0; l < slots.size(); ++l) {
@@ -136,40 +171,48 @@ void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T
       T* run_var = running + s.running_var + static_cast<std::size_t>(set) * out;
       std::vector<double>& mean = t.sum_a;
       std::vector<double>& var = t.sum_b;
-      mean.assign(out, 0.0);
-      var.assign(out, 0.0);
-      for (std::size_t r = 0; r < rows; ++r) {
+      mean.resize(out);
+      var.resize(out);
+      column_sums(ops, rows, out, partial, mean.data(), [&](std::size_t r, double* sum) {
         const T* z = pre.row(r);
-        for (std::size_t c = 0; c < out; ++c) mean[c] += double(z[c]);
-      }
+        for (std::size_t c = 0; c < out; ++c) sum[c] += double(z[c]);
+      });
       for (std::size_t c = 0; c < out; ++c) mean[c] /= double(rows);
-      for (std::size_t r = 0; r < rows; ++r) {
+      column_sums(ops, rows, out, partial, var.data(), [&](std::size_t r, double* sum) {
         const T* z = pre.row(r);
         for (std::size_t c = 0; c < out; ++c) {
           const double d = double(z[c]) - mean[c];
-          var[c] += d * d;
+          sum[c] += d * d;
         }
-      }
+      });
       t.istd.resize(out);
+      t.k.resize(out);
       for (std::size_t c = 0; c < out; ++c) {
         var[c] /= double(rows);  // biased: what normalises the batch
         t.istd[c] = T(1.0 / std::sqrt(var[c] + kBatchNormEps));
+        t.k[c] = T(mean[c]);
         const double unbiased = var[c] * double(rows) / double(rows - 1);  // what the running estimate tracks
         run_mean[c] = T((1 - kBatchNormMomentum) * double(run_mean[c]) + kBatchNormMomentum * mean[c]);
         run_var[c] = T((1 - kBatchNormMomentum) * double(run_var[c]) + kBatchNormMomentum * unbiased);
       }
       t.act.shape(rows, out);
-      for (std::size_t r = 0; r < rows; ++r) {
+      const T* mean_t = t.k.data();
+      const T* istd = t.istd.data();
+      const bool relu = s.relu;
+      for_rows(ops, rows, [&](std::size_t r) {
         T* xh = pre.row(r);
         T* a = t.act.row(r);
         for (std::size_t c = 0; c < out; ++c) {
-          xh[c] = T((double(xh[c]) - mean[c])) * t.istd[c];
+          xh[c] = (xh[c] - mean_t[c]) * istd[c];
           const T y = gamma[c] * xh[c] + beta[c];
-          a[c] = s.relu ? std::max(y, T(0)) : y;
+          a[c] = relu ? std::max(y, T(0)) : y;
         }
-      }
+      });
     } else if (s.relu) {
-      for (std::size_t i = 0; i < rows * out; ++i) t.act.data[i] = std::max(t.act.data[i], T(0));
+      for_rows(ops, rows, [&](std::size_t r) {
+        T* a = t.act.row(r);
+        for (std::size_t c = 0; c < out; ++c) a[c] = std::max(a[c], T(0));
+      });
     }
   }
 }
@@ -179,7 +222,8 @@ void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T
 // input gradients into the blocks' dx.
 template <class T>
 void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T* params, T* grads, int set,
-                  std::span<const InputBlock<T>> blocks, MlpTape<T>& tape, Rows<T>& scratch) {
+                  std::span<const InputBlock<T>> blocks, MlpTape<T>& tape, Rows<T>& scratch,
+                  std::vector<double>& partial) {
   const std::size_t rows = tape.rows;
   for (std::size_t l = slots.size(); l-- > 0;) {
     const LayerSlots& s = slots[l];
@@ -187,24 +231,26 @@ void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const 
     const std::size_t in = static_cast<std::size_t>(s.in), out = static_cast<std::size_t>(s.out);
     Rows<T>& d = t.grad;
     if (s.relu) {
-      for (std::size_t i = 0; i < rows * out; ++i) d.data[i] = t.act.data[i] > T(0) ? d.data[i] : T(0);
+      for_rows(ops, rows, [&](std::size_t r) {
+        T* dr = d.row(r);
+        const T* ar = t.act.row(r);
+        for (std::size_t c = 0; c < out; ++c) dr[c] = ar[c] > T(0) ? dr[c] : T(0);
+      });
     }
     if (s.batch_norm) {
       const T* gamma = params + s.gamma + static_cast<std::size_t>(set) * out;
       T* dgamma = grads + s.gamma + static_cast<std::size_t>(set) * out;
       T* dbeta = grads + s.beta + static_cast<std::size_t>(set) * out;
-      std::vector<double>& sum_d = t.sum_a;
-      std::vector<double>& sum_dx = t.sum_b;
-      sum_d.assign(out, 0.0);
-      sum_dx.assign(out, 0.0);
-      for (std::size_t r = 0; r < rows; ++r) {
+      std::vector<double>& sums = t.sum_a;  // [sum d | sum d xhat]
+      sums.resize(2 * out);
+      column_sums(ops, rows, 2 * out, partial, sums.data(), [&](std::size_t r, double* sum) {
         const T* dr = d.row(r);
         const T* xr = t.xhat.row(r);
         for (std::size_t c = 0; c < out; ++c) {
-          sum_d[c] += double(dr[c]);
-          sum_dx[c] += double(dr[c]) * double(xr[c]);
+          sum[c] += double(dr[c]);
+          sum[out + c] += double(dr[c]) * double(xr[c]);
         }
-      }
+      });
       std::vector<T>& k = t.k;
       std::vector<T>& mean_d = t.mean_a;
       std::vector<T>& mean_dx = t.mean_b;
@@ -212,23 +258,28 @@ void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const 
       mean_d.resize(out);
       mean_dx.resize(out);
       for (std::size_t c = 0; c < out; ++c) {
-        dgamma[c] += T(sum_dx[c]);
-        dbeta[c] += T(sum_d[c]);
+        dgamma[c] += T(sums[out + c]);
+        dbeta[c] += T(sums[c]);
         k[c] = gamma[c] * t.istd[c];
-        mean_d[c] = T(sum_d[c] / double(rows));
-        mean_dx[c] = T(sum_dx[c] / double(rows));
+        mean_d[c] = T(sums[c] / double(rows));
+        mean_dx[c] = T(sums[out + c] / double(rows));
       }
       // d(pre-activation) = gamma istd (d - mean(d) - xhat mean(d xhat)).
-      for (std::size_t r = 0; r < rows; ++r) {
+      for_rows(ops, rows, [&](std::size_t r) {
         T* dr = d.row(r);
         const T* xr = t.xhat.row(r);
         for (std::size_t c = 0; c < out; ++c) dr[c] = k[c] * (dr[c] - mean_d[c] - xr[c] * mean_dx[c]);
-      }
+      });
     }
-    T* db = grads + s.bias;
-    for (std::size_t r = 0; r < rows; ++r) {
-      const T* dr = d.row(r);
-      for (std::size_t c = 0; c < out; ++c) db[c] += dr[c];
+    {
+      std::vector<double>& db_sum = t.sum_b;
+      db_sum.resize(out);
+      column_sums(ops, rows, out, partial, db_sum.data(), [&](std::size_t r, double* sum) {
+        const T* dr = d.row(r);
+        for (std::size_t c = 0; c < out; ++c) sum[c] += double(dr[c]);
+      });
+      T* db = grads + s.bias;
+      for (std::size_t c = 0; c < out; ++c) db[c] += T(db_sum[c]);
     }
     const T* w = params + s.weight;
     T* dw = grads + s.weight;
@@ -271,6 +322,7 @@ struct Network<T>::Workspace {
   std::vector<std::array<MlpTape<T>, 3>> core;  // per step: edge, node, global
   Rows<T> dv, de, du, dincoming, dvsum, desum;
   Rows<T> proj, scratch;
+  std::vector<double> partial;  // per-chunk column sums (column_sums)
 };
 
 ParameterLayout parameter_layout(const Architecture& arch) {
@@ -398,11 +450,11 @@ double Network<T>::train_step(const PushBatch& b) {
   w.core.resize(steps);
   {
     const Block xn[] = {{&w.xn, nullptr, nullptr}};
-    mlp_forward<T>(ops, layout_.mlps[kEncoderNode], P, R, 0, xn, nodes, w.enc_node, w.proj);
+    mlp_forward<T>(ops, layout_.mlps[kEncoderNode], P, R, 0, xn, nodes, w.enc_node, w.proj, w.partial);
     assign(w.v[0], w.enc_node.output());
     if (edges > 0) {
       const Block xe[] = {{&w.xe, nullptr, nullptr}};
-      mlp_forward<T>(ops, layout_.mlps[kEncoderEdge], P, R, 0, xe, edges, w.enc_edge, w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kEncoderEdge], P, R, 0, xe, edges, w.enc_edge, w.proj, w.partial);
       assign(w.e[0], w.enc_edge.output());
     } else {
       w.e[0].zero(0, el);
@@ -419,19 +471,19 @@ double Network<T>::train_step(const PushBatch& b) {
                           {&w.v[s], senders, nullptr},
                           {&w.v[s], receivers, nullptr},
                           {&w.u[s], edge_graph, nullptr}};
-      mlp_forward<T>(ops, layout_.mlps[kCoreEdge], P, R, set, in, edges, tape[0], w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kCoreEdge], P, R, set, in, edges, tape[0], w.proj, w.partial);
       scatter_add(w.incoming[s], tape[0].output(), receivers);
       scatter_add(w.esum[s], tape[0].output(), edge_graph);
     }
     {
       const Block in[] = {{&w.v[s], nullptr, nullptr}, {&w.incoming[s], nullptr, nullptr}, {&w.u[s], node_graph, nullptr}};
-      mlp_forward<T>(ops, layout_.mlps[kCoreNode], P, R, set, in, nodes, tape[1], w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kCoreNode], P, R, set, in, nodes, tape[1], w.proj, w.partial);
     }
     w.vsum[s].zero(graphs, vl);
     scatter_add(w.vsum[s], tape[1].output(), node_graph);
     {
       const Block in[] = {{&w.u[s], nullptr, nullptr}, {&w.vsum[s], nullptr, nullptr}, {&w.esum[s], nullptr, nullptr}};
-      mlp_forward<T>(ops, layout_.mlps[kCoreGlobal], P, R, set, in, graphs, tape[2], w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kCoreGlobal], P, R, set, in, graphs, tape[2], w.proj, w.partial);
     }
     if (edges == 0) {
       w.e[s + 1].zero(0, el);
@@ -450,10 +502,10 @@ double Network<T>::train_step(const PushBatch& b) {
   }
   {
     const Block v[] = {{&w.v[steps], nullptr, nullptr}};
-    mlp_forward<T>(ops, layout_.mlps[kDecoderNode], P, R, 0, v, nodes, w.dec_node, w.proj);
+    mlp_forward<T>(ops, layout_.mlps[kDecoderNode], P, R, 0, v, nodes, w.dec_node, w.proj, w.partial);
     if (edges > 0) {
       const Block e[] = {{&w.e[steps], nullptr, nullptr}};
-      mlp_forward<T>(ops, layout_.mlps[kDecoderEdge], P, R, 0, e, edges, w.dec_edge, w.proj);
+      mlp_forward<T>(ops, layout_.mlps[kDecoderEdge], P, R, 0, e, edges, w.dec_edge, w.proj, w.partial);
     }
   }
 
@@ -494,10 +546,10 @@ double Network<T>::train_step(const PushBatch& b) {
   w.du.zero(graphs, ul);
   {
     const Block v[] = {{&w.v[steps], nullptr, &w.dv}};
-    mlp_backward<T>(ops, layout_.mlps[kDecoderNode], P, G, 0, v, w.dec_node, w.scratch);
+    mlp_backward<T>(ops, layout_.mlps[kDecoderNode], P, G, 0, v, w.dec_node, w.scratch, w.partial);
     if (edges > 0) {
       const Block e[] = {{&w.e[steps], nullptr, &w.de}};
-      mlp_backward<T>(ops, layout_.mlps[kDecoderEdge], P, G, 0, e, w.dec_edge, w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kDecoderEdge], P, G, 0, e, w.dec_edge, w.scratch, w.partial);
     }
   }
   for (std::size_t s = steps; s-- > 0;) {
@@ -510,7 +562,7 @@ double Network<T>::train_step(const PushBatch& b) {
     w.desum.zero(graphs, el);
     {
       const Block in[] = {{&w.u[s], nullptr, &w.du}, {&w.vsum[s], nullptr, &w.dvsum}, {&w.esum[s], nullptr, &w.desum}};
-      mlp_backward<T>(ops, layout_.mlps[kCoreGlobal], P, G, set, in, tape[2], w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kCoreGlobal], P, G, set, in, tape[2], w.scratch, w.partial);
     }
     // Node update: the new v feeds the next state and the graph sum.
     assign(tape[1].output_grad(), w.dv);
@@ -519,7 +571,7 @@ double Network<T>::train_step(const PushBatch& b) {
     w.dincoming.zero(nodes, el);
     {
       const Block in[] = {{&w.v[s], nullptr, &w.dv}, {&w.incoming[s], nullptr, &w.dincoming}, {&w.u[s], node_graph, &w.du}};
-      mlp_backward<T>(ops, layout_.mlps[kCoreNode], P, G, set, in, tape[1], w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kCoreNode], P, G, set, in, tape[1], w.scratch, w.partial);
     }
     // Edge update: the new e feeds the next state, the graph sum and the receivers' sums.
     if (edges > 0) {
@@ -532,17 +584,17 @@ double Network<T>::train_step(const PushBatch& b) {
                           {&w.v[s], senders, &w.dv},
                           {&w.v[s], receivers, &w.dv},
                           {&w.u[s], edge_graph, &w.du}};
-      mlp_backward<T>(ops, layout_.mlps[kCoreEdge], P, G, set, in, tape[0], w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kCoreEdge], P, G, set, in, tape[0], w.scratch, w.partial);
     }
   }
   {
     assign(w.enc_node.output_grad(), w.dv);
     const Block xn[] = {{&w.xn, nullptr, nullptr}};
-    mlp_backward<T>(ops, layout_.mlps[kEncoderNode], P, G, 0, xn, w.enc_node, w.scratch);
+    mlp_backward<T>(ops, layout_.mlps[kEncoderNode], P, G, 0, xn, w.enc_node, w.scratch, w.partial);
     if (edges > 0) {
       assign(w.enc_edge.output_grad(), w.de);
       const Block xe[] = {{&w.xe, nullptr, nullptr}};
-      mlp_backward<T>(ops, layout_.mlps[kEncoderEdge], P, G, 0, xe, w.enc_edge, w.scratch);
+      mlp_backward<T>(ops, layout_.mlps[kEncoderEdge], P, G, 0, xe, w.enc_edge, w.scratch, w.partial);
     }
   }
   return loss;
