@@ -64,6 +64,8 @@ pushgn_add_test(native_trainer_tests
     trainer/test_training.cpp
     trainer/training_backends_native.cpp
   LIBS pushgn_native_trainer)
+# Its own binary: it replaces the global operator new to count allocations.
+pushgn_add_test(native_no_allocation_tests SOURCES trainer/test_native_no_allocation.cpp LIBS pushgn_native_trainer)
 
 # The LibTorch trainer and exporter, built only where LibTorch was found; the native trainer
 # against LibTorch autograd.

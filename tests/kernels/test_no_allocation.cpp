@@ -2,50 +2,14 @@
 // only) around repeated calls with the same shapes.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
 
+#include "counting_new.hpp"
 #include "kernels/kernel_test_support.hpp"
-
-namespace {
-
-std::atomic<long> allocations{0};
-
-void* counted(std::size_t n, std::size_t align) {
-  allocations.fetch_add(1, std::memory_order_relaxed);
-  if (n == 0) n = 1;
-  void* p =
-      align > alignof(std::max_align_t) ? std::aligned_alloc(align, (n + align - 1) / align * align) : std::malloc(n);
-  if (p == nullptr) throw std::bad_alloc();
-  return p;
-}
-
-}  // namespace
-
-void* operator new(std::size_t n) { return counted(n, 0); }
-void* operator new[](std::size_t n) { return counted(n, 0); }
-void* operator new(std::size_t n, std::align_val_t a) { return counted(n, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t n, std::align_val_t a) { return counted(n, static_cast<std::size_t>(a)); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace pushgn {
 namespace {
 
-// Allocations made by `f`.
-template <class F>
-long count(F&& f) {
-  const long before = allocations.load();
-  f();
-  return allocations.load() - before;
-}
+using test::count_allocations;
 
 class NoAllocation : public ::testing::TestWithParam<Precision> {};
 
@@ -56,14 +20,14 @@ TEST_P(NoAllocation, PredictGraphsInSteadyState) {
   const GraphBatch b = test::random_batch(test::random_counts(60, 1, 10, rng), rng);
   GraphPrediction out;
   pred.predict_graphs(b, out);  // sizes the workspace and the outputs
-  EXPECT_EQ(count([&] {
+  EXPECT_EQ(count_allocations([&] {
               for (int i = 0; i < 3; ++i) pred.predict_graphs(b, out);
             }),
             0);
   // A smaller batch fits the same workspace.
   const GraphBatch small = test::random_batch({2, 7, 1}, rng);
   pred.predict_graphs(small, out);
-  EXPECT_EQ(count([&] { pred.predict_graphs(small, out); }), 0);
+  EXPECT_EQ(count_allocations([&] { pred.predict_graphs(small, out); }), 0);
 }
 
 // Scene prediction in steady state allocates nothing either: not per push (5 or 400 pushes), and
@@ -81,7 +45,7 @@ TEST_P(NoAllocation, ScenePredictionInSteadyState) {
     std::vector<Scene> out;
     const std::span<const Push> some(pushes.data(), n);
     pred.predict(s, some, out);
-    counts[i++] = count([&] { pred.predict(s, some, out); });
+    counts[i++] = count_allocations([&] { pred.predict(s, some, out); });
   }
   EXPECT_EQ(counts[0], 0);
   EXPECT_EQ(counts[1], 0);

@@ -7,9 +7,24 @@
 #pragma once
 
 #include <cstddef>
-#include <functional>
+#include <type_traits>
 
 namespace pushgn::train::native {
+
+// A non-owning reference to a callable body(chunk): unlike std::function it never allocates, so a
+// training step stays allocation-free. The callable must outlive the call it is passed to.
+class ChunkFn {
+ public:
+  template <class F>
+    requires(!std::is_same_v<std::decay_t<F>, ChunkFn>)
+  ChunkFn(const F& f)  // NOLINT(google-explicit-constructor): lambdas convert implicitly
+      : object_(&f), call_([](const void* object, std::size_t chunk) { (*static_cast<const F*>(object))(chunk); }) {}
+  void operator()(std::size_t chunk) const { call_(object_, chunk); }
+
+ private:
+  const void* object_;
+  void (*call_)(const void*, std::size_t);
+};
 
 template <class T>
 class DenseOps {
@@ -28,7 +43,7 @@ class DenseOps {
   // element-wise passes between products. Bodies must write disjoint memory; a reduction keeps
   // one partial result per chunk and adds them in chunk order afterwards, so that the result does
   // not depend on the thread count. The default runs them in order on the calling thread.
-  virtual void for_each_chunk(std::size_t chunks, const std::function<void(std::size_t)>& body) {
+  virtual void for_each_chunk(std::size_t chunks, ChunkFn body) {
     for (std::size_t c = 0; c < chunks; ++c) body(c);
   }
 };

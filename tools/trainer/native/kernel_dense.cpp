@@ -68,7 +68,7 @@ void KernelDense::forward(std::size_t rows, std::size_t in, std::size_t out, con
   product(rows, out, in, x, ldx, y, ldy, accumulate);
 }
 
-void KernelDense::for_each_chunk(std::size_t chunks, const std::function<void(std::size_t)>& body) {
+void KernelDense::for_each_chunk(std::size_t chunks, ChunkFn body) {
   if (chunks == 0) return;
   // Waking the pool costs tens of microseconds: small passes run on the calling thread.
   const int threads = chunks >= kParallelChunks ? pool_.threads() : 1;
@@ -78,10 +78,8 @@ void KernelDense::for_each_chunk(std::size_t chunks, const std::function<void(st
   }
   pool_.run(
       static_cast<int>(chunks), threads,
-      [](void* context, int chunk, int) {
-        (*static_cast<const std::function<void(std::size_t)>*>(context))(static_cast<std::size_t>(chunk));
-      },
-      const_cast<std::function<void(std::size_t)>*>(&body));
+      [](void* context, int chunk, int) { (*static_cast<const ChunkFn*>(context))(static_cast<std::size_t>(chunk)); },
+      &body);
 }
 
 void KernelDense::pack_rows(std::size_t k, std::size_t n, const float* b, std::size_t ldb) {

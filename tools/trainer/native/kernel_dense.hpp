@@ -22,7 +22,7 @@ class KernelDense final : public DenseOps<float> {
                      const float* w, std::size_t ldw, float* dx, std::size_t lddx, bool accumulate) override;
   void backward_weight(std::size_t rows, std::size_t in, std::size_t out, const float* dy, std::size_t lddy,
                        const float* x, std::size_t ldx, float* dw, std::size_t lddw) override;
-  void for_each_chunk(std::size_t chunks, const std::function<void(std::size_t)>& body) override;
+  void for_each_chunk(std::size_t chunks, ChunkFn body) override;
 
  private:
   // c[rows x n] (+)= a[rows x k] B with B packed in packed_.
