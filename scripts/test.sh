@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite.
-#   scripts/test.sh              Release build in build/, -Werror, tests, install + consumer check
+#   scripts/test.sh              the Release build of scripts/build.sh in build/, tests, install +
+#                                consumer check
 #   scripts/test.sh --sanitize   the same tests under address+undefined sanitizers in build-asan/
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -16,8 +17,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   exit 0
 fi
 
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DPUSHGN_WERROR=ON >/dev/null
-cmake --build build -j"$jobs"
+bash scripts/build.sh  # the demo's build too: one configuration, nothing built twice
 ctest --test-dir build --output-on-failure -j"$jobs"
 
 # The installed package must be usable by robot software through find_package(pushgn).
