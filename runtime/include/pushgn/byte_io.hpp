@@ -1,5 +1,6 @@
 // Little-endian encoding with bounds checks, independent of the host's byte order: the one byte
-// codec of pushgn's binary formats (.pgnw weights, the native trainer's .pgnc checkpoints).
+// codec of pushgn's binary formats (.pgnw weights, .pgnd datasets, the native trainer's .pgnc
+// checkpoints). Streams: ByteWriter / ByteReader; fixed offsets: append_* / load_*.
 //
 //   pushgn::ByteWriter w;  w.u32(7);  w.f64(0.5);
 //   pushgn::ByteReader r(w.bytes(), "example");  std::uint32_t a = r.u32();  double b = r.f64();
@@ -18,15 +19,33 @@
 
 namespace pushgn {
 
+// Appends a little-endian field to `out`.
+inline void append_u32(std::vector<std::byte>& out, std::uint32_t v) {
+  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::byte>(v >> (8 * i)));
+}
+inline void append_u64(std::vector<std::byte>& out, std::uint64_t v) {
+  for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::byte>(v >> (8 * i)));
+}
+inline void append_f64(std::vector<std::byte>& out, double v) { append_u64(out, std::bit_cast<std::uint64_t>(v)); }
+
+// Reads a little-endian field at offset `at`; the caller has checked that `in` is long enough.
+inline std::uint32_t load_u32(std::span<const std::byte> in, std::size_t at) {
+  std::uint32_t v = 0;
+  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(in[at + i]) << (8 * i);
+  return v;
+}
+inline std::uint64_t load_u64(std::span<const std::byte> in, std::size_t at) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(in[at + i]) << (8 * i);
+  return v;
+}
+inline double load_f64(std::span<const std::byte> in, std::size_t at) { return std::bit_cast<double>(load_u64(in, at)); }
+
 // Appends little-endian fields to a growing buffer.
 class ByteWriter {
  public:
-  void u32(std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) bytes_.push_back(static_cast<std::byte>(v >> (8 * i)));
-  }
-  void u64(std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) bytes_.push_back(static_cast<std::byte>(v >> (8 * i)));
-  }
+  void u32(std::uint32_t v) { append_u32(bytes_, v); }
+  void u64(std::uint64_t v) { append_u64(bytes_, v); }
   void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
   void raw(std::span<const std::byte> b) { bytes_.insert(bytes_.end(), b.begin(), b.end()); }

@@ -5,7 +5,7 @@
 #include <cstring>
 #include <limits>
 
-#include "bytes.hpp"
+#include "pushgn/byte_io.hpp"
 #include "pushgn/checksum.hpp"
 #include "pushgn/io.hpp"
 
@@ -15,14 +15,14 @@ namespace {
 constexpr std::size_t kHeaderCrcAt = 60;
 
 void put_vec(std::vector<std::byte>& out, const Vec3& v) {
-  for (double x : v) put_f64(out, x);
+  for (double x : v) append_f64(out, x);
 }
 void put_mat(std::vector<std::byte>& out, const Mat3& m) {
-  for (double x : m) put_f64(out, x);
+  for (double x : m) append_f64(out, x);
 }
 template <std::size_t N>
 void get_array(std::span<const std::byte> in, std::size_t at, std::array<double, N>& v) {
-  for (std::size_t i = 0; i < N; ++i) v[i] = get_f64(in, at + 8 * i);
+  for (std::size_t i = 0; i < N; ++i) v[i] = load_f64(in, at + 8 * i);
 }
 
 // Rethrows a validation error with the record's location in front.
@@ -41,17 +41,17 @@ std::array<std::byte, kHeaderBytes> encode_header(const Header& h) {
   std::vector<std::byte> b;
   b.reserve(kHeaderBytes);
   for (unsigned char c : kMagic) b.push_back(static_cast<std::byte>(c));
-  put_u32(b, kFormatVersion);
-  put_u32(b, kHeaderBytes);
-  put_u32(b, h.finished ? 1 : 0);
-  put_u32(b, h.metadata_bytes);
-  put_u64(b, h.pushes);
-  put_u64(b, h.scenes);
-  put_u64(b, h.record_bytes);
-  put_u32(b, h.metadata_crc);
-  put_u32(b, 0);
-  put_u32(b, 0);
-  put_u32(b, crc32(b));
+  append_u32(b, kFormatVersion);
+  append_u32(b, kHeaderBytes);
+  append_u32(b, h.finished ? 1 : 0);
+  append_u32(b, h.metadata_bytes);
+  append_u64(b, h.pushes);
+  append_u64(b, h.scenes);
+  append_u64(b, h.record_bytes);
+  append_u32(b, h.metadata_crc);
+  append_u32(b, 0);
+  append_u32(b, 0);
+  append_u32(b, crc32(b));
   std::array<std::byte, kHeaderBytes> out{};
   std::memcpy(out.data(), b.data(), kHeaderBytes);
   return out;
@@ -61,22 +61,22 @@ Header decode_header(std::span<const std::byte, kHeaderBytes> b, const std::stri
   if (std::memcmp(b.data(), kMagic.data(), kMagic.size()) != 0) {
     throw Error(path + ": not a pushgn dataset (bad magic; expected a .pgnd file)");
   }
-  const std::uint32_t version = get_u32(b, 8);
+  const std::uint32_t version = load_u32(b, 8);
   if (version != kFormatVersion) {
     throw Error(path + ": dataset format version " + std::to_string(version) + ", this build reads version " +
                 std::to_string(kFormatVersion));
   }
-  if (crc32(b.first(kHeaderCrcAt)) != get_u32(b, kHeaderCrcAt)) throw Error(path + ": header checksum mismatch (corrupt header)");
-  if (get_u32(b, 12) != kHeaderBytes) throw Error(path + ": header size " + std::to_string(get_u32(b, 12)) + ", expected 64");
-  const std::uint32_t state = get_u32(b, 16);
+  if (crc32(b.first(kHeaderCrcAt)) != load_u32(b, kHeaderCrcAt)) throw Error(path + ": header checksum mismatch (corrupt header)");
+  if (load_u32(b, 12) != kHeaderBytes) throw Error(path + ": header size " + std::to_string(load_u32(b, 12)) + ", expected 64");
+  const std::uint32_t state = load_u32(b, 16);
   if (state > 1) throw Error(path + ": invalid header state " + std::to_string(state));
   Header h;
   h.finished = state == 1;
-  h.metadata_bytes = get_u32(b, 20);
-  h.pushes = get_u64(b, 24);
-  h.scenes = get_u64(b, 32);
-  h.record_bytes = get_u64(b, 40);
-  h.metadata_crc = get_u32(b, 48);
+  h.metadata_bytes = load_u32(b, 20);
+  h.pushes = load_u64(b, 24);
+  h.scenes = load_u64(b, 32);
+  h.record_bytes = load_u64(b, 40);
+  h.metadata_crc = load_u32(b, 48);
   if (h.metadata_bytes > kMaxMetadataBytes) throw Error(path + ": metadata of " + std::to_string(h.metadata_bytes) + " bytes exceeds the 1 MiB limit");
   if (h.scenes > h.pushes) throw Error(path + ": header claims more scenes than pushes");
   return h;
@@ -110,14 +110,14 @@ void encode_record(const Sample& s, std::vector<std::byte>& out) {
   const std::size_t n = s.record.before.objects.size();
   const auto payload_bytes = static_cast<std::uint32_t>(kPayloadFixedBytes + n * kObjectBytes);
   const std::size_t start = out.size();
-  put_u32(out, payload_bytes);
-  put_u64(out, s.info.scene);
-  put_u32(out, s.info.push_index);
-  put_u32(out, s.info.target);
-  put_u32(out, s.info.steps);
-  put_u32(out, (s.info.target_touched ? kFlagTargetTouched : 0) | (s.info.tipped ? kFlagTipped : 0));
-  put_u32(out, static_cast<std::uint32_t>(n));
-  put_u32(out, 0);
+  append_u32(out, payload_bytes);
+  append_u64(out, s.info.scene);
+  append_u32(out, s.info.push_index);
+  append_u32(out, s.info.target);
+  append_u32(out, s.info.steps);
+  append_u32(out, (s.info.target_touched ? kFlagTargetTouched : 0) | (s.info.tipped ? kFlagTipped : 0));
+  append_u32(out, static_cast<std::uint32_t>(n));
+  append_u32(out, 0);
   put_vec(out, s.record.push.direction);
   put_vec(out, s.record.push.endpoint);
   for (std::size_t i = 0; i < n; ++i) {
@@ -129,7 +129,7 @@ void encode_record(const Sample& s, std::vector<std::byte>& out) {
     put_vec(out, a.position);
     put_mat(out, a.rotation);
   }
-  put_u32(out, crc32(std::span(out).subspan(start + 4, payload_bytes)));
+  append_u32(out, crc32(std::span(out).subspan(start + 4, payload_bytes)));
 }
 
 std::uint32_t objects_in_payload(std::uint32_t payload_bytes, const std::string& where) {
@@ -142,13 +142,13 @@ std::uint32_t objects_in_payload(std::uint32_t payload_bytes, const std::string&
 
 void decode_payload(std::span<const std::byte> p, Sample& s, const std::string& where) {
   const std::uint32_t n = objects_in_payload(static_cast<std::uint32_t>(p.size()), where);
-  if (get_u32(p, 24) != n) throw Error(where + ": object count " + std::to_string(get_u32(p, 24)) + " does not match the record length");
-  const std::uint32_t flags = get_u32(p, 20);
-  if ((flags & ~(kFlagTargetTouched | kFlagTipped)) != 0 || get_u32(p, 28) != 0) throw Error(where + ": unknown flags set");
-  s.info.scene = get_u64(p, 0);
-  s.info.push_index = get_u32(p, 8);
-  s.info.target = get_u32(p, 12);
-  s.info.steps = get_u32(p, 16);
+  if (load_u32(p, 24) != n) throw Error(where + ": object count " + std::to_string(load_u32(p, 24)) + " does not match the record length");
+  const std::uint32_t flags = load_u32(p, 20);
+  if ((flags & ~(kFlagTargetTouched | kFlagTipped)) != 0 || load_u32(p, 28) != 0) throw Error(where + ": unknown flags set");
+  s.info.scene = load_u64(p, 0);
+  s.info.push_index = load_u32(p, 8);
+  s.info.target = load_u32(p, 12);
+  s.info.steps = load_u32(p, 16);
   s.info.target_touched = (flags & kFlagTargetTouched) != 0;
   s.info.tipped = (flags & kFlagTipped) != 0;
   get_array(p, 32, s.record.push.direction);

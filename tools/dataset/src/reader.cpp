@@ -6,7 +6,7 @@
 #include <optional>
 #include <vector>
 
-#include "bytes.hpp"
+#include "pushgn/byte_io.hpp"
 #include "dataset.hpp"
 #include "format.hpp"
 #include "pushgn/checksum.hpp"
@@ -107,7 +107,7 @@ struct Reader::Impl {
       if (!header.finished && offset == file_size) return stop("");
       return stop(where() + ": truncated record");
     }
-    const std::uint32_t payload_bytes = detail::get_u32(length, 0);
+    const std::uint32_t payload_bytes = load_u32(length, 0);
     try {
       (void)detail::objects_in_payload(payload_bytes, where());
     } catch (const Error& e) {
@@ -116,7 +116,7 @@ struct Reader::Impl {
     payload.resize(payload_bytes + 4);
     if (!read_exact(payload.data(), payload.size())) return stop(where() + ": truncated record");
     const auto body = std::span<const std::byte>(payload).first(payload_bytes);
-    if (crc32(body) != detail::get_u32(payload, payload_bytes)) return stop(where() + ": record checksum mismatch (corrupt file)");
+    if (crc32(body) != load_u32(payload, payload_bytes)) return stop(where() + ": record checksum mismatch (corrupt file)");
     try {
       detail::decode_payload(body, s, where());
     } catch (const Error& e) {
