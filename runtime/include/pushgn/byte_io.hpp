@@ -44,12 +44,16 @@ inline double load_f64(std::span<const std::byte> in, std::size_t at) { return s
 // Appends little-endian fields to a growing buffer.
 class ByteWriter {
  public:
+  // Appends one field.
   void u32(std::uint32_t v) { append_u32(bytes_, v); }
   void u64(std::uint64_t v) { append_u64(bytes_, v); }
   void f32(float v) { u32(std::bit_cast<std::uint32_t>(v)); }
   void f64(double v) { u64(std::bit_cast<std::uint64_t>(v)); }
+  // Appends bytes as they are.
   void raw(std::span<const std::byte> b) { bytes_.insert(bytes_.end(), b.begin(), b.end()); }
+  // Appends zero bytes up to a total of `size` (nothing if the buffer is that long already).
   void pad_to(std::size_t size) { bytes_.resize(std::max(size, bytes_.size()), std::byte{0}); }
+  // Everything written so far.
   std::vector<std::byte>& bytes() { return bytes_; }
 
  private:
@@ -61,6 +65,7 @@ class ByteReader {
  public:
   // Reads `bytes` (not copied: they must outlive the reader); `what` names the source in errors.
   ByteReader(std::span<const std::byte> bytes, std::string what) : bytes_(bytes), what_(std::move(what)) {}
+  // Reads the next field.
   std::uint32_t u32() { return static_cast<std::uint32_t>(take(4)); }
   std::uint64_t u64() { return take(8); }
   float f32() { return std::bit_cast<float>(u32()); }
@@ -77,6 +82,7 @@ class ByteReader {
     if (at < pos_) throw Error(what_ + ": field at offset " + std::to_string(at) + " overlaps the one before");
     raw(at - pos_);
   }
+  // Offset of the next read, and the bytes left after it.
   std::size_t position() const { return pos_; }
   std::size_t remaining() const { return bytes_.size() - pos_; }
 
