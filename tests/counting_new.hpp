@@ -32,8 +32,12 @@ long count_allocations(F&& f) {
 
 void* operator new(std::size_t n) { return pushgn::test::counted_new(n, 0); }
 void* operator new[](std::size_t n) { return pushgn::test::counted_new(n, 0); }
-void* operator new(std::size_t n, std::align_val_t a) { return pushgn::test::counted_new(n, static_cast<std::size_t>(a)); }
-void* operator new[](std::size_t n, std::align_val_t a) { return pushgn::test::counted_new(n, static_cast<std::size_t>(a)); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  return pushgn::test::counted_new(n, static_cast<std::size_t>(a));
+}
+void* operator new[](std::size_t n, std::align_val_t a) {
+  return pushgn::test::counted_new(n, static_cast<std::size_t>(a));
+}
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }

@@ -7,7 +7,8 @@
 #include "pushgn/checksum.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::vector<std::byte> bytes(reinterpret_cast<const std::byte*>(data), reinterpret_cast<const std::byte*>(data) + size);
+  std::vector<std::byte> bytes(reinterpret_cast<const std::byte*>(data),
+                               reinterpret_cast<const std::byte*>(data) + size);
   if (bytes.size() >= 64) {
     for (int i = 0; i < 8; ++i) bytes[8 + i] = static_cast<std::byte>(std::uint64_t(bytes.size()) >> (8 * i));
     for (int i = 0; i < 4; ++i) bytes[16 + i] = std::byte{0};

@@ -2,7 +2,6 @@
 // only) around repeated calls with the same shapes.
 #include <gtest/gtest.h>
 
-
 #include "counting_new.hpp"
 #include "kernels/kernel_test_support.hpp"
 

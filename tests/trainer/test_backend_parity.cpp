@@ -11,11 +11,11 @@
 #include <filesystem>
 #include <string>
 
+#include "dataset.hpp"
 #include "native/checkpoint.hpp"
 #include "native/eigen_dense.hpp"
 #include "native/native_backend.hpp"
 #include "push_graphs.hpp"
-#include "dataset.hpp"
 #include "torch_backend.hpp"
 #include "trainer.hpp"
 #include "trainer/synthetic_pushes.hpp"
@@ -93,8 +93,7 @@ TEST(BackendParity, TwoThousandStepsFromTheSameWeightsGiveTheSameValidationLossA
               torch.best_position_error_cm, torch.best_orientation_error_deg, torch.best_validation_loss);
   const double dl = native.best_validation_loss / torch.best_validation_loss - 1;
   const double dr = native.best_orientation_error_deg / torch.best_orientation_error_deg - 1;
-  EXPECT_LE(std::abs(dl), 0.03) << "native " << native.best_validation_loss << ", torch "
-                                << torch.best_validation_loss;
+  EXPECT_LE(std::abs(dl), 0.03) << "native " << native.best_validation_loss << ", torch " << torch.best_validation_loss;
   EXPECT_LE(std::abs(dr), 0.03) << "native " << native.best_orientation_error_deg << " deg, torch "
                                 << torch.best_orientation_error_deg << " deg";
 }

@@ -174,7 +174,8 @@ TEST(NativeCheckpoint, ForbiddenValuesBehindAValidCrcAreNamed) {
     const std::string e = parse_error(b);
     EXPECT_NE(e.find(message), std::string::npos) << "expected '" << message << "', got '" << e << "'";
   };
-  expect([&](auto& b) { put_u32(b, params, std::bit_cast<std::uint32_t>(std::nanf(""))); }, "parameters[0] is not finite");
+  expect([&](auto& b) { put_u32(b, params, std::bit_cast<std::uint32_t>(std::nanf(""))); },
+         "parameters[0] is not finite");
   expect([&](auto& b) { put_u32(b, params, std::bit_cast<std::uint32_t>(INFINITY)); }, "not finite");
   expect([&](auto& b) { b[0] = std::byte{'X'}; }, "bad magic");
   expect([&](auto& b) { put_u32(b, 4, 2); }, "format version 2");

@@ -44,7 +44,8 @@ TrainingBatch as_double(const TrainingBatch& b) {
 torch::Tensor torch_loss(GraphNetwork& net, const TrainingBatch& b) {
   const NetworkOutput y = net->forward(b.input);
   const NetworkOutput t = net->targets(b.input, b.after_nodes, b.after_edges);
-  torch::Tensor loss = torch::mse_loss(y.nodes.narrow(1, 0, kNodeFeatures - 3), t.nodes.narrow(1, 0, kNodeFeatures - 3));
+  torch::Tensor loss =
+      torch::mse_loss(y.nodes.narrow(1, 0, kNodeFeatures - 3), t.nodes.narrow(1, 0, kNodeFeatures - 3));
   if (y.edges.size(0) > 0) loss = loss + torch::mse_loss(y.edges, t.edges);
   return loss;
 }

@@ -89,7 +89,8 @@ TEST_F(NativeTrainingTest, ThreadCountChangesNoByte) {
   train(two, make_native_backend, log);
   expect_same_state(checkpoint("one"), checkpoint("two"));
   // The exported best models are the same model.
-  EXPECT_EQ(serialize_weights(Model::load(one.out).params()).size(), serialize_weights(Model::load(two.out).params()).size());
+  EXPECT_EQ(serialize_weights(Model::load(one.out).params()).size(),
+            serialize_weights(Model::load(two.out).params()).size());
   const ModelParams a = Model::load(one.out).params(), b = Model::load(two.out).params();
   for (int m = 0; m < kMlpCount; ++m) {
     for (std::size_t l = 0; l < a.mlps[m].size(); ++l) {

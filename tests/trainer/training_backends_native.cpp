@@ -4,8 +4,6 @@
 
 namespace pushgn::test {
 
-std::vector<NamedBackend> training_backends() {
-  return {{"native", "checkpoint.pgnc", train::make_native_backend}};
-}
+std::vector<NamedBackend> training_backends() { return {{"native", "checkpoint.pgnc", train::make_native_backend}}; }
 
 }  // namespace pushgn::test

@@ -4,8 +4,6 @@
 
 namespace pushgn::test {
 
-std::vector<NamedBackend> training_backends() {
-  return {{"torch", "checkpoint.pt", train::make_torch_backend}};
-}
+std::vector<NamedBackend> training_backends() { return {{"torch", "checkpoint.pt", train::make_torch_backend}}; }
 
 }  // namespace pushgn::test

@@ -38,7 +38,9 @@ GraphNetwork seeded_network(const TrainSettings& s, const Normalisation& norm) {
 class TorchBackend final : public TrainingBackend {
  public:
   TorchBackend(const TrainSettings& s, const Normalisation& norm)
-      : clip_(s.clip_grad_norm), net_(seeded_network(s, norm)), opt_(net_->parameters(), torch::optim::AdamOptions(s.lr)) {
+      : clip_(s.clip_grad_norm),
+        net_(seeded_network(s, norm)),
+        opt_(net_->parameters(), torch::optim::AdamOptions(s.lr)) {
     net_->train();
   }
 

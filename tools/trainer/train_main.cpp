@@ -32,7 +32,8 @@ const char* const kUsage =
     "70/20/10 (the test split is never read), and writes the model with the lowest validation loss.\n"
     "  --data FILES            .pgnd datasets or .jsonl push records, comma-separated\n"
     "  --backend B             native (pushgn's kernels, checkpoint.pgnc) | torch (LibTorch,\n"
-    "                          checkpoint.pt; only in builds with LibTorch). Default: " DEFAULT_BACKEND "\n"
+    "                          checkpoint.pt; only in builds with LibTorch). Default: " DEFAULT_BACKEND
+    "\n"
     "  --out W                 weight file of the best model (written at every improvement)\n"
     "  --checkpoint-dir DIR    checkpoints (model, optimizer, epoch/step) every --checkpoint-every s\n"
     "  --resume                continue from the backend's checkpoint in DIR if it exists\n"

@@ -125,8 +125,8 @@ Validation validate(const ModelParams& params, const PushGraphs& val, int thread
     const PushBatch b = val.range(first, std::min(kEvalBatch, val.size() - first));
     predictor.predict_graphs(to_graph_batch(b), pred);
     for (std::int32_t i = 0; i < b.total_nodes(); ++i) {
-      const float *pi = pred.nodes.data() + std::size_t(i) * kNodeFeatures;
-      const float *ti = b.after_nodes.data() + std::size_t(i) * kNodeFeatures;
+      const float* pi = pred.nodes.data() + std::size_t(i) * kNodeFeatures;
+      const float* ti = b.after_nodes.data() + std::size_t(i) * kNodeFeatures;
       for (int c = 0; c < kLossNodeFeatures; ++c) {
         const double d = (double(pi[c]) - ti[c]) / node_std[c];
         node_sq += d * d;
@@ -333,7 +333,9 @@ TrainResult train(const TrainSettings& s, const BackendFactory& make_backend, st
 
       if (seconds_since(last_progress) >= s.progress_every_s) {
         const double rate = samples_this_run / seconds_since(run_start);
-        const double left = static_cast<double>(total_steps - p.step) * batch / rate;
+        // The run ends after its epochs or at --max-steps, whichever comes first.
+        const std::int64_t last_step = s.max_steps > 0 ? std::min(total_steps, s.max_steps) : total_steps;
+        const double left = static_cast<double>(last_step - p.step) * batch / rate;
         std::fprintf(log, "epoch %d/%d step %lld/%lld loss %.5f lr %.2e | %.0f samples/s | ETA %s%s\n", p.epoch + 1,
                      s.epochs, static_cast<long long>(p.step_in_epoch + 1), static_cast<long long>(steps_per_epoch),
                      std::accumulate(recent.begin(), recent.end(), 0.0) / recent.size(), lr, rate,

@@ -5,10 +5,9 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "pushgn/model.hpp"
 #include "training_backend.hpp"
@@ -37,10 +36,10 @@ struct TrainSettings {
   double lr_min = 1e-5;             // cosine floor
   double lr_decay = 0.5;            // step schedule: factor every lr_step_epochs
   int lr_step_epochs = 5;
-  double clip_grad_norm = 0;  // rescale gradients whose global L2 norm exceeds this (0: never)
-  std::uint64_t seed = 1;     // initialisation and shuffling
-  int threads = 2;            // threads of the backend's products (and of validation)
-  double time_budget_s = 0;   // stop cleanly after this many seconds of this run (0: none)
+  double clip_grad_norm = 0;   // rescale gradients whose global L2 norm exceeds this (0: never)
+  std::uint64_t seed = 1;      // initialisation and shuffling
+  int threads = 2;             // threads of the backend's products (and of validation)
+  double time_budget_s = 0;    // stop cleanly after this many seconds of this run (0: none)
   std::int64_t max_steps = 0;  // stop cleanly once this many optimiser steps are taken in total (0: none)
   double checkpoint_every_s = 300;
   std::int64_t validate_every_steps = 0;  // extra validations inside an epoch (0: once per epoch)

@@ -29,12 +29,12 @@ struct Validation {
 
 // Where a run stands: everything beyond the network and optimiser that a resumed run needs.
 struct RunProgress {
-  int epoch = 0;                   // 0-based, the one in progress
-  std::int64_t step_in_epoch = 0;  // next step within it
-  std::int64_t step = 0;           // optimiser steps taken in total
-  double train_seconds = 0;        // over all runs
-  Validation best;                 // the best validation so far
-  std::int64_t best_step = -1;     // its step (-1: none)
+  int epoch = 0;                                             // 0-based, the one in progress
+  std::int64_t step_in_epoch = 0;                            // next step within it
+  std::int64_t step = 0;                                     // optimiser steps taken in total
+  double train_seconds = 0;                                  // over all runs
+  Validation best;                                           // the best validation so far
+  std::int64_t best_step = -1;                               // its step (-1: none)
   std::uint32_t data_checksum = 0, validation_checksum = 0;  // PushGraphs::checksum of both splits
 };
 

@@ -39,7 +39,9 @@ inline std::uint64_t load_u64(std::span<const std::byte> in, std::size_t at) {
   for (int i = 0; i < 8; ++i) v |= static_cast<std::uint64_t>(in[at + i]) << (8 * i);
   return v;
 }
-inline double load_f64(std::span<const std::byte> in, std::size_t at) { return std::bit_cast<double>(load_u64(in, at)); }
+inline double load_f64(std::span<const std::byte> in, std::size_t at) {
+  return std::bit_cast<double>(load_u64(in, at));
+}
 
 // Appends little-endian fields to a growing buffer.
 class ByteWriter {

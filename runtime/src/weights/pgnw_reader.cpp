@@ -5,8 +5,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "pushgn/checksum.hpp"
 #include "pushgn/byte_io.hpp"
+#include "pushgn/checksum.hpp"
 #include "weights/pgnw_descriptor.hpp"
 #include "weights/pgnw_layout.hpp"
 

@@ -3,8 +3,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "pushgn/checksum.hpp"
 #include "pushgn/byte_io.hpp"
+#include "pushgn/checksum.hpp"
 #include "weights/pgnw_descriptor.hpp"
 #include "weights/pgnw_layout.hpp"
 

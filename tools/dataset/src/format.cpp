@@ -66,8 +66,10 @@ Header decode_header(std::span<const std::byte, kHeaderBytes> b, const std::stri
     throw Error(path + ": dataset format version " + std::to_string(version) + ", this build reads version " +
                 std::to_string(kFormatVersion));
   }
-  if (crc32(b.first(kHeaderCrcAt)) != load_u32(b, kHeaderCrcAt)) throw Error(path + ": header checksum mismatch (corrupt header)");
-  if (load_u32(b, 12) != kHeaderBytes) throw Error(path + ": header size " + std::to_string(load_u32(b, 12)) + ", expected 64");
+  if (crc32(b.first(kHeaderCrcAt)) != load_u32(b, kHeaderCrcAt))
+    throw Error(path + ": header checksum mismatch (corrupt header)");
+  if (load_u32(b, 12) != kHeaderBytes)
+    throw Error(path + ": header size " + std::to_string(load_u32(b, 12)) + ", expected 64");
   const std::uint32_t state = load_u32(b, 16);
   if (state > 1) throw Error(path + ": invalid header state " + std::to_string(state));
   Header h;
@@ -77,7 +79,8 @@ Header decode_header(std::span<const std::byte, kHeaderBytes> b, const std::stri
   h.scenes = load_u64(b, 32);
   h.record_bytes = load_u64(b, 40);
   h.metadata_crc = load_u32(b, 48);
-  if (h.metadata_bytes > kMaxMetadataBytes) throw Error(path + ": metadata of " + std::to_string(h.metadata_bytes) + " bytes exceeds the 1 MiB limit");
+  if (h.metadata_bytes > kMaxMetadataBytes)
+    throw Error(path + ": metadata of " + std::to_string(h.metadata_bytes) + " bytes exceeds the 1 MiB limit");
   if (h.scenes > h.pushes) throw Error(path + ": header claims more scenes than pushes");
   return h;
 }
@@ -94,15 +97,19 @@ void validate_sample(const Sample& s, const std::string& where) {
     throw Error(where + ": record.scene_id " + std::to_string(s.record.scene_id) + " differs from info.scene " +
                 std::to_string(s.info.scene));
   }
-  if (s.info.scene > static_cast<std::uint64_t>(std::numeric_limits<long long>::max())) throw Error(where + ": scene id too large");
-  if (s.info.target >= n) throw Error(where + ": target " + std::to_string(s.info.target) + " is not an object index (" + std::to_string(n) + " objects)");
+  if (s.info.scene > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
+    throw Error(where + ": scene id too large");
+  if (s.info.target >= n)
+    throw Error(where + ": target " + std::to_string(s.info.target) + " is not an object index (" + std::to_string(n) +
+                " objects)");
   checked(where, "push", [&] { (void)validated_push(s.record.push, ""); });
   for (std::size_t i = 0; i < n; ++i) {
     const Object& b = s.record.before.objects[i];
     const Object& a = s.record.after.objects[i];
     checked(where, "object " + std::to_string(i) + " before", [&] { validate_object(b, ""); });
     checked(where, "object " + std::to_string(i) + " after", [&] { validate_object(a, ""); });
-    if (a.size != b.size) throw Error(where + ", object " + std::to_string(i) + ": size differs before and after the push");
+    if (a.size != b.size)
+      throw Error(where + ", object " + std::to_string(i) + ": size differs before and after the push");
   }
 }
 
@@ -142,9 +149,11 @@ std::uint32_t objects_in_payload(std::uint32_t payload_bytes, const std::string&
 
 void decode_payload(std::span<const std::byte> p, Sample& s, const std::string& where) {
   const std::uint32_t n = objects_in_payload(static_cast<std::uint32_t>(p.size()), where);
-  if (load_u32(p, 24) != n) throw Error(where + ": object count " + std::to_string(load_u32(p, 24)) + " does not match the record length");
+  if (load_u32(p, 24) != n)
+    throw Error(where + ": object count " + std::to_string(load_u32(p, 24)) + " does not match the record length");
   const std::uint32_t flags = load_u32(p, 20);
-  if ((flags & ~(kFlagTargetTouched | kFlagTipped)) != 0 || load_u32(p, 28) != 0) throw Error(where + ": unknown flags set");
+  if ((flags & ~(kFlagTargetTouched | kFlagTipped)) != 0 || load_u32(p, 28) != 0)
+    throw Error(where + ": unknown flags set");
   s.info.scene = load_u64(p, 0);
   s.info.push_index = load_u32(p, 8);
   s.info.target = load_u32(p, 12);
@@ -168,7 +177,8 @@ void decode_payload(std::span<const std::byte> p, Sample& s, const std::string& 
     get_array(p, at + 120, a.position);
     get_array(p, at + 144, a.rotation);
   }
-  if (s.info.scene > static_cast<std::uint64_t>(std::numeric_limits<long long>::max())) throw Error(where + ": scene id too large");
+  if (s.info.scene > static_cast<std::uint64_t>(std::numeric_limits<long long>::max()))
+    throw Error(where + ": scene id too large");
   s.record.scene_id = static_cast<long long>(s.info.scene);
   validate_sample(s, where);
 }

@@ -6,9 +6,9 @@
 #include <optional>
 #include <vector>
 
-#include "pushgn/byte_io.hpp"
 #include "dataset.hpp"
 #include "format.hpp"
+#include "pushgn/byte_io.hpp"
 #include "pushgn/checksum.hpp"
 
 namespace pushgn::data {
@@ -41,7 +41,9 @@ struct Reader::Impl {
 
   bool read_exact(void* into, std::size_t n) { return std::fread(into, 1, n, file) == n; }
 
-  std::string where() const { return path + ": push " + std::to_string(pushes_read) + " (byte " + std::to_string(offset) + ")"; }
+  std::string where() const {
+    return path + ": push " + std::to_string(pushes_read) + " (byte " + std::to_string(offset) + ")";
+  }
 
   // A finished file must be intact; an unfinished one simply ends at its first damaged record.
   bool stop(const std::string& message) {
@@ -61,14 +63,17 @@ struct Reader::Impl {
     std::array<std::byte, detail::kHeaderBytes> head{};
     const std::size_t got = std::fread(head.data(), 1, head.size(), file);
     if (got < head.size()) {
-      const bool magic_prefix = std::memcmp(head.data(), detail::kMagic.data(), std::min(got, detail::kMagic.size())) == 0;
-      if (got == 0 || !magic_prefix) throw Error(path + ": not a pushgn dataset (" + std::to_string(got) + " bytes, no .pgnd header)");
+      const bool magic_prefix =
+          std::memcmp(head.data(), detail::kMagic.data(), std::min(got, detail::kMagic.size())) == 0;
+      if (got == 0 || !magic_prefix)
+        throw Error(path + ": not a pushgn dataset (" + std::to_string(got) + " bytes, no .pgnd header)");
       throw Error(path + ": truncated: " + std::to_string(got) + " bytes, shorter than the 64-byte header");
     }
     header = detail::decode_header(head, path);
     if (!header.finished && mode == OpenMode::finished_only) {
-      throw Error(path + ": unfinished dataset: its writer stopped before closing it (an interrupted generation; "
-                         "rerun the same datagen command to resume it)");
+      throw Error(path +
+                  ": unfinished dataset: its writer stopped before closing it (an interrupted generation; "
+                  "rerun the same datagen command to resume it)");
     }
     records_start = detail::kHeaderBytes + header.metadata_bytes;
     if (file_size < records_start) {
@@ -77,7 +82,8 @@ struct Reader::Impl {
     }
     metadata.resize(header.metadata_bytes);
     if (!read_exact(metadata.data(), metadata.size())) throw Error(path + ": read error in the metadata");
-    if (crc32(std::as_bytes(std::span(metadata))) != header.metadata_crc) throw Error(path + ": metadata checksum mismatch (corrupt file)");
+    if (crc32(std::as_bytes(std::span(metadata))) != header.metadata_crc)
+      throw Error(path + ": metadata checksum mismatch (corrupt file)");
     const auto meta = nlohmann::json::parse(metadata, nullptr, false);
     if (meta.is_discarded() || !meta.is_object()) throw Error(path + ": metadata is not a JSON object");
     if (header.finished) {
@@ -116,7 +122,8 @@ struct Reader::Impl {
     payload.resize(payload_bytes + 4);
     if (!read_exact(payload.data(), payload.size())) return stop(where() + ": truncated record");
     const auto body = std::span<const std::byte>(payload).first(payload_bytes);
-    if (crc32(body) != load_u32(payload, payload_bytes)) return stop(where() + ": record checksum mismatch (corrupt file)");
+    if (crc32(body) != load_u32(payload, payload_bytes))
+      return stop(where() + ": record checksum mismatch (corrupt file)");
     try {
       detail::decode_payload(body, s, where());
     } catch (const Error& e) {
@@ -148,7 +155,8 @@ std::uint64_t Reader::offset() const { return impl_->offset; }
 bool Reader::next(Sample& sample) { return impl_->next(sample); }
 
 void Reader::rewind() {
-  if (std::fseek(impl_->file, static_cast<long>(impl_->records_start), SEEK_SET) != 0) throw Error(impl_->path + ": seek failed");
+  if (std::fseek(impl_->file, static_cast<long>(impl_->records_start), SEEK_SET) != 0)
+    throw Error(impl_->path + ": seek failed");
   impl_->offset = impl_->records_start;
   impl_->pushes_read = impl_->scenes_read = 0;
   impl_->last_scene.reset();

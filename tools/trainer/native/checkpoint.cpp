@@ -3,11 +3,11 @@
 
 #include <cmath>
 #include <cstring>
-#include <type_traits>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <type_traits>
 
 #include "native/network.hpp"
 #include "pushgn/byte_io.hpp"
@@ -81,8 +81,8 @@ std::vector<std::byte> serialize_checkpoint(const Checkpoint& c) {
   const ParameterLayout layout = parameter_layout(c.arch);
   auto check = [](const std::vector<float>& v, std::size_t n, const char* what) {
     if (v.size() != n) {
-      throw Error(std::string("checkpoint: ") + what + " has " + std::to_string(v.size()) + " values, the architecture " +
-                  std::to_string(n));
+      throw Error(std::string("checkpoint: ") + what + " has " + std::to_string(v.size()) +
+                  " values, the architecture " + std::to_string(n));
     }
   };
   check(c.parameters, layout.parameters, "parameters");
@@ -206,7 +206,7 @@ Checkpoint parse_checkpoint(std::span<const std::byte> bytes, const std::string&
   r.skip_to(progress_start + kProgressSize);
 
   const auto norm = norm_arrays(c.norm, c.arch);
-  const char* norm_names[8] = {"node_in mean", "node_in std", "edge_in mean", "edge_in std",
+  const char* norm_names[8] = {"node_in mean",  "node_in std",  "edge_in mean",  "edge_in std",
                                "node_out mean", "node_out std", "edge_out mean", "edge_out std"};
   for (int k = 0; k < 8; ++k) {
     read_floats(r, *norm.arrays[k], norm.lengths[k], what + ": " + norm_names[k]);

@@ -16,8 +16,8 @@ namespace pushgn::train::native {
 class ChunkFn {
  public:
   template <class F>
-    requires(!std::is_same_v<std::decay_t<F>, ChunkFn>)
-  ChunkFn(const F& f)  // NOLINT(google-explicit-constructor): lambdas convert implicitly
+  requires(!std::is_same_v<std::decay_t<F>, ChunkFn>)
+      ChunkFn(const F& f)  // NOLINT(google-explicit-constructor): lambdas convert implicitly
       : object_(&f), call_([](const void* object, std::size_t chunk) { (*static_cast<const F*>(object))(chunk); }) {}
   void operator()(std::size_t chunk) const { call_(object_, chunk); }
 

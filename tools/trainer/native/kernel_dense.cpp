@@ -54,7 +54,7 @@ void KernelDense::product(std::size_t rows, std::size_t n, std::size_t k, const 
             ep.init_stride = j.ldc;
           }
           (count == 1 ? j.kt->f32_gemm_one_row : j.kt->f32_gemm)(count, j.n, j.k, j.a + m * j.lda, j.lda, j.w,
-                                                                j.c + m * j.ldc, j.ldc, ep);
+                                                                 j.c + m * j.ldc, j.ldc, ep);
         }
       },
       &job);
@@ -105,8 +105,8 @@ void KernelDense::backward_data(std::size_t rows, std::size_t in, std::size_t ou
   product(rows, in, out, dy, lddy, dx, lddx, accumulate);
 }
 
-void KernelDense::backward_weight(std::size_t rows, std::size_t in, std::size_t out, const float* dy,
-                                  std::size_t lddy, const float* x, std::size_t ldx, float* dw, std::size_t lddw) {
+void KernelDense::backward_weight(std::size_t rows, std::size_t in, std::size_t out, const float* dy, std::size_t lddy,
+                                  const float* x, std::size_t ldx, float* dw, std::size_t lddw) {
   if (rows == 0) return;
   // dW [out x in] = A B with A = dy^T [out x rows] (transposed here) and B = x [rows x in].
   if (transposed_.size() < out * rows) transposed_.resize(out * rows);

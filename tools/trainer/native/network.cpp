@@ -36,9 +36,9 @@ struct Rows {
 // What the backward pass needs of one layer application.
 template <class T>
 struct LayerTape {
-  Rows<T> xhat;  // batch-normalised pre-activations (batch-normed layers only)
-  Rows<T> act;   // the layer's output
-  Rows<T> grad;  // gradient of the loss with respect to act (then reused for the pre-activation)
+  Rows<T> xhat;         // batch-normalised pre-activations (batch-normed layers only)
+  Rows<T> act;          // the layer's output
+  Rows<T> grad;         // gradient of the loss with respect to act (then reused for the pre-activation)
   std::vector<T> istd;  // 1 / sqrt(batch variance + eps) per column
   // Per-column batch-norm sums and factors, kept here so that a warm step allocates nothing.
   std::vector<double> sum_a, sum_b;
@@ -106,7 +106,8 @@ std::size_t chunk_count(std::size_t rows) { return (rows + kChunkRows - 1) / kCh
 
 // sums[c] = sum over rows r of f(r, c), for c < cols, through per-chunk partial sums in `partial`.
 template <class T, class F>
-void column_sums(DenseOps<T>& ops, std::size_t rows, std::size_t cols, std::vector<double>& partial, double* sums, F f) {
+void column_sums(DenseOps<T>& ops, std::size_t rows, std::size_t cols, std::vector<double>& partial, double* sums,
+                 F f) {
   const std::size_t chunks = chunk_count(rows);
   if (partial.size() < chunks * cols) partial.resize(chunks * cols);
   ops.for_each_chunk(chunks, [&](std::size_t k) {
@@ -300,7 +301,8 @@ void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const 
         dy = &scratch;
       }
       ops.backward_weight(src, width, out, dy->ptr(), out, blk.x->ptr(), width, dw + col, in);
-      if (blk.dx != nullptr) ops.backward_data(src, width, out, dy->ptr(), out, w + col, in, blk.dx->ptr(), width, true);
+      if (blk.dx != nullptr)
+        ops.backward_data(src, width, out, dy->ptr(), out, w + col, in, blk.dx->ptr(), width, true);
       col += width;
     }
   }
@@ -314,10 +316,10 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 
 template <class T>
 struct Network<T>::Workspace {
-  Rows<T> xn, xe, tn, te;             // normalised inputs and targets
-  std::vector<Rows<T>> v, e, u;       // latent states before each step and after the last
-  std::vector<Rows<T>> incoming;      // per step: sum of each node's incoming new edges
-  std::vector<Rows<T>> vsum, esum;    // per step: per-graph sums of the new nodes and edges
+  Rows<T> xn, xe, tn, te;           // normalised inputs and targets
+  std::vector<Rows<T>> v, e, u;     // latent states before each step and after the last
+  std::vector<Rows<T>> incoming;    // per step: sum of each node's incoming new edges
+  std::vector<Rows<T>> vsum, esum;  // per step: per-graph sums of the new nodes and edges
   MlpTape<T> enc_node, enc_edge, dec_node, dec_edge;
   std::vector<std::array<MlpTape<T>, 3>> core;  // per step: edge, node, global
   Rows<T> dv, de, du, dincoming, dvsum, desum;
@@ -366,7 +368,11 @@ ParameterLayout parameter_layout(const Architecture& arch) {
 
 template <class T>
 Network<T>::Network(const Architecture& arch, const Normalisation& norm, std::unique_ptr<DenseOps<T>> ops)
-    : arch_(arch), norm_(norm), ops_(std::move(ops)), layout_(parameter_layout(arch)), ws_(std::make_unique<Workspace>()) {
+    : arch_(arch),
+      norm_(norm),
+      ops_(std::move(ops)),
+      layout_(parameter_layout(arch)),
+      ws_(std::make_unique<Workspace>()) {
   if (!ops_) throw Error("native trainer: no dense operations");
   params_.assign(layout_.parameters, T(0));
   grads_.assign(layout_.parameters, T(0));
@@ -476,7 +482,8 @@ double Network<T>::train_step(const PushBatch& b) {
       scatter_add(w.esum[s], tape[0].output(), edge_graph);
     }
     {
-      const Block in[] = {{&w.v[s], nullptr, nullptr}, {&w.incoming[s], nullptr, nullptr}, {&w.u[s], node_graph, nullptr}};
+      const Block in[] = {
+          {&w.v[s], nullptr, nullptr}, {&w.incoming[s], nullptr, nullptr}, {&w.u[s], node_graph, nullptr}};
       mlp_forward<T>(ops, layout_.mlps[kCoreNode], P, R, set, in, nodes, tape[1], w.proj, w.partial);
     }
     w.vsum[s].zero(graphs, vl);
@@ -570,7 +577,8 @@ double Network<T>::train_step(const PushBatch& b) {
     if (!residual) w.dv.zero(nodes, vl);
     w.dincoming.zero(nodes, el);
     {
-      const Block in[] = {{&w.v[s], nullptr, &w.dv}, {&w.incoming[s], nullptr, &w.dincoming}, {&w.u[s], node_graph, &w.du}};
+      const Block in[] = {
+          {&w.v[s], nullptr, &w.dv}, {&w.incoming[s], nullptr, &w.dincoming}, {&w.u[s], node_graph, &w.du}};
       mlp_backward<T>(ops, layout_.mlps[kCoreNode], P, G, set, in, tape[1], w.scratch, w.partial);
     }
     // Edge update: the new e feeds the next state, the graph sum and the receivers' sums.
@@ -620,10 +628,11 @@ ModelParams Network<T>::export_params(const std::string& metadata_json) const {
           if (s.batch_norm) {
             // BN(Wx + b) = scale (Wx) + scale (b - mu) + beta, scale = gamma / sqrt(var + eps).
             const std::size_t k = static_cast<std::size_t>(set) * s.out + c;
-            const double scale = double(params_[s.gamma + k]) / std::sqrt(double(running_[s.running_var + k]) + kBatchNormEps);
+            const double scale =
+                double(params_[s.gamma + k]) / std::sqrt(double(running_[s.running_var + k]) + kBatchNormEps);
             lp.scale.push_back(static_cast<float>(scale));
-            lp.shift.push_back(
-                static_cast<float>(scale * (bias - double(running_[s.running_mean + k])) + double(params_[s.beta + k])));
+            lp.shift.push_back(static_cast<float>(scale * (bias - double(running_[s.running_mean + k])) +
+                                                  double(params_[s.beta + k])));
           } else {
             lp.scale.push_back(1.0f);
             lp.shift.push_back(static_cast<float>(bias));
