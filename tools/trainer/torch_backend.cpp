@@ -10,7 +10,6 @@
 namespace pushgn::train {
 namespace {
 
-constexpr int kLossNodeFeatures = kNodeFeatures - 3;  // the loss leaves out the box size
 
 // The loss of docs/model.md: MSE over node features without size, plus MSE over edge features.
 torch::Tensor loss_of(const NetworkOutput& y, const NetworkOutput& target) {

@@ -21,7 +21,6 @@ namespace pushgn::train {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr int kLossNodeFeatures = kNodeFeatures - 3;  // the loss leaves out the box size
 constexpr std::int64_t kEvalBatch = 1024;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -205,8 +204,9 @@ nlohmann::json settings_json(const TrainSettings& s, const std::string& backend)
 
 namespace {
 
-void write_model(const std::string& path, const TrainingBackend& backend, const TrainSettings& s, const Data& d,
-                 const RunProgress& p, const Validation& v) {
+// Writes `model` (the exported model that was validated) with the run's metadata.
+void write_model(const std::string& path, ModelParams model, const TrainingBackend& backend, const TrainSettings& s,
+                 const Data& d, const RunProgress& p, const Validation& v) {
   char crc[16];
   std::snprintf(crc, sizeof crc, "%08x", p.data_checksum);
   const nlohmann::json meta = {{"producer", std::string("pushgn-train ") + kVersion},
@@ -226,7 +226,8 @@ void write_model(const std::string& path, const TrainingBackend& backend, const 
                                  {"position_error_cm", v.position_cm},
                                  {"orientation_error_deg", v.orientation_deg}}}};
   const std::string tmp = path + ".tmp";
-  write_weights(tmp, backend.export_params(meta.dump()));
+  model.metadata_json = meta.dump();
+  write_weights(tmp, model);
   std::filesystem::rename(tmp, path);
 }
 
@@ -296,15 +297,17 @@ TrainResult train(const TrainSettings& s, const BackendFactory& make_backend, st
   double train_seconds_at_start = p.train_seconds;
   bool out_of_time = s.max_steps > 0 && p.step >= s.max_steps;  // a resumed run already there
 
-  auto validate_now = [&] { return validate(backend->export_params("{}"), d.validation, s.threads); };
-  auto on_validation = [&](const Validation& v) {
+  // Validates the model as exported now and keeps it as --out if it is the best so far.
+  auto validate_now = [&] {
+    ModelParams model = backend->export_params("{}");
+    const Validation v = validate(model, d.validation, s.threads);
     const bool better = v.loss < p.best.loss;
     std::fprintf(log, "validation at step %lld: loss %.5f, position %.3f cm, orientation %.3f deg%s\n",
                  static_cast<long long>(p.step), v.loss, v.position_cm, v.orientation_deg, better ? " (best)" : "");
     if (better) {
       p.best = v;
       p.best_step = p.step;
-      write_model(s.out, *backend, s, d, p, v);
+      write_model(s.out, std::move(model), *backend, s, d, p, v);
     }
   };
 
@@ -348,7 +351,7 @@ TrainResult train(const TrainSettings& s, const BackendFactory& make_backend, st
         last_progress = Clock::now();
       }
       if (s.validate_every_steps > 0 && p.step % s.validate_every_steps == 0 && p.step_in_epoch + 1 < steps_per_epoch) {
-        on_validation(validate_now());
+        validate_now();
       }
       if (!checkpoint.empty() && seconds_since(last_checkpoint) >= s.checkpoint_every_s) {
         RunProgress next = p;
@@ -373,10 +376,10 @@ TrainResult train(const TrainSettings& s, const BackendFactory& make_backend, st
       ++p.epoch;
       p.step_in_epoch = 0;
     }
-    on_validation(validate_now());
+    validate_now();
   }
   if (!checkpoint.empty()) backend->save_checkpoint(checkpoint, p);
-  if (p.best_step < 0) on_validation(validate_now());  // resumed after the last epoch
+  if (p.best_step < 0) validate_now();  // resumed after the last epoch
 
   result.steps = p.step;
   auto mean = [](const std::vector<double>& v) {

@@ -10,7 +10,6 @@
 namespace pushgn::train::native {
 namespace {
 
-constexpr int kLossNodeFeatures = kNodeFeatures - 3;  // the loss leaves out the box size
 
 // A row-major matrix whose storage only grows: reshaping to a size seen before allocates nothing.
 template <class T>
