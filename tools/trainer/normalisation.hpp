@@ -1,4 +1,5 @@
-// The four feature normalisations of a model (docs/model.md) and the loss columns, shared by both training backends.
+// The four feature normalisations of a model (docs/model.md) and the loss columns, shared by
+// both training backends.
 #pragma once
 
 #include "pushgn/model.hpp"
