@@ -7,6 +7,7 @@ add_library(pushgn_kernels STATIC
   src/pack/pack.cpp
   src/threads/thread_pool.cpp
   src/f32-gemm/f32-gemm-4x8-scalar.cpp
+  src/f32-gemm-tn/f32-gemm-tn-4x8-scalar.cpp
   src/bf16-gemm/bf16-gemm-4x8-scalar.cpp
   src/f32-segsum/f32-segsum-scalar.cpp
   src/f32-gather-add/f32-gather-add-scalar.cpp
@@ -37,12 +38,14 @@ if(PUSHGN_KERNELS_X86)
   target_compile_definitions(pushgn_kernels PUBLIC PUSHGN_KERNELS_X86=1)
   pushgn_kernel_sources("-mavx2;-mfma"
     src/f32-gemm/f32-gemm-6x16-avx2-fma.cpp
+    src/f32-gemm-tn/f32-gemm-tn-6x16-avx2-fma.cpp
     src/f32-segsum/f32-segsum-avx2.cpp
     src/f32-gather-add/f32-gather-add-avx2.cpp
     src/f32-vadd/f32-vadd-avx2.cpp)
   pushgn_kernel_sources("-mavx512f;-mfma"
     src/f32-gemm/f32-gemm-1x128-avx512f.cpp
     src/f32-gemm/f32-gemm-8x32-avx512f.cpp
+    src/f32-gemm-tn/f32-gemm-tn-8x32-avx512f.cpp
     src/f32-segsum/f32-segsum-avx512f.cpp
     src/f32-gather-add/f32-gather-add-avx512f.cpp
     src/f32-vadd/f32-vadd-avx512f.cpp)

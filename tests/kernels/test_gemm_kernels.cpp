@@ -295,6 +295,44 @@ TEST(Pack, RowsLayoutEqualsPackOfTranspose) {
   EXPECT_EQ(direct, via);
 }
 
+// C (+)= A^T B on k-major operands against a double loop: every tile shape up to the kernel's
+// MR x NR, strides wider than the tile, long k, and nothing written outside the tile.
+TEST_P(GemmKernels, F32TransposedMatchesPlainLoop) {
+  const KernelTable& kt = kernel_table(GetParam());
+  std::mt19937_64 rng(5);
+  const std::size_t mr_max = kt.f32_gemm_tn_mr, nr = kt.f32_gemm_tn_nr;
+  for (std::size_t mr = 1; mr <= mr_max; ++mr) {
+    for (std::size_t nc : {std::size_t{1}, std::size_t{3}, nr / 2 + 1, nr - 1, nr}) {
+      for (std::size_t kc : {std::size_t{1}, std::size_t{7}, std::size_t{300}}) {
+        for (bool accumulate : {false, true}) {
+          SCOPED_TRACE(::testing::Message() << "mr " << mr << " nc " << nc << " kc " << kc << " accumulate "
+                                            << accumulate);
+          const std::size_t lda = mr + 5, ldb = nc + 3, ldc = nc + 4;
+          const std::vector<float> a = random_values(kc * lda, rng, false), b = random_values(kc * ldb, rng, false);
+          std::vector<float> c = random_values(mr * ldc + 9, rng, false);
+          const std::vector<float> before = c;
+          kt.f32_gemm_tn(mr, nc, kc, a.data(), lda, b.data(), ldb, c.data(), ldc, accumulate);
+          for (std::size_t m = 0; m < mr; ++m) {
+            for (std::size_t n = 0; n < ldc; ++n) {
+              if (n >= nc) {
+                ASSERT_EQ(c[m * ldc + n], before[m * ldc + n]) << "wrote outside the tile at " << m << "," << n;
+                continue;
+              }
+              double s = accumulate ? before[m * ldc + n] : 0.0, mag = std::abs(s);
+              for (std::size_t k = 0; k < kc; ++k) {
+                s += double(a[k * lda + m]) * b[k * ldb + n];
+                mag += std::abs(double(a[k * lda + m]) * b[k * ldb + n]);
+              }
+              ASSERT_NEAR(c[m * ldc + n], s, 1e-6 * (kc + 2) * mag + 1e-7) << "row " << m << " col " << n;
+            }
+          }
+          for (std::size_t i = mr * ldc; i < c.size(); ++i) ASSERT_EQ(c[i], before[i]) << "wrote past the last row";
+        }
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Isa, GemmKernels, ::testing::ValuesIn(test::supported_kernel_isas()),
                          [](const ::testing::TestParamInfo<Isa>& i) { return std::string(isa_name(i.param)); });
 

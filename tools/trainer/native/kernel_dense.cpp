@@ -12,6 +12,9 @@ namespace {
 constexpr std::size_t kParallelWork = 1u << 16;
 // Element-wise passes of fewer chunks than this run on one thread.
 constexpr std::size_t kParallelChunks = 4;
+// Rows of dy and x per block of the weight gradient: a block of both stays in L2 (96 + 128
+// columns: 460 KB) while every tile of dW reads it.
+constexpr std::size_t kBlockRows = 512;
 
 }  // namespace
 
@@ -108,24 +111,39 @@ void KernelDense::backward_data(std::size_t rows, std::size_t in, std::size_t ou
 void KernelDense::backward_weight(std::size_t rows, std::size_t in, std::size_t out, const float* dy, std::size_t lddy,
                                   const float* x, std::size_t ldx, float* dw, std::size_t lddw) {
   if (rows == 0) return;
-  // dW [out x in] = A B with A = dy^T [out x rows] (transposed here) and B = x [rows x in].
-  if (transposed_.size() < out * rows) transposed_.resize(out * rows);
-  float* a = transposed_.data();
-  // Blocks of kTransposeRows rows: each block reads its rows of dy once and writes a strip of
-  // every column of dy^T; blocks write disjoint memory.
-  constexpr std::size_t kTransposeRows = 256;
-  for_each_chunk((rows + kTransposeRows - 1) / kTransposeRows, [&](std::size_t block) {
-    const std::size_t r0 = block * kTransposeRows, r1 = std::min(rows, r0 + kTransposeRows);
-    for (std::size_t o0 = 0; o0 < out; o0 += 16) {
-      const std::size_t o1 = std::min(out, o0 + 16);
-      for (std::size_t r = r0; r < r1; ++r) {
-        const float* src = dy + r * lddy;
-        for (std::size_t o = o0; o < o1; ++o) a[o * rows + r] = src[o];
-      }
-    }
-  });
-  pack_rows(rows, in, x, ldx);
-  product(out, in, rows, a, rows, dw, lddw, true);
+  // dW [out x in] += dy^T x by the k-major kernel, straight from dy and x. Tiles of dW are split
+  // over the tasks; every task runs through k in blocks of kBlockRows rows, so that the block of
+  // dy and x its tiles share stays in cache. Each element is one task's, summed block by block in
+  // ascending k: the same bytes for any thread count.
+  struct Job {
+    const kernels::KernelTable* kt;
+    std::size_t rows, in, out, lddy, ldx, lddw, n_tiles, tiles, tasks;
+    const float *dy, *x;
+    float* dw;
+  };
+  const std::size_t mr = static_cast<std::size_t>(kt_.f32_gemm_tn_mr), nr = static_cast<std::size_t>(kt_.f32_gemm_tn_nr);
+  const std::size_t n_tiles = (in + nr - 1) / nr, tiles = (out + mr - 1) / mr * n_tiles;
+  const int threads = rows * in * out >= kParallelWork ? pool_.threads() : 1;
+  const std::size_t tasks = std::min<std::size_t>(tiles, static_cast<std::size_t>(2 * threads));
+  Job job{&kt_, rows, in, out, lddy, ldx, lddw, n_tiles, tiles, tasks, dy, x, dw};
+  pool_.run(
+      static_cast<int>(tasks), threads,
+      [](void* context, int task, int) {
+        const Job& j = *static_cast<const Job*>(context);
+        const std::size_t mr = static_cast<std::size_t>(j.kt->f32_gemm_tn_mr);
+        const std::size_t nr = static_cast<std::size_t>(j.kt->f32_gemm_tn_nr);
+        const std::size_t t0 = static_cast<std::size_t>(task) * j.tiles / j.tasks;
+        const std::size_t t1 = static_cast<std::size_t>(task + 1) * j.tiles / j.tasks;
+        for (std::size_t k0 = 0; k0 < j.rows; k0 += kBlockRows) {
+          const std::size_t kc = std::min(kBlockRows, j.rows - k0);
+          for (std::size_t t = t0; t < t1; ++t) {
+            const std::size_t m0 = t / j.n_tiles * mr, n0 = t % j.n_tiles * nr;
+            j.kt->f32_gemm_tn(std::min(mr, j.out - m0), std::min(nr, j.in - n0), kc, j.dy + k0 * j.lddy + m0, j.lddy,
+                              j.x + k0 * j.ldx + n0, j.ldx, j.dw + m0 * j.lddw + n0, j.lddw, true);
+          }
+        }
+      },
+      &job);
 }
 
 }  // namespace pushgn::train::native

@@ -1,7 +1,8 @@
 // DenseOps<float> on pushgn's GEMM micro-kernels (the best the CPU supports), row tiles split over
 // a thread pool. Every product is tiled by output rows and each row's sum runs in ascending k
-// (kernels/gemm.hpp), so results do not depend on the thread count. Operands are packed per call
-// into buffers that grow to the largest product seen and are then reused (no allocation once warm).
+// (kernels/gemm.hpp), so results do not depend on the thread count. Weights are packed per call
+// into a buffer that grows to the largest product seen and is then reused (no allocation once
+// warm); the weight gradient reads its operands unpacked (f32_gemm_tn).
 #pragma once
 
 #include <vector>
@@ -34,7 +35,7 @@ class KernelDense final : public DenseOps<float> {
 
   const kernels::KernelTable& kt_;
   kernels::ThreadPool pool_;
-  std::vector<float> packed_, transposed_;
+  std::vector<float> packed_;
 };
 
 }  // namespace pushgn::train::native

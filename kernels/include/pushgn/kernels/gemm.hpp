@@ -44,6 +44,16 @@ using F32GemmFn = void (*)(std::size_t mr, std::size_t nc, std::size_t kc, const
 using Bf16GemmFn = void (*)(std::size_t mr, std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride,
                             const bf16* w, void* c, std::size_t c_stride, const GemmEpilogue& ep);
 
+// C (+)= A^T B for one tile, m < mr (<= the kernel's MR), n < nc (<= its NR), both operands
+// k-major and unpacked: c[m][n] = (accumulate ? c[m][n] : 0) + sum_k a[k][m] * b[k][n], with
+// a[k][m] at a + k a_stride + m and b[k][n] at b + k b_stride + n; the sum over k runs in
+// ascending k in its own accumulator and is added to c at the end. The weight gradient
+// dW = dY^T X of training, read from dY and X as they are (no transpose, no packing).
+using F32GemmTnFn = void (*)(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
+                             const float* b, std::size_t b_stride, float* c, std::size_t c_stride, bool accumulate);
+
+void f32_gemm_tn_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
+                             const float* b, std::size_t b_stride, float* c, std::size_t c_stride, bool accumulate);
 void f32_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
                           const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep);
 void bf16_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride,
@@ -51,6 +61,10 @@ void bf16_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const
 #if PUSHGN_KERNELS_X86
 void f32_gemm_6x16__avx2_fma(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
                              const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep);
+void f32_gemm_tn_6x16__avx2_fma(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
+                                const float* b, std::size_t b_stride, float* c, std::size_t c_stride, bool accumulate);
+void f32_gemm_tn_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
+                               const float* b, std::size_t b_stride, float* c, std::size_t c_stride, bool accumulate);
 void f32_gemm_1x128__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
                              const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep);
 void f32_gemm_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,

@@ -12,6 +12,8 @@ struct KernelTable {
   F32GemmFn f32_gemm;
   int f32_gemm_mr, f32_gemm_nr;  // tile of f32_gemm (KPACK 1)
   F32GemmFn f32_gemm_one_row;    // for mr = 1, same packing and the same results as f32_gemm
+  F32GemmTnFn f32_gemm_tn;       // C (+)= A^T B on unpacked k-major operands, one tile
+  int f32_gemm_tn_mr, f32_gemm_tn_nr;
   Bf16GemmFn bf16_gemm;
   int bf16_gemm_mr, bf16_gemm_nr;  // tile of bf16_gemm (KPACK 2)
   Bf16GemmFn bf16_gemm_one_row;    // for mr = 1, same packing and the same results as bf16_gemm
