@@ -2,7 +2,10 @@
 // against the fp64 reference, determinism across thread counts, Adam, and the export.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstring>
+#include <random>
+#include <vector>
 #include <memory>
 
 #include "native/adam.hpp"
@@ -89,11 +92,65 @@ TEST(NativeNetwork, GradientsMatchFiniteDifferencesInDouble) {
   EXPECT_GT(checked, 500u);
 }
 
+// The three products of KernelDense, on every ISA, against EigenDense in double: widths that are
+// and are not multiples of the tiles, bias or none, overwrite or accumulate, long k.
+TEST(NativeNetwork, KernelDenseProductsMatchEigen) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (kernels::Isa isa : {kernels::Isa::scalar, kernels::Isa::avx2, kernels::Isa::avx512}) {
+    if (!kernels::isa_supported(isa)) continue;
+    KernelDense fast(2, kernels::kernel_table(isa));
+    EigenDense<double> ref;
+    for (const auto& [rows, in, out] : std::vector<std::array<std::size_t, 3>>{
+             {1, 3, 64}, {9, 15, 15}, {700, 96, 128}, {1300, 64, 3}, {37, 352, 96}}) {
+      for (const bool bias_on : {false, true}) {
+        for (const bool accumulate : {false, true}) {
+          SCOPED_TRACE(::testing::Message() << kernels::isa_name(isa) << " rows " << rows << " in " << in << " out "
+                                            << out << " bias " << bias_on << " accumulate " << accumulate);
+          auto values = [&](std::size_t n) {
+            std::vector<double> v(n);
+            for (double& x : v) x = float(u(rng));
+            return v;
+          };
+          const std::vector<double> x = values(rows * in), w = values(out * in), b = values(out),
+                                    dy = values(rows * out), y0 = values(rows * out), dx0 = values(rows * in),
+                                    dw0 = values(out * in);
+          auto as_float = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
+          std::vector<double> y = y0, dx = dx0, dw = dw0;
+          std::vector<float> yf = as_float(y0), dxf = as_float(dx0), dwf = as_float(dw0);
+          const std::vector<float> xf = as_float(x), wf = as_float(w), bf = as_float(b), dyf = as_float(dy);
+          ref.forward(rows, in, out, x.data(), in, w.data(), in, bias_on ? b.data() : nullptr, y.data(), out,
+                      accumulate);
+          fast.forward(rows, in, out, xf.data(), in, wf.data(), in, bias_on ? bf.data() : nullptr, yf.data(), out,
+                       accumulate);
+          ref.backward_data(rows, in, out, dy.data(), out, w.data(), in, dx.data(), in, accumulate);
+          fast.backward_data(rows, in, out, dyf.data(), out, wf.data(), in, dxf.data(), in, accumulate);
+          ref.backward_weight(rows, in, out, dy.data(), out, x.data(), in, dw.data(), in);
+          fast.backward_weight(rows, in, out, dyf.data(), out, xf.data(), in, dwf.data(), in);
+          auto check = [](const std::vector<double>& want, const std::vector<float>& got, double k, const char* what) {
+            for (std::size_t i = 0; i < want.size(); ++i) {
+              ASSERT_NEAR(got[i], want[i], 2e-6 * (k + 2)) << what << " element " << i;
+            }
+          };
+          check(y, yf, double(in), "forward");
+          check(dx, dxf, double(out), "backward_data");
+          check(dw, dwf, double(rows), "backward_weight");
+        }
+      }
+    }
+  }
+}
+
 TEST(NativeNetwork, KernelPathMatchesTheDoubleReference) {
   Normalisation norm;
-  const PushBatch batch = native_batch({1, 5, 3, 10, 2, 1, 4, 7}, 12, &norm);
+  const PushBatch batch = native_batch({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 22, &norm);
   Network<double> reference(canonical_paper(), norm, std::make_unique<EigenDense<double>>());
   reference.initialise(7);
+  {
+    // Generic batch-norm scales and offsets and larger biases, as trained weights have.
+    std::mt19937_64 rng(8);
+    for (double& p : reference.parameters()) p = double(float(p + 0.4 * (double(rng() >> 11) * 0x1.0p-53 - 0.5)));
+  }
   const double want = reference.train_step(batch);
   for (kernels::Isa isa : {kernels::Isa::scalar, kernels::Isa::avx2, kernels::Isa::avx512}) {
     if (!kernels::isa_supported(isa)) continue;

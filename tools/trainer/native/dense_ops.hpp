@@ -1,5 +1,5 @@
 // The three products of a dense layer in training, on row-major matrices (strides in elements):
-//   forward          y  (+)= x W^T      x [rows x in], W [out x in], y [rows x out]
+//   forward          y  (+)= x W^T + b  x [rows x in], W [out x in], b [out], y [rows x out]
 //   backward_data    dx (+)= dy W       dy [rows x out], dx [rows x in]
 //   backward_weight  dW  += dy^T x      dW [out x in]
 // The network (network.hpp) is written once against this interface; EigenDense is the plain
@@ -30,9 +30,9 @@ template <class T>
 class DenseOps {
  public:
   virtual ~DenseOps() = default;
-  // y = x W^T, or y += x W^T when `accumulate`.
+  // y = x W^T + b, or y += x W^T + b when `accumulate`; bias b may be null (no bias).
   virtual void forward(std::size_t rows, std::size_t in, std::size_t out, const T* x, std::size_t ldx, const T* w,
-                       std::size_t ldw, T* y, std::size_t ldy, bool accumulate) = 0;
+                       std::size_t ldw, const T* bias, T* y, std::size_t ldy, bool accumulate) = 0;
   // dx = dy W, or dx += dy W when `accumulate`.
   virtual void backward_data(std::size_t rows, std::size_t in, std::size_t out, const T* dy, std::size_t lddy,
                              const T* w, std::size_t ldw, T* dx, std::size_t lddx, bool accumulate) = 0;

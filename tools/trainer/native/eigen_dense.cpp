@@ -26,11 +26,14 @@ View<T> view(T* p, std::size_t rows, std::size_t cols, std::size_t ld) {
 
 template <class T>
 void EigenDense<T>::forward(std::size_t rows, std::size_t in, std::size_t out, const T* x, std::size_t ldx,
-                            const T* w, std::size_t ldw, T* y, std::size_t ldy, bool accumulate) {
+                            const T* w, std::size_t ldw, const T* bias, T* y, std::size_t ldy, bool accumulate) {
   if (rows == 0) return;
   auto Y = view(y, rows, out, ldy);
   if (!accumulate) Y.setZero();
   Y.noalias() += view(x, rows, in, ldx) * view(w, out, in, ldw).transpose();
+  if (bias != nullptr) {
+    Y.rowwise() += Eigen::Map<const Eigen::Matrix<T, 1, Eigen::Dynamic>>(bias, Eigen::Index(out));
+  }
 }
 
 template <class T>

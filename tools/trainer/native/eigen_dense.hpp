@@ -9,7 +9,7 @@ template <class T>
 class EigenDense final : public DenseOps<T> {
  public:
   void forward(std::size_t rows, std::size_t in, std::size_t out, const T* x, std::size_t ldx, const T* w,
-               std::size_t ldw, T* y, std::size_t ldy, bool accumulate) override;
+               std::size_t ldw, const T* bias, T* y, std::size_t ldy, bool accumulate) override;
   void backward_data(std::size_t rows, std::size_t in, std::size_t out, const T* dy, std::size_t lddy, const T* w,
                      std::size_t ldw, T* dx, std::size_t lddx, bool accumulate) override;
   void backward_weight(std::size_t rows, std::size_t in, std::size_t out, const T* dy, std::size_t lddy, const T* x,

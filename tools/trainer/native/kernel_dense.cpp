@@ -28,11 +28,11 @@ float* KernelDense::packed(std::size_t k, std::size_t n) {
 }
 
 void KernelDense::product(std::size_t rows, std::size_t n, std::size_t k, const float* a, std::size_t lda, float* c,
-                          std::size_t ldc, bool accumulate) {
+                          std::size_t ldc, bool accumulate, const float* shift) {
   struct Job {
     const kernels::KernelTable* kt;
     std::size_t rows, n, k, lda, ldc, tiles_per_task;
-    const float *a, *w;
+    const float *a, *w, *shift;
     float* c;
     bool accumulate;
   };
@@ -41,7 +41,7 @@ void KernelDense::product(std::size_t rows, std::size_t n, std::size_t k, const 
   const int threads = rows * n * k >= kParallelWork ? pool_.threads() : 1;
   // Two tasks per thread: a thread slowed by other work costs half a share, not a whole one.
   const std::size_t tasks = std::min<std::size_t>(tiles, static_cast<std::size_t>(2 * threads));
-  Job job{&kt_, rows, n, k, lda, ldc, (tiles + tasks - 1) / tasks, a, packed_.data(), c, accumulate};
+  Job job{&kt_, rows, n, k, lda, ldc, (tiles + tasks - 1) / tasks, a, packed_.data(), shift, c, accumulate};
   pool_.run(
       static_cast<int>((tiles + job.tiles_per_task - 1) / job.tiles_per_task), threads,
       [](void* context, int task, int) {
@@ -52,6 +52,7 @@ void KernelDense::product(std::size_t rows, std::size_t n, std::size_t k, const 
         for (std::size_t m = first; m < last; m += mr) {
           const std::size_t count = last - m < mr ? last - m : mr;
           kernels::GemmEpilogue ep;
+          ep.shift = j.shift;
           if (j.accumulate) {
             ep.init = j.c + m * j.ldc;
             ep.init_stride = j.ldc;
@@ -64,11 +65,21 @@ void KernelDense::product(std::size_t rows, std::size_t n, std::size_t k, const 
 }
 
 void KernelDense::forward(std::size_t rows, std::size_t in, std::size_t out, const float* x, std::size_t ldx,
-                          const float* w, std::size_t ldw, float* y, std::size_t ldy, bool accumulate) {
+                          const float* w, std::size_t ldw, const float* bias, float* y, std::size_t ldy,
+                          bool accumulate) {
   if (rows == 0) return;
   // B = W^T [in x out]: W as stored is the [n x k] layout pack_f32_gemm takes.
   kernels::pack_f32_gemm(in, out, static_cast<std::size_t>(kt_.f32_gemm_nr), w, ldw, packed(in, out));
-  product(rows, out, in, x, ldx, y, ldy, accumulate);
+  // The epilogue reads its shift in whole tiles: a bias of a width that is not a multiple of NR
+  // is padded in bias_ first.
+  const std::size_t nr = static_cast<std::size_t>(kt_.f32_gemm_nr), padded = (out + nr - 1) / nr * nr;
+  if (bias != nullptr && padded != out) {
+    if (bias_.size() < padded) bias_.resize(padded);
+    std::copy_n(bias, out, bias_.data());
+    std::fill(bias_.begin() + static_cast<std::ptrdiff_t>(out), bias_.begin() + static_cast<std::ptrdiff_t>(padded), 0.0f);
+    bias = bias_.data();
+  }
+  product(rows, out, in, x, ldx, y, ldy, accumulate, bias);
 }
 
 void KernelDense::for_each_chunk(std::size_t chunks, ChunkFn body) {

@@ -103,22 +103,22 @@ constexpr std::size_t kChunkRows = 256;
 
 std::size_t chunk_count(std::size_t rows) { return (rows + kChunkRows - 1) / kChunkRows; }
 
-// sums[c] = sum over rows r of f(r, c), for c < cols, through per-chunk partial sums in `partial`.
+// sums[c] = sum over rows r of what f(r, sum) adds to sum[c], for c < cols, through per-chunk
+// partial sums in `partial`: in T within a chunk (vectorised; 256 terms), in double across chunks.
 template <class T, class F>
-void column_sums(DenseOps<T>& ops, std::size_t rows, std::size_t cols, std::vector<double>& partial, double* sums,
-                 F f) {
+void column_sums(DenseOps<T>& ops, std::size_t rows, std::size_t cols, std::vector<T>& partial, double* sums, F f) {
   const std::size_t chunks = chunk_count(rows);
   if (partial.size() < chunks * cols) partial.resize(chunks * cols);
   ops.for_each_chunk(chunks, [&](std::size_t k) {
-    double* part = partial.data() + k * cols;
-    std::fill_n(part, cols, 0.0);
+    T* part = partial.data() + k * cols;
+    std::fill_n(part, cols, T(0));
     const std::size_t r1 = std::min(rows, (k + 1) * kChunkRows);
     for (std::size_t r = k * kChunkRows; r < r1; ++r) f(r, part);
   });
   std::fill_n(sums, cols, 0.0);
   for (std::size_t k = 0; k < chunks; ++k) {
-    const double* part = partial.data() + k * cols;
-    for (std::size_t c = 0; c < cols; ++c) sums[c] += part[c];
+    const T* part = partial.data() + k * cols;
+    for (std::size_t c = 0; c < cols; ++c) sums[c] += double(part[c]);
   }
 }
 
@@ -135,7 +135,7 @@ void for_rows(DenseOps<T>& ops, std::size_t rows, F f) {
 template <class T>
 void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T* params, T* running, int set,
                  std::span<const InputBlock<T>> blocks, std::size_t rows, MlpTape<T>& tape, Rows<T>& proj,
-                 std::vector<double>& partial) {
+                 std::vector<T>& partial) {
   tape.rows = rows;
   tape.layers.resize(slots.size());
   for (std::size_t l = 0; l < slots.size(); ++l) {
@@ -146,22 +146,33 @@ void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T
     pre.shape(rows, out);
     const T* w = params + s.weight;
     const T* b = params + s.bias;
-    for (std::size_t r = 0; r < rows; ++r) std::copy(b, b + out, pre.row(r));
     if (l == 0) {
+      // The bias comes with the first block taken row for row (every MLP's first block is); a
+      // gathered first block would start from the bias rows instead.
+      const bool bias_first = blocks.front().index == nullptr;
+      if (!bias_first) {
+        for (std::size_t r = 0; r < rows; ++r) std::copy(b, b + out, pre.row(r));
+      }
       std::size_t col = 0;
-      for (const InputBlock<T>& blk : blocks) {
+      for (std::size_t i = 0; i < blocks.size(); ++i) {
+        const InputBlock<T>& blk = blocks[i];
         const std::size_t width = blk.x->cols;
         if (blk.index != nullptr) {
           proj.shape(blk.x->rows, out);
-          ops.forward(blk.x->rows, width, out, blk.x->ptr(), width, w + col, in, proj.ptr(), out, false);
+          ops.forward(blk.x->rows, width, out, blk.x->ptr(), width, w + col, in, nullptr, proj.ptr(), out, false);
           add_gathered(pre, proj, blk.index);
         } else {
-          ops.forward(rows, width, out, blk.x->ptr(), width, w + col, in, pre.ptr(), out, true);
+          const bool first = i == 0 && bias_first;
+          ops.forward(rows, width, out, blk.x->ptr(), width, w + col, in, first ? b : nullptr, pre.ptr(), out, !first);
         }
         col += width;
       }
     } else {
-      ops.forward(rows, in, out, tape.layers[l - 1].act.ptr(), in, w, in, pre.ptr(), out, true);
+      // Later layers start from the bias rows: the bias as the products' epilogue shift (added
+      // last) moved the fp32 gradients 2-3e-3 from LibTorch's fp64 ones on jittered weights
+      // (test_native_gradients), against 1e-5 this way.
+      for (std::size_t r = 0; r < rows; ++r) std::copy(b, b + out, pre.row(r));
+      ops.forward(rows, in, out, tape.layers[l - 1].act.ptr(), in, w, in, nullptr, pre.ptr(), out, true);
     }
     if (s.batch_norm) {
       if (rows < 2) throw Error("native trainer: batch norm needs at least 2 rows per batch");
@@ -173,30 +184,32 @@ void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T
       std::vector<double>& var = t.sum_b;
       mean.resize(out);
       var.resize(out);
-      column_sums(ops, rows, out, partial, mean.data(), [&](std::size_t r, double* sum) {
+      column_sums(ops, rows, out, partial, mean.data(), [&](std::size_t r, T* sum) {
         const T* z = pre.row(r);
-        for (std::size_t c = 0; c < out; ++c) sum[c] += double(z[c]);
-      });
-      for (std::size_t c = 0; c < out; ++c) mean[c] /= double(rows);
-      column_sums(ops, rows, out, partial, var.data(), [&](std::size_t r, double* sum) {
-        const T* z = pre.row(r);
-        for (std::size_t c = 0; c < out; ++c) {
-          const double d = double(z[c]) - mean[c];
-          sum[c] += d * d;
-        }
+        for (std::size_t c = 0; c < out; ++c) sum[c] += z[c];
       });
       t.istd.resize(out);
       t.k.resize(out);
       for (std::size_t c = 0; c < out; ++c) {
+        mean[c] /= double(rows);
+        t.k[c] = T(mean[c]);
+      }
+      const T* mean_t = t.k.data();
+      column_sums(ops, rows, out, partial, var.data(), [&](std::size_t r, T* sum) {
+        const T* z = pre.row(r);
+        for (std::size_t c = 0; c < out; ++c) {
+          const T d = z[c] - mean_t[c];
+          sum[c] += d * d;
+        }
+      });
+      for (std::size_t c = 0; c < out; ++c) {
         var[c] /= double(rows);  // biased: what normalises the batch
         t.istd[c] = T(1.0 / std::sqrt(var[c] + kBatchNormEps));
-        t.k[c] = T(mean[c]);
         const double unbiased = var[c] * double(rows) / double(rows - 1);  // what the running estimate tracks
         run_mean[c] = T((1 - kBatchNormMomentum) * double(run_mean[c]) + kBatchNormMomentum * mean[c]);
         run_var[c] = T((1 - kBatchNormMomentum) * double(run_var[c]) + kBatchNormMomentum * unbiased);
       }
       t.act.shape(rows, out);
-      const T* mean_t = t.k.data();
       const T* istd = t.istd.data();
       const bool relu = s.relu;
       for_rows(ops, rows, [&](std::size_t r) {
@@ -223,7 +236,7 @@ void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T
 template <class T>
 void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T* params, T* grads, int set,
                   std::span<const InputBlock<T>> blocks, MlpTape<T>& tape, Rows<T>& scratch,
-                  std::vector<double>& partial) {
+                  std::vector<T>& partial) {
   const std::size_t rows = tape.rows;
   for (std::size_t l = slots.size(); l-- > 0;) {
     const LayerSlots& s = slots[l];
@@ -243,12 +256,12 @@ void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const 
       T* dbeta = grads + s.beta + static_cast<std::size_t>(set) * out;
       std::vector<double>& sums = t.sum_a;  // [sum d | sum d xhat]
       sums.resize(2 * out);
-      column_sums(ops, rows, 2 * out, partial, sums.data(), [&](std::size_t r, double* sum) {
+      column_sums(ops, rows, 2 * out, partial, sums.data(), [&](std::size_t r, T* sum) {
         const T* dr = d.row(r);
         const T* xr = t.xhat.row(r);
         for (std::size_t c = 0; c < out; ++c) {
-          sum[c] += double(dr[c]);
-          sum[out + c] += double(dr[c]) * double(xr[c]);
+          sum[c] += dr[c];
+          sum[out + c] += dr[c] * xr[c];
         }
       });
       std::vector<T>& k = t.k;
@@ -274,9 +287,9 @@ void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const 
     {
       std::vector<double>& db_sum = t.sum_b;
       db_sum.resize(out);
-      column_sums(ops, rows, out, partial, db_sum.data(), [&](std::size_t r, double* sum) {
+      column_sums(ops, rows, out, partial, db_sum.data(), [&](std::size_t r, T* sum) {
         const T* dr = d.row(r);
-        for (std::size_t c = 0; c < out; ++c) sum[c] += double(dr[c]);
+        for (std::size_t c = 0; c < out; ++c) sum[c] += dr[c];
       });
       T* db = grads + s.bias;
       for (std::size_t c = 0; c < out; ++c) db[c] += T(db_sum[c]);
@@ -323,7 +336,7 @@ struct Network<T>::Workspace {
   std::vector<std::array<MlpTape<T>, 3>> core;  // per step: edge, node, global
   Rows<T> dv, de, du, dincoming, dvsum, desum;
   Rows<T> proj, scratch;
-  std::vector<double> partial;  // per-chunk column sums (column_sums)
+  std::vector<T> partial;  // per-chunk column sums (column_sums)
 };
 
 ParameterLayout parameter_layout(const Architecture& arch) {
