@@ -1,4 +1,4 @@
-/* The C API compiled as C: load a model and predict one push. */
+/* The C API compiled as C: load a model, predict one push, make a planner on the same model. */
 #include <stdio.h>
 
 #include "pushgn/pushgn.h"
@@ -14,7 +14,11 @@ int c_consumer_predict(const char* weights) {
   pushgn_object box = {{0.5, 0.0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}};
   pushgn_push push = {{1.0, 0.0, 0.0}, {0.5, 0.0, 0.065}};
   pushgn_object after;
-  const pushgn_status status = pushgn_predict(predictor, &box, 1, &push, 1, &after);
+  pushgn_status status = pushgn_predict(predictor, &box, 1, &push, 1, &after);
+  pushgn_planner* planner = NULL;
+  if (status == PUSHGN_OK) status = pushgn_planner_create_from_model(model, &planner);
+  if (status != PUSHGN_OK) fprintf(stderr, "%s\n", pushgn_last_error());
+  pushgn_planner_free(planner);
   pushgn_predictor_free(predictor);
   pushgn_model_free(model);
   return status == PUSHGN_OK ? 0 : 1;

@@ -125,4 +125,45 @@ TEST(PlannerCApi, ErrorsAreStatusCodesWithMessages) {
   pushgn_planner_free(planner);
 }
 
+// One error channel: a planner failure is pushgn_last_error()'s message too, a later success of
+// any family clears it; a planner made from a loaded model plans as one made from the file.
+TEST(PlannerCApi, OneErrorChannelAndPlannerFromModel) {
+  pushgn_planner* planner = nullptr;
+  EXPECT_EQ(pushgn_planner_create("/nonexistent.pgnw", &planner), PUSHGN_ERROR_IO);
+  EXPECT_NE(std::string(pushgn_last_error()).find("nonexistent"), std::string::npos) << pushgn_last_error();
+  EXPECT_STREQ(pushgn_last_error(), pushgn_planner_last_error());
+  const std::string path = weights();
+  pushgn_model* model = nullptr;
+  ASSERT_EQ(pushgn_model_load(path.c_str(), &model), PUSHGN_OK) << pushgn_last_error();
+  EXPECT_STREQ(pushgn_last_error(), "");
+  EXPECT_EQ(pushgn_planner_create_from_model(nullptr, &planner), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("model is NULL"), std::string::npos);
+  ASSERT_EQ(pushgn_planner_create_from_model(model, &planner), PUSHGN_OK) << pushgn_last_error();
+  pushgn_model_free(model);  // the planner shares the model and keeps it alive
+  pushgn_planner* from_file = nullptr;
+  ASSERT_EQ(pushgn_planner_create(path.c_str(), &from_file), PUSHGN_OK);
+  pushgn_plan_options options;
+  pushgn_plan_options_default(&options);
+  options.candidates = 40;
+  options.max_pushes = 1;
+  options.extra_rounds = 0;
+  pushgn_plan* a = nullptr;
+  pushgn_plan* b = nullptr;
+  ASSERT_EQ(pushgn_plan_goal(planner, kObjects, kNames, 2, "right_of(a, b)", &options, &a), PUSHGN_OK);
+  ASSERT_EQ(pushgn_plan_goal(from_file, kObjects, kNames, 2, "right_of(a, b)", &options, &b), PUSHGN_OK);
+  nlohmann::json ja = nlohmann::json::parse(pushgn_plan_json(a)), jb = nlohmann::json::parse(pushgn_plan_json(b));
+  for (auto* j : {&ja, &jb}) {
+    j->erase("time_ms");
+    j->erase("time_breakdown_ms");
+  }
+  EXPECT_EQ(ja.dump(), jb.dump());
+  pushgn_plan_free(b);
+  EXPECT_EQ(pushgn_plan_goal(planner, kObjects, kNames, 2, "right_of(a, blue)", &options, &b),
+            PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("unknown object 'blue'"), std::string::npos);
+  pushgn_plan_free(a);
+  pushgn_planner_free(planner);
+  pushgn_planner_free(from_file);
+}
+
 }  // namespace

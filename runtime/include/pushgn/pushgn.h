@@ -21,7 +21,15 @@
  *
  * Conventions: metres, world frame z up with the table top at z = 0, rotations
  * world-from-object row-major, sizes full edge lengths. The caller owns every array passed in
- * or out. A model may be shared by threads; a predictor is one thread's workspace.
+ * or out.
+ *
+ * Errors: every function that can fail returns a pushgn_status; the message of the calling
+ * thread's last failed call, prediction or planning alike, is pushgn_last_error() (a successful
+ * call clears it).
+ *
+ * Threads: a pushgn_model is immutable and may be used by any number of threads at once
+ * (creating predictors and planners from it included); a pushgn_predictor, pushgn_planner or
+ * pushgn_plan is used by one thread at a time (different ones concurrently are fine).
  */
 #ifndef PUSHGN_PUSHGN_H
 #define PUSHGN_PUSHGN_H
@@ -83,13 +91,13 @@ void pushgn_predictor_free(pushgn_predictor* predictor);
 /* Predicts the scene after each push: out[p * n_objects + i] is object i after push p. */
 pushgn_status pushgn_predict(pushgn_predictor* predictor, const pushgn_object* objects, size_t n_objects,
                              const pushgn_push* pushes, size_t n_pushes, pushgn_object* out);
-/* The message of the last failed call on this thread ("" if none). */
+/* The message of the last failed call on this thread, any family ("" after a success). */
 const char* pushgn_last_error(void);
 
 /* ---- Planner: pushes that reach a goal of spatial relations (docs/planner.md) ----
  *
  *     pushgn_planner* planner = NULL;
- *     pushgn_planner_create("weights/pushgn-paper-v1.pgnw", &planner);
+ *     pushgn_planner_create_from_model(model, &planner);  // or pushgn_planner_create(path, ...)
  *     const char* names[2] = {"brown_box", "orange_box"};
  *     pushgn_plan* plan = NULL;
  *     if (pushgn_plan_goal(planner, objects, names, 2, "right_of(brown_box, orange_box)", NULL, &plan) == PUSHGN_OK &&
@@ -100,7 +108,7 @@ const char* pushgn_last_error(void);
  *     pushgn_plan_free(plan);
  *     pushgn_planner_free(planner);
  *
- * Planner errors are reported by pushgn_planner_last_error().
+ * Planner errors are reported by pushgn_last_error(), like every other call's.
  */
 
 typedef struct pushgn_planner pushgn_planner; /* model, pusher, obstacles, arms; one per thread */
@@ -121,6 +129,8 @@ typedef struct pushgn_plan_options {
 void pushgn_plan_options_default(pushgn_plan_options* options);
 /* Loads a weight file and creates a planner with the default pusher, region and arms. */
 pushgn_status pushgn_planner_create(const char* weights_path, pushgn_planner** out);
+/* Creates a planner on a loaded model (shared, not copied; the model may be freed after). */
+pushgn_status pushgn_planner_create_from_model(const pushgn_model* model, pushgn_planner** out);
 /* Frees a planner (NULL is allowed). */
 void pushgn_planner_free(pushgn_planner* planner);
 /* Adds a static box obstacle (takes effect at the next plan call). */
@@ -144,7 +154,7 @@ pushgn_status pushgn_plan_push(const pushgn_plan* plan, size_t index, pushgn_pus
 const char* pushgn_plan_json(const pushgn_plan* plan);
 /* Frees a plan (NULL is allowed). */
 void pushgn_plan_free(pushgn_plan* plan);
-/* The message of the last failed planner call on this thread ("" if none). */
+/* The same as pushgn_last_error() (kept for callers written against the planner's own channel). */
 const char* pushgn_planner_last_error(void);
 
 #ifdef __cplusplus

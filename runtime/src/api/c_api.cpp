@@ -1,16 +1,13 @@
-// The C API: C++ exceptions become status codes plus a thread-local message.
+// The C API: C++ exceptions become status codes plus a thread-local message (c_status.hpp).
 #include <cstring>
 #include <fstream>
 #include <string>
 #include <utility>
 
+#include "api/c_handles.hpp"
 #include "api/c_status.hpp"
 #include "pushgn/model.hpp"
 #include "pushgn/pushgn.h"
-
-struct pushgn_model {
-  pushgn::Model model;
-};
 
 struct pushgn_predictor {
   pushgn::Predictor predictor;
@@ -21,16 +18,8 @@ struct pushgn_predictor {
 
 namespace {
 
-thread_local std::string last_error;
-
-pushgn_status fail(pushgn_status status, const std::string& message) {
-  return pushgn::detail::fail(last_error, status, message);
-}
-
-template <class F>
-pushgn_status guarded(pushgn_status on_error, F&& f) {
-  return pushgn::detail::guarded(last_error, on_error, std::forward<F>(f));
-}
+using pushgn::detail::fail;
+using pushgn::detail::guarded;
 
 }  // namespace
 
@@ -114,6 +103,6 @@ pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, 
   });
 }
 
-const char* pushgn_last_error(void) { return last_error.c_str(); }
+const char* pushgn_last_error(void) { return pushgn::detail::c_last_error().c_str(); }
 
 }  // extern "C"

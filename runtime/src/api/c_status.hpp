@@ -1,5 +1,6 @@
 // Shared by the C API files: runs C++ code and turns its exceptions into a status code plus a
-// message kept in the caller's thread-local error string (each API family has its own).
+// message in the calling thread's one error string, which pushgn_last_error() returns for every
+// family of calls (prediction and planning alike).
 #pragma once
 
 #include <new>
@@ -10,26 +11,38 @@
 
 namespace pushgn::detail {
 
-// Stores `message` in `last_error` and returns `status`.
-inline pushgn_status fail(std::string& last_error, pushgn_status status, const std::string& message) {
-  last_error = message;
+// The calling thread's message of its last failed C call ("" after a successful one). Inline, so
+// that every translation unit shares the one thread-local string.
+inline std::string& c_last_error() {
+  thread_local std::string message;
+  return message;
+}
+
+// Stores `message` as the thread's last error and returns `status`.
+inline pushgn_status fail(pushgn_status status, const std::string& message) {
+  c_last_error() = message;
   return status;
 }
 
+// Clears the thread's last error and returns PUSHGN_OK.
+inline pushgn_status succeed() {
+  c_last_error().clear();
+  return PUSHGN_OK;
+}
+
 // Runs f(); pushgn::Error becomes `on_error`, anything else PUSHGN_ERROR_INTERNAL; success
-// clears `last_error`.
+// clears the last error.
 template <class F>
-pushgn_status guarded(std::string& last_error, pushgn_status on_error, F&& f) {
+pushgn_status guarded(pushgn_status on_error, F&& f) {
   try {
     f();
-    last_error.clear();
-    return PUSHGN_OK;
+    return succeed();
   } catch (const pushgn::Error& e) {
-    return fail(last_error, on_error, e.what());
+    return fail(on_error, e.what());
   } catch (const std::bad_alloc&) {
-    return fail(last_error, PUSHGN_ERROR_INTERNAL, "out of memory");
+    return fail(PUSHGN_ERROR_INTERNAL, "out of memory");
   } catch (const std::exception& e) {
-    return fail(last_error, PUSHGN_ERROR_INTERNAL, e.what());
+    return fail(PUSHGN_ERROR_INTERNAL, e.what());
   }
 }
 

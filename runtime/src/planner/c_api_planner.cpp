@@ -1,11 +1,12 @@
-// The planner's C API: handles around Planner and Plan, errors as status codes plus a
-// thread-local message (pushgn_planner_last_error).
+// The planner's C API: handles around Planner and Plan, errors as status codes plus the one
+// thread-local message of the C API (pushgn_last_error; pushgn_planner_last_error is an alias).
 #include <cstring>
 #include <fstream>
 #include <memory>
 #include <string>
 #include <utility>
 
+#include "api/c_handles.hpp"
 #include "api/c_status.hpp"
 #include "pushgn/io.hpp"
 #include "pushgn/planner.hpp"
@@ -24,16 +25,9 @@ struct pushgn_plan {
 
 namespace {
 
-thread_local std::string planner_error;
-
-pushgn_status fail(pushgn_status status, const std::string& message) {
-  return pushgn::detail::fail(planner_error, status, message);
-}
-
-template <class F>
-pushgn_status guarded(pushgn_status on_error, F&& f) {
-  return pushgn::detail::guarded(planner_error, on_error, std::forward<F>(f));
-}
+using pushgn::detail::fail;
+using pushgn::detail::guarded;
+using pushgn::detail::succeed;
 
 pushgn::Object to_object(const pushgn_object& o) {
   pushgn::Object out;
@@ -73,6 +67,16 @@ pushgn_status pushgn_planner_create(const char* weights_path, pushgn_planner** o
   });
 }
 
+pushgn_status pushgn_planner_create_from_model(const pushgn_model* model, pushgn_planner** out) {
+  if (out == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_create_from_model: out is NULL");
+  *out = nullptr;
+  if (model == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_create_from_model: model is NULL");
+  return guarded(PUSHGN_ERROR_INTERNAL, [&] {
+    auto p = std::make_unique<pushgn_planner>(pushgn_planner{model->model, {}, nullptr});
+    *out = p.release();
+  });
+}
+
 void pushgn_planner_free(pushgn_planner* planner) { delete planner; }
 
 pushgn_status pushgn_planner_add_box_obstacle(pushgn_planner* planner, const pushgn_object* box) {
@@ -104,8 +108,7 @@ pushgn_status pushgn_planner_set_reachable(pushgn_planner* planner, double min_x
   }
   planner->setup.reachable = {{min_x, min_y}, {max_x, max_y}};
   planner->planner.reset();
-  planner_error.clear();
-  return PUSHGN_OK;
+  return succeed();
 }
 
 pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* objects, const char* const* names,
@@ -167,14 +170,13 @@ pushgn_status pushgn_plan_push(const pushgn_plan* plan, size_t index, pushgn_pus
       std::memcpy(predicted[i].size, o.size.data(), sizeof predicted[i].size);
     }
   }
-  planner_error.clear();
-  return PUSHGN_OK;
+  return succeed();
 }
 
 const char* pushgn_plan_json(const pushgn_plan* plan) { return plan == nullptr ? "" : plan->json.c_str(); }
 
 void pushgn_plan_free(pushgn_plan* plan) { delete plan; }
 
-const char* pushgn_planner_last_error(void) { return planner_error.c_str(); }
+const char* pushgn_planner_last_error(void) { return pushgn::detail::c_last_error().c_str(); }
 
 }  // extern "C"
