@@ -166,4 +166,48 @@ TEST(PlannerCApi, OneErrorChannelAndPlannerFromModel) {
   pushgn_planner_free(from_file);
 }
 
+// Obstacles and regions changed after a first plan apply to the next one (the planner keeps its
+// predictor and rebuilds only the collision scene): the same plan as a planner set up that way
+// from the start. A bad setup is refused and the planner plans as before.
+TEST(PlannerCApi, SetupChangesApplyWithoutRebuilding) {
+  const std::string path = weights();
+  pushgn_plan_options options;
+  pushgn_plan_options_default(&options);
+  options.candidates = 40;
+  options.max_pushes = 1;
+  options.extra_rounds = 0;
+  const pushgn_object wall = {{0.3, 0, 0.1}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.02, 1, 0.2}};
+  auto plan_json = [&](pushgn_planner* planner) {
+    pushgn_plan* plan = nullptr;
+    EXPECT_EQ(pushgn_plan_goal(planner, kObjects, kNames, 2, "right_of(a, b)", &options, &plan), PUSHGN_OK)
+        << pushgn_last_error();
+    nlohmann::json j = nlohmann::json::parse(pushgn_plan_json(plan));
+    j.erase("time_ms");
+    j.erase("time_breakdown_ms");
+    pushgn_plan_free(plan);
+    return j.dump();
+  };
+  pushgn_planner* reused = nullptr;
+  pushgn_planner* fresh = nullptr;
+  ASSERT_EQ(pushgn_planner_create(path.c_str(), &reused), PUSHGN_OK);
+  ASSERT_EQ(pushgn_planner_create(path.c_str(), &fresh), PUSHGN_OK);
+  const std::string before = plan_json(reused);
+  ASSERT_EQ(pushgn_planner_add_box_obstacle(reused, &wall), PUSHGN_OK);
+  ASSERT_EQ(pushgn_planner_set_reachable(reused, -0.8, -0.8, 0.8, 0.8), PUSHGN_OK);
+  ASSERT_EQ(pushgn_planner_add_box_obstacle(fresh, &wall), PUSHGN_OK);
+  ASSERT_EQ(pushgn_planner_set_reachable(fresh, -0.8, -0.8, 0.8, 0.8), PUSHGN_OK);
+  const std::string after = plan_json(reused);
+  EXPECT_EQ(after, plan_json(fresh));
+  EXPECT_NE(after, before) << "the wall and the region changed nothing";
+  pushgn_planner_free(reused);
+  pushgn_planner_free(fresh);
+
+  // The C++ call: a bad setup throws and leaves the planner as it was.
+  pushgn::Planner planner(pushgn::Model::load(path));
+  pushgn::PlannerSetup bad;
+  bad.pusher.width = -1;
+  EXPECT_THROW(planner.set_setup(bad), pushgn::Error);
+  EXPECT_GT(planner.setup().pusher.width, 0);
+}
+
 }  // namespace

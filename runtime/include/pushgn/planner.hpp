@@ -355,8 +355,12 @@ class Planner {
   Plan plan(const Scene& scene, const Goal& goal, const PlanOptions& options, const PlanOrigin& origin);
   // The trajectory of a push on `target` of `scene` (arm and hand yaw chosen by the scorer).
   Trajectory trajectory(const Scene& scene, int target, const Push& push) const;
-  // The setup the planner was built with.
+  // The setup the planner plans with.
   const PlannerSetup& setup() const;
+  // Replaces the setup (obstacles, region, pusher, arms): only the collision scene is rebuilt;
+  // the outcome model (packed weights, threads) stays. Throws Error on a bad setup, leaving the
+  // planner as it was.
+  void set_setup(PlannerSetup setup);
 
  private:
   struct Impl;

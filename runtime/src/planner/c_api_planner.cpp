@@ -15,7 +15,8 @@
 struct pushgn_planner {
   pushgn::Model model;
   pushgn::PlannerSetup setup;
-  std::unique_ptr<pushgn::Planner> planner;  // rebuilt when the setup changed
+  std::unique_ptr<pushgn::Planner> planner;  // made at the first plan; keeps its predictor after
+  bool setup_changed = false;                // setup differs from planner's: applied at the next plan
 };
 
 struct pushgn_plan {
@@ -62,7 +63,7 @@ pushgn_status pushgn_planner_create(const char* weights_path, pushgn_planner** o
     return fail(PUSHGN_ERROR_IO, std::string(weights_path) + ": cannot open weight file");
   }
   return guarded(PUSHGN_ERROR_FORMAT, [&] {
-    auto p = std::make_unique<pushgn_planner>(pushgn_planner{pushgn::Model::load(weights_path), {}, nullptr});
+    auto p = std::make_unique<pushgn_planner>(pushgn_planner{pushgn::Model::load(weights_path), {}, nullptr, false});
     *out = p.release();
   });
 }
@@ -72,7 +73,7 @@ pushgn_status pushgn_planner_create_from_model(const pushgn_model* model, pushgn
   *out = nullptr;
   if (model == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_create_from_model: model is NULL");
   return guarded(PUSHGN_ERROR_INTERNAL, [&] {
-    auto p = std::make_unique<pushgn_planner>(pushgn_planner{model->model, {}, nullptr});
+    auto p = std::make_unique<pushgn_planner>(pushgn_planner{model->model, {}, nullptr, false});
     *out = p.release();
   });
 }
@@ -86,7 +87,7 @@ pushgn_status pushgn_planner_add_box_obstacle(pushgn_planner* planner, const pus
     const pushgn::Object o = to_object(*box);
     pushgn::validate_object(o, "pushgn_planner_add_box_obstacle");
     planner->setup.obstacles.boxes.push_back(o);
-    planner->planner.reset();
+    planner->setup_changed = true;
   });
 }
 
@@ -96,7 +97,7 @@ pushgn_status pushgn_planner_add_mesh_obstacle(pushgn_planner* planner, const ch
   if (!std::ifstream(obj_path)) return fail(PUSHGN_ERROR_IO, std::string(obj_path) + ": cannot open OBJ file");
   return guarded(PUSHGN_ERROR_FORMAT, [&] {
     planner->setup.obstacles.meshes.push_back(pushgn::load_obj(obj_path));
-    planner->planner.reset();
+    planner->setup_changed = true;
   });
 }
 
@@ -107,7 +108,7 @@ pushgn_status pushgn_planner_set_reachable(pushgn_planner* planner, double min_x
     return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_set_reachable: min must be below max (and finite)");
   }
   planner->setup.reachable = {{min_x, min_y}, {max_x, max_y}};
-  planner->planner.reset();
+  planner->setup_changed = true;
   return succeed();
 }
 
@@ -140,7 +141,12 @@ pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* obj
     po.refine_rounds = narrow(o.refine_rounds);
     po.extra_rounds = narrow(o.extra_rounds);
     po.seed = o.seed;
-    if (!planner->planner) planner->planner = std::make_unique<pushgn::Planner>(planner->model, planner->setup);
+    if (!planner->planner) {
+      planner->planner = std::make_unique<pushgn::Planner>(planner->model, planner->setup);
+    } else if (planner->setup_changed) {
+      planner->planner->set_setup(planner->setup);  // a new collision scene; the predictor stays
+    }
+    planner->setup_changed = false;
     auto plan = std::make_unique<pushgn_plan>();
     plan->plan = planner->planner->plan(scene, g, po);
     plan->json = pushgn::plan_to_json(plan->plan, scene, g, planner->setup);

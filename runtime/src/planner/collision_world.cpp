@@ -250,6 +250,8 @@ CollisionWorld::CollisionWorld(const Obstacles& obstacles) : impl_(std::make_uni
 }
 
 CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 
 void CollisionWorld::set_objects(const Scene& scene) {
   EmbreeScene& s = *impl_->objects;

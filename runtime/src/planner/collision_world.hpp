@@ -24,6 +24,8 @@ class CollisionWorld {
   ~CollisionWorld();
   CollisionWorld(const CollisionWorld&) = delete;
   CollisionWorld& operator=(const CollisionWorld&) = delete;
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
 
   // Makes the objects of `scene` the movable geometry (new buffers only if the count changes).
   void set_objects(const Scene& scene);

@@ -325,6 +325,14 @@ Planner& Planner::operator=(Planner&&) noexcept = default;
 
 const PlannerSetup& Planner::setup() const { return impl_->setup; }
 
+void Planner::set_setup(PlannerSetup setup) {
+  detail::CollisionWorld world(checked_obstacles(setup));  // first: a throw changes nothing
+  Impl& i = *impl_;
+  i.scorer = setup.scorer ? setup.scorer : std::make_shared<WorkspaceScorer>();
+  i.setup = std::move(setup);
+  i.world = std::move(world);
+}
+
 Trajectory Planner::trajectory(const Scene& scene, int target, const Push& push) const {
   if (target < 0 || static_cast<std::size_t>(target) >= scene.objects.size())
     throw Error("trajectory: target index out of range");
