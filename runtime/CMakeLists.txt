@@ -8,6 +8,7 @@ add_library(pushgn
   src/exec/chunk_workspace.cpp
   src/exec/dense.cpp
   src/exec/executor.cpp
+  src/exec/pack_cache.cpp
   src/exec/forward_chunk.cpp
   src/exec/forward_flops.cpp
   src/exec/packed_model.cpp

@@ -1,5 +1,9 @@
 // World-frame prediction: symmetries the model must respect whatever its weights.
 #include <gtest/gtest.h>
+#include <malloc.h>
+
+#include <cstring>
+#include <thread>
 
 #include "unit/test_support.hpp"
 
@@ -87,6 +91,74 @@ TEST(Predictor, ManyScenesMatchOneAtATime) {
   }
   EXPECT_THROW(pred.predict(std::span(scenes).first(2), pushes, together), Error);
 }
+
+// One Model, many predictors: made concurrently from four threads, each predicts the same bytes
+// as a predictor made alone (the shared packing is complete before anyone uses it).
+TEST(Predictor, PredictorsSharingAModelAgreeAcrossThreads) {
+  std::mt19937_64 rng(17);
+  const Model model(ModelParams::random(Architecture::paper(), 23));
+  const Scene scene = test::random_scene(4, rng);
+  std::vector<Push> pushes;
+  for (int i = 0; i < 6; ++i) pushes.push_back(test::random_push(scene, rng));
+  PredictorOptions one_thread;
+  one_thread.threads = 1;
+  std::vector<Scene> want;
+  Predictor(Model(ModelParams::random(Architecture::paper(), 23)), one_thread).predict(scene, pushes, want);
+  std::vector<std::vector<Scene>> got(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      Predictor p(model, one_thread);
+      for (int r = 0; r < 3; ++r) p.predict(scene, pushes, got[static_cast<std::size_t>(t)]);
+    });
+  }
+  for (std::thread& th : threads) th.join();
+  for (const std::vector<Scene>& g : got) {
+    ASSERT_EQ(g.size(), want.size());
+    for (std::size_t p = 0; p < want.size(); ++p) {
+      for (std::size_t k = 0; k < want[p].objects.size(); ++k) {
+        EXPECT_EQ(0, std::memcmp(g[p].objects[k].position.data(), want[p].objects[k].position.data(), sizeof(Vec3)));
+      }
+    }
+  }
+}
+
+#if !defined(__SANITIZE_ADDRESS__)
+// The packed weights live with the model: a second predictor of the same model (same ISA and
+// precision) costs its workspace only, far less heap than the first, which packed them.
+TEST(Predictor, FurtherPredictorsDoNotRepackTheWeights) {
+  const Model model(ModelParams::random(Architecture::paper(), 29));
+  PredictorOptions options;
+  options.threads = 1;
+  auto heap = [] {
+    const struct mallinfo2 m = mallinfo2();
+    return static_cast<long long>(m.uordblks + m.hblkhd);  // small blocks and mmapped ones
+  };
+  const long long start = heap();
+  Predictor first(model, options);
+  const long long after_first = heap();
+  Predictor second(model, options);
+  const long long after_second = heap();
+  const long long first_bytes = after_first - start, second_bytes = after_second - after_first;
+  std::printf("heap: first predictor %lld bytes, second %lld bytes\n", first_bytes, second_bytes);
+  {
+    // For the record (docs/performance.md): each one's workspace after 200 pushes on 5 boxes.
+    std::mt19937_64 rng(31);
+    const Scene scene = test::random_scene(5, rng);
+    std::vector<Push> pushes;
+    for (int i = 0; i < 200; ++i) pushes.push_back(test::random_push(scene, rng));
+    std::vector<Scene> out;
+    const long long before = heap();
+    first.predict(scene, pushes, out);
+    const long long mid = heap();
+    second.predict(scene, pushes, out);
+    std::printf("heap: workspace for 200 pushes of 5 boxes: first %lld bytes, second %lld bytes\n", mid - before,
+                heap() - mid);
+  }
+  EXPECT_GT(first_bytes, 4 * 255826);  // at least the fp32 weights, packed
+  EXPECT_LT(second_bytes, first_bytes / 4);
+}
+#endif
 
 TEST(Predictor, RejectsBadScenes) {
   Predictor pred = random_predictor();

@@ -1,7 +1,7 @@
 // The learned model: architecture, parameters, the .pgnw weight file, and prediction.
 //
-// Model is immutable once loaded and may be shared by threads; Predictor owns the mutable
-// per-call workspace, one per thread.
+// Model is immutable once loaded and may be shared by threads; it holds the packed weights too,
+// packed once and shared. Predictor owns the mutable per-call workspace, one per thread.
 #pragma once
 
 #include <array>
@@ -119,7 +119,14 @@ void write_weights(const std::string& path, const ModelParams& params);
 // Parses and validates .pgnw bytes; throws Error naming the problem. Never reads out of bounds.
 ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& source = "<memory>");
 
-// A loaded, validated, immutable model.
+namespace detail {
+struct PackCache;  // the model packed per kernel family and precision (exec/pack_cache.hpp)
+struct ModelAccess;
+}  // namespace detail
+
+// A loaded, validated, immutable model. Copies share the parameters and the packed weights:
+// every Predictor and Planner made from one Model (or its copies) uses one packed copy of the
+// weights per instruction set and precision, packed by the first that needs it. Thread-safe.
 class Model {
  public:
   // Loads a .pgnw file.
@@ -135,7 +142,9 @@ class Model {
   const std::string& metadata_json() const { return params_->metadata_json; }
 
  private:
+  friend struct detail::ModelAccess;
   std::shared_ptr<const ModelParams> params_;
+  std::shared_ptr<detail::PackCache> packs_;
 };
 
 // Raw network output for a graph batch, in the push frame, denormalised; absolute features

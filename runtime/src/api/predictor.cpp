@@ -24,7 +24,7 @@ Predictor::Predictor(Model model, const PredictorOptions& options)
     : model_(std::move(model)), ws_(std::make_unique<Workspace>()) {
   ws_->options = options;
   const detail::ExecutorConfig config = detail::resolve_options(ws_->options);
-  if (!ws_->options.reference) ws_->executor.emplace(model_.params(), config);
+  if (!ws_->options.reference) ws_->executor.emplace(model_, config);
 }
 
 Predictor::~Predictor() = default;

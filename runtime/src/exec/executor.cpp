@@ -4,18 +4,19 @@
 #include <algorithm>
 
 #include "exec/forward_chunk.hpp"
+#include "exec/pack_cache.hpp"
 
 namespace pushgn::detail {
 
-Executor::Executor(const ModelParams& params, const ExecutorConfig& config)
+Executor::Executor(const Model& model, const ExecutorConfig& config)
     : config_(config),
-      model_(params, kernels::kernel_table(config.isa), config.bf16),
+      model_(ModelAccess::packed(model, kernels::kernel_table(config.isa), config.bf16)),
       pool_(std::max(1, config.threads)),
       workspaces_(static_cast<std::size_t>(std::max(1, config.threads))) {}
 
 void Executor::run_chunk(void* context, int index, int thread) {
   Executor& self = *static_cast<Executor*>(context);
-  forward_chunk(self.model_, *self.batch_, self.chunks_[index], self.workspaces_[thread], *self.out_, self.edges_);
+  forward_chunk(*self.model_, *self.batch_, self.chunks_[index], self.workspaces_[thread], *self.out_, self.edges_);
 }
 
 void Executor::run(const GraphBatch& batch, GraphPrediction& out, bool edges) {
@@ -27,7 +28,7 @@ void Executor::run(const GraphBatch& batch, GraphPrediction& out, bool edges) {
   out.nodes.resize(static_cast<std::size_t>(batch.total_nodes()) * kNodeFeatures);
   out.edges.resize(edges ? static_cast<std::size_t>(batch.total_edges()) * kEdgeFeatures : 0);
   const std::size_t used = std::min(workspaces_.size(), chunks_.size());
-  for (std::size_t t = 0; t < used; ++t) workspaces_[t].reserve(model_, most);
+  for (std::size_t t = 0; t < used; ++t) workspaces_[t].reserve(*model_, most);
   batch_ = &batch;
   out_ = &out;
   edges_ = edges;

@@ -1,5 +1,6 @@
-// The batched executor: the model packed for one kernel table, a thread pool over chunks of
-// graphs, and one workspace per thread. Results are the same bytes for any thread count.
+// The batched executor: the model packed for one kernel table (shared with every executor of
+// the same Model), a thread pool over chunks of graphs, and one workspace per thread. Results
+// are the same bytes for any thread count.
 #pragma once
 
 #include <memory>
@@ -26,8 +27,9 @@ struct ExecutorConfig {
 
 class Executor {
  public:
-  // Packs `params` (validated) for config.isa, which must be supported by this CPU.
-  Executor(const ModelParams& params, const ExecutorConfig& config);
+  // Runs `model` packed for config.isa (which this CPU must support): the model's shared
+  // packing, made now if it is the first of its kind.
+  Executor(const Model& model, const ExecutorConfig& config);
 
   // Forward pass of `batch` into out (node rows; edge rows too when `edges`, else out.edges is
   // emptied). Throws Error for an inconsistent batch.
@@ -39,7 +41,7 @@ class Executor {
   static void run_chunk(void* context, int index, int thread);
 
   ExecutorConfig config_;
-  PackedModel model_;
+  std::shared_ptr<const PackedModel> model_;
   kernels::ThreadPool pool_;
   std::vector<ChunkWorkspace> workspaces_;
   std::vector<Chunk> chunks_;

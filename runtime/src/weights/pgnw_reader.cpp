@@ -5,6 +5,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "exec/pack_cache.hpp"
 #include "pushgn/byte_io.hpp"
 #include "pushgn/checksum.hpp"
 #include "weights/pgnw_descriptor.hpp"
@@ -175,6 +176,7 @@ Model Model::load(const std::string& path) {
 Model::Model(ModelParams params) {
   params.validate();
   params_ = std::make_shared<const ModelParams>(std::move(params));
+  packs_ = std::make_shared<detail::PackCache>();
 }
 
 }  // namespace pushgn
