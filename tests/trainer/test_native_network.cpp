@@ -4,9 +4,9 @@
 
 #include <array>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <vector>
-#include <memory>
 
 #include "native/adam.hpp"
 #include "native/eigen_dense.hpp"
@@ -154,8 +154,7 @@ TEST(NativeNetwork, KernelPathMatchesTheDoubleReference) {
   const double want = reference.train_step(batch);
   for (kernels::Isa isa : {kernels::Isa::scalar, kernels::Isa::avx2, kernels::Isa::avx512}) {
     if (!kernels::isa_supported(isa)) continue;
-    Network<float> fast(canonical_paper(), norm,
-                        std::make_unique<KernelDense>(2, kernels::kernel_table(isa)));
+    Network<float> fast(canonical_paper(), norm, std::make_unique<KernelDense>(2, kernels::kernel_table(isa)));
     copy_parameters(fast, reference);
     const double loss = fast.train_step(batch);
     EXPECT_NEAR(loss, want, 1e-5 * want) << kernels::isa_name(isa);

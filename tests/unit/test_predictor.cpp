@@ -41,7 +41,8 @@ TEST(Predictor, InvariantUnderRigidMotionOfSceneAndPush) {
   const Frame motion{test::rotation_ypr(1.1, 0, 0), {0.3, -0.7, 0}};
   Scene moved;
   for (const Object& o : s.objects) moved.objects.push_back(from_frame(motion, o));
-  const Object d = from_frame({motion.rotation, {0, 0, 0}}, Object{"", push.direction, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {1, 1, 1}});
+  const Object d =
+      from_frame({motion.rotation, {0, 0, 0}}, Object{"", push.direction, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {1, 1, 1}});
   const Object e = from_frame(motion, Object{"", push.endpoint, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {1, 1, 1}});
   const Push moved_push{d.position, e.position};
 
@@ -86,7 +87,8 @@ TEST(Predictor, ManyScenesMatchOneAtATime) {
   for (std::size_t g = 0; g < scenes.size(); ++g) {
     pred.predict(scenes[g], std::span(&pushes[g], 1), alone);
     for (std::size_t k = 0; k < scenes[g].objects.size(); ++k) {
-      for (int i = 0; i < 3; ++i) EXPECT_NEAR(together[g].objects[k].position[i], alone[0].objects[k].position[i], 1e-5);
+      for (int i = 0; i < 3; ++i)
+        EXPECT_NEAR(together[g].objects[k].position[i], alone[0].objects[k].position[i], 1e-5);
     }
   }
   EXPECT_THROW(pred.predict(std::span(scenes).first(2), pushes, together), Error);
@@ -159,6 +161,49 @@ TEST(Predictor, FurtherPredictorsDoNotRepackTheWeights) {
   EXPECT_LT(second_bytes, first_bytes / 4);
 }
 #endif
+
+// Calls whose graphs would not fit are refused at once with the counts and the limit, before
+// any graph is built: huge push counts, huge scenes, a small limit; a call within it still runs.
+TEST(Predictor, RefusesBatchesOverTheMemoryLimit) {
+  std::mt19937_64 rng(41);
+  Predictor pred = random_predictor();
+  std::vector<Scene> out;
+  const Scene big = test::random_scene(256, rng);
+  const std::vector<Push> many(100000, test::random_push(big, rng));
+  try {
+    pred.predict(big, many, out);
+    FAIL() << "100,000 pushes of 256 objects were accepted";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("100000 pushes"), std::string::npos) << m;
+    EXPECT_NE(m.find("6528000000 edges"), std::string::npos) << m;
+    EXPECT_NE(m.find("max_batch_bytes"), std::string::npos) << m;
+  }
+  const Scene ten = test::random_scene(10, rng);
+  const std::vector<Push> million(1000000, test::random_push(ten, rng));
+  EXPECT_THROW(pred.predict(ten, million, out), Error);
+  // A scene of 3,000 objects: the per-graph limit names itself.
+  const Scene huge = test::random_scene(3000, rng);
+  try {
+    pred.predict(huge, std::vector<Push>(1, test::random_push(huge, rng)), out);
+    FAIL() << "a 3,000-object scene was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("256"), std::string::npos) << e.what();
+  }
+  // A small limit: 5 objects (20 edges) need batch_bytes(5, 20) per push.
+  PredictorOptions small;
+  small.max_batch_bytes = 3 * batch_bytes(5, 20);
+  Predictor tight(Model(ModelParams::random(Architecture::paper(), 21)), small);
+  const Scene five = test::random_scene(5, rng);
+  const std::vector<Push> three(3, test::random_push(five, rng)), four(4, test::random_push(five, rng));
+  EXPECT_NO_THROW(tight.predict(five, three, out));
+  EXPECT_THROW(tight.predict(five, four, out), Error);
+  std::vector<Scene> scenes(4, five);
+  EXPECT_THROW(tight.predict(scenes, four, out), Error);
+  PredictorOptions zero;
+  zero.max_batch_bytes = 0;
+  EXPECT_THROW(Predictor(Model(ModelParams::random(Architecture::paper(), 21)), zero), Error);
+}
 
 TEST(Predictor, RejectsBadScenes) {
   Predictor pred = random_predictor();

@@ -18,8 +18,7 @@ __m256i lanes(std::size_t n) {
 }  // namespace
 
 void f32_gemm_tn_6x16__avx2_fma(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
-                                const float* b, std::size_t b_stride, float* c, std::size_t c_stride,
-                                bool accumulate) {
+                                const float* b, std::size_t b_stride, float* c, std::size_t c_stride, bool accumulate) {
   std::size_t col[kMr];
   for (std::size_t m = 0; m < kMr; ++m) col[m] = m < mr ? m : mr - 1;
   const __m256i m0 = lanes(nc >= 8 ? 8 : nc), m1 = lanes(nc > 8 ? nc - 8 : 0);

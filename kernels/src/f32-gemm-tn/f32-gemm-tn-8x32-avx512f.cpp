@@ -15,8 +15,7 @@ __mmask16 lanes(std::size_t n) { return n >= 16 ? __mmask16(0xFFFF) : __mmask16(
 }  // namespace
 
 void f32_gemm_tn_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
-                               const float* b, std::size_t b_stride, float* c, std::size_t c_stride,
-                               bool accumulate) {
+                               const float* b, std::size_t b_stride, float* c, std::size_t c_stride, bool accumulate) {
   std::size_t col[kMr];
   for (std::size_t m = 0; m < kMr; ++m) col[m] = m < mr ? m : mr - 1;
   const __mmask16 m0 = lanes(nc), m1 = lanes(nc > 16 ? nc - 16 : 0);

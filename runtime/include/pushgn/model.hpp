@@ -165,7 +165,15 @@ struct PredictorOptions {
   Isa isa = Isa::automatic;               // automatic: $PUSHGN_ISA if set, else the best this CPU has
   Precision precision = Precision::fp32;  // bf16: core layers in bf16 with fp32 sums (fast with AVX512_BF16)
   bool reference = false;                 // run the plain reference forward pass (the test oracle, slow)
+  // The most memory one predict call's graphs may take (inputs and outputs; batch_bytes): a
+  // call over it is an error naming the counts, before anything is allocated. The complete
+  // graph of N objects has N(N-1) edges, so 256 objects x 1,000 pushes already need ~2 GiB.
+  std::size_t max_batch_bytes = std::size_t{1} << 30;
 };
+
+// The memory the graphs of a predict call over `graphs` scenes of `nodes` objects in all and
+// `edges` = sum of N(N-1) take: the batch's features, indices and relabellings plus the outputs.
+std::size_t batch_bytes(std::size_t nodes, std::size_t edges);
 
 // The best instruction set of this CPU (CPUID), ignoring $PUSHGN_ISA.
 Isa best_isa();

@@ -1,5 +1,6 @@
 // Predictor: graph building, the forward pass (the batched executor, or the reference forward
 // when asked), and decoding back to world-frame scenes.
+#include <cstdio>
 #include <optional>
 
 #include "exec/executor.hpp"
@@ -10,6 +11,14 @@
 #include "pushgn/model.hpp"
 
 namespace pushgn {
+
+std::size_t batch_bytes(std::size_t nodes, std::size_t edges) {
+  // Per node: features in, prediction out, the relabelling, the offsets' share (<= 1 graph per
+  // node); per edge: features in and out, sender, receiver.
+  const std::size_t per_node = 2 * kNodeFeatures * sizeof(float) + sizeof(AxisMap) + 2 * sizeof(std::int32_t);
+  const std::size_t per_edge = 2 * kEdgeFeatures * sizeof(float) + 2 * sizeof(std::int32_t);
+  return nodes * per_node + edges * per_edge;
+}
 
 struct Predictor::Workspace {
   PredictorOptions options;
@@ -63,6 +72,33 @@ void decode(const GraphPrediction& pred, const GraphBatch& batch, int g, const S
   }
 }
 
+// Refuses a call whose graphs would take more than options.max_batch_bytes, or more edges than
+// the batch's 32-bit offsets hold, before anything is built. `scene_of(i)` is push i's scene.
+template <class SceneOf>
+void check_batch_size(const PredictorOptions& options, std::size_t pushes, SceneOf scene_of) {
+  std::size_t nodes = 0, edges = 0;
+  for (std::size_t i = 0; i < pushes; ++i) {
+    const std::size_t n = scene_of(i).objects.size();
+    if (n > static_cast<std::size_t>(kMaxObjects)) break;  // append_push_graph names this one
+    nodes += n;
+    edges += n * (n - 1);  // n <= 256: no overflow, and the sums stay far below 2^64 for any span
+  }
+  const std::size_t bytes = batch_bytes(nodes, edges);
+  constexpr std::size_t kMaxRows = 0x7FFFFFFF;  // GraphBatch offsets are int32
+  if (bytes > options.max_batch_bytes || nodes > kMaxRows || edges > kMaxRows) {
+    char need[32], limit[32];
+    std::snprintf(need, sizeof need, "%.2f GiB", double(bytes) / double(1u << 30));
+    std::snprintf(limit, sizeof limit, "%.2f GiB", double(options.max_batch_bytes) / double(1u << 30));
+    std::string why;
+    if (bytes > options.max_batch_bytes)
+      why += std::string(", over the limit of ") + limit + " (PredictorOptions::max_batch_bytes)";
+    if (nodes > kMaxRows || edges > kMaxRows) why += ", more rows than a batch can index (2^31 - 1)";
+    throw Error("predict: " + std::to_string(pushes) + " pushes over " + std::to_string(nodes) +
+                " objects in all make " + std::to_string(edges) + " edges, " + need + " of graphs" + why +
+                "; split the pushes into smaller calls");
+  }
+}
+
 void check_scene(const Scene& scene) {
   if (scene.objects.empty()) throw Error("predict: scene has no objects");
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -78,6 +114,7 @@ void Predictor::predict_graphs(const GraphBatch& batch, GraphPrediction& out) {
 
 void Predictor::predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) {
   check_scene(scene);
+  check_batch_size(ws_->options, pushes.size(), [&](std::size_t) -> const Scene& { return scene; });
   ws_->batch.clear();
   for (const Push& p : pushes) append_push_graph(ws_->batch, scene, p, model_.architecture().box_frames);
   out.resize(pushes.size());
@@ -91,6 +128,7 @@ void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pus
   if (scenes.size() != pushes.size())
     throw Error("predict: " + std::to_string(scenes.size()) + " scenes but " + std::to_string(pushes.size()) +
                 " pushes");
+  check_batch_size(ws_->options, scenes.size(), [&](std::size_t i) -> const Scene& { return scenes[i]; });
   ws_->batch.clear();
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     check_scene(scenes[i]);

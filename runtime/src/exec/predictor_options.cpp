@@ -49,6 +49,7 @@ ExecutorConfig resolve_options(PredictorOptions& o) {
     throw Error("predictor options: threads is " + std::to_string(o.threads) + ", must be in [0, " +
                 std::to_string(kMaxThreads) + "]");
   }
+  if (o.max_batch_bytes == 0) throw Error("predictor options: max_batch_bytes is 0, must be > 0");
   if (o.threads == 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (o.precision != Precision::fp32 && o.precision != Precision::bf16) {
     throw Error("predictor options: unknown precision " + std::to_string(static_cast<unsigned>(o.precision)));

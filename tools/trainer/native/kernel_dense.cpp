@@ -76,7 +76,8 @@ void KernelDense::forward(std::size_t rows, std::size_t in, std::size_t out, con
   if (bias != nullptr && padded != out) {
     if (bias_.size() < padded) bias_.resize(padded);
     std::copy_n(bias, out, bias_.data());
-    std::fill(bias_.begin() + static_cast<std::ptrdiff_t>(out), bias_.begin() + static_cast<std::ptrdiff_t>(padded), 0.0f);
+    std::fill(bias_.begin() + static_cast<std::ptrdiff_t>(out), bias_.begin() + static_cast<std::ptrdiff_t>(padded),
+              0.0f);
     bias = bias_.data();
   }
   product(rows, out, in, x, ldx, y, ldy, accumulate, bias);
@@ -132,7 +133,8 @@ void KernelDense::backward_weight(std::size_t rows, std::size_t in, std::size_t 
     const float *dy, *x;
     float* dw;
   };
-  const std::size_t mr = static_cast<std::size_t>(kt_.f32_gemm_tn_mr), nr = static_cast<std::size_t>(kt_.f32_gemm_tn_nr);
+  const std::size_t mr = static_cast<std::size_t>(kt_.f32_gemm_tn_mr),
+                    nr = static_cast<std::size_t>(kt_.f32_gemm_tn_nr);
   const std::size_t n_tiles = (in + nr - 1) / nr, tiles = (out + mr - 1) / mr * n_tiles;
   const int threads = rows * in * out >= kParallelWork ? pool_.threads() : 1;
   const std::size_t tasks = std::min<std::size_t>(tiles, static_cast<std::size_t>(2 * threads));

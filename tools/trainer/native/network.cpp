@@ -10,7 +10,6 @@
 namespace pushgn::train::native {
 namespace {
 
-
 // A row-major matrix whose storage only grows: reshaping to a size seen before allocates nothing.
 template <class T>
 struct Rows {
@@ -235,8 +234,7 @@ void mlp_forward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T
 // input gradients into the blocks' dx.
 template <class T>
 void mlp_backward(DenseOps<T>& ops, const std::vector<LayerSlots>& slots, const T* params, T* grads, int set,
-                  std::span<const InputBlock<T>> blocks, MlpTape<T>& tape, Rows<T>& scratch,
-                  std::vector<T>& partial) {
+                  std::span<const InputBlock<T>> blocks, MlpTape<T>& tape, Rows<T>& scratch, std::vector<T>& partial) {
   const std::size_t rows = tape.rows;
   for (std::size_t l = slots.size(); l-- > 0;) {
     const LayerSlots& s = slots[l];

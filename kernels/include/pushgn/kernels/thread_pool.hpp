@@ -51,11 +51,11 @@ class ThreadPool {
   std::atomic<std::uint32_t> generation_{0};
   std::atomic<bool> stop_{false};
   std::atomic<int> use_{0};
-  Task task_ = nullptr;                   // set before the generation's ticket is published, read by
-  void* context_ = nullptr;               // ticket holders only
-  std::atomic<int> count_{0};             // read by workers that may be a generation behind
-  std::atomic<std::uint64_t> ticket_{0};  // generation << 32 | next index
-  std::atomic<int> finished_{0};          // tasks of the current generation completed
+  Task task_ = nullptr;                     // set before the generation's ticket is published, read by
+  void* context_ = nullptr;                 // ticket holders only
+  std::atomic<int> count_{0};               // read by workers that may be a generation behind
+  std::atomic<std::uint64_t> ticket_{0};    // generation << 32 | next index
+  std::atomic<int> finished_{0};            // tasks of the current generation completed
   std::atomic<bool> caller_sleeps_{false};  // the caller waits on done_: the last task notifies
 };
 
