@@ -1,10 +1,10 @@
 // pushgn-bench-physics: wall time per push in MuJoCo, single thread, no rendering, for scenes of
 // 1..5 boxes under the generator's settings, with its shortcuts (fast-forward, sleep) and with every step.
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -40,7 +40,8 @@ Timing time_scenes(int objects, int scenes, int pushes, bool shortcuts, std::uin
   const auto t0 = std::chrono::steady_clock::now();
   const double cpu0 = thread_cpu_seconds();
   for (int s = 0; s < scenes; ++s) {
-    for (const auto& sample : pushgn::datagen::generate_scene(c, static_cast<std::uint64_t>(s)).samples) steps += sample.info.steps;
+    for (const auto& sample : pushgn::datagen::generate_scene(c, static_cast<std::uint64_t>(s)).samples)
+      steps += sample.info.steps;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double cpu = thread_cpu_seconds() - cpu0;
@@ -70,20 +71,26 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) std::exit(usage(2));
       return std::atoll(argv[++i]);
     };
-    if (a == "--scenes") scenes = static_cast<int>(value());
-    else if (a == "--pushes") pushes = static_cast<int>(value());
-    else if (a == "--seed") seed = static_cast<std::uint64_t>(value());
-    else if (a == "--json") json = true;
-    else if (a == "--help" || a == "-h") return usage(0);
-    else return usage(2);
+    if (a == "--scenes")
+      scenes = static_cast<int>(value());
+    else if (a == "--pushes")
+      pushes = static_cast<int>(value());
+    else if (a == "--seed")
+      seed = static_cast<std::uint64_t>(value());
+    else if (a == "--json")
+      json = true;
+    else if (a == "--help" || a == "-h")
+      return usage(0);
+    else
+      return usage(2);
   }
   if (scenes < 1 || pushes < 1) return usage(2);
 
   nlohmann::json rows = nlohmann::json::array();
   if (!json) {
     std::printf("MuJoCo wall time per push, single thread, %d scenes x %d pushes per row\n", scenes, pushes);
-    std::printf("%-8s | %9s %9s %7s | %9s %9s %7s | %6s\n", "objects", "wall ms", "cpu ms", "steps", "wall ms", "cpu ms", "steps",
-                "ratio");
+    std::printf("%-8s | %9s %9s %7s | %9s %9s %7s | %6s\n", "objects", "wall ms", "cpu ms", "steps", "wall ms",
+                "cpu ms", "steps", "ratio");
     std::printf("%-8s | %-27s | %-27s | %6s\n", "", "generator (shortcuts on)", "every step simulated", "(cpu)");
   }
   for (int n = 1; n <= 5; ++n) {
@@ -104,9 +111,11 @@ int main(int argc, char** argv) {
     }
   }
   if (json) {
-    std::printf("%s\n", nlohmann::json({{"benchmark", "physics"}, {"scenes", scenes}, {"pushes", pushes}, {"seed", seed}, {"rows", rows}})
-                            .dump(2)
-                            .c_str());
+    std::printf("%s\n",
+                nlohmann::json(
+                    {{"benchmark", "physics"}, {"scenes", scenes}, {"pushes", pushes}, {"seed", seed}, {"rows", rows}})
+                    .dump(2)
+                    .c_str());
   }
   return 0;
 }

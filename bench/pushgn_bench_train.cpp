@@ -39,9 +39,9 @@ using train::PushBatch;
 
 struct Settings {
   int batch = 256;
-  int threads = 0;         // native threads; 0: all cores
-  double min_time = 2.0;   // seconds of steps per measurement
-  int rounds = 3;          // races; the best of each entrant is reported
+  int threads = 0;        // native threads; 0: all cores
+  double min_time = 2.0;  // seconds of steps per measurement
+  int rounds = 3;         // races; the best of each entrant is reported
   bool torch = true;
   std::string json_path;
 };
@@ -186,7 +186,9 @@ int main(int argc, char** argv) {
     auto native = std::make_shared<train::native::Network<float>>(
         arch, w.norm, std::make_unique<train::native::KernelDense>(threads));
     auto adam = std::make_shared<train::native::Adam<float>>(native->parameters().size());
-    entrants.push_back({"native-fp32", threads, [native, adam, &w](int i) {
+    entrants.push_back({"native-fp32",
+                        threads,
+                        [native, adam, &w](int i) {
                           native->train_step(w.batches[i]);
                           adam->step(native->parameters(), native->gradients(), 1e-5);
                         },

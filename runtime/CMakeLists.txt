@@ -13,6 +13,7 @@ add_library(pushgn
   src/exec/forward_flops.cpp
   src/exec/packed_model.cpp
   src/exec/predictor_options.cpp
+  src/exec/task_runner.cpp
   src/geometry/box_axes.cpp
   src/geometry/frame.cpp
   src/graph/graph_batch.cpp
@@ -42,16 +43,17 @@ target_link_libraries(pushgn PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_IN
 # The SIMD kernels: private; installed alongside (a static library's private dependency).
 target_link_libraries(pushgn PRIVATE pushgn_kernels)
 target_compile_features(pushgn PUBLIC cxx_std_20)
-set_target_properties(pushgn PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+set_target_properties(pushgn PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 
 install(TARGETS pushgn EXPORT pushgnTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/pushgn DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h" PATTERN "*.hpp")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/include/pushgn/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pushgn)
 
-# The planner (docs/planner.md): relations, Embree pre-filters, sampling and beam search.
+# The planner (docs/planner.md): relations, Embree pre-filters, sampling and beam search. Its
+# own library, so that prediction-only programs link neither it nor Embree.
 find_package(embree 3 REQUIRED)
-target_sources(pushgn PRIVATE
+add_library(pushgn_planner
   src/planner/c_api_planner.cpp
   src/planner/collision_world.cpp
   src/planner/footprint.cpp
@@ -69,5 +71,24 @@ target_sources(pushgn PRIVATE
   src/planner/scoring.cpp
   src/planner/trajectory.cpp
 )
-# A shared library the static runtime needs at link time: the package config finds it again.
-target_link_libraries(pushgn PRIVATE embree)
+add_library(pushgn::planner ALIAS pushgn_planner)
+target_include_directories(pushgn_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(pushgn_planner PUBLIC pushgn
+                      PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> embree)
+set_target_properties(pushgn_planner PROPERTIES EXPORT_NAME planner VERSION ${PROJECT_VERSION}
+                                                SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+install(TARGETS pushgn_planner EXPORT pushgnTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+if(BUILD_SHARED_LIBS)
+  # The SIMD kernels are a static archive inside libpushgn.so: keep their symbols out of its
+  # interface (the public API is runtime/include/pushgn/).
+  target_link_options(pushgn PRIVATE "LINKER:--exclude-libs,ALL")
+endif()
+
+# pkg-config files for builds without CMake; relocatable (paths from the .pc file's own place).
+file(RELATIVE_PATH PUSHGN_PC_UP /root/${CMAKE_INSTALL_LIBDIR}/pkgconfig /root)  # ../.. for lib/
+foreach(pc pushgn pushgn-planner)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/${pc}.pc.in ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/${pc}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endforeach()

@@ -3,7 +3,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake git clang libclang-rt-14-dev
+  build-essential cmake git pkgconf clang clang-format-14 libclang-rt-14-dev
   libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libembree-dev libsuitesparse-dev
   libtorch-dev libopenblas0-openmp

@@ -3,6 +3,8 @@
 #   scripts/test.sh              the Release build of scripts/build.sh in build/, tests, install +
 #                                consumer check
 #   scripts/test.sh --sanitize   the same tests under address+undefined sanitizers in build-asan/
+#   scripts/test.sh --tsan       the concurrency tests (thread pools, predictors and planners
+#                                sharing one model) under ThreadSanitizer in build-tsan/
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -17,12 +19,24 @@ if [ "${1:-}" = "--sanitize" ]; then
   exit 0
 fi
 
+if [ "${1:-}" = "--tsan" ]; then
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUSHGN_WERROR=ON -DPUSHGN_SANITIZE=thread >/dev/null
+  cmake --build build-tsan -j"$jobs" --target runtime_tests planner_tests kernel_tests
+  export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+  build-tsan/tests/kernels/kernel_tests --gtest_filter='ThreadPool.*:*DeterministicAcrossThreads*'
+  build-tsan/tests/runtime_tests --gtest_filter='Predictor.*Thread*:Predictor.PredictorsShare*:Predictor.RunsOnTheCallersPool'
+  build-tsan/tests/planner_tests --gtest_filter='Planner.ConcurrentPlannersOnOneModelAgree:PlannerWithNetwork.*Thread*'
+  exit 0
+fi
+
 bash scripts/build.sh  # the demo's build too: one configuration, nothing built twice
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-# The installed package must be usable by robot software through find_package(pushgn).
-rm -rf build/install build/consumer
-cmake --install build --prefix build/install >/dev/null
-cmake -S tests/consumer -B build/consumer -DCMAKE_PREFIX_PATH="$PWD/build/install" >/dev/null
-cmake --build build/consumer -j"$jobs" >/dev/null
-build/consumer/consumer build/untrained-consumer.pgnw
+# The installed package must be usable by robot software, static (this build) and shared (the
+# libraries alone, built again with BUILD_SHARED_LIBS): find_package(pushgn) and pkg-config, C and
+# C++, prediction without the planner or Embree.
+bash scripts/consumer-check.sh build build/install
+cmake -S . -B build/shared -DCMAKE_BUILD_TYPE=Release -DPUSHGN_WERROR=ON -DBUILD_SHARED_LIBS=ON \
+      -DPUSHGN_BUILD_TOOLS=OFF >/dev/null
+cmake --build build/shared -j"$jobs" >/dev/null
+bash scripts/consumer-check.sh build/shared build/install-shared

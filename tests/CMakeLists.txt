@@ -7,7 +7,7 @@ include(GoogleTest)
 function(pushgn_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE pushgn GTest::gtest GTest::gtest_main ${ARG_LIBS})
+  target_link_libraries(${name} PRIVATE pushgn pushgn_planner GTest::gtest GTest::gtest_main ${ARG_LIBS})
   # Tests may look inside the runtime (its private headers) to check internals.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/tests)
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
@@ -101,3 +101,24 @@ add_subdirectory(kernels)
 if(PUSHGN_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Every worked example in a public header, compiled and run from the source tree.
+add_executable(pushgn_extract_example header_examples/extract_example.cpp)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/header_examples)
+# pushgn_header_example(HEADER c|cpp): a program and a test HeaderExample.<header>.
+function(pushgn_header_example header lang)
+  string(REPLACE "." "_" name "example_${header}")
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/header_examples/${name}.${lang})
+  set(path ${PROJECT_SOURCE_DIR}/runtime/include/pushgn/${header})
+  add_custom_command(OUTPUT ${src} COMMAND pushgn_extract_example ${path} ${src} ${lang}
+                     DEPENDS pushgn_extract_example ${path} COMMENT "worked example of ${header}")
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pushgn pushgn_planner)
+  target_compile_options(${name} PRIVATE -Wno-unused)  # examples show values they do not use
+  add_test(NAME HeaderExample.${header} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+pushgn_header_example(pushgn.hpp cpp)
+pushgn_header_example(planner.hpp cpp)
+pushgn_header_example(byte_io.hpp cpp)
+pushgn_header_example(pushgn.h c)
+pushgn_header_example(pushgn_planner.h c)

@@ -51,13 +51,15 @@ inline data::Sample synthetic_sample(std::uint64_t scene, std::uint32_t index, i
   }
   s.record.push = random_push(s.record.before, rng);
   s.record.scene_id = static_cast<long long>(scene);
-  s.info = {scene, index, static_cast<std::uint32_t>(rng() % n), static_cast<std::uint32_t>(rng() % 1000), index % 2 == 0,
-            index % 3 == 0};
+  s.info = {
+      scene,          index,         static_cast<std::uint32_t>(rng() % n), static_cast<std::uint32_t>(rng() % 1000),
+      index % 2 == 0, index % 3 == 0};
   return s;
 }
 
 // Writes `scenes` scenes of `per_scene` pushes (1-5 objects) and returns what was written.
-inline std::vector<data::Sample> write_synthetic(const std::string& path, int scenes, int per_scene, std::uint64_t seed = 1) {
+inline std::vector<data::Sample> write_synthetic(const std::string& path, int scenes, int per_scene,
+                                                 std::uint64_t seed = 1) {
   std::mt19937_64 rng(seed);
   std::vector<data::Sample> written;
   data::Writer w(path, R"({"generator":"test"})");
@@ -95,7 +97,8 @@ inline void expect_same(const data::Sample& a, const data::Sample& b) {
 }
 
 // Reads every sample; rethrows the reader's Error.
-inline std::vector<data::Sample> read_all(const std::string& path, data::OpenMode mode = data::OpenMode::finished_only) {
+inline std::vector<data::Sample> read_all(const std::string& path,
+                                          data::OpenMode mode = data::OpenMode::finished_only) {
   data::Reader r(path, mode);
   std::vector<data::Sample> out;
   data::Sample s;

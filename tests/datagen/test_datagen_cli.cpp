@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "dataset_test_support.hpp"
 #include "cli_runner.hpp"
+#include "dataset_test_support.hpp"
 
 namespace pushgn::test {
 namespace {
@@ -32,12 +32,17 @@ TEST(DatagenCli, HelpForEveryCommand) {
 
 TEST(DatagenCli, BadUsageGivesOneLineAndExitCode2) {
   const std::string out = temp_path("x.pgnd");
-  const std::vector<std::string> cases = {"datagen --out " + out + " --scenes 2", "datagen --out " + out + " --scenes 2 --seed 1 --shard 3/2",
-                                 "datagen --out " + out + " --scenes 2 --seed 1 --objects 0-5",
-                                 "datagen --out " + out + " --scenes 2 --seed 1 --cone round",
-                                 "datagen --out " + out + " --scenes 2 --seed 1 --friction -1",
-                                 "datagen --out " + out + " --scenes 2 --seed 1 --dr-density 500-100", "convert only-one-file",
-                                 "datastats", "datastats a b", "datastats " + out + " --split dev", "merge --out " + out};
+  const std::vector<std::string> cases = {"datagen --out " + out + " --scenes 2",
+                                          "datagen --out " + out + " --scenes 2 --seed 1 --shard 3/2",
+                                          "datagen --out " + out + " --scenes 2 --seed 1 --objects 0-5",
+                                          "datagen --out " + out + " --scenes 2 --seed 1 --cone round",
+                                          "datagen --out " + out + " --scenes 2 --seed 1 --friction -1",
+                                          "datagen --out " + out + " --scenes 2 --seed 1 --dr-density 500-100",
+                                          "convert only-one-file",
+                                          "datastats",
+                                          "datastats a b",
+                                          "datastats " + out + " --split dev",
+                                          "merge --out " + out};
   for (const std::string& args : cases) {
     const Result r = cli(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.out;
@@ -58,7 +63,8 @@ TEST(DatagenCli, FailuresGiveOneLineAndExitCode1) {
 }
 
 TEST(DatagenCli, GenerateStatsAndConvertRoundTrip) {
-  const std::string d = temp_path("d.pgnd"), jsonl = temp_path("d.jsonl"), meta = temp_path("meta.json"), back = temp_path("back.pgnd");
+  const std::string d = temp_path("d.pgnd"), jsonl = temp_path("d.jsonl"), meta = temp_path("meta.json"),
+                    back = temp_path("back.pgnd");
   Result r = cli("datagen --out " + d + kTiny);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("9 pushes"), std::string::npos) << r.out;
@@ -87,9 +93,11 @@ TEST(DatagenCli, GenerateStatsAndConvertRoundTrip) {
 
 TEST(DatagenCli, JsonLinesWithoutInfoAreConvertedWithANote) {
   const std::string jsonl = temp_path("plain.jsonl"), d = temp_path("plain.pgnd");
-  std::ofstream(jsonl) << R"({"scene":4,"objects_before":[{"position":[0,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]}],)"
-                       << R"("push":{"direction":[1,0,0],"endpoint":[0,0,0.065]},)"
-                       << R"("objects_after":[{"position":[0.06,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]}]})" << "\n";
+  std::ofstream(jsonl)
+      << R"({"scene":4,"objects_before":[{"position":[0,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]}],)"
+      << R"("push":{"direction":[1,0,0],"endpoint":[0,0,0.065]},)"
+      << R"("objects_after":[{"position":[0.06,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]}]})"
+      << "\n";
   const Result r = cli("convert " + jsonl + " " + d);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("no \"info\""), std::string::npos) << r.out;
@@ -108,7 +116,8 @@ TEST(DatagenCli, JsonLinesWithoutInfoAreConvertedWithANote) {
 }
 
 TEST(DatagenCli, ShardsThroughTheCommandLine) {
-  const std::string single = temp_path("single.pgnd"), a = temp_path("a.pgnd"), b = temp_path("b.pgnd"), merged = temp_path("m.pgnd");
+  const std::string single = temp_path("single.pgnd"), a = temp_path("a.pgnd"), b = temp_path("b.pgnd"),
+                    merged = temp_path("m.pgnd");
   ASSERT_EQ(cli("datagen --out " + single + kTiny).code, 0);
   ASSERT_EQ(cli("datagen --out " + a + kTiny + " --shard 1/2").code, 0);
   ASSERT_EQ(cli("datagen --out " + b + kTiny + " --shard 2/2").code, 0);

@@ -10,7 +10,8 @@
 namespace pushgn::test {
 namespace {
 
-data::Sample one_box_push(const Vec3& moved_by, const Mat3& after_rotation, std::uint64_t scene, int extra_objects = 0) {
+data::Sample one_box_push(const Vec3& moved_by, const Mat3& after_rotation, std::uint64_t scene,
+                          int extra_objects = 0) {
   data::Sample s;
   Object o;
   o.size = {0.1, 0.1, 0.1};
@@ -28,7 +29,8 @@ data::Sample one_box_push(const Vec3& moved_by, const Mat3& after_rotation, std:
 
 TEST(DatasetStats, MotionMeasures) {
   const Mat3 identity{1, 0, 0, 0, 1, 0, 0, 0, 1};
-  const Mat3 yaw90 = rotation_ypr(M_PI / 2, 0, 0), roll90 = rotation_ypr(0, 0, M_PI / 2), pitch3 = rotation_ypr(0, 0.05, 0);
+  const Mat3 yaw90 = rotation_ypr(M_PI / 2, 0, 0), roll90 = rotation_ypr(0, 0, M_PI / 2),
+             pitch3 = rotation_ypr(0, 0.05, 0);
   Object a, b;
   a.rotation = identity;
   b.rotation = yaw90;
@@ -61,8 +63,8 @@ TEST(DatasetStats, TableIIFigures) {
   const std::string path = temp_path("stats.pgnd");
   {
     data::Writer w(path, "{}");
-    w.write(one_box_push({0.10, 0, 0}, identity, 0));                     // 10 cm, one object
-    w.write(one_box_push({0, 0, 0}, identity, 0));                        // nothing
+    w.write(one_box_push({0.10, 0, 0}, identity, 0));                         // 10 cm, one object
+    w.write(one_box_push({0, 0, 0}, identity, 0));                            // nothing
     w.write(one_box_push({0.04, 0, 0}, rotation_ypr(0, 0, M_PI / 2), 1, 1));  // 4 cm tipped, 2 objects
     w.close();
   }

@@ -98,7 +98,8 @@ TEST_P(PhysicsSanity, APushThatTouchesNothingMovesNothing) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, PhysicsSanity,
-                         testing::Values(Variant{false, false}, Variant{true, false}, Variant{false, true}, Variant{true, true}),
+                         testing::Values(Variant{false, false}, Variant{true, false}, Variant{false, true},
+                                         Variant{true, true}),
                          [](const testing::TestParamInfo<Variant>& info) {
                            return std::string(info.param.shortcuts ? "Shortcuts" : "EveryStep") +
                                   (info.param.elliptic ? "Elliptic" : "Pyramidal");
@@ -131,7 +132,8 @@ TEST(Shortcuts, AgreeWithFullSimulationOnTypicalPushes) {
       sim.read_objects(results[mode]);
     }
     double worst = 0;
-    for (std::size_t i = 0; i < results[0].size(); ++i) worst = std::max(worst, data::position_change(results[0][i], results[1][i]));
+    for (std::size_t i = 0; i < results[0].size(); ++i)
+      worst = std::max(worst, data::position_change(results[0][i], results[1][i]));
     diffs.push_back(worst);
   }
   std::sort(diffs.begin(), diffs.end());

@@ -1,7 +1,7 @@
 # libFuzzer targets (clang only): scripts/fuzz.sh builds and runs them.
 foreach(target fuzz_weights fuzz_json)
   add_executable(${target} ${target}.cpp)
-  target_link_libraries(${target} PRIVATE pushgn)
+  target_link_libraries(${target} PRIVATE pushgn pushgn_planner)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)

@@ -8,7 +8,8 @@
 #include "weights/pgnw_layout.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  std::vector<std::byte> bytes(reinterpret_cast<const std::byte*>(data), reinterpret_cast<const std::byte*>(data) + size);
+  std::vector<std::byte> bytes(reinterpret_cast<const std::byte*>(data),
+                               reinterpret_cast<const std::byte*>(data) + size);
   if (bytes.size() >= pushgn::pgnw::kHeaderSize) {
     for (int i = 0; i < 4; ++i) bytes[pushgn::pgnw::kOffCrc + i] = std::byte{0};
     const std::uint32_t crc = pushgn::crc32(bytes);

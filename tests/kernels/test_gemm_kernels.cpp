@@ -305,8 +305,8 @@ TEST_P(GemmKernels, F32TransposedMatchesPlainLoop) {
     for (std::size_t nc : {std::size_t{1}, std::size_t{3}, nr / 2 + 1, nr - 1, nr}) {
       for (std::size_t kc : {std::size_t{1}, std::size_t{7}, std::size_t{300}}) {
         for (bool accumulate : {false, true}) {
-          SCOPED_TRACE(::testing::Message() << "mr " << mr << " nc " << nc << " kc " << kc << " accumulate "
-                                            << accumulate);
+          SCOPED_TRACE(::testing::Message()
+                       << "mr " << mr << " nc " << nc << " kc " << kc << " accumulate " << accumulate);
           const std::size_t lda = mr + 5, ldb = nc + 3, ldc = nc + 4;
           const std::vector<float> a = random_values(kc * lda, rng, false), b = random_values(kc * ldb, rng, false);
           std::vector<float> c = random_values(mr * ldc + 9, rng, false);

@@ -10,7 +10,7 @@
 #include "planner/planner_test_support.hpp"
 #include "pushgn/model.hpp"
 #include "pushgn/planner.hpp"
-#include "pushgn/pushgn.h"
+#include "pushgn/pushgn_planner.h"
 #include "unit/test_support.hpp"
 
 namespace {

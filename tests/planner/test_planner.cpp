@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <thread>
 
 #include "planner/planner_test_support.hpp"
 
@@ -348,6 +349,41 @@ TEST(Trajectory, APluggedInScorerDecides) {
   EXPECT_EQ(planner.setup().arms[t.arm].name, "left");
   EXPECT_NEAR(t.hand_yaw, M_PI / 2, 1e-12);
   EXPECT_NEAR(t.arm_score, 1.0 + M_PI / 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace pushgn
+
+namespace pushgn {
+namespace {
+
+// Planners on one shared Model (the learned model's packing shared, the default process-wide
+// pool), used at once from four threads: each plan is the one a lone planner makes. Run under
+// ThreadSanitizer in CI (scripts/test.sh --tsan).
+TEST(Planner, ConcurrentPlannersOnOneModelAgree) {
+  const Model model(ModelParams::random(Architecture::paper(), 41));
+  const Scene scene = corner_scene();
+  const Goal goal = parse_goal("right_of(a, b)", scene);
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  // The plan without its timings.
+  auto json = [&](Planner& planner) {
+    Plan plan = planner.plan(scene, goal, opt);
+    plan.time_ms = {};
+    return plan_to_json(plan, scene, goal, planner.setup());
+  };
+  Planner lone(model);
+  const std::string want = json(lone);
+  std::vector<std::string> got(4);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t) {
+    threads.emplace_back([&, t] {
+      Planner planner(model);
+      for (int r = 0; r < 2; ++r) got[static_cast<std::size_t>(t)] = json(planner);
+    });
+  }
+  for (std::thread& th : threads) th.join();
+  for (const std::string& g : got) EXPECT_EQ(g, want);
 }
 
 }  // namespace

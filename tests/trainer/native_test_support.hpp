@@ -16,7 +16,8 @@ inline train::PushBatch native_batch(const std::vector<int>& objects, std::uint6
                                      train::Normalisation* norm = nullptr) {
   std::mt19937_64 rng(seed);
   train::PushGraphs graphs(BoxFrames::canonical);
-  for (std::size_t i = 0; i < objects.size(); ++i) graphs.add(synthetic_push(objects[i], static_cast<long long>(i), rng));
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    graphs.add(synthetic_push(objects[i], static_cast<long long>(i), rng));
   if (norm != nullptr) *norm = graphs.normalisation(OutputMode::delta, 1e-3);
   return graphs.range(0, graphs.size());
 }

@@ -70,7 +70,8 @@ TEST(TorchExport, ReferenceForwardOnExportedFileMatchesEvalMode) {
   predictor.predict_graphs(batch, reference);
   torch::NoGradGuard no_grad;
   const NetworkOutput torch_out = net->predict(to_tensors(batch));
-  const double node_diff = max_abs(torch_out.nodes, reference.nodes), edge_diff = max_abs(torch_out.edges, reference.edges);
+  const double node_diff = max_abs(torch_out.nodes, reference.nodes),
+               edge_diff = max_abs(torch_out.edges, reference.edges);
   std::printf("max abs difference, 1000 graphs: nodes %.3g, edges %.3g\n", node_diff, edge_diff);
   EXPECT_LT(node_diff, 1e-4);
   EXPECT_LT(edge_diff, 1e-4);

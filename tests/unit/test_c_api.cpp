@@ -85,9 +85,9 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
     return out;
   };
   const std::vector<pushgn_object> defaults = run(nullptr);
-  const pushgn_predictor_options one_thread = {1, PUSHGN_ISA_SCALAR, 0};
+  const pushgn_predictor_options one_thread = {1, PUSHGN_ISA_SCALAR, 0, 0};
   const std::vector<pushgn_object> scalar = run(&one_thread);
-  const pushgn_predictor_options bf16 = {2, PUSHGN_ISA_AUTOMATIC, 1};
+  const pushgn_predictor_options bf16 = {2, PUSHGN_ISA_AUTOMATIC, 1, 0};
   const std::vector<pushgn_object> low = run(&bf16);
 
   // The same options through the C++ API give the same bytes.
@@ -107,13 +107,32 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   }
 
   pushgn_predictor* p = nullptr;
-  const pushgn_predictor_options negative = {-1, PUSHGN_ISA_AUTOMATIC, 0};
+  const pushgn_predictor_options negative = {-1, PUSHGN_ISA_AUTOMATIC, 0, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &negative, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("threads"), std::string::npos);
-  const pushgn_predictor_options unknown = {0, 9, 0};
+  const pushgn_predictor_options unknown = {0, 9, 0, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &unknown, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("unknown isa 9"), std::string::npos);
+  const pushgn_predictor_options too_many = {0, PUSHGN_ISA_AUTOMATIC, 0, 257};
+  EXPECT_EQ(pushgn_predictor_create_with_options(model, &too_many, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("max_objects is 257"), std::string::npos);
   EXPECT_EQ(p, nullptr);
+
+  // 65 objects: refused by default (naming the limit) before anything is allocated, accepted
+  // with max_objects = 65.
+  std::vector<pushgn_object> crowd(65, objects[0]);
+  for (std::size_t i = 0; i < crowd.size(); ++i) crowd[i].position[1] = 0.2 * static_cast<double>(i);
+  std::vector<pushgn_object> after(crowd.size());
+  const pushgn_push ahead = {{1, 0, 0}, {0.5, 0, 0.065}};
+  ASSERT_EQ(pushgn_predictor_create(model, &p), PUSHGN_OK);
+  EXPECT_EQ(pushgn_predict(p, crowd.data(), crowd.size(), &ahead, 1, after.data()), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("limit of 64"), std::string::npos) << pushgn_last_error();
+  pushgn_predictor_free(p);
+  const pushgn_predictor_options roomy = {1, PUSHGN_ISA_AUTOMATIC, 0, 65};
+  ASSERT_EQ(pushgn_predictor_create_with_options(model, &roomy, &p), PUSHGN_OK);
+  EXPECT_EQ(pushgn_predict(p, crowd.data(), crowd.size(), &ahead, 1, after.data()), PUSHGN_OK) << pushgn_last_error();
+  pushgn_predictor_free(p);
+  p = nullptr;
   EXPECT_EQ(pushgn_predictor_create_with_options(nullptr, nullptr, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   pushgn_model_free(model);
 }

@@ -29,7 +29,8 @@ TEST(Cli, HelpAndUnknownCommands) {
 TEST(Cli, PredictAndInfo) {
   const std::string w = temp("cli.pgnw"), s = temp("cli_scene.json");
   ASSERT_EQ(run("random-weights --out " + w + " --seed 3").code, 0);
-  std::ofstream(s) << R"({"objects":[{"name":"a","position":[0.5,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]}]})";
+  std::ofstream(s)
+      << R"({"objects":[{"name":"a","position":[0.5,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]}]})";
 
   Result r = run("predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065'");
   EXPECT_EQ(r.code, 0) << r.out;
@@ -47,17 +48,18 @@ TEST(Cli, ErrorsAreOneLineAndNonZero) {
   const std::string w = temp("cli_err.pgnw"), s = temp("cli_err_scene.json");
   ASSERT_EQ(run("random-weights --out " + w).code, 0);
   std::ofstream(s) << R"({"objects":[{"position":[0.5,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1]}]})";
-  for (const std::string& args : {"predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065'",
-                                   "predict --weights " + w + " --scene " + s + " --push '1,0;0.48,0,0.065'",
-                                   "predict --weights " + w + " --scene " + s + " --push '0,0,1;0.48,0,0.065'",
-                                   "predict --weights " + s + " --scene " + s + " --push '1,0,0;0,0,0'", "info " + s,
-                                   "predict --scene " + s}) {
+  for (const std::string& args :
+       {"predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065'",
+        "predict --weights " + w + " --scene " + s + " --push '1,0;0.48,0,0.065'",
+        "predict --weights " + w + " --scene " + s + " --push '0,0,1;0.48,0,0.065'",
+        "predict --weights " + s + " --scene " + s + " --push '1,0,0;0,0,0'", "info " + s, "predict --scene " + s}) {
     const Result r = run(args);
     EXPECT_NE(r.code, 0) << args;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << "\n" << r.out;
   }
-  EXPECT_NE(run("predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065'").out.find("objects[0].size"),
-            std::string::npos);
+  EXPECT_NE(
+      run("predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065'").out.find("objects[0].size"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -47,12 +47,16 @@ TEST(Json, SceneErrorsNameLineAndField) {
             "s.json:5: objects[1].size: expected an array of 3 numbers, got 2");
   EXPECT_EQ(scene_error(replace(kScene, "\"position\": [0.5, 0.0, 0.05],", "")),
             "s.json:2: objects[0]: missing field \"position\"");
-  EXPECT_NE(scene_error(replace(kScene, "0,-1,0, 1,0,0", "0,-1,0, 1,0.2,0")).find("s.json:5: objects[1].rotation: not orthonormal"),
+  EXPECT_NE(scene_error(replace(kScene, "0,-1,0, 1,0,0", "0,-1,0, 1,0.2,0"))
+                .find("s.json:5: objects[1].rotation: not orthonormal"),
             std::string::npos);
-  EXPECT_NE(scene_error(replace(kScene, "0,-1,0, 1,0,0, 0,0,1", "0,1,0, 1,0,0, 0,0,1")).find("reflection"), std::string::npos);
-  EXPECT_NE(scene_error(replace(kScene, "[0.1, 0.1, 0.1]", "[0.1, 0, 0.1]")).find("s.json:3: objects[0].size: must be positive"),
+  EXPECT_NE(scene_error(replace(kScene, "0,-1,0, 1,0,0, 0,0,1", "0,1,0, 1,0,0, 0,0,1")).find("reflection"),
             std::string::npos);
-  EXPECT_NE(scene_error(replace(kScene, "0.04]", "1e999]")).find("s.json:4: invalid JSON: [json.exception.out_of_range.406] number overflow"),
+  EXPECT_NE(scene_error(replace(kScene, "[0.1, 0.1, 0.1]", "[0.1, 0, 0.1]"))
+                .find("s.json:3: objects[0].size: must be positive"),
+            std::string::npos);
+  EXPECT_NE(scene_error(replace(kScene, "0.04]", "1e999]"))
+                .find("s.json:4: invalid JSON: [json.exception.out_of_range.406] number overflow"),
             std::string::npos);
   EXPECT_EQ(scene_error(replace(kScene, "0.04]", "\"x\"]")), "s.json:4: objects[1].position[2]: expected a number");
   EXPECT_NE(scene_error(replace(kScene, "0.04]", "NaN]")).find("s.json:4: invalid JSON"), std::string::npos);
@@ -89,14 +93,17 @@ TEST(Json, PushRecordRoundTrip) {
 }
 
 TEST(Json, PushRecordErrors) {
-  EXPECT_EQ(record_error(replace(kRecord, "\"direction\":[1,0,0]", "\"direction\":[0,0,0]")), "r.jsonl:7: push: direction is zero");
-  EXPECT_NE(record_error(replace(kRecord, "\"direction\":[1,0,0]", "\"direction\":[1,0,0.5]")).find("r.jsonl:7: push: direction must be horizontal"),
+  EXPECT_EQ(record_error(replace(kRecord, "\"direction\":[1,0,0]", "\"direction\":[0,0,0]")),
+            "r.jsonl:7: push: direction is zero");
+  EXPECT_NE(record_error(replace(kRecord, "\"direction\":[1,0,0]", "\"direction\":[1,0,0.5]"))
+                .find("r.jsonl:7: push: direction must be horizontal"),
             std::string::npos);
   EXPECT_EQ(record_error(replace(kRecord, "\"names\":[\"a\",\"b\"]", "\"names\":[\"a\"]")),
             "r.jsonl:7: names: expected an array of 2 strings");
   EXPECT_EQ(record_error(replace(kRecord, "\"endpoint\":[0.5,0,0.065]", "\"endpoint\":[0.5,0]")),
             "r.jsonl:7: push.endpoint: expected an array of 3 numbers, got 2");
-  EXPECT_EQ(record_error(replace(kRecord, "\"objects_after\"", "\"objects_later\"")), "r.jsonl:7: record: missing field \"objects_after\"");
+  EXPECT_EQ(record_error(replace(kRecord, "\"objects_after\"", "\"objects_later\"")),
+            "r.jsonl:7: record: missing field \"objects_after\"");
   EXPECT_EQ(record_error("{\"objects_before\": 3"), "r.jsonl:7: invalid JSON");
 }
 
@@ -104,7 +111,9 @@ TEST(Json, ReaderStreamsLinesAndNamesTheBadOne) {
   const std::string path = testing::TempDir() + "/records.jsonl";
   {
     std::ofstream f(path);
-    f << kRecord << "\n\n" << kRecord << "\n" << replace(kRecord, "\"size\":[0.1,0.1,0.1]}]}", "\"size\":[0.1,0.1,-1]}]}") << "\n";
+    f << kRecord << "\n\n"
+      << kRecord << "\n"
+      << replace(kRecord, "\"size\":[0.1,0.1,0.1]}]}", "\"size\":[0.1,0.1,-1]}]}") << "\n";
   }
   PushRecordReader reader(path);
   PushRecord r;
@@ -116,7 +125,8 @@ TEST(Json, ReaderStreamsLinesAndNamesTheBadOne) {
     reader.next(r);
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ":4: objects_after[1].size: must be positive"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path + ":4: objects_after[1].size: must be positive"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(PushRecordReader(testing::TempDir() + "/missing.jsonl"), Error);
 }

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 #include <malloc.h>
 
+#include <atomic>
 #include <cstring>
+#include <filesystem>
 #include <thread>
 
 #include "unit/test_support.hpp"
@@ -125,6 +127,118 @@ TEST(Predictor, PredictorsSharingAModelAgreeAcrossThreads) {
   }
 }
 
+namespace {
+
+// Positions of every object of every predicted scene, for byte comparisons.
+std::vector<Vec3> positions(const std::vector<Scene>& scenes) {
+  std::vector<Vec3> p;
+  for (const Scene& s : scenes)
+    for (const Object& o : s.objects) p.push_back(o.position);
+  return p;
+}
+
+bool same_bytes(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+// Threads now alive in this process (Linux).
+int process_threads() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+
+// A caller's pool as a program might have one: runs the tasks on fresh threads and counts calls.
+struct CountingPool {
+  std::atomic<int> calls{0}, most_tasks{0};
+  static void parallel_for(void* pool, int count, void (*task)(void*, int), void* context) {
+    CountingPool& self = *static_cast<CountingPool*>(pool);
+    self.calls.fetch_add(1);
+    int seen = self.most_tasks.load();
+    while (count > seen && !self.most_tasks.compare_exchange_weak(seen, count)) {
+    }
+    std::vector<std::thread> threads;
+    for (int i = 0; i < count; ++i) threads.emplace_back([=] { task(context, i); });
+    for (std::thread& t : threads) t.join();
+  }
+};
+
+}  // namespace
+
+// Predictors with the default threads share one process-wide pool: eight of them on one model
+// start no threads beyond the first one's pool; used at once from four threads (a busy pool
+// runs a call on its caller) each gives the bytes of a one-thread predictor.
+TEST(Predictor, PredictorsShareOneProcessPool) {
+  std::mt19937_64 rng(19);
+  const Model model(ModelParams::random(Architecture::paper(), 23));
+  const Scene scene = test::random_scene(6, rng);
+  std::vector<Push> pushes;
+  for (int i = 0; i < 300; ++i) pushes.push_back(test::random_push(scene, rng));
+  PredictorOptions one_thread, three_threads;
+  one_thread.threads = 1;
+  three_threads.threads = 3;  // more than CI's cores: the pool has them all the same
+  std::vector<Scene> out;
+  Predictor(model, one_thread).predict(scene, pushes, out);
+  const std::vector<Vec3> want = positions(out);
+
+  std::vector<Predictor> predictors;
+  predictors.emplace_back(model, three_threads);
+  const int threads_with_one = process_threads();
+  for (int i = 1; i < 8; ++i) predictors.emplace_back(model, three_threads);
+  EXPECT_EQ(process_threads(), threads_with_one);
+  EXPECT_EQ(predictors.back().options().threads, 3);
+
+  std::vector<std::vector<Vec3>> got(4);
+  std::vector<std::thread> callers;
+  for (int t = 0; t < 4; ++t) {
+    callers.emplace_back([&, t] {
+      std::vector<Scene> o;
+      for (int r = 0; r < 3; ++r) {
+        predictors[static_cast<std::size_t>(t)].predict(scene, pushes, o);
+        if (r == 0)
+          got[static_cast<std::size_t>(t)] = positions(o);
+        else if (!same_bytes(positions(o), got[static_cast<std::size_t>(t)]))
+          got[static_cast<std::size_t>(t)].clear();
+      }
+    });
+  }
+  for (std::thread& c : callers) c.join();
+  for (const std::vector<Vec3>& g : got) EXPECT_TRUE(same_bytes(g, want));
+}
+
+// A caller's pool: pushgn splits a call into at most `concurrency` tasks on it, starts no
+// threads, and gives the same bytes as one thread; a bad concurrency is an error.
+TEST(Predictor, RunsOnTheCallersPool) {
+  std::mt19937_64 rng(21);
+  const Model model(ModelParams::random(Architecture::paper(), 23));
+  const Scene scene = test::random_scene(5, rng);
+  std::vector<Push> pushes;
+  for (int i = 0; i < 400; ++i) pushes.push_back(test::random_push(scene, rng));
+  PredictorOptions one_thread;
+  one_thread.threads = 1;
+  std::vector<Scene> out;
+  Predictor(model, one_thread).predict(scene, pushes, out);
+  const std::vector<Vec3> want = positions(out);
+
+  CountingPool pool;
+  PredictorOptions options;
+  options.caller_pool = {&CountingPool::parallel_for, &pool, 3};
+  Predictor predictor(model, options);
+  EXPECT_EQ(predictor.options().threads, 3);
+  predictor.predict(scene, pushes, out);
+  EXPECT_TRUE(same_bytes(positions(out), want));
+  EXPECT_EQ(pool.calls.load(), 1);
+  EXPECT_EQ(pool.most_tasks.load(), 3);
+
+  options.caller_pool.concurrency = 0;
+  try {
+    Predictor bad(model, options);
+    ADD_FAILURE() << "concurrency 0 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("caller_pool.concurrency is 0"), std::string::npos) << e.what();
+  }
+}
+
 #if !defined(__SANITIZE_ADDRESS__)
 // The packed weights live with the model: a second predictor of the same model (same ISA and
 // precision) costs its workspace only, far less heap than the first, which packed them.
@@ -166,7 +280,9 @@ TEST(Predictor, FurtherPredictorsDoNotRepackTheWeights) {
 // any graph is built: huge push counts, huge scenes, a small limit; a call within it still runs.
 TEST(Predictor, RefusesBatchesOverTheMemoryLimit) {
   std::mt19937_64 rng(41);
-  Predictor pred = random_predictor();
+  PredictorOptions wide;
+  wide.max_objects = kMaxObjects;
+  Predictor pred(Model(ModelParams::random(Architecture::paper(), 21)), wide);
   std::vector<Scene> out;
   const Scene big = test::random_scene(256, rng);
   const std::vector<Push> many(100000, test::random_push(big, rng));
@@ -182,13 +298,36 @@ TEST(Predictor, RefusesBatchesOverTheMemoryLimit) {
   const Scene ten = test::random_scene(10, rng);
   const std::vector<Push> million(1000000, test::random_push(ten, rng));
   EXPECT_THROW(pred.predict(ten, million, out), Error);
-  // A scene of 3,000 objects: the per-graph limit names itself.
-  const Scene huge = test::random_scene(3000, rng);
-  try {
-    pred.predict(huge, std::vector<Push>(1, test::random_push(huge, rng)), out);
-    FAIL() << "a 3,000-object scene was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("256"), std::string::npos) << e.what();
+  // Scenes of 3,000 and 1,000,000 objects, with the default options and the widest: the object
+  // limit names the count, itself and the memory one push would take.
+  Predictor standard = random_predictor();
+  for (int n : {3000, 1000000}) {
+    const Scene huge = test::random_scene(n, rng);
+    for (Predictor* p : {&standard, &pred}) {
+      try {
+        p->predict(huge, std::vector<Push>(1, test::random_push(huge, rng)), out);
+        ADD_FAILURE() << "a scene of " << n << " objects was accepted";
+      } catch (const Error& e) {
+        const std::string m = e.what();
+        EXPECT_NE(m.find("has " + std::to_string(n) + " objects"), std::string::npos) << m;
+        EXPECT_NE(m.find(p == &standard ? "limit of 64" : "limit of 256"), std::string::npos) << m;
+        EXPECT_NE(m.find("max_objects"), std::string::npos) << m;
+        EXPECT_NE(m.find("MiB per push"), std::string::npos) << m;
+      }
+    }
+  }
+  // 65 objects: over the default, within a raised limit; limits outside [1, 256] are refused.
+  const Scene sixty_five = test::random_scene(65, rng);
+  const std::vector<Push> one(1, test::random_push(sixty_five, rng));
+  EXPECT_THROW(standard.predict(sixty_five, one, out), Error);
+  PredictorOptions raised;
+  raised.max_objects = 65;
+  Predictor roomy(Model(ModelParams::random(Architecture::paper(), 21)), raised);
+  EXPECT_NO_THROW(roomy.predict(sixty_five, one, out));
+  for (int bad : {0, kMaxObjects + 1}) {
+    PredictorOptions o;
+    o.max_objects = bad;
+    EXPECT_THROW(Predictor(Model(ModelParams::random(Architecture::paper(), 21)), o), Error) << bad;
   }
   // A small limit: 5 objects (20 edges) need batch_bytes(5, 20) per push.
   PredictorOptions small;

@@ -56,7 +56,8 @@ TEST(ReferenceForward, HandComputedModel) {
     const double v2 = xr + 2 * incoming;
     EXPECT_NEAR(out.nodes[r * kNodeFeatures + 0], xr + 2.0 * v2 + 0.1, 1e-6) << "node " << r;
     // Every other feature: zero change (delta mode).
-    for (int k = 1; k < kNodeFeatures; ++k) EXPECT_NEAR(out.nodes[r * kNodeFeatures + k], b.nodes[r * kNodeFeatures + k], 1e-6);
+    for (int k = 1; k < kNodeFeatures; ++k)
+      EXPECT_NEAR(out.nodes[r * kNodeFeatures + k], b.nodes[r * kNodeFeatures + k], 1e-6);
   }
   // Edge outputs: zero change.
   EXPECT_LT(test::max_abs_diff(out.edges, b.edges), 1e-6);
@@ -95,7 +96,8 @@ TEST(ReferenceForward, GraphsInABatchAreIndependent) {
     GraphPrediction one;
     detail::reference_forward(p, singles[g], one);
     for (std::size_t i = 0; i < one.nodes.size(); ++i) {
-      EXPECT_NEAR(all.nodes[batch.node_offset[g] * kNodeFeatures + i], one.nodes[i], 1e-4 * (1 + std::abs(one.nodes[i])));
+      EXPECT_NEAR(all.nodes[batch.node_offset[g] * kNodeFeatures + i], one.nodes[i],
+                  1e-4 * (1 + std::abs(one.nodes[i])));
     }
   }
 }

@@ -12,9 +12,15 @@ namespace pushgn::test {
 inline Mat3 rotation_ypr(double yaw, double pitch, double roll) {
   const double cy = std::cos(yaw), sy = std::sin(yaw), cp = std::cos(pitch), sp = std::sin(pitch), cr = std::cos(roll),
                sr = std::sin(roll);
-  return {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,  //
-          -sp,     cp * sr,                cp * cr};
+  return {cy * cp,
+          cy * sp * sr - sy * cr,
+          cy * sp * cr + sy * sr,  //
+          sy * cp,
+          sy * sp * sr + cy * cr,
+          sy * sp * cr - cy * sr,  //
+          -sp,
+          cp * sr,
+          cp * cr};
 }
 
 // A random scene of n boxes in a 1 m square, random full 3-D orientation.

@@ -51,7 +51,8 @@ double Args::number(const std::string& name, double fallback) const {
   char* end = nullptr;
   errno = 0;
   const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || errno != 0 || !std::isfinite(x)) throw UsageError{"--" + name + " expects a number, got '" + v + "'"};
+  if (v.empty() || *end != '\0' || errno != 0 || !std::isfinite(x))
+    throw UsageError{"--" + name + " expects a number, got '" + v + "'"};
   return x;
 }
 

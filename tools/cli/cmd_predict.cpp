@@ -34,16 +34,18 @@ int run_predict(const std::vector<std::string>& argv) {
     std::printf("%s\n", push_record_to_json(record).c_str());
     return 0;
   }
-  std::printf("push: direction (%.3f, %.3f, %.3f), endpoint (%.3f, %.3f, %.3f) m\n\n", push.direction[0], push.direction[1],
-              push.direction[2], push.endpoint[0], push.endpoint[1], push.endpoint[2]);
-  std::printf("%-16s %-26s %-26s %10s %12s\n", "object", "before x y z (m)", "after x y z (m)", "moved (cm)", "turned (deg)");
+  std::printf("push: direction (%.3f, %.3f, %.3f), endpoint (%.3f, %.3f, %.3f) m\n\n", push.direction[0],
+              push.direction[1], push.direction[2], push.endpoint[0], push.endpoint[1], push.endpoint[2]);
+  std::printf("%-16s %-26s %-26s %10s %12s\n", "object", "before x y z (m)", "after x y z (m)", "moved (cm)",
+              "turned (deg)");
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Object& b = scene.objects[i];
     const Object& a = after[0].objects[i];
-    const double moved = std::hypot(a.position[0] - b.position[0], a.position[1] - b.position[1], a.position[2] - b.position[2]);
+    const double moved =
+        std::hypot(a.position[0] - b.position[0], a.position[1] - b.position[1], a.position[2] - b.position[2]);
     const std::string name = b.name.empty() ? "#" + std::to_string(i) : b.name;
-    std::printf("%-16s %8.3f %8.3f %8.3f  %8.3f %8.3f %8.3f  %10.2f %12.2f\n", name.c_str(), b.position[0], b.position[1],
-                b.position[2], a.position[0], a.position[1], a.position[2], 100.0 * moved,
+    std::printf("%-16s %8.3f %8.3f %8.3f  %8.3f %8.3f %8.3f  %10.2f %12.2f\n", name.c_str(), b.position[0],
+                b.position[1], b.position[2], a.position[0], a.position[1], a.position[2], 100.0 * moved,
                 rotation_angle(b.rotation, a.rotation) * 180.0 / M_PI);
   }
   return 0;

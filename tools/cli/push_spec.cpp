@@ -16,7 +16,8 @@ Vec3 parse_triple(const std::string& text, const std::string& what) {
     char* end = nullptr;
     errno = 0;
     v[i] = std::strtod(p, &end);
-    if (end == p || errno != 0 || !std::isfinite(v[i])) throw UsageError{"--push: " + what + " needs three numbers, got '" + text + "'"};
+    if (end == p || errno != 0 || !std::isfinite(v[i]))
+      throw UsageError{"--push: " + what + " needs three numbers, got '" + text + "'"};
     p = end;
     if (i < 2) {
       if (*p != ',') throw UsageError{"--push: " + what + " needs three comma-separated numbers, got '" + text + "'"};

@@ -27,17 +27,20 @@ struct ResumePoint {
   std::uint64_t bytes = 0;
 };
 
-ResumePoint find_resume_point(const std::string& partial, const std::string& metadata, std::uint64_t first, int pushes) {
+ResumePoint find_resume_point(const std::string& partial, const std::string& metadata, std::uint64_t first,
+                              int pushes) {
   data::Reader reader(partial, data::OpenMode::allow_unfinished);
   if (reader.metadata_json() != metadata) {
-    throw Error(partial + ": an interrupted generation with different settings (metadata differs); delete it or rerun "
-                          "with the settings it was started with");
+    throw Error(partial +
+                ": an interrupted generation with different settings (metadata differs); delete it or rerun "
+                "with the settings it was started with");
   }
   ResumePoint point{0, reader.offset()};
   data::Sample s;
   std::uint32_t expected_index = 0;
   while (reader.next(s)) {
-    if (s.info.scene != first + point.scenes || s.info.push_index != expected_index) break;  // not ours: regenerate from here
+    if (s.info.scene != first + point.scenes || s.info.push_index != expected_index)
+      break;  // not ours: regenerate from here
     if (++expected_index == static_cast<std::uint32_t>(pushes)) {
       ++point.scenes;
       point.bytes = reader.offset();
@@ -75,8 +78,8 @@ RunResult generate_dataset(const GeneratorConfig& config, const std::string& out
   const auto window = static_cast<std::uint64_t>(2 * options.threads);  // scenes held out of order, at most
 
   std::mutex mutex;
-  std::condition_variable ready;      // a scene finished (or a worker failed)
-  std::condition_variable room;       // the writer made room in the window
+  std::condition_variable ready;                            // a scene finished (or a worker failed)
+  std::condition_variable room;                             // the writer made room in the window
   std::map<std::uint64_t, std::vector<data::Sample>> done;  // by position in todo
   std::uint64_t next_claim = 0, next_write = 0;
   std::atomic<bool> abort{false};
@@ -141,7 +144,8 @@ RunResult generate_dataset(const GeneratorConfig& config, const std::string& out
     JoinGuard guard{threads, abort, room, mutex};
     for (int t = 0; t < options.threads; ++t) threads.emplace_back(worker);
     auto last_report = Clock::now();
-    const auto interval = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_interval));
+    const auto interval =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_interval));
     while (next_write < todo) {
       std::vector<data::Sample> scene;
       {

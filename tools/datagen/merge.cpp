@@ -46,11 +46,13 @@ std::uint64_t unsigned_field(const json& meta, const char* key, const std::strin
   return meta[key].get<std::uint64_t>();
 }
 
-void copy_checked(const ShardFile& shard, std::uint64_t scenes, std::uint64_t pushes, data::Writer& writer, MergeReport& report) {
+void copy_checked(const ShardFile& shard, std::uint64_t scenes, std::uint64_t pushes, data::Writer& writer,
+                  MergeReport& report) {
   const Shard range{shard.index, shard.count};
   const std::uint64_t first = range.first_scene(scenes), end = range.end_scene(scenes);
   data::Reader reader(shard.path);
-  const std::string where = shard.path + " (shard " + std::to_string(shard.index + 1) + "/" + std::to_string(shard.count) + ")";
+  const std::string where =
+      shard.path + " (shard " + std::to_string(shard.index + 1) + "/" + std::to_string(shard.count) + ")";
   if (reader.pushes() != (end - first) * pushes) {
     throw Error(where + ": holds " + std::to_string(reader.pushes()) + " pushes, its " + std::to_string(end - first) +
                 " scenes need " + std::to_string((end - first) * pushes) + " (an incomplete shard?)");
@@ -59,8 +61,8 @@ void copy_checked(const ShardFile& shard, std::uint64_t scenes, std::uint64_t pu
   for (std::uint64_t i = 0; reader.next(s); ++i) {
     if (s.info.scene != first + i / pushes || s.info.push_index != i % pushes) {
       throw Error(where + ": push " + std::to_string(i) + " is scene " + std::to_string(s.info.scene) + " push " +
-                  std::to_string(s.info.push_index) + ", expected scene " + std::to_string(first + i / pushes) + " push " +
-                  std::to_string(i % pushes));
+                  std::to_string(s.info.push_index) + ", expected scene " + std::to_string(first + i / pushes) +
+                  " push " + std::to_string(i % pushes));
     }
     writer.write(s);
     ++report.pushes;
@@ -86,11 +88,12 @@ MergeReport merge_shards(const std::vector<std::string>& inputs, const std::stri
     if (shards.empty()) {
       common = meta;
     } else if (meta != common) {
-      throw Error(path + ": not from the same generation as " + inputs[0] + " (metadata \"" + first_difference(meta, common) +
-                  "\" differs)");
+      throw Error(path + ": not from the same generation as " + inputs[0] + " (metadata \"" +
+                  first_difference(meta, common) + "\" differs)");
     }
     if (!shards.empty() && f.count != shards[0].count) {
-      throw Error(path + ": shard of " + std::to_string(f.count) + ", " + inputs[0] + " is a shard of " + std::to_string(shards[0].count));
+      throw Error(path + ": shard of " + std::to_string(f.count) + ", " + inputs[0] + " is a shard of " +
+                  std::to_string(shards[0].count));
     }
     if (f.index >= f.count) throw Error(path + ": shard index out of range");
     shards.push_back(f);
@@ -98,7 +101,8 @@ MergeReport merge_shards(const std::vector<std::string>& inputs, const std::stri
   const std::uint64_t count = shards[0].count;
   std::vector<const ShardFile*> by_index(count, nullptr);
   for (const ShardFile& f : shards) {
-    if (by_index[f.index]) throw Error(f.path + ": shard " + std::to_string(f.index + 1) + "/" + std::to_string(count) + " given twice");
+    if (by_index[f.index])
+      throw Error(f.path + ": shard " + std::to_string(f.index + 1) + "/" + std::to_string(count) + " given twice");
     by_index[f.index] = &f;
   }
   for (std::uint64_t k = 0; k < count; ++k) {

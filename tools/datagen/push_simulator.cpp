@@ -102,7 +102,8 @@ void PushSimulator::update_sleep() {
   // Awake boxes still moving, and the moving pusher, keep everything near them awake; resting boxes
   // near only other resting ones may fall asleep together.
   std::vector<char>& moving = moving_;
-  for (std::size_t i = 0; i < boxes_.size(); ++i) moving[i] = !boxes_[i].asleep && boxes_[i].quiet_run < settle_.rest_steps;
+  for (std::size_t i = 0; i < boxes_.size(); ++i)
+    moving[i] = !boxes_[i].asleep && boxes_[i].quiet_run < settle_.rest_steps;
   bool changed = true;
   while (changed) {  // waking one box can wake its neighbours
     changed = false;
@@ -112,7 +113,8 @@ void PushSimulator::update_sleep() {
       const mjtNum* c = data_->qpos + b.qpos;
       bool keep_awake = pusher_moving_ && near(c, b.radius, 0, data_->mocap_pos, pusher_radius_, physics_.pusher.speed);
       for (std::size_t j = 0; j < boxes_.size() && !keep_awake; ++j) {
-        keep_awake = moving[j] && near(c, b.radius, 0, data_->qpos + boxes_[j].qpos, boxes_[j].radius, speed(boxes_[j]));
+        keep_awake =
+            moving[j] && near(c, b.radius, 0, data_->qpos + boxes_[j].qpos, boxes_[j].radius, speed(boxes_[j]));
       }
       if (keep_awake) {
         if (b.asleep) {

@@ -32,21 +32,21 @@ std::string scene_mjcf(const std::vector<Vec3>& sizes, const ScenePhysics& p) {
   // this model: disabling them skips work without changing a single number. The sparse constraint
   // Jacobian computes the same quantities as the dense one (equal up to rounding) and is faster
   // here from three boxes on, as each contact row touches at most two bodies.
-  x += "  <option timestep=\"" + num(p.timestep) + "\" jacobian=\"sparse\" cone=\"" + (p.elliptic_cones ? "elliptic" : "pyramidal") +
-       "\">\n";
+  x += "  <option timestep=\"" + num(p.timestep) + "\" jacobian=\"sparse\" cone=\"" +
+       (p.elliptic_cones ? "elliptic" : "pyramidal") + "\">\n";
   x += "    <flag equality=\"disable\" frictionloss=\"disable\" limit=\"disable\" actuation=\"disable\" "
        "sensor=\"disable\" passive=\"disable\"/>\n";
   x += "  </option>\n";
   x += "  <size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" + std::to_string(4 * contacts) + "\"/>\n";
   x += "  <default><geom friction=\"" + num(p.friction) + " 0.005 0.0001\"/></default>\n";
   x += "  <worldbody>\n";
-  x += "    <geom name=\"table\" type=\"plane\" size=\"0 0 1\" contype=\"" + std::to_string(kTableBits) + "\" conaffinity=\"" +
-       std::to_string(kTableBits) + "\"/>\n";
+  x += "    <geom name=\"table\" type=\"plane\" size=\"0 0 1\" contype=\"" + std::to_string(kTableBits) +
+       "\" conaffinity=\"" + std::to_string(kTableBits) + "\"/>\n";
   for (std::size_t i = 0; i < n; ++i) {
     x += "    <body name=\"box" + std::to_string(i) + "\">\n      <freejoint/>\n";
-    x += "      <geom type=\"box\" size=\"" + num(sizes[i][0] / 2) + " " + num(sizes[i][1] / 2) + " " + num(sizes[i][2] / 2) +
-         "\" density=\"" + num(p.density) + "\" contype=\"" + std::to_string(kBoxBits) + "\" conaffinity=\"" +
-         std::to_string(kBoxBits) + "\"/>\n    </body>\n";
+    x += "      <geom type=\"box\" size=\"" + num(sizes[i][0] / 2) + " " + num(sizes[i][1] / 2) + " " +
+         num(sizes[i][2] / 2) + "\" density=\"" + num(p.density) + "\" contype=\"" + std::to_string(kBoxBits) +
+         "\" conaffinity=\"" + std::to_string(kBoxBits) + "\"/>\n    </body>\n";
   }
   x += "    <body name=\"pusher\" mocap=\"true\" pos=\"0 0 10\">\n";
   x += "      <geom type=\"box\" size=\"" + num(p.pusher.depth / 2) + " " + num(p.pusher.width / 2) + " " +
@@ -64,7 +64,8 @@ ModelPtr compile_mjcf(const std::string& xml) {
   {
     const std::lock_guard<std::mutex> lock(compile_mutex());
     mj_defaultVFS(vfs.get());
-    if (mj_makeEmptyFileVFS(vfs.get(), kName, static_cast<int>(xml.size())) != 0) throw Error("MuJoCo: cannot create the in-memory model file");
+    if (mj_makeEmptyFileVFS(vfs.get(), kName, static_cast<int>(xml.size())) != 0)
+      throw Error("MuJoCo: cannot create the in-memory model file");
     const int index = mj_findFileVFS(vfs.get(), kName);
     std::memcpy(vfs->filedata[index], xml.data(), xml.size());
     model = mj_loadXML(kName, vfs.get(), error, sizeof error);

@@ -27,12 +27,12 @@ class Moments {
 // Statistics over a group of pushes: every object of every push counts once.
 struct MotionSummary {
   std::uint64_t pushes = 0;
-  Moments position_cm;          // centre displacement per object
-  Moments orientation_deg;      // rotation angle per object
+  Moments position_cm;      // centre displacement per object
+  Moments orientation_deg;  // rotation angle per object
   std::uint64_t moved_nothing = 0;
   std::uint64_t tipped = 0;
   std::uint64_t target_touched = 0;
-  Moments steps;                // simulation steps per push
+  Moments steps;  // simulation steps per push
 };
 
 // Table II: all pushes and pushes grouped by the scene's object count.

@@ -9,9 +9,9 @@ namespace pushgn::train {
 
 struct PushBatch {
   std::int32_t graphs = 0;
-  std::vector<float> nodes, edges;              // raw features before the push: [n x 15], [m x 3]
-  std::vector<float> after_nodes, after_edges;  // raw features after, same frame and row order
-  std::vector<std::int32_t> senders, receivers;     // [m], batch-global node rows
+  std::vector<float> nodes, edges;                   // raw features before the push: [n x 15], [m x 3]
+  std::vector<float> after_nodes, after_edges;       // raw features after, same frame and row order
+  std::vector<std::int32_t> senders, receivers;      // [m], batch-global node rows
   std::vector<std::int32_t> node_graph, edge_graph;  // graph of each node [n] and edge [m]
 
   std::int32_t total_nodes() const { return static_cast<std::int32_t>(node_graph.size()); }

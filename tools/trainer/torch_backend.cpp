@@ -10,7 +10,6 @@
 namespace pushgn::train {
 namespace {
 
-
 // The loss of docs/model.md: MSE over node features without size, plus MSE over edge features.
 torch::Tensor loss_of(const NetworkOutput& y, const NetworkOutput& target) {
   torch::Tensor loss =

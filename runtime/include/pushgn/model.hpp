@@ -159,16 +159,39 @@ enum class Isa : std::uint32_t { automatic = 0, scalar, avx2, avx512, avx512bf16
 // Arithmetic of the process block (PredictorOptions::precision).
 enum class Precision : std::uint32_t { fp32 = 0, bf16 = 1 };
 
+// A thread pool the program already runs (TBB, its own, ...), for a Predictor that should start
+// no threads: pushgn calls parallel_for(pool, count, task, context), which must call
+// task(context, i) once for every i in [0, count), on any threads in any order, and return when
+// all have finished. pushgn splits its work into at most `concurrency` such tasks.
+struct CallerThreadPool {
+  void (*parallel_for)(void* pool, int count, void (*task)(void* context, int index), void* context) = nullptr;
+  void* pool = nullptr;
+  int concurrency = 1;  // tasks to split a call into: the pool's thread count, typically
+};
+
 // How a Predictor runs the model. The defaults are the fast fp32 path on all cores.
+//
+// Threads: by default every Predictor and Planner of the process shares one pool of all cores
+// (a call that finds it busy with another Predictor's call runs on its own thread rather than
+// wait). Programs that run predictors on threads of their own (one per thread) should set
+// threads = 1; programs with a pool of their own pass it as caller_pool. Results are the same
+// bytes in every case.
 struct PredictorOptions {
-  int threads = 0;                        // threads over graphs, the caller's included; 0: all cores
+  // Threads over graphs, the caller's included: 0, the process-wide pool of all cores; 1, the
+  // calling thread only; N, the process-wide pool of N threads. Ignored with a caller_pool.
+  int threads = 0;
   Isa isa = Isa::automatic;               // automatic: $PUSHGN_ISA if set, else the best this CPU has
   Precision precision = Precision::fp32;  // bf16: core layers in bf16 with fp32 sums (fast with AVX512_BF16)
   bool reference = false;                 // run the plain reference forward pass (the test oracle, slow)
+  // The most objects a scene may have (1..kMaxObjects = 256): a scene over it is an error naming
+  // its count and the memory one push of it would take. The model was trained on 1-10 objects;
+  // the complete graph grows as N(N-1).
+  int max_objects = 64;
   // The most memory one predict call's graphs may take (inputs and outputs; batch_bytes): a
   // call over it is an error naming the counts, before anything is allocated. The complete
   // graph of N objects has N(N-1) edges, so 256 objects x 1,000 pushes already need ~2 GiB.
   std::size_t max_batch_bytes = std::size_t{1} << 30;
+  CallerThreadPool caller_pool{};  // parallel_for set: run on the caller's pool instead of threads
 };
 
 // The memory the graphs of a predict call over `graphs` scenes of `nodes` objects in all and

@@ -3,7 +3,7 @@
 // and the hand trajectory of each chosen push (docs/planner.md).
 //
 //   pushgn::Planner planner(pushgn::Model::load("weights/pushgn-paper-v1.pgnw"));
-//   pushgn::PlanningScene ps = pushgn::load_planning_scene("examples/three_boxes.json");
+//   pushgn::PlanningScene ps = pushgn::load_planning_scene("examples/five_boxes.json");
 //   pushgn::Goal goal = pushgn::parse_goal("right_of(brown_box, orange_box)", ps.scene);
 //   goal.frame = ps.frame;
 //   pushgn::Plan plan = planner.plan(ps.scene, goal);  // plan.pushes: what to execute, in order
@@ -275,7 +275,7 @@ struct PlanOptions {
   int max_pushes = 3;     // 1..5
   int refine_rounds = 2;  // cross-entropy rounds after each expansion
   int refine_candidates = 100;
-  int extra_rounds = 4;   // further rounds while no candidate is a robust predicted success
+  int extra_rounds = 4;    // further rounds while no candidate is a robust predicted success
   int elite = 20;          // candidates the cross-entropy fit uses
   int beam_width = 3;      // partial plans that move the subjects, kept per depth
   int clearing_width = 2;  // partial plans that push another object out of the way

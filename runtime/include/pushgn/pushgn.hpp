@@ -1,4 +1,5 @@
-// pushgn C++ API: everything a robot program needs, in one include.
+// pushgn C++ API: everything a robot program needs to predict pushes, in one include (the
+// planner is pushgn/planner.hpp, library pushgn::planner).
 //
 //   pushgn::Predictor predictor(pushgn::Model::load("weights/pushgn-paper-v1.pgnw"));
 //   pushgn::Scene scene = pushgn::load_scene("examples/two_boxes.json");

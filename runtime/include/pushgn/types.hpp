@@ -14,10 +14,10 @@ using Mat3 = std::array<double, 9>;  // row-major
 
 // One box on the table. World frame: z up, table top at z = 0, metres.
 struct Object {
-  std::string name;    // optional; empty when unnamed
-  Vec3 position{};     // box centre
+  std::string name;                          // optional; empty when unnamed
+  Vec3 position{};                           // box centre
   Mat3 rotation{1, 0, 0, 0, 1, 0, 0, 0, 1};  // world-from-object
-  Vec3 size{};         // full edge lengths along the object's own axes
+  Vec3 size{};                               // full edge lengths along the object's own axes
 };
 
 // An ordered set of objects; the order is the node order of the graph.

@@ -64,6 +64,7 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
   o.threads = options->threads;
   o.isa = static_cast<pushgn::Isa>(options->isa);
   o.precision = options->bf16 != 0 ? pushgn::Precision::bf16 : pushgn::Precision::fp32;
+  if (options->max_objects != 0) o.max_objects = options->max_objects;  // out of range: the C++ error
   return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
     *out = new pushgn_predictor{pushgn::Predictor(model->model, o), {}, {}, {}};
   });

@@ -72,16 +72,26 @@ void decode(const GraphPrediction& pred, const GraphBatch& batch, int g, const S
   }
 }
 
-// Refuses a call whose graphs would take more than options.max_batch_bytes, or more edges than
-// the batch's 32-bit offsets hold, before anything is built. `scene_of(i)` is push i's scene.
+// Refuses a call with a scene of more than options.max_objects objects, or whose graphs would
+// take more than options.max_batch_bytes or more edges than the batch's 32-bit offsets hold,
+// before anything is built. `scene_of(i)` is push i's scene.
 template <class SceneOf>
 void check_batch_size(const PredictorOptions& options, std::size_t pushes, SceneOf scene_of) {
   std::size_t nodes = 0, edges = 0;
   for (std::size_t i = 0; i < pushes; ++i) {
     const std::size_t n = scene_of(i).objects.size();
-    if (n > static_cast<std::size_t>(kMaxObjects)) break;  // append_push_graph names this one
+    if (n > static_cast<std::size_t>(options.max_objects)) {
+      char each[32];
+      const double one = double(batch_bytes(n, 0)) + double(n) * double(n - 1) * double(batch_bytes(0, 1));
+      std::snprintf(each, sizeof each, "%.3g MiB", one / double(1u << 20));
+      throw Error("predict: scene " + std::to_string(i) + " has " + std::to_string(n) +
+                  " objects, more than the limit of " + std::to_string(options.max_objects) +
+                  " (PredictorOptions::max_objects; at most " + std::to_string(kMaxObjects) +
+                  "); its complete graph has " + std::to_string(n) + " x " + std::to_string(n - 1) + " edges, " + each +
+                  " per push");
+    }
     nodes += n;
-    edges += n * (n - 1);  // n <= 256: no overflow, and the sums stay far below 2^64 for any span
+    edges += n * (n - 1);  // n <= max_objects <= 256: no overflow, and the sums stay far below 2^64 for any span
   }
   const std::size_t bytes = batch_bytes(nodes, edges);
   constexpr std::size_t kMaxRows = 0x7FFFFFFF;  // GraphBatch offsets are int32

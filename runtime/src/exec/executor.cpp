@@ -11,19 +11,19 @@ namespace pushgn::detail {
 Executor::Executor(const Model& model, const ExecutorConfig& config)
     : config_(config),
       model_(ModelAccess::packed(model, kernels::kernel_table(config.isa), config.bf16)),
-      pool_(std::max(1, config.threads)),
-      workspaces_(static_cast<std::size_t>(std::max(1, config.threads))) {}
+      runner_(std::max(1, config.threads), config.caller_pool),
+      workspaces_(static_cast<std::size_t>(runner_.slots())) {}
 
-void Executor::run_chunk(void* context, int index, int thread) {
+void Executor::run_chunk(void* context, int index, int slot) {
   Executor& self = *static_cast<Executor*>(context);
-  forward_chunk(*self.model_, *self.batch_, self.chunks_[index], self.workspaces_[thread], *self.out_, self.edges_);
+  forward_chunk(*self.model_, *self.batch_, self.chunks_[index], self.workspaces_[slot], *self.out_, self.edges_);
 }
 
 void Executor::run(const GraphBatch& batch, GraphPrediction& out, bool edges) {
   validate_graph_batch(batch);
   const long long rows = static_cast<long long>(batch.total_nodes()) + batch.total_edges();
   const int target = static_cast<int>(
-      std::clamp<long long>(rows / (4LL * config_.threads), config_.chunk_rows_min, config_.chunk_rows_max));
+      std::clamp<long long>(rows / (4LL * runner_.slots()), config_.chunk_rows_min, config_.chunk_rows_max));
   const ChunkSize most = plan_chunks(batch, target, config_.chunk_graphs, chunks_);
   out.nodes.resize(static_cast<std::size_t>(batch.total_nodes()) * kNodeFeatures);
   out.edges.resize(edges ? static_cast<std::size_t>(batch.total_edges()) * kEdgeFeatures : 0);
@@ -32,7 +32,7 @@ void Executor::run(const GraphBatch& batch, GraphPrediction& out, bool edges) {
   batch_ = &batch;
   out_ = &out;
   edges_ = edges;
-  pool_.run(static_cast<int>(chunks_.size()), static_cast<int>(used), &Executor::run_chunk, this);
+  runner_.run(static_cast<int>(chunks_.size()), &Executor::run_chunk, this);
   batch_ = nullptr;
   out_ = nullptr;
 }

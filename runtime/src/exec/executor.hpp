@@ -1,5 +1,5 @@
 // The batched executor: the model packed for one kernel table (shared with every executor of
-// the same Model), a thread pool over chunks of graphs, and one workspace per thread. Results
+// the same Model), a task runner over chunks of graphs, and one workspace per runner slot. Results
 // are the same bytes for any thread count.
 #pragma once
 
@@ -9,14 +9,15 @@
 #include "exec/batch_plan.hpp"
 #include "exec/chunk_workspace.hpp"
 #include "exec/packed_model.hpp"
-#include "pushgn/kernels/thread_pool.hpp"
+#include "exec/task_runner.hpp"
 
 namespace pushgn::detail {
 
 struct ExecutorConfig {
   kernels::Isa isa = kernels::Isa::scalar;
   bool bf16 = false;
-  int threads = 1;  // >= 1, the caller included
+  int threads = 1;                 // >= 1, the caller included
+  CallerThreadPool caller_pool{};  // parallel_for set: runs there instead
   // Nodes + edges per chunk: about a quarter of a thread's share of the batch, within these
   // bounds (a larger graph gets a chunk of its own). Bigger chunks reuse each weight panel over
   // more rows; smaller ones balance threads. Results do not depend on the chunking: every row's
@@ -42,7 +43,7 @@ class Executor {
 
   ExecutorConfig config_;
   std::shared_ptr<const PackedModel> model_;
-  kernels::ThreadPool pool_;
+  TaskRunner runner_;
   std::vector<ChunkWorkspace> workspaces_;
   std::vector<Chunk> chunks_;
   const GraphBatch* batch_ = nullptr;  // of the run in progress

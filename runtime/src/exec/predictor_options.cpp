@@ -5,6 +5,8 @@
 #include <string>
 #include <thread>
 
+#include "pushgn/graph.hpp"
+
 namespace pushgn {
 namespace {
 
@@ -49,7 +51,18 @@ ExecutorConfig resolve_options(PredictorOptions& o) {
     throw Error("predictor options: threads is " + std::to_string(o.threads) + ", must be in [0, " +
                 std::to_string(kMaxThreads) + "]");
   }
+  if (o.max_objects < 1 || o.max_objects > kMaxObjects) {
+    throw Error("predictor options: max_objects is " + std::to_string(o.max_objects) + ", must be in [1, " +
+                std::to_string(kMaxObjects) + "] (kMaxObjects)");
+  }
   if (o.max_batch_bytes == 0) throw Error("predictor options: max_batch_bytes is 0, must be > 0");
+  if (o.caller_pool.parallel_for != nullptr) {
+    if (o.caller_pool.concurrency < 1 || o.caller_pool.concurrency > kMaxThreads) {
+      throw Error("predictor options: caller_pool.concurrency is " + std::to_string(o.caller_pool.concurrency) +
+                  ", must be in [1, " + std::to_string(kMaxThreads) + "]");
+    }
+    o.threads = o.caller_pool.concurrency;
+  }
   if (o.threads == 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (o.precision != Precision::fp32 && o.precision != Precision::bf16) {
     throw Error("predictor options: unknown precision " + std::to_string(static_cast<unsigned>(o.precision)));
@@ -77,6 +90,7 @@ ExecutorConfig resolve_options(PredictorOptions& o) {
   c.isa = to_kernels(o.isa);
   c.bf16 = o.precision == Precision::bf16;
   c.threads = o.threads;
+  c.caller_pool = o.caller_pool;
   return c;
 }
 

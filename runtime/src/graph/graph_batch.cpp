@@ -41,8 +41,8 @@ void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
   const std::size_t count = world_scene.objects.size();
   if (count == 0) throw Error("graph: scene has no objects");
   if (count > static_cast<std::size_t>(kMaxObjects)) {
-    throw Error("graph: scene has " + std::to_string(count) + " objects, more than the " +
-                std::to_string(kMaxObjects) + " a graph may have (its edges grow with the square)");
+    throw Error("graph: scene has " + std::to_string(count) + " objects, more than the " + std::to_string(kMaxObjects) +
+                " a graph may have (its edges grow with the square)");
   }
   const int n = static_cast<int>(count);
   const Frame frame = push_frame(push);

@@ -3,9 +3,8 @@
 
 #include <array>
 #include <functional>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "pushgn/types.hpp"
 
@@ -15,7 +14,8 @@ namespace pushgn::detail {
 using Where = std::function<std::string(const std::string& path)>;
 
 // The member `key` of the object at `path`; throws if `j` is no object or lacks it.
-const nlohmann::json& member(const nlohmann::json& j, const std::string& path, const std::string& key, const Where& where);
+const nlohmann::json& member(const nlohmann::json& j, const std::string& path, const std::string& key,
+                             const Where& where);
 
 // An array of exactly N finite numbers.
 template <std::size_t N>

@@ -2,9 +2,8 @@
 #include "io/json_locator.hpp"
 
 #include <iterator>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "pushgn/types.hpp"
 

@@ -22,7 +22,11 @@ class JsonLocator {
 };
 
 // Appends a member or index to a path: child("objects", 1) == "objects[1]".
-inline std::string child(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
-inline std::string child(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
+inline std::string child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+inline std::string child(const std::string& path, std::size_t index) {
+  return path + "[" + std::to_string(index) + "]";
+}
 
 }  // namespace pushgn::detail

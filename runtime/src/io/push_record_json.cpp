@@ -12,7 +12,8 @@ namespace {
 Scene read_objects(const json& j, const std::string& path, const detail::Where& where) {
   if (!j.is_array() || j.empty()) throw Error(where(path) + ": expected a non-empty array of objects");
   Scene s;
-  for (std::size_t i = 0; i < j.size(); ++i) s.objects.push_back(detail::read_object(j[i], detail::child(path, i), where));
+  for (std::size_t i = 0; i < j.size(); ++i)
+    s.objects.push_back(detail::read_object(j[i], detail::child(path, i), where));
   return s;
 }
 
@@ -27,8 +28,8 @@ PushRecord parse_push_record(std::string_view text, const std::string& source, l
   r.before = read_objects(detail::member(doc, "", "objects_before", where), "objects_before", where);
   r.after = read_objects(detail::member(doc, "", "objects_after", where), "objects_after", where);
   if (r.before.objects.size() != r.after.objects.size()) {
-    throw Error(where("objects_after") + ": " + std::to_string(r.after.objects.size()) + " objects, objects_before has " +
-                std::to_string(r.before.objects.size()));
+    throw Error(where("objects_after") + ": " + std::to_string(r.after.objects.size()) +
+                " objects, objects_before has " + std::to_string(r.before.objects.size()));
   }
   const json& push = detail::member(doc, "", "push", where);
   r.push.direction = detail::read_numbers<3>(detail::member(push, "push", "direction", where), "push.direction", where);

@@ -27,13 +27,15 @@ Matrix run_mlp(const std::vector<LayerParams>& layers, bool activate_final, int 
 Matrix normalised(const float* raw, int rows, const FeatureNorm& norm) {
   const int cols = static_cast<int>(norm.mean.size());
   Matrix x = Eigen::Map<const Matrix>(raw, rows, cols);
-  return (x.rowwise() - ConstRowVec(norm.mean.data(), cols)).array().rowwise() / ConstRowVec(norm.std.data(), cols).array();
+  return (x.rowwise() - ConstRowVec(norm.mean.data(), cols)).array().rowwise() /
+         ConstRowVec(norm.std.data(), cols).array();
 }
 
 // Denormalises decoder output and, in delta mode, adds the raw input features.
 void finish(const Matrix& y, const FeatureNorm& norm, const float* raw_in, bool delta, std::vector<float>& out) {
   const int rows = static_cast<int>(y.rows()), cols = static_cast<int>(y.cols());
-  Matrix x = (y.array().rowwise() * ConstRowVec(norm.std.data(), cols).array()).rowwise() + ConstRowVec(norm.mean.data(), cols).array();
+  Matrix x = (y.array().rowwise() * ConstRowVec(norm.std.data(), cols).array()).rowwise() +
+             ConstRowVec(norm.mean.data(), cols).array();
   if (delta) x += Eigen::Map<const Matrix>(raw_in, rows, cols);
   out.assign(x.data(), x.data() + x.size());
 }
@@ -50,8 +52,10 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
     for (int k = batch.edge_offset[g]; k < batch.edge_offset[g + 1]; ++k) edge_graph[k] = g;
   }
 
-  Matrix v = run_mlp(p.mlps[kEncoderNode], a.mlps[kEncoderNode].activate_final, 0, normalised(batch.nodes.data(), nodes, p.node_in));
-  Matrix e = run_mlp(p.mlps[kEncoderEdge], a.mlps[kEncoderEdge].activate_final, 0, normalised(batch.edges.data(), edges, p.edge_in));
+  Matrix v = run_mlp(p.mlps[kEncoderNode], a.mlps[kEncoderNode].activate_final, 0,
+                     normalised(batch.nodes.data(), nodes, p.node_in));
+  Matrix e = run_mlp(p.mlps[kEncoderEdge], a.mlps[kEncoderEdge].activate_final, 0,
+                     normalised(batch.edges.data(), edges, p.edge_in));
   Matrix u = Matrix::Zero(graphs, a.global_latent);
 
   for (int step = 0; step < a.steps; ++step) {
@@ -89,8 +93,10 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
   }
 
   const bool delta = a.output == OutputMode::delta;
-  finish(run_mlp(p.mlps[kDecoderNode], a.mlps[kDecoderNode].activate_final, 0, v), p.node_out, batch.nodes.data(), delta, out.nodes);
-  finish(run_mlp(p.mlps[kDecoderEdge], a.mlps[kDecoderEdge].activate_final, 0, e), p.edge_out, batch.edges.data(), delta, out.edges);
+  finish(run_mlp(p.mlps[kDecoderNode], a.mlps[kDecoderNode].activate_final, 0, v), p.node_out, batch.nodes.data(),
+         delta, out.nodes);
+  finish(run_mlp(p.mlps[kDecoderEdge], a.mlps[kDecoderEdge].activate_final, 0, e), p.edge_out, batch.edges.data(),
+         delta, out.edges);
 }
 
 }  // namespace pushgn::detail

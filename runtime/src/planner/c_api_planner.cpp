@@ -10,7 +10,7 @@
 #include "api/c_status.hpp"
 #include "pushgn/io.hpp"
 #include "pushgn/planner.hpp"
-#include "pushgn/pushgn.h"
+#include "pushgn/pushgn_planner.h"
 
 struct pushgn_planner {
   pushgn::Model model;

@@ -14,7 +14,8 @@ ModelParams ModelParams::shaped(const Architecture& arch) {
   for (auto& mlp : p.mlps) {
     for (LayerParams& l : mlp) std::fill(l.scale.begin(), l.scale.end(), 1.0f);
   }
-  for (FeatureNorm* n : {&p.node_in, &p.edge_in, &p.node_out, &p.edge_out}) std::fill(n->std.begin(), n->std.end(), 1.0f);
+  for (FeatureNorm* n : {&p.node_in, &p.edge_in, &p.node_out, &p.edge_out})
+    std::fill(n->std.begin(), n->std.end(), 1.0f);
   return p;
 }
 
@@ -42,14 +43,16 @@ void ModelParams::validate() const {
     std::size_t want = 1;
     for (std::size_t d : slot.shape) want *= d;
     if (slot.data->size() != want) {
-      throw Error("tensor " + slot.name + " holds " + std::to_string(slot.data->size()) + " values, architecture needs " +
-                  std::to_string(want));
+      throw Error("tensor " + slot.name + " holds " + std::to_string(slot.data->size()) +
+                  " values, architecture needs " + std::to_string(want));
     }
     const bool is_std = slot.name.size() > 4 && slot.name.ends_with(".std");
     for (std::size_t i = 0; i < want; ++i) {
       const float x = (*slot.data)[i];
-      if (!std::isfinite(x)) throw Error("tensor " + slot.name + " has a non-finite value at index " + std::to_string(i));
-      if (is_std && !(x > 0.0f)) throw Error("tensor " + slot.name + " has a non-positive std at index " + std::to_string(i));
+      if (!std::isfinite(x))
+        throw Error("tensor " + slot.name + " has a non-finite value at index " + std::to_string(i));
+      if (is_std && !(x > 0.0f))
+        throw Error("tensor " + slot.name + " has a non-positive std at index " + std::to_string(i));
     }
   }
 }

@@ -71,7 +71,8 @@ bool looks_like_dataset(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   char magic[detail::kMagic.size()] = {};
   in.read(magic, sizeof magic);
-  return in.gcount() == static_cast<std::streamsize>(sizeof magic) && std::memcmp(magic, detail::kMagic.data(), sizeof magic) == 0;
+  return in.gcount() == static_cast<std::streamsize>(sizeof magic) &&
+         std::memcmp(magic, detail::kMagic.data(), sizeof magic) == 0;
 }
 
 ConvertReport dataset_to_jsonl(const std::string& dataset, const std::string& jsonl, const std::string& metadata_out) {

@@ -37,7 +37,9 @@ void add_to(MotionSummary& m, const Sample& s) {
   m.steps.add(static_cast<double>(s.info.steps));
 }
 
-double share(std::uint64_t part, std::uint64_t whole) { return whole == 0 ? 0.0 : static_cast<double>(part) / static_cast<double>(whole); }
+double share(std::uint64_t part, std::uint64_t whole) {
+  return whole == 0 ? 0.0 : static_cast<double>(part) / static_cast<double>(whole);
+}
 
 nlohmann::json summary_json(const MotionSummary& m) {
   return {{"pushes", m.pushes},
@@ -52,14 +54,14 @@ nlohmann::json summary_json(const MotionSummary& m) {
 
 // Column widths shared by the header and the rows.
 constexpr const char* kHeaderFormat = "%-8s %10s  %-20s  %-24s  %13s  %7s  %7s\n";
-constexpr const char* kRowFormat = "%-8s %10llu  %7.2f +/- %6.2f       %7.2f +/- %6.2f     %11.1f %%  %5.1f %%  %7.1f\n";
+constexpr const char* kRowFormat =
+    "%-8s %10llu  %7.2f +/- %6.2f       %7.2f +/- %6.2f     %11.1f %%  %5.1f %%  %7.1f\n";
 
 std::string summary_row(const std::string& label, const MotionSummary& m) {
   char line[256];
-  std::snprintf(line, sizeof line, kRowFormat, label.c_str(),
-                static_cast<unsigned long long>(m.pushes), m.position_cm.mean(), m.position_cm.stddev(), m.orientation_deg.mean(),
-                m.orientation_deg.stddev(), 100.0 * share(m.moved_nothing, m.pushes), 100.0 * share(m.tipped, m.pushes),
-                m.steps.mean());
+  std::snprintf(line, sizeof line, kRowFormat, label.c_str(), static_cast<unsigned long long>(m.pushes),
+                m.position_cm.mean(), m.position_cm.stddev(), m.orientation_deg.mean(), m.orientation_deg.stddev(),
+                100.0 * share(m.moved_nothing, m.pushes), 100.0 * share(m.tipped, m.pushes), m.steps.mean());
   return line;
 }
 
@@ -93,8 +95,8 @@ std::string stats_to_json(const DatasetStats& stats) {
 
 std::string stats_to_table(const DatasetStats& stats) {
   char header[256];
-  std::snprintf(header, sizeof header, kHeaderFormat, "objects", "pushes", "position change (cm)", "orientation change (deg)",
-                "moved nothing", "tipped", "steps");
+  std::snprintf(header, sizeof header, kHeaderFormat, "objects", "pushes", "position change (cm)",
+                "orientation change (deg)", "moved nothing", "tipped", "steps");
   std::string out = header;
   for (const auto& [n, m] : stats.by_object_count) out += summary_row(std::to_string(n), m);
   out += summary_row("all", stats.all);

@@ -51,7 +51,8 @@ struct Writer::Impl {
 
   void flush_buffer() {
     if (buffer.empty()) return;
-    if (std::fwrite(buffer.data(), 1, buffer.size(), file) != buffer.size()) throw Error(path + ": write failed: " + errno_text());
+    if (std::fwrite(buffer.data(), 1, buffer.size(), file) != buffer.size())
+      throw Error(path + ": write failed: " + errno_text());
     buffer.clear();
   }
 };
@@ -85,7 +86,8 @@ Writer::Writer(const std::string& path, std::uint64_t keep_bytes) : impl_(std::m
       impl_->last_scene = s.info.scene;
     }
     if (reader.offset() != keep_bytes) {
-      throw Error(path + ": cannot resume at byte " + std::to_string(keep_bytes) + ": not the end of a complete record");
+      throw Error(path + ": cannot resume at byte " + std::to_string(keep_bytes) +
+                  ": not the end of a complete record");
     }
     impl_->header.record_bytes = keep_bytes - detail::kHeaderBytes - impl_->header.metadata_bytes;
   }

@@ -25,8 +25,8 @@ View<T> view(T* p, std::size_t rows, std::size_t cols, std::size_t ld) {
 }  // namespace
 
 template <class T>
-void EigenDense<T>::forward(std::size_t rows, std::size_t in, std::size_t out, const T* x, std::size_t ldx,
-                            const T* w, std::size_t ldw, const T* bias, T* y, std::size_t ldy, bool accumulate) {
+void EigenDense<T>::forward(std::size_t rows, std::size_t in, std::size_t out, const T* x, std::size_t ldx, const T* w,
+                            std::size_t ldw, const T* bias, T* y, std::size_t ldy, bool accumulate) {
   if (rows == 0) return;
   auto Y = view(y, rows, out, ldy);
   if (!accumulate) Y.setZero();

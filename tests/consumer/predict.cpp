@@ -1,13 +1,14 @@
-// Links the installed library: writes an untrained model, loads it and predicts via C++ and C.
+// Links the installed prediction library: writes an untrained model, loads it and predicts via
+// C++ and C.
 #include <cstdio>
 
 #include "pushgn/pushgn.hpp"
 
-extern "C" int c_consumer_predict(const char* weights);
+extern "C" int c_predict(const char* weights);
 
 int main(int argc, char** argv) {
   if (argc != 2) {
-    std::fprintf(stderr, "usage: consumer OUT.pgnw\n");
+    std::fprintf(stderr, "usage: consumer_predict OUT.pgnw\n");
     return 2;
   }
   pushgn::write_weights(argv[1], pushgn::ModelParams::random(pushgn::Architecture::paper(), 1));
@@ -17,7 +18,8 @@ int main(int argc, char** argv) {
   const pushgn::Push push{{1, 0, 0}, {0.5, 0, 0.065}};
   std::vector<pushgn::Scene> after;
   predictor.predict(scene, std::span(&push, 1), after);
-  if (c_consumer_predict(argv[1]) != 0) return 1;
-  std::printf("consumer: pushgn %s linked, predicted %zu object(s)\n", pushgn::kVersion, after[0].objects.size());
+  if (c_predict(argv[1]) != 0) return 1;
+  std::printf("consumer_predict: pushgn %s linked, predicted %zu object(s)\n", pushgn::kVersion,
+              after[0].objects.size());
   return 0;
 }
