@@ -14,6 +14,7 @@ set(PUSHGN_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,unde
 option(PUSHGN_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(PUSHGN_BUILD_TOOLS "Build the command-line tools, trainer and benchmarks (MuJoCo, LibTorch)" ON)
 option(PUSHGN_BUILD_TESTS "Build the test suite (needs the tools)" ON)
+option(PUSHGN_BUILD_PYTHON "Build the Python module (pybind11, NumPy; docs/python.md)" ON)
 option(BUILD_SHARED_LIBS "Build libpushgn and libpushgn_planner as shared libraries" OFF)
 
 add_compile_options(-Wall -Wextra)
@@ -42,6 +43,9 @@ endif()
 if(PUSHGN_BUILD_TOOLS AND PUSHGN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(PUSHGN_BUILD_PYTHON AND PUSHGN_BUILD_TOOLS)  # it draws plans with the tools' pictures
+  add_subdirectory(python)
 endif()
 
 # Package config so robot software can find_package(pushgn).

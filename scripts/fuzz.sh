@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 seconds=${1:-60}
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUSHGN_FUZZ=ON >/dev/null
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUSHGN_FUZZ=ON -DPUSHGN_BUILD_PYTHON=OFF >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_weights fuzz_json fuzz_checkpoint
 mkdir -p build-fuzz/corpus/weights build-fuzz/corpus/json build-fuzz/corpus/checkpoint
 cp tests/fuzz/corpus/weights/* build-fuzz/corpus/weights/

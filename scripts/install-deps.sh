@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libembree-dev libsuitesparse-dev
   libtorch-dev libopenblas0-openmp
+  python3 python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 missing=()

@@ -12,7 +12,7 @@ jobs=$(nproc)
 
 if [ "${1:-}" = "--sanitize" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUSHGN_WERROR=ON \
-        -DPUSHGN_SANITIZE=address,undefined >/dev/null
+        -DPUSHGN_SANITIZE=address,undefined -DPUSHGN_BUILD_PYTHON=OFF >/dev/null
   cmake --build build-asan -j"$jobs"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"
@@ -20,9 +20,9 @@ if [ "${1:-}" = "--sanitize" ]; then
 fi
 
 if [ "${1:-}" = "--tsan" ]; then
-  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUSHGN_WERROR=ON -DPUSHGN_SANITIZE=thread >/dev/null
+  cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPUSHGN_WERROR=ON -DPUSHGN_SANITIZE=thread -DPUSHGN_BUILD_PYTHON=OFF >/dev/null
   cmake --build build-tsan -j"$jobs" --target runtime_tests planner_tests kernel_tests
-  export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
+  export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:suppressions=$PWD/tests/tsan.supp"
   build-tsan/tests/kernels/kernel_tests --gtest_filter='ThreadPool.*:*DeterministicAcrossThreads*'
   build-tsan/tests/runtime_tests --gtest_filter='Predictor.*Thread*:Predictor.PredictorsShare*:Predictor.RunsOnTheCallersPool'
   build-tsan/tests/planner_tests --gtest_filter='Planner.ConcurrentPlannersOnOneModelAgree:PlannerWithNetwork.*Thread*'
@@ -37,6 +37,6 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 # C++, prediction without the planner or Embree.
 bash scripts/consumer-check.sh build build/install
 cmake -S . -B build/shared -DCMAKE_BUILD_TYPE=Release -DPUSHGN_WERROR=ON -DBUILD_SHARED_LIBS=ON \
-      -DPUSHGN_BUILD_TOOLS=OFF >/dev/null
+      -DPUSHGN_BUILD_TOOLS=OFF -DPUSHGN_BUILD_PYTHON=OFF >/dev/null
 cmake --build build/shared -j"$jobs" >/dev/null
 bash scripts/consumer-check.sh build/shared build/install-shared

@@ -22,9 +22,13 @@ target_link_libraries(pushgn_cli PRIVATE pushgn_datagen pushgn_dataset)
 install(TARGETS pushgn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The planner's commands (plan, render, evalplan), their pictures and the MuJoCo evaluation.
-add_library(pushgn_planner_tools STATIC planner/eval_tasks.cpp planner/mujoco_outcome.cpp planner/plan_picture.cpp planner/training_physics.cpp planner/svg.cpp)
+# Pictures of plans (SVG): the planner only, so that the Python module can draw them too.
+add_library(pushgn_pictures STATIC planner/plan_picture.cpp planner/svg.cpp)
+target_include_directories(pushgn_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_pictures PUBLIC pushgn_planner)
+add_library(pushgn_planner_tools STATIC planner/eval_tasks.cpp planner/mujoco_outcome.cpp planner/training_physics.cpp)
 target_include_directories(pushgn_planner_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pushgn_planner_tools PUBLIC pushgn_planner pushgn_datagen)
+target_link_libraries(pushgn_planner_tools PUBLIC pushgn_planner pushgn_pictures pushgn_datagen)
 target_sources(pushgn_cli PRIVATE cli/cmd_evalplan.cpp cli/cmd_plan.cpp cli/cmd_render.cpp)
 target_link_libraries(pushgn_cli PRIVATE pushgn_planner_tools)
 

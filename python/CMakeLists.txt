@@ -1,0 +1,24 @@
+# The Python module (docs/python.md): pushgn/_pushgn*.so next to pushgn/__init__.py in
+# build/python/, importable with PYTHONPATH=build/python. Debian's python3 and pybind11-dev.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, whose python3-numpy the tests use
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+find_package(pybind11 CONFIG REQUIRED)
+pybind11_add_module(pushgn_python MODULE src/module.cpp src/scene_bindings.cpp src/predictor_bindings.cpp
+                    src/planner_bindings.cpp)
+target_link_libraries(pushgn_python PRIVATE pushgn pushgn_planner pushgn_pictures)
+set_target_properties(pushgn_python PROPERTIES OUTPUT_NAME _pushgn LIBRARY_OUTPUT_DIRECTORY
+                                               ${CMAKE_CURRENT_BINARY_DIR}/pushgn)
+configure_file(pushgn/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/pushgn/__init__.py COPYONLY)
+configure_file(pushgn/__init__.pyi ${CMAKE_CURRENT_BINARY_DIR}/pushgn/__init__.pyi COPYONLY)
+configure_file(pushgn/py.typed ${CMAKE_CURRENT_BINARY_DIR}/pushgn/py.typed COPYONLY)
+
+if(PUSHGN_BUILD_TESTS)
+  # pytest over the module of this build, from the source tree (the tests read weights/ and examples/).
+  add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+                       "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PUSHGN_CLI=$<TARGET_FILE:pushgn_cli>")
+endif()
