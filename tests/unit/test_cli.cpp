@@ -39,6 +39,24 @@ TEST(Cli, PredictAndInfo) {
   EXPECT_EQ(r.code, 0);
   EXPECT_EQ(r.out.rfind("{\"names\":[\"a\"],\"objects_after\"", 0), 0u) << r.out;
 
+  // A scene over the object limit is a one-line error naming it; --max-objects raises it.
+  const std::string crowd = temp("cli_crowd.json");
+  {
+    std::ofstream f(crowd);
+    f << R"({"objects":[)";
+    for (int i = 0; i < 65; ++i) {
+      f << (i ? "," : "") << R"({"position":[)" << 0.3 * i
+        << R"(,0,0.05],"rotation":[1,0,0,0,1,0,0,0,1],"size":[0.1,0.1,0.1]})";
+    }
+    f << "]}";
+  }
+  r = run("predict --weights " + w + " --scene " + crowd + " --push '1,0,0;-0.02,0,0.065'");
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_NE(r.out.find("65 objects, more than the limit of 64"), std::string::npos) << r.out;
+  r = run("predict --weights " + w + " --scene " + crowd + " --push '1,0,0;-0.02,0,0.065' --max-objects 65");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(run("predict --weights " + w + " --scene " + s + " --push '1,0,0;0.48,0,0.065' --max-objects 257").code, 2);
+
   r = run("info " + w);
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("parameters:      255826"), std::string::npos) << r.out;

@@ -11,6 +11,7 @@
 #include "planner/mujoco_outcome.hpp"
 #include "planner/plan_picture.hpp"
 #include "planner/training_physics.hpp"
+#include "pushgn/graph.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.hpp"
 
@@ -20,7 +21,7 @@ const char* const kPlanUsage =
     "usage: pushgn plan (--weights W.pgnw | --physics) --scene S.json --goal \"right_of(a, b)\" [--goal ...]\n"
     "                   [--candidates 200] [--max-pushes 3] [--refine-rounds 2] [--extra-rounds 4] [--seed 1]\n"
     "                   [--no-stay-put]\n"
-    "                   [--bf16] [--threads T] [--json OUT.json] [--svg OUT.svg]\n"
+    "                   [--bf16] [--threads T] [--max-objects 64] [--json OUT.json] [--svg OUT.svg]\n"
     "\n"
     "Plans up to --max-pushes pushes that make every goal relation true (docs/planner.md).\n"
     "  --weights W        model weight file (.pgnw)\n"
@@ -37,6 +38,7 @@ const char* const kPlanUsage =
     "  --no-stay-put      let objects that are no subject move\n"
     "  --bf16             run the model's process block in bf16 (fast with AVX512_BF16; docs/performance.md)\n"
     "  --threads T        model threads (default 0: all cores); plans are the same for any T\n"
+    "  --max-objects N    largest scene the model accepts, 1..256 (default 64; the work grows as N^2)\n"
     "  --json OUT         write the plan as JSON (\"-\": standard output)\n"
     "  --svg OUT          draw the plan top-down\n"
     "  --repeat N         plan N times and print the fastest and median time (timing)\n"
@@ -134,6 +136,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
                          {"no-stay-put", false},
                          {"bf16", false},
                          {"threads", true},
+                         {"max-objects", true},
                          {"json", true},
                          {"svg", true},
                          {"repeat", true}});
@@ -153,6 +156,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
     throw UsageError{"--bf16 and --threads choose how the model runs; --physics has no model"};
   PredictorOptions run;
   run.threads = bounded(args, "threads", 0, 0, 1024);
+  run.max_objects = bounded(args, "max-objects", run.max_objects, 1, kMaxObjects);
   if (args.has("bf16")) run.precision = Precision::bf16;
 
   const PlanningScene ps = load_planning_scene(args.required("scene"));

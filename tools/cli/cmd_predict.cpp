@@ -5,26 +5,35 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "push_spec.hpp"
+#include "pushgn/graph.hpp"
 #include "pushgn/pushgn.hpp"
 
 namespace pushgn::cli {
 
 const char* const kPredictUsage =
     "usage: pushgn predict --weights W.pgnw --scene S.json --push \"dx,dy,dz;ex,ey,ez\" [--json]\n"
+    "                      [--max-objects 64]\n"
     "\n"
     "Predicts where every object of the scene ends up after one push.\n"
     "  --weights W   model weight file (.pgnw)\n"
     "  --scene S     scene file {\"objects\":[{\"name\",\"position\",\"rotation\",\"size\"},...]}\n"
     "  --push P      push direction d (horizontal) and endpoint e, world frame, metres:\n"
     "                \"dx,dy,dz;ex,ey,ez\"; e is where the pusher's centre stops\n"
-    "  --json        print a JSON push record (objects_before, push, objects_after)\n";
+    "  --json        print a JSON push record (objects_before, push, objects_after)\n"
+    "  --max-objects N  largest scene accepted, 1..256 (default 64; the work grows as N^2)\n";
 
 int run_predict(const std::vector<std::string>& argv) {
-  const Args args(argv, {{"weights", true}, {"scene", true}, {"push", true}, {"json", false}});
+  const Args args(argv, {{"weights", true}, {"scene", true}, {"push", true}, {"json", false}, {"max-objects", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
+  PredictorOptions options;
+  const long long max_objects = args.integer("max-objects", options.max_objects);
+  if (max_objects < 1 || max_objects > kMaxObjects) {
+    throw UsageError{"--max-objects must be in 1.." + std::to_string(kMaxObjects)};
+  }
+  options.max_objects = static_cast<int>(max_objects);
   const Push push = validated_push(parse_push_spec(args.required("push")), "--push");
   const Scene scene = load_scene(args.required("scene"));
-  Predictor predictor(Model::load(args.required("weights")));
+  Predictor predictor(Model::load(args.required("weights")), options);
 
   std::vector<Scene> after;
   predictor.predict(scene, std::span(&push, 1), after);
