@@ -7,8 +7,8 @@ set(PYBIND11_FINDPYTHON ON)
 find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(pushgn_python MODULE src/module.cpp src/scene_bindings.cpp src/predictor_bindings.cpp
-                    src/planner_bindings.cpp)
-target_link_libraries(pushgn_python PRIVATE pushgn pushgn_planner pushgn_pictures)
+                    src/planner_bindings.cpp src/eval_bindings.cpp)
+target_link_libraries(pushgn_python PRIVATE pushgn pushgn_planner pushgn_pictures pushgn_accuracy)
 set_target_properties(pushgn_python PROPERTIES OUTPUT_NAME _pushgn LIBRARY_OUTPUT_DIRECTORY
                                                ${CMAKE_CURRENT_BINARY_DIR}/pushgn)
 configure_file(pushgn/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/pushgn/__init__.py COPYONLY)

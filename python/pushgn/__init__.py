@@ -2,7 +2,10 @@
 
 See docs/python.md. Everything is the C++ library's (module pushgn._pushgn); arrays are float64 NumPy.
 """
-from ._pushgn import (Model, Plan, Planner, Predictor, Scene, __version__, evaluate_goal,  # noqa: F401
-                      load_scene)
+from ._pushgn import (DatasetIterator, Model, Obstacles, Plan, Planner, PlanningScene, Predictor,  # noqa: F401
+                      Scene, TriangleMesh, __version__, eval, evaluate_goal, load_obj, load_planning_scene,
+                      load_scene, read_dataset)
 
-__all__ = ["Model", "Plan", "Planner", "Predictor", "Scene", "evaluate_goal", "load_scene", "__version__"]
+__all__ = ["DatasetIterator", "Model", "Obstacles", "Plan", "Planner", "PlanningScene", "Predictor", "Scene",
+           "TriangleMesh", "eval", "evaluate_goal", "load_obj", "load_planning_scene", "load_scene", "read_dataset",
+           "__version__"]

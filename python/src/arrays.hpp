@@ -59,6 +59,30 @@ inline Scene scene_from_arrays(const Array& positions, const Array& rotations, c
   return s;
 }
 
+// One Vec3 field of every object (position or size) as an (N,3) array.
+inline Array vec3_rows(const Scene& s, Vec3 Object::*field) {
+  Array a({static_cast<py::ssize_t>(s.objects.size()), py::ssize_t{3}});
+  auto v = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < s.objects.size(); ++i)
+    for (int k = 0; k < 3; ++k) v(static_cast<py::ssize_t>(i), k) = (s.objects[i].*field)[k];
+  return a;
+}
+
+// Box centres of a scene, (N,3).
+inline Array positions_of(const Scene& s) { return vec3_rows(s, &Object::position); }
+// Full edge lengths of a scene's boxes, (N,3).
+inline Array sizes_of(const Scene& s) { return vec3_rows(s, &Object::size); }
+
+// World-from-object rotations of a scene, (N,3,3).
+inline Array rotations_of(const Scene& s) {
+  Array a({static_cast<py::ssize_t>(s.objects.size()), py::ssize_t{3}, py::ssize_t{3}});
+  auto v = a.mutable_unchecked<3>();
+  for (std::size_t i = 0; i < s.objects.size(); ++i)
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) v(static_cast<py::ssize_t>(i), r, c) = s.objects[i].rotation[3 * r + c];
+  return a;
+}
+
 // Pushes from directions (B,3) and endpoints (B,3).
 inline std::vector<Push> pushes_from_arrays(const Array& directions, const Array& endpoints) {
   expect_shape(directions, {-1, 3}, "directions");

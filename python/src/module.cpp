@@ -9,6 +9,7 @@ namespace pushgn::python {
 void bind_scene(pybind11::module_& m);
 void bind_predictor(pybind11::module_& m);
 void bind_planner(pybind11::module_& m);
+void bind_eval(pybind11::module_& m);
 }  // namespace pushgn::python
 
 PYBIND11_MODULE(_pushgn, m) {
@@ -25,4 +26,5 @@ PYBIND11_MODULE(_pushgn, m) {
   pushgn::python::bind_scene(m);
   pushgn::python::bind_predictor(m);
   pushgn::python::bind_planner(m);
+  pushgn::python::bind_eval(m);
 }

@@ -1,5 +1,9 @@
-// pushgn.Planner, pushgn.Plan and pushgn.evaluate_goal: goals as strings, plans as objects and JSON.
+// pushgn.Planner, pushgn.Plan, the planner's obstacles and region, and pushgn.evaluate_goal: goals
+// as strings, plans as objects and JSON.
 #include <pybind11/stl.h>
+
+#include <map>
+#include <optional>
 
 #include "arrays.hpp"
 #include "planner/plan_picture.hpp"
@@ -17,7 +21,20 @@ struct PythonPlan {
   PlannerSetup setup;
 };
 
-py::dict push_dict(const PlannedPush& p) {
+py::dict trajectory_dict(const Trajectory& t, const PlannerSetup& setup) {
+  Array waypoints({static_cast<py::ssize_t>(t.waypoints.size()), py::ssize_t{3}});
+  auto w = waypoints.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < t.waypoints.size(); ++i)
+    for (int k = 0; k < 3; ++k) w(static_cast<py::ssize_t>(i), k) = t.waypoints[i][k];
+  py::dict d;
+  d["waypoints"] = waypoints;
+  d["arm"] = t.arm >= 0 ? py::object(py::str(setup.arms[static_cast<std::size_t>(t.arm)].name)) : py::none();
+  d["hand_yaw_deg"] = t.hand_yaw * 180.0 / 3.14159265358979323846;
+  d["arm_score"] = t.arm_score;
+  return d;
+}
+
+py::dict push_dict(const PlannedPush& p, const PlannerSetup& setup) {
   py::dict d;
   d["target"] = p.target;
   d["direction"] = Array(3, p.push.direction.data());
@@ -25,6 +42,7 @@ py::dict push_dict(const PlannedPush& p) {
   d["start"] = Array(3, p.start.data());
   d["length"] = p.length;
   d["predicted"] = p.predicted;
+  d["trajectory"] = trajectory_dict(p.trajectory, setup);
   return d;
 }
 
@@ -44,6 +62,75 @@ py::dict goal_dict(const GoalResult& r) {
   return d;
 }
 
+py::dict filtered_dict(const FilterCounts& f) {
+  py::dict d;
+  d["sampled"] = f.sampled;
+  d["outside_reach"] = f.outside_reach;
+  d["start_collision"] = f.start_collision;
+  d["no_contact"] = f.no_contact;
+  d["other_object_first"] = f.other_object_first;
+  d["obstacle_in_path"] = f.obstacle_in_path;
+  d["predicted"] = f.predicted;
+  d["predicted_into_obstacle"] = f.predicted_into_obstacle;
+  return d;
+}
+
+TriangleMesh mesh_from_arrays(const Array& vertices,
+                              const py::array_t<int, py::array::c_style | py::array::forcecast>& triangles) {
+  expect_shape(vertices, {-1, 3}, "vertices");
+  if (triangles.ndim() != 2 || triangles.shape(1) != 3) {
+    throw py::value_error("triangles: expected shape (n, 3) of vertex indices");
+  }
+  TriangleMesh m;
+  for (py::ssize_t i = 0; i < vertices.shape(0); ++i)
+    m.vertices.push_back({vertices.at(i, 0), vertices.at(i, 1), vertices.at(i, 2)});
+  for (py::ssize_t i = 0; i < triangles.shape(0); ++i) {
+    m.triangles.push_back({triangles.at(i, 0), triangles.at(i, 1), triangles.at(i, 2)});
+  }
+  return m;  // indices and values are checked by the planner's setup (Error names the mesh)
+}
+
+// ReachRegion from (x_min, y_min, x_max, y_max).
+ReachRegion region_from_tuple(const std::array<double, 4>& r) { return ReachRegion{{r[0], r[1]}, {r[2], r[3]}}; }
+
+// A planner setup from the keyword arguments; None keeps the default of each part.
+PlannerSetup setup_from(const std::optional<Obstacles>& obstacles,
+                        const std::optional<std::array<double, 4>>& reachable,
+                        const std::optional<std::map<std::string, double>>& pusher) {
+  PlannerSetup setup;
+  if (obstacles) setup.obstacles = *obstacles;
+  if (reachable) setup.reachable = region_from_tuple(*reachable);
+  if (pusher) {
+    for (const auto& [key, value] : *pusher) {
+      double* field = key == "length"      ? &setup.pusher.length
+                      : key == "width"     ? &setup.pusher.width
+                      : key == "height"    ? &setup.pusher.height
+                      : key == "clearance" ? &setup.pusher.clearance
+                      : key == "approach"  ? &setup.pusher.approach
+                                           : nullptr;
+      if (field == nullptr) {
+        throw py::value_error("pusher: unknown key '" + key + "' (length, width, height, clearance, approach)");
+      }
+      *field = value;
+    }
+  }
+  return setup;
+}
+
+PythonPlan plan_with(Planner& planner, const Scene& scene, const Goal& goal, int max_pushes, std::uint64_t seed,
+                     int candidates) {
+  PythonPlan out{{}, scene, goal, planner.setup()};
+  PlanOptions o;
+  o.max_pushes = max_pushes;
+  o.seed = seed;
+  o.candidates = candidates;
+  {
+    py::gil_scoped_release release;
+    out.plan = planner.plan(out.scene, out.goal, o);
+  }
+  return out;
+}
+
 }  // namespace
 
 void bind_planner(py::module_& m) {
@@ -57,10 +144,10 @@ void bind_planner(py::module_& m) {
           "pushes",
           [](const PythonPlan& p) {
             py::list l;
-            for (const PlannedPush& x : p.plan.pushes) l.append(push_dict(x));
+            for (const PlannedPush& x : p.plan.pushes) l.append(push_dict(x, p.setup));
             return l;
           },
-          "A dict per push: target, direction, endpoint, start, length (m), predicted (Scene).")
+          "A dict per push: target, direction, endpoint, start, length (m), predicted (Scene), trajectory.")
       .def_property_readonly(
           "result", [](const PythonPlan& p) { return goal_dict(p.plan.result); },
           "The goal on the final predicted scene: satisfied, and per relation holds / margin / gap.")
@@ -75,6 +162,14 @@ void bind_planner(py::module_& m) {
             return d;
           },
           "Planning time by stage, milliseconds.")
+      .def_property_readonly(
+          "filtered", [](const PythonPlan& p) { return filtered_dict(p.plan.filtered); },
+          "Candidates each pre-filter removed, summed over the expansions (and how many the model saw).")
+      .def_property_readonly(
+          "expansions", [](const PythonPlan& p) { return p.plan.expansions; }, "Model batches.")
+      .def_property_readonly(
+          "utility", [](const PythonPlan& p) { return p.plan.utility; },
+          "Margin less the weighted disturbance and push length of the chosen plan.")
       .def(
           "to_json", [](const PythonPlan& p) { return plan_to_json(p.plan, p.scene, p.goal, p.setup); },
           "The plan as JSON (docs/planner.md).")
@@ -86,30 +181,116 @@ void bind_planner(py::module_& m) {
           },
           "A top-down picture of the plan on its scene (SVG text), as `pushgn plan --svg` draws it.");
 
+  py::class_<TriangleMesh>(m, "TriangleMesh", "A static obstacle mesh: vertices (V,3) in metres, triangles (T,3).")
+      .def(py::init(&mesh_from_arrays), py::arg("vertices"), py::arg("triangles"),
+           "A mesh from vertex positions and counter-clockwise (seen from outside) vertex-index triangles.")
+      .def_property_readonly(
+          "vertices",
+          [](const TriangleMesh& mesh) {
+            Scene points;  // positions_of reads Object::position
+            for (const Vec3& v : mesh.vertices) points.objects.push_back(Object{"", v, {}, {}});
+            return positions_of(points);
+          },
+          "Vertex positions, (V,3) float64.")
+      .def_property_readonly(
+          "triangles",
+          [](const TriangleMesh& mesh) {
+            py::array_t<int> t({static_cast<py::ssize_t>(mesh.triangles.size()), py::ssize_t{3}});
+            auto v = t.mutable_unchecked<2>();
+            for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
+              for (int k = 0; k < 3; ++k) v(static_cast<py::ssize_t>(i), k) = mesh.triangles[i][k];
+            return t;
+          },
+          "Vertex indices, (T,3) int32.");
+  m.def("load_obj", &load_obj, py::arg("path"), "Reads a Wavefront OBJ file as a TriangleMesh.");
+
+  py::class_<Obstacles>(m, "Obstacles", "Static obstacles the pusher must not hit and no object may be pushed into.")
+      .def(py::init([](const std::optional<Scene>& boxes, const std::vector<TriangleMesh>& meshes) {
+             return Obstacles{boxes ? boxes->objects : std::vector<Object>{}, meshes};
+           }),
+           py::arg("boxes") = py::none(), py::arg("meshes") = std::vector<TriangleMesh>{},
+           "Boxes (given as a Scene) and triangle meshes.")
+      .def_property_readonly(
+          "boxes", [](const Obstacles& o) { return Scene{o.boxes}; }, "The obstacle boxes, as a Scene.")
+      .def_readonly("meshes", &Obstacles::meshes, "The obstacle meshes.");
+
+  py::class_<PlanningScene>(m, "PlanningScene", "A scene file's objects with its frame, obstacles and region.")
+      .def_readonly("scene", &PlanningScene::scene, "The movable boxes.")
+      .def_readonly("obstacles", &PlanningScene::obstacles, "Static obstacles (empty when the file has none).")
+      .def_property_readonly(
+          "reachable",
+          [](const PlanningScene& ps) -> py::object {
+            if (!ps.reachable) return py::none();
+            return py::make_tuple(ps.reachable->min[0], ps.reachable->min[1], ps.reachable->max[0],
+                                  ps.reachable->max[1]);
+          },
+          "(x_min, y_min, x_max, y_max) the pusher must stay in, or None.");
+  m.def("load_planning_scene", &load_planning_scene, py::arg("path"),
+        "Reads a scene file with its optional frame, obstacles and reachable region (docs/planner.md).");
+
   py::class_<Planner>(m, "Planner", "Plans pushes with a learned model; one per thread.")
-      .def(py::init([](const Model& model) { return std::make_unique<Planner>(model); }), py::arg("model"),
-           "A planner on a loaded model, with the default pusher, region and arms.")
-      .def(py::init([](const std::string& path) { return std::make_unique<Planner>(Model::load(path)); }),
-           py::arg("path"), "Loads a weight file and makes a planner on it.")
+      .def(py::init([](const Model& model, const std::optional<Obstacles>& obstacles,
+                       const std::optional<std::array<double, 4>>& reachable,
+                       const std::optional<std::map<std::string, double>>& pusher) {
+             return std::make_unique<Planner>(model, setup_from(obstacles, reachable, pusher));
+           }),
+           py::arg("model"), py::arg("obstacles") = py::none(), py::arg("reachable") = py::none(),
+           py::arg("pusher") = py::none(),
+           "A planner on a loaded model; obstacles, reachable (x_min, y_min, x_max, y_max) and pusher "
+           "(dict of length, width, height, clearance, approach in m) default to the library's.")
+      .def(py::init([](const std::string& path, const std::optional<Obstacles>& obstacles,
+                       const std::optional<std::array<double, 4>>& reachable,
+                       const std::optional<std::map<std::string, double>>& pusher) {
+             return std::make_unique<Planner>(Model::load(path), setup_from(obstacles, reachable, pusher));
+           }),
+           py::arg("path"), py::arg("obstacles") = py::none(), py::arg("reachable") = py::none(),
+           py::arg("pusher") = py::none(), "Loads a weight file and makes a planner on it.")
+      .def_property_readonly(
+          "obstacles", [](const Planner& p) { return p.setup().obstacles; }, "The obstacles it plans around.")
+      .def_property_readonly(
+          "reachable",
+          [](const Planner& p) {
+            const ReachRegion& r = p.setup().reachable;
+            return py::make_tuple(r.min[0], r.min[1], r.max[0], r.max[1]);
+          },
+          "(x_min, y_min, x_max, y_max) the pusher stays in.")
+      .def(
+          "set_obstacles",
+          [](Planner& p, const Obstacles& obstacles, const std::optional<std::array<double, 4>>& reachable) {
+            PlannerSetup setup = p.setup();
+            setup.obstacles = obstacles;
+            if (reachable) setup.reachable = region_from_tuple(*reachable);
+            p.set_setup(std::move(setup));
+          },
+          py::arg("obstacles"), py::arg("reachable") = py::none(),
+          "Replaces the obstacles (and the region, if given); the loaded model stays.")
       .def(
           "plan",
           [](Planner& planner, const Scene& scene, const std::string& goal, int max_pushes, std::uint64_t seed,
              int candidates, bool stay_put) {
-            PythonPlan out{{}, scene, parse_goal(goal, scene), planner.setup()};
-            out.goal.stay_put = stay_put;
-            PlanOptions o;
-            o.max_pushes = max_pushes;
-            o.seed = seed;
-            o.candidates = candidates;
-            {
-              py::gil_scoped_release release;
-              out.plan = planner.plan(out.scene, out.goal, o);
-            }
-            return out;
+            Goal g = parse_goal(goal, scene);
+            g.stay_put = stay_put;
+            return plan_with(planner, scene, g, max_pushes, seed, candidates);
           },
           py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = 3, py::arg("seed") = 1,
           py::arg("candidates") = 200, py::arg("stay_put") = true,
-          "Pushes that reach `goal` (\"right_of(a, b) and near(a, c)\"; objects by name or index).");
+          "Pushes that reach `goal` (\"right_of(a, b) and near(a, c)\"; objects by name or index).")
+      .def(
+          "plan",
+          [](Planner& planner, const PlanningScene& ps, const std::string& goal, int max_pushes, std::uint64_t seed,
+             int candidates, bool stay_put) {
+            PlannerSetup setup = planner.setup();  // the file's obstacles and region, as `pushgn plan`
+            setup.obstacles = ps.obstacles;
+            if (ps.reachable) setup.reachable = *ps.reachable;
+            planner.set_setup(std::move(setup));
+            Goal g = parse_goal(goal, ps.scene);
+            g.frame = ps.frame;
+            g.stay_put = stay_put;
+            return plan_with(planner, ps.scene, g, max_pushes, seed, candidates);
+          },
+          py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = 3, py::arg("seed") = 1,
+          py::arg("candidates") = 200, py::arg("stay_put") = true,
+          "The same on a PlanningScene, whose obstacles and region become the planner's (and its frame the goal's).");
 
   m.def(
       "evaluate_goal",

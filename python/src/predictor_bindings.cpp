@@ -2,24 +2,11 @@
 #include <pybind11/stl.h>
 
 #include "arrays.hpp"
-#include "pushgn/model.hpp"
+#include "options.hpp"
 
 namespace pushgn::python {
 
 namespace {
-
-Isa parse_isa(const std::string& name) {
-  for (Isa isa : {Isa::automatic, Isa::scalar, Isa::avx2, Isa::avx512, Isa::avx512bf16}) {
-    if (name == isa_name(isa)) return isa;
-  }
-  throw py::value_error("isa: unknown '" + name + "' (automatic, scalar, avx2, avx512 or avx512bf16)");
-}
-
-Precision parse_precision(const std::string& name) {
-  if (name == "fp32") return Precision::fp32;
-  if (name == "bf16") return Precision::bf16;
-  throw py::value_error("precision: unknown '" + name + "' (fp32 or bf16)");
-}
 
 py::dict architecture_dict(const Architecture& a) {
   py::dict d;
@@ -64,12 +51,7 @@ void bind_predictor(py::module_& m) {
   py::class_<Predictor>(m, "Predictor", "Runs a model; one per thread (its workspace is reused between calls).")
       .def(py::init([](const Model& model, int threads, const std::string& isa, const std::string& precision,
                        int max_objects) {
-             PredictorOptions o;
-             o.threads = threads;
-             o.isa = parse_isa(isa);
-             o.precision = parse_precision(precision);
-             o.max_objects = max_objects;
-             return Predictor(model, o);
+             return Predictor(model, predictor_options(threads, isa, precision, max_objects));
            }),
            py::arg("model"), py::arg("threads") = 0, py::arg("isa") = "automatic", py::arg("precision") = "fp32",
            py::arg("max_objects") = 64, "threads 0: the process-wide pool of all cores; 1: the calling thread only.")

@@ -162,3 +162,125 @@ def test_the_example_script_runs(tmp_path):
     assert run.returncode == 0, run.stderr
     assert "push 1: brown_box" in run.stdout
     assert out.read_text().startswith("<svg")
+
+
+DATA = "tests/data/regression-general-v2.pgnd"
+
+
+def test_eval_equals_the_cli_and_an_independent_computation(model):
+    cli = json.loads(subprocess.run([os.environ["PUSHGN_CLI"], "eval", "--json", "--weights", WEIGHTS, "--data", DATA,
+                                     "--split", "test"], check=True, capture_output=True, text=True).stdout)
+    assert pushgn.eval(WEIGHTS, DATA, split="test") == cli
+    by_model = pushgn.eval(model, DATA, split="test", threads=1)
+    assert "weights" not in by_model and by_model == {k: v for k, v in cli.items() if k != "weights"}
+
+    # The position error recomputed here from read_dataset and predict_scenes.
+    predictor = pushgn.Predictor(model)
+    errors, pushes = [], 0
+    for batch in pushgn.read_dataset(DATA, split="test", batch=64):
+        pushes += len(batch["before"])
+        assert batch["directions"].shape == (len(batch["before"]), 3)
+        predicted = predictor.predict_scenes(batch["before"], batch["directions"], batch["endpoints"])
+        for p, t in zip(predicted, batch["after"]):
+            errors.extend(np.linalg.norm(p.positions - t.positions, axis=1) * 100)
+    assert pushes == cli["pushes"] and len(errors) == cli["objects"]
+    assert np.mean(errors) == pytest.approx(cli["position_error_cm"]["mean"], rel=1e-9)
+
+    first = next(iter(pushgn.read_dataset(DATA, split="test")))
+    n = len(first["before"])
+    assert first["positions"].shape == (n, 3) and first["rotations"].shape == (n, 3, 3)
+    assert first["positions_after"].shape == (n, 3) and first["direction"].shape == (3,)
+    assert np.array_equal(first["positions"], first["before"].positions)
+    pos, _ = predictor.predict(first["positions"], first["rotations"], first["sizes"], [first["direction"]],
+                               [first["endpoint"]])
+    assert np.array_equal(pos[0], predicted_first(predictor, first))
+
+    with pytest.raises(ValueError, match="split"):
+        pushgn.read_dataset(DATA, split="tset")
+    with pytest.raises(ValueError, match="batch"):
+        pushgn.read_dataset(DATA, batch=-1)
+    with pytest.raises(ValueError, match="boxes"):
+        pushgn.eval(model, DATA, boxes="upside-down")
+    with pytest.raises(ValueError):
+        pushgn.read_dataset("tests/data/no-such-file.pgnd")
+    with pytest.raises(ValueError, match="no pushes"):
+        pushgn.eval(model, "tests/data/regression-test.pgnd", boxes="off-base")
+
+
+def predicted_first(predictor, push):
+    return predictor.predict_scenes([push["before"]], [push["direction"]], [push["endpoint"]])[0].positions
+
+
+def untimed(plan_json):
+    doc = json.loads(plan_json)
+    del doc["time_ms"], doc["time_breakdown_ms"]
+    return doc
+
+
+def test_plan_with_obstacles_and_region_equals_the_cli(model):
+    path = "examples/blocked_box.json"
+    goal = "right_of(brown_box, orange_box)"
+    cli = subprocess.run([os.environ["PUSHGN_CLI"], "plan", "--weights", WEIGHTS, "--scene", path, "--goal", goal,
+                          "--json", "-"], check=True, capture_output=True, text=True).stdout
+    ps = pushgn.load_planning_scene(path)
+    assert len(ps.scene) == 3 and len(ps.obstacles.boxes) == 1 and len(ps.obstacles.meshes) == 1
+    assert ps.reachable == (-0.8, -0.6, 0.8, 0.8)
+    mesh = ps.obstacles.meshes[0]
+    assert mesh.vertices.shape[1] == 3 and mesh.triangles.shape[1] == 3
+    planner = pushgn.Planner(model)
+    plan = planner.plan(ps, goal)
+    assert untimed(plan.to_json()) == untimed(cli)
+    assert planner.reachable == ps.reachable and len(planner.obstacles.boxes) == 1
+    assert plan.filtered["obstacle_in_path"] + plan.filtered["start_collision"] > 0
+    for push in plan.pushes:
+        t = push["trajectory"]
+        assert t["waypoints"].shape[1] == 3 and t["arm"] in ("left", "right", None)
+
+    # The same setup given piece by piece (obstacles built from arrays) plans the same pushes.
+    rebuilt = pushgn.Obstacles(boxes=ps.obstacles.boxes,
+                               meshes=[pushgn.TriangleMesh(mesh.vertices, mesh.triangles)])
+    again = pushgn.Planner(model, obstacles=rebuilt, reachable=ps.reachable).plan(ps.scene, goal)
+    assert untimed(again.to_json()) == untimed(plan.to_json())
+
+    # A region the pusher cannot start in: every sampled candidate is filtered, nothing planned.
+    cornered = pushgn.Planner(model, reachable=(0.7, 0.7, 0.8, 0.8)).plan(ps.scene, goal, max_pushes=1)
+    assert not cornered.satisfied and cornered.filtered["outside_reach"] == cornered.filtered["sampled"] > 0
+    with pytest.raises(ValueError, match="pusher: unknown key"):
+        pushgn.Planner(model, pusher={"radius": 0.02})
+    with pytest.raises(ValueError, match="triangles"):
+        pushgn.TriangleMesh([[0, 0, 0]], [[0, 1]])
+    with pytest.raises(ValueError):
+        pushgn.Planner(model, obstacles=pushgn.Obstacles(meshes=[pushgn.TriangleMesh([[0, 0, 0]], [[0, 1, 5]])]))
+
+
+def test_two_predictors_run_in_parallel(model):
+    # Thread B finishes whole predictions while thread A is inside one long predict: both were in
+    # the library at once. With the GIL held during predict, B could finish none in that time.
+    scene = pushgn.load_scene("examples/five_boxes.json")
+    arrays = scene_arrays(scene)
+    endpoint = scene.positions[0] * [1, 1, 0] + [0, 0, 0.065]
+    long_d, long_e = np.tile([1.0, 0, 0], (6000, 1)), np.tile(endpoint, (6000, 1))
+    a_inside, a_done = threading.Event(), threading.Event()
+    finished_by_b = []
+
+    def thread_a():
+        predictor = pushgn.Predictor(model, threads=1)
+        a_inside.set()
+        predictor.predict(*arrays, long_d, long_e)
+        a_done.set()
+
+    def thread_b():
+        predictor = pushgn.Predictor(model, threads=1)
+        a_inside.wait()
+        count = 0
+        while not a_done.is_set():
+            predictor.predict(*arrays, long_d[:20], long_e[:20])
+            count += 1
+        finished_by_b.append(count)
+
+    threads = [threading.Thread(target=thread_a), threading.Thread(target=thread_b)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert finished_by_b[0] >= 3, f"thread B finished {finished_by_b[0]} predictions during A's"

@@ -2,11 +2,9 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "accuracy.hpp"
 #include "args.hpp"
 #include "commands.hpp"
-#include "motion.hpp"
-#include "push_source.hpp"
+#include "evaluate.hpp"
 #include "pushgn/pushgn.hpp"
 
 namespace pushgn::cli {
@@ -28,12 +26,6 @@ const char* const kEvalUsage =
     "  --json        print one JSON object instead of the table\n"
     "  --allow-unfinished  read a dataset still being generated up to its last complete record\n";
 
-namespace {
-
-constexpr std::size_t kChunk = 512;  // pushes predicted per call
-
-}  // namespace
-
 int run_eval(const std::vector<std::string>& argv) {
   const Args args(argv, {{"weights", true},
                          {"data", true},
@@ -42,59 +34,28 @@ int run_eval(const std::vector<std::string>& argv) {
                          {"json", false},
                          {"allow-unfinished", false}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
-  const std::string weights = args.required("weights"), data = args.required("data"), split = args.get("split", "all");
-  std::optional<data::Split> which;
+  const std::string weights = args.required("weights");
+  eval::EvalRequest request;
+  request.data = args.required("data");
+  request.split = args.get("split", "all");
+  request.boxes = args.get("boxes", "all");
+  request.allow_unfinished = args.has("allow-unfinished");
   try {
-    which = eval::parse_split_option(split);
-  } catch (const Error&) {
-    throw UsageError{"--split expects all, train, validation or test, got '" + split + "'"};
-  }
-  const std::string boxes = args.get("boxes", "all");
-  if (boxes != "all" && boxes != "off-base" && boxes != "base") {
-    throw UsageError{"--boxes expects all, off-base or base, got '" + boxes + "'"};
+    eval::check_request(request);
+  } catch (const Error& e) {
+    throw UsageError{std::string("--") + e.what()};
   }
   Predictor predictor(Model::load(weights));
-  eval::PushSource source(
-      data, which, args.has("allow-unfinished") ? data::OpenMode::allow_unfinished : data::OpenMode::finished_only);
-  eval::AccuracyTable table;
-
-  std::vector<PushRecord> records;
-  std::vector<Scene> scenes, predicted;
-  std::vector<Push> pushes;
-  auto flush = [&] {
-    scenes.clear();
-    pushes.clear();
-    for (const PushRecord& r : records) {
-      scenes.push_back(r.before);
-      pushes.push_back(r.push);
-    }
-    predictor.predict(scenes, pushes, predicted);
-    for (std::size_t i = 0; i < records.size(); ++i) table.add(records[i].before, records[i].after, predicted[i]);
-    records.clear();
-  };
-  for (PushRecord r; source.next(r);) {
-    if (boxes != "all" && data::any_off_base(r.before) != (boxes == "off-base")) continue;
-    records.push_back(std::move(r));
-    if (records.size() == kChunk) flush();
-  }
-  if (!records.empty()) flush();
-  if (table.pushes() == 0) {
-    throw Error(data + ": no pushes" + (which ? " in split " + split : std::string()) +
-                (boxes != "all" ? " with --boxes " + boxes : std::string()));
-  }
+  const eval::EvalResult result = eval::evaluate(predictor, request);
 
   if (args.has("json")) {
-    nlohmann::json j = table.to_json();
+    nlohmann::json j = eval::result_json(result, request);
     j["weights"] = weights;
-    j["data"] = data;
-    j["split"] = split;
-    j["boxes"] = boxes;
-    j["data_finished"] = source.finished();
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("weights: %s\ndata: %s (split %s%s%s)\n%s", weights.c_str(), data.c_str(), split.c_str(),
-                boxes == "all" ? "" : (", boxes " + boxes).c_str(), source.finished() ? "" : ", unfinished file",
-                table.to_text().c_str());
+    std::printf("weights: %s\ndata: %s (split %s%s%s)\n%s", weights.c_str(), request.data.c_str(),
+                request.split.c_str(), request.boxes == "all" ? "" : (", boxes " + request.boxes).c_str(),
+                result.data_finished ? "" : ", unfinished file", result.table.to_text().c_str());
   }
   return 0;
 }

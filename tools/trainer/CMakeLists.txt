@@ -1,5 +1,5 @@
 # Accuracy evaluation (no Torch; used by `pushgn eval`) and the LibTorch trainer (optional).
-add_library(pushgn_accuracy STATIC accuracy.cpp push_source.cpp)
+add_library(pushgn_accuracy STATIC accuracy.cpp evaluate.cpp push_source.cpp)
 target_include_directories(pushgn_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushgn_accuracy PUBLIC pushgn pushgn_dataset nlohmann_json::nlohmann_json)
 

@@ -1,0 +1,152 @@
+// pushgn.read_dataset and pushgn.eval: recorded pushes as NumPy arrays, and `pushgn eval --json`
+// as a dict, over the tools' dataset reader and evaluation.
+#include <pybind11/stl.h>
+
+#include <memory>
+
+#include "arrays.hpp"
+#include "evaluate.hpp"
+#include "options.hpp"
+#include "push_source.hpp"
+
+namespace pushgn::python {
+
+namespace {
+
+// Iterates the pushes of a dataset: one dict per push, or per batch of up to `batch` pushes.
+class DatasetIterator {
+ public:
+  DatasetIterator(const std::string& path, const std::string& split, int batch, bool allow_unfinished) : batch_(batch) {
+    eval::EvalRequest request;  // checks the split's name the way `pushgn eval` does
+    request.split = split;
+    eval::check_request(request);
+    if (batch < 0) throw py::value_error("batch: expected >= 0 (0: one push at a time), got " + std::to_string(batch));
+    source_ = std::make_unique<eval::PushSource>(
+        path, eval::parse_split_option(split),
+        allow_unfinished ? data::OpenMode::allow_unfinished : data::OpenMode::finished_only);
+  }
+
+  py::object next() {
+    if (batch_ == 0) {
+      PushRecord r;
+      if (!read(r)) throw py::stop_iteration();
+      return push_dict(r);
+    }
+    std::vector<PushRecord> records;
+    for (PushRecord r; static_cast<int>(records.size()) < batch_ && read(r);) records.push_back(std::move(r));
+    if (records.empty()) throw py::stop_iteration();
+    return batch_dict(records);
+  }
+
+  const std::string& metadata() const { return source_->metadata_json(); }
+  bool finished() const { return source_->finished(); }
+
+ private:
+  bool read(PushRecord& r) {
+    py::gil_scoped_release release;
+    return source_->next(r);
+  }
+
+  static py::dict push_dict(const PushRecord& r) {
+    py::dict d;
+    d["scene"] = r.scene_id;
+    d["positions"] = positions_of(r.before);
+    d["rotations"] = rotations_of(r.before);
+    d["sizes"] = sizes_of(r.before);
+    d["direction"] = Array(3, r.push.direction.data());
+    d["endpoint"] = Array(3, r.push.endpoint.data());
+    d["positions_after"] = positions_of(r.after);
+    d["rotations_after"] = rotations_of(r.after);
+    d["before"] = r.before;
+    d["after"] = r.after;
+    return d;
+  }
+
+  static py::dict batch_dict(const std::vector<PushRecord>& records) {
+    const py::ssize_t b = static_cast<py::ssize_t>(records.size());
+    Array directions({b, py::ssize_t{3}}), endpoints({b, py::ssize_t{3}});
+    auto dir = directions.mutable_unchecked<2>();
+    auto end = endpoints.mutable_unchecked<2>();
+    std::vector<long long> ids;
+    std::vector<Scene> before, after;
+    for (py::ssize_t i = 0; i < b; ++i) {
+      const PushRecord& r = records[static_cast<std::size_t>(i)];
+      for (int k = 0; k < 3; ++k) dir(i, k) = r.push.direction[k], end(i, k) = r.push.endpoint[k];
+      ids.push_back(r.scene_id);
+      before.push_back(r.before);
+      after.push_back(r.after);
+    }
+    py::dict d;
+    d["scenes"] = ids;
+    d["before"] = before;
+    d["directions"] = directions;
+    d["endpoints"] = endpoints;
+    d["after"] = after;
+    return d;
+  }
+
+  int batch_;
+  std::unique_ptr<eval::PushSource> source_;
+};
+
+// `pushgn eval --json`'s object as a Python dict (parsed from the same JSON text).
+py::object evaluate_to_dict(Predictor& predictor, const eval::EvalRequest& request, const std::string& weights) {
+  std::string text;
+  {
+    py::gil_scoped_release release;
+    nlohmann::json j = eval::result_json(eval::evaluate(predictor, request), request);
+    if (!weights.empty()) j["weights"] = weights;
+    text = j.dump();
+  }
+  return py::module_::import("json").attr("loads")(text);
+}
+
+eval::EvalRequest request_of(const std::string& data, const std::string& split, const std::string& boxes,
+                             bool allow_unfinished) {
+  eval::EvalRequest r;
+  r.data = data;
+  r.split = split;
+  r.boxes = boxes;
+  r.allow_unfinished = allow_unfinished;
+  return r;
+}
+
+}  // namespace
+
+void bind_eval(py::module_& m) {
+  py::class_<DatasetIterator>(m, "DatasetIterator", "The pushes of a dataset, in file order (see read_dataset).")
+      .def("__iter__", [](DatasetIterator& it) -> DatasetIterator& { return it; })
+      .def("__next__", &DatasetIterator::next)
+      .def_property_readonly("metadata", &DatasetIterator::metadata, "The dataset's metadata (JSON text).")
+      .def_property_readonly("finished", &DatasetIterator::finished, "False while the dataset is still written.");
+  m.def(
+      "read_dataset",
+      [](const std::string& path, const std::string& split, int batch, bool allow_unfinished) {
+        return DatasetIterator(path, split, batch, allow_unfinished);
+      },
+      py::arg("path"), py::arg("split") = "all", py::arg("batch") = 0, py::arg("allow_unfinished") = false,
+      "Recorded pushes of a .pgnd or .jsonl file: a dict of arrays per push (batch 0) or per batch.");
+  m.def(
+      "eval",
+      [](const Model& model, const std::string& data, const std::string& split, const std::string& boxes,
+         bool allow_unfinished, int threads, const std::string& precision) {
+        Predictor predictor(model, predictor_options(threads, "automatic", precision, PredictorOptions{}.max_objects));
+        return evaluate_to_dict(predictor, request_of(data, split, boxes, allow_unfinished), "");
+      },
+      py::arg("model"), py::arg("data"), py::arg("split") = "all", py::arg("boxes") = "all",
+      py::arg("allow_unfinished") = false, py::arg("threads") = 0, py::arg("precision") = "fp32",
+      "Prediction accuracy on recorded pushes: the figures of `pushgn eval --json`, as a dict.");
+  m.def(
+      "eval",
+      [](const std::string& weights, const std::string& data, const std::string& split, const std::string& boxes,
+         bool allow_unfinished, int threads, const std::string& precision) {
+        Predictor predictor(Model::load(weights),
+                            predictor_options(threads, "automatic", precision, PredictorOptions{}.max_objects));
+        return evaluate_to_dict(predictor, request_of(data, split, boxes, allow_unfinished), weights);
+      },
+      py::arg("weights"), py::arg("data"), py::arg("split") = "all", py::arg("boxes") = "all",
+      py::arg("allow_unfinished") = false, py::arg("threads") = 0, py::arg("precision") = "fp32",
+      "The same with a weight file's path (kept as the dict's \"weights\", as the command line does).");
+}
+
+}  // namespace pushgn::python

@@ -1,0 +1,70 @@
+// The loop of `pushgn eval`: read, filter, predict in chunks, compare.
+#include "evaluate.hpp"
+
+#include <vector>
+
+#include "motion.hpp"
+#include "push_source.hpp"
+
+namespace pushgn::eval {
+namespace {
+
+constexpr std::size_t kChunk = 512;  // pushes predicted per call
+
+}  // namespace
+
+void check_request(const EvalRequest& request) {
+  if (request.split != "all" && request.split != "train" && request.split != "validation" && request.split != "test") {
+    throw Error("split: expected all, train, validation or test, got '" + request.split + "'");
+  }
+  if (request.boxes != "all" && request.boxes != "off-base" && request.boxes != "base") {
+    throw Error("boxes: expected all, off-base or base, got '" + request.boxes + "'");
+  }
+}
+
+EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
+  check_request(request);
+  const std::optional<data::Split> split = parse_split_option(request.split);
+  PushSource source(request.data, split,
+                    request.allow_unfinished ? data::OpenMode::allow_unfinished : data::OpenMode::finished_only);
+  EvalResult result;
+  std::vector<PushRecord> records;
+  std::vector<Scene> scenes, predicted;
+  std::vector<Push> pushes;
+  auto flush = [&] {
+    scenes.clear();
+    pushes.clear();
+    for (const PushRecord& r : records) {
+      scenes.push_back(r.before);
+      pushes.push_back(r.push);
+    }
+    predictor.predict(scenes, pushes, predicted);
+    for (std::size_t i = 0; i < records.size(); ++i)
+      result.table.add(records[i].before, records[i].after, predicted[i]);
+    records.clear();
+  };
+  const bool all_boxes = request.boxes == "all", off_base = request.boxes == "off-base";
+  for (PushRecord r; source.next(r);) {
+    if (!all_boxes && data::any_off_base(r.before) != off_base) continue;
+    records.push_back(std::move(r));
+    if (records.size() == kChunk) flush();
+  }
+  if (!records.empty()) flush();
+  if (result.table.pushes() == 0) {
+    throw Error(request.data + ": no pushes" + (split ? " in split " + request.split : std::string()) +
+                (all_boxes ? std::string() : " with --boxes " + request.boxes));
+  }
+  result.data_finished = source.finished();
+  return result;
+}
+
+nlohmann::json result_json(const EvalResult& result, const EvalRequest& request) {
+  nlohmann::json j = result.table.to_json();
+  j["data"] = request.data;
+  j["split"] = request.split;
+  j["boxes"] = request.boxes;
+  j["data_finished"] = result.data_finished;
+  return j;
+}
+
+}  // namespace pushgn::eval

@@ -1,0 +1,36 @@
+// One evaluation of a model on recorded pushes, shared by `pushgn eval` and the Python module.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "accuracy.hpp"
+#include "pushgn/model.hpp"
+
+namespace pushgn::eval {
+
+// What to evaluate on: a dataset or JSON Lines file and the filters of `pushgn eval`.
+struct EvalRequest {
+  std::string data;               // .pgnd dataset or .jsonl push records
+  std::string split = "all";      // all, train, validation or test
+  std::string boxes = "all";      // all, off-base or base
+  bool allow_unfinished = false;  // read a dataset still being generated
+};
+
+// The outcome: the accuracy table and whether the dataset was finished.
+struct EvalResult {
+  AccuracyTable table;
+  bool data_finished = true;
+};
+
+// Throws Error naming the option unless `request`'s split and boxes are known values.
+void check_request(const EvalRequest& request);
+
+// Predicts every push of the request with `predictor` (in chunks) and accumulates the table.
+// Throws Error on a bad request, an unreadable file or when no push passes the filters.
+EvalResult evaluate(Predictor& predictor, const EvalRequest& request);
+
+// The JSON object `pushgn eval --json` prints, less its "weights" key (docs/accuracy.md).
+nlohmann::json result_json(const EvalResult& result, const EvalRequest& request);
+
+}  // namespace pushgn::eval
