@@ -480,7 +480,8 @@ int main(int argc, char** argv) {
     const int threads = s.threads > 0 ? s.threads : cores;
     const ModelParams params =
         s.weights.empty() ? ModelParams::random(Architecture::paper(), s.seed) : Model::load(s.weights).params();
-    std::printf("pushgn-bench: %d cores, pushgn on %d threads, ISA %s", cores, threads, isa_name(best_isa()));
+    std::printf("pushgn-bench: %d cores, pushgn on %d threads, ISA %s (CPU features: %s)", cores, threads,
+                isa_name(best_isa()), cpu_feature_names().c_str());
 #if PUSHGN_BENCH_TORCH
     std::printf(", LibTorch %s", TorchPeer::version());
 #else
@@ -506,6 +507,7 @@ int main(int argc, char** argv) {
                 {"cores", cores},
                 {"threads", threads},
                 {"isa", isa_name(best_isa())},
+                {"cpu_features", cpu_feature_names()},
                 {"peak_fp32_gflops", best.fp32},
                 {"peak_bf16_gflops", best.bf16},
                 {"rows", json::array()},

@@ -2,6 +2,7 @@
 # with its own target flags, so one binary runs on any x86-64 and picks its kernels by CPUID;
 # elsewhere only the portable kernels are built.
 add_library(pushgn_kernels STATIC
+  src/dispatch/cpu_features.cpp
   src/dispatch/isa.cpp
   src/dispatch/table.cpp
   src/pack/pack.cpp

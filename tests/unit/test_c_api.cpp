@@ -87,7 +87,7 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   const std::vector<pushgn_object> defaults = run(nullptr);
   const pushgn_predictor_options one_thread = {1, PUSHGN_ISA_SCALAR, 0, 0};
   const std::vector<pushgn_object> scalar = run(&one_thread);
-  const pushgn_predictor_options bf16 = {2, PUSHGN_ISA_AUTOMATIC, 1, 0};
+  const pushgn_predictor_options bf16 = {2, PUSHGN_ISA_AUTOMATIC, PUSHGN_PRECISION_BF16, 0};
   const std::vector<pushgn_object> low = run(&bf16);
 
   // The same options through the C++ API give the same bytes.
@@ -113,6 +113,9 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   const pushgn_predictor_options unknown = {0, 9, 0, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &unknown, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("unknown isa 9"), std::string::npos);
+  const pushgn_predictor_options int4 = {0, PUSHGN_ISA_AUTOMATIC, 7, 0};
+  EXPECT_EQ(pushgn_predictor_create_with_options(model, &int4, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("unknown precision 7"), std::string::npos);
   const pushgn_predictor_options too_many = {0, PUSHGN_ISA_AUTOMATIC, 0, 257};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &too_many, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("max_objects is 257"), std::string::npos);

@@ -6,6 +6,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "pushgn/model.hpp"
 #include "pushgn/types.hpp"
 #include "pushgn/version.hpp"
 
@@ -26,7 +27,8 @@ int main(int argc, char** argv) {
     return all.empty() ? 2 : 0;
   }
   if (all[0] == "--version") {
-    std::printf("pushgn %s\n", pushgn::kVersion);
+    std::printf("pushgn %s\nkernels: %s (CPU features: %s)\n", pushgn::kVersion, pushgn::isa_name(pushgn::best_isa()),
+                pushgn::cpu_feature_names().c_str());
     return 0;
   }
   for (const auto& c : pushgn::cli::commands()) {

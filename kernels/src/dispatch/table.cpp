@@ -5,7 +5,13 @@
 namespace pushgn::kernels {
 namespace {
 
+// What each family of kernel files is compiled for (kernels/CMakeLists.txt), so what it needs.
+constexpr CpuFeatureSet kAvx2Kernels = kCpuAvx2 | kCpuFma;
+constexpr CpuFeatureSet kAvx512fKernels = kCpuAvx512f | kCpuFma;
+constexpr CpuFeatureSet kAvx512Bf16Kernels = kCpuAvx512f | kCpuAvx512bw | kCpuAvx512vl | kCpuAvx512bf16 | kCpuFma;
+
 constexpr KernelTable kScalar{.isa = Isa::scalar,
+                              .needs = 0,
                               .f32_gemm = f32_gemm_4x8__scalar,
                               .f32_gemm_mr = 4,
                               .f32_gemm_nr = 8,
@@ -23,6 +29,7 @@ constexpr KernelTable kScalar{.isa = Isa::scalar,
                               .f32_bf16_cvt = f32_bf16_cvt__scalar};
 #if PUSHGN_KERNELS_X86
 constexpr KernelTable kAvx2{.isa = Isa::avx2,
+                            .needs = kAvx2Kernels,
                             .f32_gemm = f32_gemm_6x16__avx2_fma,
                             .f32_gemm_mr = 6,
                             .f32_gemm_nr = 16,
@@ -39,6 +46,7 @@ constexpr KernelTable kAvx2{.isa = Isa::avx2,
                             .f32_vadd = f32_vadd__avx2,
                             .f32_bf16_cvt = f32_bf16_cvt__scalar};
 constexpr KernelTable kAvx512{.isa = Isa::avx512,
+                              .needs = kAvx512fKernels,
                               .f32_gemm = f32_gemm_8x32__avx512f,
                               .f32_gemm_mr = 8,
                               .f32_gemm_nr = 32,
@@ -55,6 +63,7 @@ constexpr KernelTable kAvx512{.isa = Isa::avx512,
                               .f32_vadd = f32_vadd__avx512f,
                               .f32_bf16_cvt = f32_bf16_cvt__scalar};
 constexpr KernelTable kAvx512Bf16{.isa = Isa::avx512bf16,
+                                  .needs = kAvx512fKernels | kAvx512Bf16Kernels,
                                   .f32_gemm = f32_gemm_8x32__avx512f,
                                   .f32_gemm_mr = 8,
                                   .f32_gemm_nr = 32,
@@ -70,6 +79,13 @@ constexpr KernelTable kAvx512Bf16{.isa = Isa::avx512bf16,
                                   .f32_gather_add = f32_gather_add__avx512f,
                                   .f32_vadd = f32_vadd__avx512f,
                                   .f32_bf16_cvt = f32_bf16_cvt__avx512bf16};
+#endif
+
+// A table may only use kernels its level's features cover.
+constexpr bool within_level(const KernelTable& t) { return (t.needs & ~isa_features(t.isa)) == 0; }
+static_assert(within_level(kScalar));
+#if PUSHGN_KERNELS_X86
+static_assert(within_level(kAvx2) && within_level(kAvx512) && within_level(kAvx512Bf16));
 #endif
 
 }  // namespace

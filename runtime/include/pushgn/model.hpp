@@ -202,6 +202,8 @@ std::size_t batch_bytes(std::size_t nodes, std::size_t edges);
 Isa best_isa();
 // "automatic", "scalar", "avx2", "avx512" or "avx512bf16".
 const char* isa_name(Isa isa);
+// The CPU features the kernels can use on this machine, read once ("fma avx2 avx512f ...").
+std::string cpu_feature_names();
 
 // Runs a model; owns the reusable workspace. Not thread-safe: one Predictor per thread.
 class Predictor {

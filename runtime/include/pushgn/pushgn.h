@@ -72,10 +72,16 @@ typedef enum pushgn_isa {
   PUSHGN_ISA_AVX512BF16 = 4
 } pushgn_isa;
 
+/* Number format of the process block (core) layers; sums are always fp32. */
+typedef enum pushgn_precision {
+  PUSHGN_PRECISION_FP32 = 0,
+  PUSHGN_PRECISION_BF16 = 1 /* bf16 products with fp32 sums: fast with AVX512_BF16 */
+} pushgn_precision;
+
 typedef struct pushgn_predictor_options {
   int threads; /* 0: the process-wide pool of all cores, shared; 1: the calling thread only; N: the shared pool of N */
   int isa;     /* a pushgn_isa value (kernel family); one this CPU lacks is an error */
-  int bf16;    /* non-zero: process block in bf16 with fp32 sums (fast with AVX512_BF16) */
+  int precision;   /* a pushgn_precision value; another is an error */
   int max_objects; /* most objects per scene, 1..256; 0: the default, 64 (more is an error naming it) */
 } pushgn_predictor_options;
 

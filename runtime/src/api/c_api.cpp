@@ -60,10 +60,14 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
     return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
                 "pushgn_predictor_create_with_options: unknown isa " + std::to_string(options->isa));
   }
+  if (options->precision != PUSHGN_PRECISION_FP32 && options->precision != PUSHGN_PRECISION_BF16) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
+                "pushgn_predictor_create_with_options: unknown precision " + std::to_string(options->precision));
+  }
   pushgn::PredictorOptions o;
   o.threads = options->threads;
   o.isa = static_cast<pushgn::Isa>(options->isa);
-  o.precision = options->bf16 != 0 ? pushgn::Precision::bf16 : pushgn::Precision::fp32;
+  o.precision = static_cast<pushgn::Precision>(options->precision);
   if (options->max_objects != 0) o.max_objects = options->max_objects;  // out of range: the C++ error
   return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
     *out = new pushgn_predictor{pushgn::Predictor(model->model, o), {}, {}, {}};

@@ -53,7 +53,7 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
     edge_h[i].reserve(k * s.edge_h);
     node_h[i].reserve(n * s.node_h);
     graph_h[i].reserve(g * s.graph_h);
-    if (m.bf16) {
+    if (m.precision == Precision::bf16) {
       edge_h16[i].reserve(k * s.edge_h16);
       node_h16[i].reserve(n * s.node_h16);
       graph_h16[i].reserve(g * s.graph_h16);
@@ -67,7 +67,7 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
   u_new.reserve(g * s.u_new);
   pair_terms.reserve(n * s.pair_terms);
   u_terms.reserve(g * s.u_terms);
-  if (m.bf16) {
+  if (m.precision == Precision::bf16) {
     e16.reserve(k * s.e16);
     node_in16.reserve(n * s.node_in16);
     graph_in16.reserve(g * s.graph_in16);

@@ -10,7 +10,7 @@ namespace pushgn::detail {
 
 Executor::Executor(const Model& model, const ExecutorConfig& config)
     : config_(config),
-      model_(ModelAccess::packed(model, kernels::kernel_table(config.isa), config.bf16)),
+      model_(ModelAccess::packed(model, kernels::kernel_table(config.isa), config.precision)),
       runner_(std::max(1, config.threads), config.caller_pool),
       workspaces_(static_cast<std::size_t>(runner_.slots())) {}
 

@@ -15,7 +15,7 @@ namespace pushgn::detail {
 
 struct ExecutorConfig {
   kernels::Isa isa = kernels::Isa::scalar;
-  bool bf16 = false;
+  Precision precision = Precision::fp32;
   int threads = 1;                 // >= 1, the caller included
   CallerThreadPool caller_pool{};  // parallel_for set: runs there instead
   // Nodes + edges per chunk: about a quarter of a thread's share of the batch, within these

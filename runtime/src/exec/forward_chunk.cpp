@@ -131,8 +131,8 @@ class ChunkForward {
     chain(kt_, 0, edges_, nullptr, m_.encoder_edge, f32(ws_.edge_x.data(), kEdgeFeatures), {}, edge_hidden,
           f32(ws_.e.data(), s_.e));
     ws_.graph_in.zero(graphs_ * s_.graph_in);  // u = 0
-    if (m_.bf16) ws_.graph_in16.zero(graphs_ * s_.graph_in16);
-    if (m_.bf16) {
+    if (m_.precision == Precision::bf16) {
+      ws_.graph_in16.zero(graphs_ * s_.graph_in16);
       kt_.f32_bf16_cvt(nodes_, m_.node_latent, ws_.node_in.data(), s_.node_in, ws_.node_in16.data(), s_.node_in16);
       kt_.f32_bf16_cvt(edges_, m_.edge_latent, ws_.e.data(), s_.e, ws_.e16.data(), s_.e16);
     }
@@ -140,7 +140,7 @@ class ChunkForward {
 
   void process(int step) {
     const int v = m_.node_latent, e = m_.edge_latent, u = m_.global_latent;
-    const bool bf16 = m_.bf16;
+    const bool bf16 = m_.precision == Precision::bf16;
     const std::size_t h = static_cast<std::size_t>(m_.edge_first.out);
     float* node_in = ws_.node_in.data();
     float* graph_in = ws_.graph_in.data();

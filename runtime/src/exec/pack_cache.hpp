@@ -15,7 +15,7 @@ namespace pushgn::detail {
 struct PackCache {
   struct Entry {
     const kernels::KernelTable* table;
-    bool bf16;
+    Precision precision;
     std::shared_ptr<const PackedModel> packed;
   };
   std::mutex mutex;
@@ -24,8 +24,9 @@ struct PackCache {
 
 // What runtime code may see of a Model beyond its public interface.
 struct ModelAccess {
-  // The model packed for `table` and `bf16`: the shared copy, packed now if none exists yet.
-  static std::shared_ptr<const PackedModel> packed(const Model& model, const kernels::KernelTable& table, bool bf16);
+  // The model packed for `table` and `precision`: the shared copy, packed now if none exists yet.
+  static std::shared_ptr<const PackedModel> packed(const Model& model, const kernels::KernelTable& table,
+                                                   Precision precision);
 };
 
 }  // namespace pushgn::detail

@@ -63,8 +63,9 @@ int widest_hidden(const std::vector<PackedDense>& layers) {
   return w;
 }
 
-PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, bool use_bf16)
-    : kernels(&kt), bf16(use_bf16) {
+PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, Precision core_precision)
+    : kernels(&kt), precision(core_precision) {
+  const bool bf16 = precision == Precision::bf16;  // how the core layers are packed
   const Architecture& a = p.arch;
   node_latent = a.node_latent;
   edge_latent = a.edge_latent;

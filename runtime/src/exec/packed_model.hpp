@@ -29,7 +29,7 @@ struct PackedDense {
 
 struct PackedModel {
   const kernels::KernelTable* kernels = nullptr;
-  bool bf16 = false;  // the core (process block) layers run in bf16
+  Precision precision = Precision::fp32;  // bf16: the core (process block) layers run in bf16
 
   int node_latent = 0, edge_latent = 0, global_latent = 0, steps = 0;
   bool residual = true, delta = true;
@@ -51,9 +51,9 @@ struct PackedModel {
   std::vector<float> node_in_mean, node_in_std, edge_in_mean, edge_in_std;
   std::vector<float> node_out_mean, node_out_std, edge_out_mean, edge_out_std;
 
-  // Packs `params` for `table`; bf16 selects bf16 for the core layers (encoders and decoders stay
+  // Packs `params` for `table`; Precision::bf16 puts the core layers in bf16 (encoders and decoders stay
   // fp32: they are a few percent of the work and see the raw inputs and the outputs).
-  PackedModel(const ModelParams& params, const kernels::KernelTable& table, bool bf16);
+  PackedModel(const ModelParams& params, const kernels::KernelTable& table, Precision precision);
 };
 
 // Widest output of any layer in `layers` except the last (0 if it has one layer).

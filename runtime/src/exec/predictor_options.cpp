@@ -44,6 +44,8 @@ Isa best_isa() { return from_kernels(kernels::best_isa()); }
 
 const char* isa_name(Isa isa) { return isa == Isa::automatic ? "automatic" : kernels::isa_name(to_kernels(isa)); }
 
+std::string cpu_feature_names() { return kernels::cpu_feature_names(kernels::cpu_features()); }
+
 namespace detail {
 
 ExecutorConfig resolve_options(PredictorOptions& o) {
@@ -88,7 +90,7 @@ ExecutorConfig resolve_options(PredictorOptions& o) {
   }
   ExecutorConfig c;
   c.isa = to_kernels(o.isa);
-  c.bf16 = o.precision == Precision::bf16;
+  c.precision = o.precision;
   c.threads = o.threads;
   c.caller_pool = o.caller_pool;
   return c;

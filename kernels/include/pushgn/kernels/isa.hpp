@@ -1,19 +1,37 @@
-// Instruction-set levels of the kernel library and run-time detection (CPUID).
+// Instruction-set levels of the kernel library, each defined by the CPU features it needs.
 #pragma once
+
+#include "pushgn/kernels/cpu_features.hpp"
 
 namespace pushgn::kernels {
 
-// Levels in increasing order; each includes the ones before it.
+// Levels in increasing order; each needs the features of the ones before it and more.
 enum class Isa : int {
   scalar = 0,  // portable C++, any architecture
   avx2,        // x86-64 AVX2 + FMA
-  avx512,      // x86-64 AVX-512F
+  avx512,      // x86-64 AVX-512F (+ FMA)
   avx512bf16,  // x86-64 AVX-512F, BW, VL and BF16 (vdpbf16ps, vcvtneps2bf16)
 };
+inline constexpr int kIsaCount = 4;
 
-// The highest level this CPU and OS support; computed once from CPUID.
+// The CPU features level `isa` needs: what its kernel table's kernels are compiled for.
+constexpr CpuFeatureSet isa_features(Isa isa) {
+  switch (isa) {
+    case Isa::scalar:
+      return 0;
+    case Isa::avx2:
+      return kCpuAvx2 | kCpuFma;
+    case Isa::avx512:
+      return kCpuAvx2 | kCpuFma | kCpuAvx512f;
+    case Isa::avx512bf16:
+      return kCpuAvx2 | kCpuFma | kCpuAvx512f | kCpuAvx512bw | kCpuAvx512vl | kCpuAvx512bf16;
+  }
+  return ~CpuFeatureSet{0};  // not a level: nothing has every feature
+}
+
+// The highest level whose features this CPU has (and every lower level's); chosen once.
 Isa best_isa();
-// Whether this CPU and OS support `isa`.
+// Whether this CPU has the features of `isa`.
 bool isa_supported(Isa isa);
 // "scalar", "avx2", "avx512" or "avx512bf16".
 const char* isa_name(Isa isa);

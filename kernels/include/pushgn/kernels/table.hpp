@@ -9,6 +9,7 @@ namespace pushgn::kernels {
 
 struct KernelTable {
   Isa isa;
+  CpuFeatureSet needs;  // the CPU features its kernels are compiled for: within isa_features(isa)
   F32GemmFn f32_gemm;
   int f32_gemm_mr, f32_gemm_nr;  // tile of f32_gemm (KPACK 1)
   F32GemmFn f32_gemm_one_row;    // for mr = 1, same packing and the same results as f32_gemm

@@ -1,0 +1,44 @@
+// CPU feature detection. __builtin_cpu_supports reads CPUID and checks that the OS saves the
+// wider registers (XGETBV), so a feature it reports is safe to use.
+#include "pushgn/kernels/cpu_features.hpp"
+
+namespace pushgn::kernels {
+namespace {
+
+constexpr const char* kFeatureNames[kCpuFeatureCount] = {"fma",      "avx2",       "avx512f",    "avx512bw",
+                                                         "avx512vl", "avx512bf16", "avx512vnni", "avxvnni"};
+
+CpuFeatureSet detect() {
+  CpuFeatureSet f = 0;
+#if PUSHGN_KERNELS_X86
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("fma")) f |= kCpuFma;
+  if (__builtin_cpu_supports("avx2")) f |= kCpuAvx2;
+  if (__builtin_cpu_supports("avx512f")) f |= kCpuAvx512f;
+  if (__builtin_cpu_supports("avx512bw")) f |= kCpuAvx512bw;
+  if (__builtin_cpu_supports("avx512vl")) f |= kCpuAvx512vl;
+  if (__builtin_cpu_supports("avx512bf16")) f |= kCpuAvx512bf16;
+  if (__builtin_cpu_supports("avx512vnni")) f |= kCpuAvx512vnni;
+  if (__builtin_cpu_supports("avxvnni")) f |= kCpuAvxVnni;
+#endif
+  return f;
+}
+
+}  // namespace
+
+CpuFeatureSet cpu_features() {
+  static const CpuFeatureSet features = detect();
+  return features;
+}
+
+std::string cpu_feature_names(CpuFeatureSet set) {
+  std::string out;
+  for (int i = 0; i < kCpuFeatureCount; ++i) {
+    if ((set & (1u << i)) == 0) continue;
+    if (!out.empty()) out += ' ';
+    out += kFeatureNames[i];
+  }
+  return out.empty() ? "none" : out;
+}
+
+}  // namespace pushgn::kernels
