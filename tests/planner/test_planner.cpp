@@ -307,6 +307,39 @@ TEST(Planner, BadArgumentsAreErrors) {
   EXPECT_THROW(Planner(model, setup), Error);
 }
 
+// An outcome model with a small object limit that counts its calls.
+class SmallModel final : public PushOutcomeModel {
+ public:
+  void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) override {
+    ++calls;
+    out.assign(pushes.size(), scene);
+  }
+  void predict(std::span<const Scene> scenes, std::span<const Push>, std::vector<Scene>& out) override {
+    ++calls;
+    out.assign(scenes.begin(), scenes.end());
+  }
+  std::size_t max_objects() const override { return 2; }
+  int calls = 0;
+};
+
+TEST(Planner, RefusesMoreObjectsThanTheModelTakesBeforeAnyWork) {
+  SmallModel model;
+  Planner planner(model);
+  Scene three = corner_scene();
+  three.objects.push_back(box("c", 0.5, 0.5, 0.1, 0.1, 0.1));
+  try {
+    planner.plan(three, parse_goal("right_of(a, b)", three), {});
+    FAIL() << "3 objects accepted by a model of at most 2";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "plan: scene has 3 objects, more than the outcome model's limit of 2 (PredictorOptions::max_objects)");
+  }
+  EXPECT_EQ(model.calls, 0);
+  const Scene two = corner_scene();
+  (void)planner.plan(two, parse_goal("right_of(a, b)", two), {});
+  EXPECT_GT(model.calls, 0);
+}
+
 TEST(Trajectory, WaypointsAndTheDefaultScorersArmChoice) {
   SlideModel model;
   Planner planner(model);

@@ -183,6 +183,8 @@ class PushOutcomeModel {
   virtual void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) = 0;
   // out[i]: scenes[i] after pushes[i] (equal lengths).
   virtual void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) = 0;
+  // The most objects per scene it predicts; the planner refuses larger scenes before any work.
+  virtual std::size_t max_objects() const { return static_cast<std::size_t>(-1); }
 };
 
 // The learned model as an outcome model (owns its Predictor workspace).
@@ -196,6 +198,8 @@ class PredictorOutcomeModel final : public PushOutcomeModel {
   void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) override;
   // Predicts many (scene, push) pairs in one network batch.
   void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) override;
+  // The predictor's PredictorOptions::max_objects.
+  std::size_t max_objects() const override;
 
  private:
   Predictor predictor_;

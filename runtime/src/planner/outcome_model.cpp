@@ -17,4 +17,8 @@ void PredictorOutcomeModel::predict(std::span<const Scene> scenes, std::span<con
   predictor_.predict(scenes, pushes, out);
 }
 
+std::size_t PredictorOutcomeModel::max_objects() const {
+  return static_cast<std::size_t>(predictor_.options().max_objects);
+}
+
 }  // namespace pushgn

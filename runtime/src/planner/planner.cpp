@@ -349,6 +349,10 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
   const auto t_start = Clock::now();
   check_options(opt);
   if (scene.objects.empty()) throw Error("plan: scene has no objects");
+  if (const std::size_t limit = impl_->model->max_objects(); scene.objects.size() > limit) {
+    throw Error("plan: scene has " + std::to_string(scene.objects.size()) + " objects, more than the outcome model's " +
+                "limit of " + std::to_string(limit) + " (PredictorOptions::max_objects)");
+  }
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
     validate_object(scene.objects[i], "plan: object " + std::to_string(i));
   detail::check_relations(goal_in, scene.objects.size(), "plan");
