@@ -6,6 +6,7 @@
 #include "planner/eval_tasks.hpp"
 #include "planner/mujoco_outcome.hpp"
 #include "planner/planner_test_support.hpp"
+#include "pushgn/io.hpp"
 
 namespace pushgn {
 namespace {
@@ -40,7 +41,8 @@ TEST(MujocoOutcome, TheTargetIsTheBoxUnderTheEndpoint) {
 
 TEST(EvalTasks, DeterministicScenesAndGoalsThatDoNotHoldYet) {
   for (std::uint64_t i = 0; i < 4; ++i) {
-    const EvalTask a = cli::make_task(config(), 11, i), b = cli::make_task(config(), 11, i);
+    const EvalTask a = cli::make_task(config(), cli::TaskFamily::basic, 11, i),
+                   b = cli::make_task(config(), cli::TaskFamily::basic, 11, i);
     ASSERT_GE(a.scene.objects.size(), 2u);
     ASSERT_LE(a.scene.objects.size(), 5u);
     ASSERT_EQ(a.scene.objects.size(), b.scene.objects.size());
@@ -54,9 +56,69 @@ TEST(EvalTasks, DeterministicScenesAndGoalsThatDoNotHoldYet) {
   }
 }
 
+TEST(EvalTasks, FamiliesHaveTheirObjectCountsAndGoals) {
+  EXPECT_EQ(cli::parse_task_family("clutter"), cli::TaskFamily::clutter);
+  EXPECT_THROW(cli::parse_task_family("chaos"), Error);
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    const EvalTask clutter = cli::make_task(config(), cli::TaskFamily::clutter, 7, i);
+    EXPECT_GE(clutter.scene.objects.size(), 6u);
+    EXPECT_LE(clutter.scene.objects.size(), 10u);
+    ASSERT_EQ(clutter.goal.relations.size(), 1u);
+    EXPECT_TRUE(clutter.goal.stay_put);
+    EXPECT_FALSE(evaluate_goal(clutter.scene, clutter.scene, clutter.goal).satisfied);
+
+    const EvalTask compound = cli::make_task(config(), cli::TaskFamily::compound, 7, i);
+    EXPECT_GE(compound.scene.objects.size(), 3u);
+    EXPECT_LE(compound.scene.objects.size(), 5u);
+    ASSERT_EQ(compound.goal.relations.size(), 2u);
+    const Relation &r1 = compound.goal.relations[0], &r2 = compound.goal.relations[1];
+    EXPECT_EQ(r1.subject, r2.subject);  // sharing their subject, with two references
+    EXPECT_NE(r1.reference, r2.reference);
+    EXPECT_NE(r2.reference, r2.subject);
+    EXPECT_FALSE(evaluate_goal(compound.scene, compound.scene, compound.goal).satisfied);
+    EXPECT_NE(cli::goal_to_string(compound.goal, compound.scene).find(" and "), std::string::npos);
+  }
+  // noisy: the basic task at even indices, the clutter task at odd ones.
+  const EvalTask even = cli::make_task(config(), cli::TaskFamily::noisy, 7, 2);
+  const EvalTask odd = cli::make_task(config(), cli::TaskFamily::noisy, 7, 3);
+  EXPECT_EQ(even.scene.objects[0].position,
+            cli::make_task(config(), cli::TaskFamily::basic, 7, 2).scene.objects[0].position);
+  EXPECT_EQ(odd.scene.objects[0].position,
+            cli::make_task(config(), cli::TaskFamily::clutter, 7, 3).scene.objects[0].position);
+}
+
+TEST(EvalTasks, PoseNoiseIsDeterministicKeepsBoxesUprightAndHasItsSize) {
+  const EvalTask task = cli::make_task(config(), cli::TaskFamily::clutter, 3, 0);
+  const cli::PoseNoise none, noise{0.005, 2.0};
+  const Scene same = cli::observe(task.scene, none, 3, 0, 0);
+  EXPECT_EQ(same.objects[0].position, task.scene.objects[0].position);
+  double sum_sq = 0, yaw_sq = 0;
+  int n = 0;
+  for (std::uint64_t k = 0; k < 200; ++k) {
+    const Scene seen = cli::observe(task.scene, noise, 3, 0, k);
+    const Scene again = cli::observe(task.scene, noise, 3, 0, k);
+    for (std::size_t i = 0; i < seen.objects.size(); ++i) {
+      const Object &o = seen.objects[i], &t = task.scene.objects[i];
+      EXPECT_EQ(o.position, again.objects[i].position);
+      EXPECT_EQ(o.position[2], t.position[2]);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(o.rotation[6 + c], t.rotation[6 + c], 1e-12);  // the up row kept
+      validate_object(o, "observed");                                                        // still a proper rotation
+      sum_sq += std::pow(o.position[0] - t.position[0], 2) + std::pow(o.position[1] - t.position[1], 2);
+      // yaw between the two: angle of the x column's horizontal part
+      const double a = std::atan2(o.rotation[3], o.rotation[0]) - std::atan2(t.rotation[3], t.rotation[0]);
+      yaw_sq += std::pow(std::remainder(a, 2 * M_PI) * 180 / M_PI, 2);
+      n += 1;
+    }
+  }
+  EXPECT_NEAR(std::sqrt(sum_sq / (2 * n)), 0.005, 0.0005);  // sigma per axis
+  EXPECT_NEAR(std::sqrt(yaw_sq / n), 2.0, 0.2);
+  EXPECT_NE(cli::observe(task.scene, noise, 3, 0, 1).objects[0].position,
+            cli::observe(task.scene, noise, 3, 0, 2).objects[0].position);
+}
+
 TEST(EvalTasks, ExecutionMatchesTheOutcomeModel) {
   // The feasibility check (outcome model) and the execution of a plan run the same physics.
-  const EvalTask task = cli::make_task(config(), 5, 0);
+  const EvalTask task = cli::make_task(config(), cli::TaskFamily::basic, 5, 0);
   cli::MujocoOutcomeModel model(task.physics, config().settle, config().shortcuts);
   const Object& t = task.scene.objects[0];
   const Push push{{0, 1, 0}, {t.position[0], t.position[1], 0.065}};

@@ -135,6 +135,26 @@ TEST_F(PlanCli, PhysicsPlanningAndEvaluationInMujoco) {
   // The physics planner's predictions are MuJoCo's own: what it predicts, MuJoCo confirms.
   EXPECT_EQ(doc["methods"][1]["predicted_but_failed"], 0);
   EXPECT_EQ(run("evalplan --weights " + weights + " --tasks 1").code, 2);  // no --seed
+
+  // A compound family under pose noise: two relations per goal, the family and noise recorded.
+  r = run("evalplan --weights " + weights + " --tasks 2 --seed 3 --candidates 8 --max-pushes 2 --family compound " +
+          "--pose-noise 0.01,3 --json " + json);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json noisy = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(noisy["family"], "compound");
+  EXPECT_EQ(noisy["pose_noise"]["position_m"], 0.01);
+  EXPECT_EQ(noisy["pose_noise"]["yaw_deg"], 3.0);
+  for (const auto& row : noisy["rows"]) EXPECT_NE(row["goal"].get<std::string>().find(" and "), std::string::npos);
+  const auto ci = noisy["methods"][0]["success_rate_feasible_ci95"];
+  EXPECT_LE(ci[0].get<double>(), ci[1].get<double>());
+  r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --family chaos");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("unknown task family 'chaos'"), std::string::npos) << r.out;
+  for (const char* bad : {"0.01", "0.01,x", "-1,2", "0.01,90", "nan,1"}) {
+    r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --pose-noise " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.out.find("--pose-noise expects"), std::string::npos) << r.out;
+  }
 }
 
 TEST_F(PlanCli, RenderDrawsARecord) {

@@ -1,7 +1,9 @@
 // pushgn evalplan: closed-loop evaluation of the planner in MuJoCo (docs/planner.md, "Evaluation").
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -19,10 +21,10 @@ namespace pushgn::cli {
 const char* const kEvalplanUsage =
     "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
     "                       [--physics] [--heuristic] [--open-loop] [--first T] [--cone C] [--json OUT.json]\n"
-    "                       [--quiet]\n"
+    "                       [--family F] [--pose-noise M,DEG] [--quiet]\n"
     "\n"
-    "Random scenes of the generator's distribution (2-5 boxes) and random relation goals that do\n"
-    "not hold yet. A task is feasible when the planner driven by MuJoCo, sampling without\n"
+    "Random scenes of the generator's distribution and random relation goals that do not hold\n"
+    "yet (docs/planner.md, \"Evaluation\"). A task is feasible when the planner driven by MuJoCo, sampling without\n"
     "refinement, finds pushes whose simulated outcome reaches the goal. The model's plan is\n"
     "executed in MuJoCo; success = goal and stay-put hold in the simulated result.\n"
     "  --weights W     model weight file (.pgnw)\n"
@@ -36,6 +38,11 @@ const char* const kEvalplanUsage =
     "                  model's training data, recorded in its metadata; elliptic for an untrained one)\n"
     "  --open-loop     execute each whole plan blindly (default: execute its first push, observe\n"
     "                  the simulated scene, replan with the pushes left)\n"
+    "  --family F      basic (2-5 boxes, one relation; default), clutter (6-10 boxes, one relation),\n"
+    "                  compound (3-5 boxes, two relations sharing their subject; use --max-pushes 3),\n"
+    "                  noisy (basic and clutter tasks alternating; --pose-noise 0.005,2 unless given)\n"
+    "  --pose-noise M,DEG  perturb every observed box at every (re)planning step: Gaussian, M metres\n"
+    "                  in x and y, DEG degrees about the vertical; execution uses the true poses\n"
     "  --json OUT      write the figures and every task as JSON\n"
     "  --quiet         no line per task\n";
 
@@ -75,6 +82,14 @@ double smallest_margin(const GoalResult& r) {
   return r.relations.empty() ? 0.0 : m;
 }
 
+// Wilson score interval of k successes in n trials at 95 %.
+std::pair<double, double> wilson95(int k, int n) {
+  if (n == 0) return {0.0, 1.0};
+  const double z = 1.959963984540054, p = static_cast<double>(k) / n, z2n = z * z / n;
+  const double centre = (p + z2n / 2) / (1 + z2n), half = z * std::sqrt(p * (1 - p) / n + z2n / (4.0 * n)) / (1 + z2n);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::sort(v.begin(), v.end());
@@ -90,19 +105,26 @@ double mean(const std::vector<double>& v) {
 // Plans, executes in MuJoCo and judges: closed loop (execute the first push, observe, replan with
 // the pushes left) or open loop (execute the whole first plan). Plans that do not predict success
 // are not executed: a robot would not act on them.
+// With pose noise the planner sees each scene through observe() (its stay-put origin is its first
+// observation); MuJoCo executes on, and the result is judged on, the true poses.
 Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::GeneratorConfig& config,
-                    const PlanOptions& options, bool closed_loop) {
+                    const PlanOptions& options, bool closed_loop, const PoseNoise& noise, std::uint64_t seed,
+                    std::uint64_t index) {
   Outcome o;
   const Scene& initial = task.scene;
   Scene now = initial;
-  PlanOrigin origin{&initial, std::vector<char>(initial.objects.size(), 0)};
+  std::uint64_t observations = 0;
+  const Scene first_seen = observe(initial, noise, seed, index, observations++);
+  PlanOrigin origin{&first_seen, std::vector<char>(initial.objects.size(), 0)};
   std::vector<Push> pushes;
   std::vector<int> targets;
   for (int left = options.max_pushes; left > 0;) {
     PlanOptions opt = options;
     opt.max_pushes = left;
     const auto t0 = Clock::now();
-    const Plan plan = planner.plan(now, task.goal, opt, origin);
+    const Scene seen = observations == 1 ? first_seen : observe(now, noise, seed, index, observations);
+    ++observations;
+    const Plan plan = planner.plan(seen, task.goal, opt, origin);
     o.plan_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (pushes.empty()) {  // the claim made before acting
       o.predicted = plan.satisfied;
@@ -127,7 +149,9 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
 }
 
 // The floor: up to K straight pushes, each towards the goal from where the subject actually is.
-Outcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, int max_pushes) {
+// Under pose noise it pushes from what it observes, as the planners do.
+Outcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, int max_pushes, const PoseNoise& noise,
+                  std::uint64_t seed, std::uint64_t index) {
   Outcome o;
   const Pusher pusher = planner_pusher(task.physics.pusher);
   std::vector<Push> pushes;
@@ -136,7 +160,8 @@ Outcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, 
   Scene now = task.scene;
   for (int k = 0; k < max_pushes && !evaluate_goal(task.scene, now, task.goal, movable).satisfied; ++k) {
     int target = 0;
-    pushes.push_back(heuristic_push(now, task.goal, pusher, target));
+    pushes.push_back(
+        heuristic_push(observe(now, noise, seed, index, static_cast<std::uint64_t>(k)), task.goal, pusher, target));
     targets.push_back(target);
     movable[target] = 1;
     now = execute_pushes(task, config, pushes, targets);
@@ -164,6 +189,8 @@ nlohmann::json stats_json(const MethodStats& m) {
           {"success", m.success},
           {"success_among_feasible", m.success_feasible},
           {"success_rate_feasible", m.feasible ? double(m.success_feasible) / m.feasible : 0.0},
+          {"success_rate_feasible_ci95",
+           {wilson95(m.success_feasible, m.feasible).first, wilson95(m.success_feasible, m.feasible).second}},
           {"predicted_success", m.predicted},
           {"predicted_but_failed", m.false_positive},
           {"pushes_executed", m.pushes},
@@ -185,6 +212,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
                          {"json", true},
                          {"quiet", false},
                          {"open-loop", false},
+                         {"family", true},
+                         {"pose-noise", true},
                          {"cone", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const long long tasks = args.integer("tasks", -1), seed = args.integer("seed", -1), first = args.integer("first", 0);
@@ -195,6 +224,25 @@ int run_evalplan(const std::vector<std::string>& argv) {
   if (max_pushes < 1 || max_pushes > 5) throw UsageError{"--max-pushes must be in 1..5"};
   if (candidates < 1 || candidates > 100000) throw UsageError{"--candidates must be in 1..100000"};
   const bool quiet = args.has("quiet"), closed_loop = !args.has("open-loop");
+  TaskFamily family = TaskFamily::basic;
+  try {
+    family = parse_task_family(args.get("family", "basic"));
+  } catch (const Error& e) {
+    throw UsageError{std::string("--family: ") + e.what()};
+  }
+  PoseNoise noise;
+  if (family == TaskFamily::noisy) noise = {0.005, 2.0};
+  if (args.has("pose-noise")) {
+    const std::string text = args.get("pose-noise", "");
+    char* end = nullptr;
+    noise.position_m = std::strtod(text.c_str(), &end);
+    const bool comma = end != nullptr && *end == ',';
+    noise.yaw_deg = comma ? std::strtod(end + 1, &end) : -1;
+    if (!comma || *end != '\0' || !std::isfinite(noise.position_m) || !std::isfinite(noise.yaw_deg) ||
+        noise.position_m < 0 || noise.position_m > 0.1 || noise.yaw_deg < 0 || noise.yaw_deg > 45) {
+      throw UsageError{"--pose-noise expects M,DEG with 0 <= M <= 0.1 (metres) and 0 <= DEG <= 45, got '" + text + "'"};
+    }
+  }
 
   PlanOptions options;
   options.max_pushes = static_cast<int>(max_pushes);
@@ -221,7 +269,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
   long long simulated = 0;
   nlohmann::json rows = nlohmann::json::array();
   for (long long t = first; t < first + tasks; ++t) {
-    const EvalTask task = make_task(config, static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
+    const EvalTask task = make_task(config, family, static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
     MujocoOutcomeModel mujoco(task.physics, config.settle, config.shortcuts);
     Planner physics_planner(mujoco, setup);
     PlanOptions o = oracle_options;
@@ -232,11 +280,12 @@ int run_evalplan(const std::vector<std::string>& argv) {
 
     PlanOptions mo = options;
     mo.seed = o.seed;
-    const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop);
+    const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop, noise,
+                                   static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
     add(model, mr, feasible);
     nlohmann::json row = {{"task", t},
                           {"objects", task.scene.objects.size()},
-                          {"goal", relation_to_string(task.goal.relations[0], task.scene)},
+                          {"goal", goal_to_string(task.goal, task.scene)},
                           {"feasible", feasible},
                           {"oracle_pushes", oracle.pushes.size()},
                           {"model",
@@ -247,11 +296,12 @@ int run_evalplan(const std::vector<std::string>& argv) {
                             {"pushes", mr.pushes},
                             {"ms", mr.plan_ms}}}};
     std::string line = "task " + std::to_string(t) + ": " + std::to_string(task.scene.objects.size()) + " boxes, " +
-                       relation_to_string(task.goal.relations[0], task.scene) + ", feasible " +
-                       (feasible ? "yes" : "no") + "; model: predicted " + (mr.predicted ? "yes" : "no") + ", MuJoCo " +
+                       goal_to_string(task.goal, task.scene) + ", feasible " + (feasible ? "yes" : "no") +
+                       "; model: predicted " + (mr.predicted ? "yes" : "no") + ", MuJoCo " +
                        (mr.success ? "yes" : "no");
     if (args.has("physics")) {
-      const Outcome pr = run_planner(physics_planner, task, config, mo, closed_loop);
+      const Outcome pr = run_planner(physics_planner, task, config, mo, closed_loop, noise,
+                                     static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
       add(physics, pr, feasible);
       row["physics"] = {{"predicted", pr.predicted},
                         {"success", pr.success},
@@ -261,7 +311,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
       line += std::string("; physics: ") + (pr.success ? "yes" : "no");
     }
     if (args.has("heuristic")) {
-      const Outcome hr = heuristic(task, config, options.max_pushes);
+      const Outcome hr = heuristic(task, config, options.max_pushes, noise, static_cast<std::uint64_t>(seed),
+                                   static_cast<std::uint64_t>(t));
       add(floor, hr, feasible);
       row["heuristic"] = {{"success", hr.success}, {"pushes", hr.pushes}};
       line += std::string("; heuristic: ") + (hr.success ? "yes" : "no");
@@ -273,17 +324,19 @@ int run_evalplan(const std::vector<std::string>& argv) {
   }
 
   std::printf(
-      "\n%lld tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones), %d feasible (confirmed in MuJoCo); "
-      "%lld pushes simulated for feasibility and the physics planner\n",
-      tasks, seed, max_pushes, max_pushes == 1 ? "" : "es", candidates, closed_loop ? "closed loop" : "open loop", cone,
-      feasible_tasks, simulated);
-  std::printf("%-10s %22s %14s %26s %18s\n", "method", "success among feasible", "success (all)",
+      "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg), %d "
+      "feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics planner\n",
+      tasks, task_family_name(family), seed, max_pushes, max_pushes == 1 ? "" : "es", candidates,
+      closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg, feasible_tasks, simulated);
+  std::printf("%-10s %22s %14s %14s %26s %18s\n", "method", "success among feasible", "95 % interval", "success (all)",
               "predicted success, failed", "plan ms mean/med");
   for (const MethodStats* m : {&model, &physics, &floor}) {
     if (m->tasks == 0) continue;
-    std::printf("%-10s %14d/%-4d %5.1f%% %8d/%-4d %14d of %-4d %10.1f/%.1f\n", m->name.c_str(), m->success_feasible,
-                m->feasible, m->feasible ? 100.0 * m->success_feasible / m->feasible : 0.0, m->success, m->tasks,
-                m->false_positive, m->predicted, mean(m->plan_ms), median(m->plan_ms));
+    const auto [lo, hi] = wilson95(m->success_feasible, m->feasible);
+    std::printf("%-10s %14d/%-4d %5.1f%% %6.1f-%5.1f%% %8d/%-4d %14d of %-4d %10.1f/%.1f\n", m->name.c_str(),
+                m->success_feasible, m->feasible, m->feasible ? 100.0 * m->success_feasible / m->feasible : 0.0,
+                100 * lo, 100 * hi, m->success, m->tasks, m->false_positive, m->predicted, mean(m->plan_ms),
+                median(m->plan_ms));
   }
   if (args.has("json")) {
     nlohmann::json doc = {{"tasks", tasks},
@@ -292,6 +345,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
                           {"max_pushes", max_pushes},
                           {"closed_loop", closed_loop},
                           {"cone", cone},
+                          {"family", task_family_name(family)},
+                          {"pose_noise", {{"position_m", noise.position_m}, {"yaw_deg", noise.yaw_deg}}},
                           {"candidates", candidates},
                           {"feasible", feasible_tasks},
                           {"methods", nlohmann::json::array()},

@@ -11,31 +11,121 @@
 
 namespace pushgn::cli {
 
-EvalTask make_task(const datagen::GeneratorConfig& config, std::uint64_t seed, std::uint64_t index) {
-  datagen::Rng rng(seed, index);
+namespace {
+
+// A relation of `kind` drawn uniformly: subject, and a reference other than it and than `avoid`.
+Relation draw_relation(datagen::Rng& rng, int n, int subject, int avoid) {
+  Relation r;
+  r.kind = static_cast<RelationKind>(rng.integer(0, 5));
+  r.subject = subject >= 0 ? subject : static_cast<int>(rng.integer(0, static_cast<std::uint64_t>(n - 1)));
+  if (avoid < 0) {
+    r.reference = static_cast<int>(rng.integer(0, static_cast<std::uint64_t>(n - 2)));
+    if (r.reference >= r.subject) ++r.reference;
+  } else {  // n >= 3: neither the subject nor `avoid`
+    const int lo = std::min(r.subject, avoid), hi = std::max(r.subject, avoid);
+    r.reference = static_cast<int>(rng.integer(0, static_cast<std::uint64_t>(n - 3)));
+    if (r.reference >= lo) ++r.reference;
+    if (r.reference >= hi) ++r.reference;
+  }
+  return r;
+}
+
+// Settled boxes of `params`; a region too small for them is grown by a quarter, up to 4 times.
+std::vector<Object> settled_boxes(datagen::SceneParams params, const datagen::GeneratorConfig& config,
+                                  const datagen::ScenePhysics& physics, datagen::Rng& rng) {
+  for (int grow = 0;; ++grow) {
+    try {
+      datagen::PushSimulator sim(datagen::sample_boxes(params, rng), physics, config.settle, config.shortcuts);
+      sim.settle();
+      std::vector<Object> objects;
+      sim.read_objects(objects);
+      return objects;
+    } catch (const Error&) {
+      if (grow == 4) throw;
+      params.region_x *= 1.25, params.region_y *= 1.25;
+    }
+  }
+}
+
+}  // namespace
+
+const char* task_family_name(TaskFamily family) {
+  switch (family) {
+    case TaskFamily::basic:
+      return "basic";
+    case TaskFamily::clutter:
+      return "clutter";
+    case TaskFamily::compound:
+      return "compound";
+    case TaskFamily::noisy:
+      return "noisy";
+  }
+  return "unknown";
+}
+
+TaskFamily parse_task_family(const std::string& name) {
+  for (TaskFamily f : {TaskFamily::basic, TaskFamily::clutter, TaskFamily::compound, TaskFamily::noisy}) {
+    if (name == task_family_name(f)) return f;
+  }
+  throw Error("unknown task family '" + name + "' (basic, clutter, compound or noisy)");
+}
+
+EvalTask make_task(const datagen::GeneratorConfig& config, TaskFamily family, std::uint64_t seed, std::uint64_t index) {
+  if (family == TaskFamily::noisy) family = index % 2 == 0 ? TaskFamily::basic : TaskFamily::clutter;
+  // The basic family keeps the stream of the evaluations before families; the others have their own.
+  datagen::Rng rng(seed, index, static_cast<std::uint64_t>(family));
   EvalTask task;
   task.physics = datagen::draw_physics(config, rng);
   datagen::SceneParams params = config.scene;
-  params.min_objects = std::max(params.min_objects, 2);
-  params.max_objects = std::max(params.max_objects, params.min_objects);
-  {
-    datagen::PushSimulator sim(datagen::sample_boxes(params, rng), task.physics, config.settle, config.shortcuts);
-    sim.settle();
-    sim.read_objects(task.scene.objects);
+  if (family == TaskFamily::clutter) {
+    params.min_objects = 6, params.max_objects = 10;
+  } else if (family == TaskFamily::compound) {
+    params.min_objects = 3, params.max_objects = 5;
+  } else {
+    params.min_objects = std::max(params.min_objects, 2);
+    params.max_objects = std::max(params.max_objects, params.min_objects);
   }
+  task.scene.objects = settled_boxes(params, config, task.physics, rng);
   const int n = static_cast<int>(task.scene.objects.size());
   for (int i = 0; i < n; ++i) task.scene.objects[i].name = "box" + std::to_string(i);
-  // Redraw until the relation does not hold yet; a scene where every relation holds keeps the last.
+  // Redraw until the goal does not hold yet; a scene where every goal holds keeps the last.
   for (int attempt = 0; attempt < 100; ++attempt) {
-    Relation r;
-    r.kind = static_cast<RelationKind>(rng.integer(0, 5));
-    r.subject = static_cast<int>(rng.integer(0, static_cast<std::uint64_t>(n - 1)));
-    r.reference = static_cast<int>(rng.integer(0, static_cast<std::uint64_t>(n - 2)));
-    if (r.reference >= r.subject) ++r.reference;
-    task.goal.relations = {r};
-    if (!evaluate_relation(task.scene, r, task.goal.frame, task.goal.thresholds).holds) break;
+    const Relation first = draw_relation(rng, n, -1, -1);
+    task.goal.relations = {first};
+    if (family == TaskFamily::compound)
+      task.goal.relations.push_back(draw_relation(rng, n, first.subject, first.reference));
+    if (!evaluate_goal(task.scene, task.scene, task.goal).satisfied) break;
   }
   return task;
+}
+
+Scene observe(const Scene& truth, const PoseNoise& noise, std::uint64_t seed, std::uint64_t task,
+              std::uint64_t observation) {
+  if (!noise.any()) return truth;
+  datagen::Rng rng(seed, task, 1000 + observation);
+  // Box-Muller from the generator's uniform stream (the same bits on every platform).
+  const auto gaussian = [&rng] {
+    const double u = std::max(rng.uniform(), 1e-300), v = rng.uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
+  };
+  Scene seen = truth;
+  for (Object& o : seen.objects) {
+    o.position[0] += noise.position_m * gaussian();
+    o.position[1] += noise.position_m * gaussian();
+    const double yaw = noise.yaw_deg * M_PI / 180.0 * gaussian(), c = std::cos(yaw), s = std::sin(yaw);
+    const Mat3 r = o.rotation;
+    for (int col = 0; col < 3; ++col) {  // R' = Rz(yaw) R
+      o.rotation[col] = c * r[col] - s * r[3 + col];
+      o.rotation[3 + col] = s * r[col] + c * r[3 + col];
+    }
+  }
+  return seen;
+}
+
+std::string goal_to_string(const Goal& goal, const Scene& scene) {
+  std::string out;
+  for (const Relation& r : goal.relations) out += (out.empty() ? "" : " and ") + relation_to_string(r, scene);
+  return out;
 }
 
 Scene execute_pushes(const EvalTask& task, const datagen::GeneratorConfig& config, const std::vector<Push>& pushes,
