@@ -28,6 +28,18 @@ else()
   message(STATUS "pushgn_torch_model not built (no LibTorch): pushgn-bench runs without its LibTorch peer")
 endif()
 
+# The oneDNN peer (Debian libdnnl-dev, OpenMP runtime): a benchmark peer only, never linked by the
+# runtime library.
+find_package(dnnl CONFIG QUIET)
+find_package(OpenMP QUIET COMPONENTS CXX)
+if(dnnl_FOUND AND OpenMP_CXX_FOUND)
+  target_sources(pushgn-bench PRIVATE pushgn_bench_onednn.cpp)
+  target_link_libraries(pushgn-bench PRIVATE DNNL::dnnl OpenMP::OpenMP_CXX)
+  target_compile_definitions(pushgn-bench PRIVATE PUSHGN_BENCH_ONEDNN=1)
+else()
+  message(STATUS "oneDNN (libdnnl-dev) or OpenMP not found: pushgn-bench runs without its oneDNN peer")
+endif()
+
 # The accuracy cost of bf16 on recorded pushes (needs the accuracy evaluation library).
 if(TARGET pushgn_accuracy)
   add_executable(pushgn-bench-accuracy pushgn_bench_accuracy.cpp)

@@ -25,6 +25,9 @@
 #if PUSHGN_BENCH_TORCH
 #include "pushgn_bench_torch.hpp"
 #endif
+#if PUSHGN_BENCH_ONEDNN
+#include "pushgn_bench_onednn.hpp"
+#endif
 #if PUSHGN_BENCH_SUITESPARSE
 #include "kernel_suitesparse.hpp"
 #endif
@@ -43,7 +46,7 @@ struct Settings {
   double min_time = 1.0;           // seconds of repeats per measurement (at least 3 runs)
   int max_runs = 50;
   double budget = 20.0;  // skip a measurement whose single run is expected to take longer
-  bool torch = true, reference = true, aggregation = true, process = true;
+  bool torch = true, onednn = true, reference = true, aggregation = true, process = true;
   bool cpu_clock = false;  // time by the calling thread's CPU time (everything single-threaded)
   std::string json_path, weights;
   std::uint64_t seed = 1;
@@ -198,11 +201,12 @@ int usage(int code) {
   std::fputs(
       "usage: pushgn-bench [--json FILE] [--objects 1,2,5] [--batches 1,200] [--threads T]\n"
       "                    [--torch-threads 1,2] [--min-time S] [--max-runs R] [--budget S]\n"
-      "                    [--weights W.pgnw] [--seed N] [--no-torch] [--no-reference]\n"
+      "                    [--weights W.pgnw] [--seed N] [--no-torch] [--no-onednn] [--no-reference]\n"
       "                    [--no-aggregation] [--no-process] [--cpu-clock]\n"
       "Times the paper model (random weights unless --weights) on one scene of N objects with B\n"
-      "candidate pushes: pushgn fp32/bf16 on T threads (default all cores), LibTorch with each\n"
-      "thread count (best reported), the reference forward; the best of repeated runs each.\n"
+      "candidate pushes: pushgn fp32/bf16 on T threads (default all cores), LibTorch and oneDNN\n"
+      "(where built) with each thread count (best reported), the reference forward; the best of\n"
+      "repeated runs each.\n"
       "gflops counts the FLOPs pushgn executes for the batch (the first core layers split per\n"
       "node and graph) for every implementation: a rate of useful work; peak_fraction divides it\n"
       "by the FMA peak (bf16 rows: the bf16 peak): the best of the microbenchmark, which runs in\n"
@@ -242,6 +246,8 @@ bool parse(int argc, char** argv, Settings& s) {
       s.seed = std::strtoull(value(), nullptr, 10);
     else if (a == "--no-torch")
       s.torch = false;
+    else if (a == "--no-onednn")
+      s.onednn = false;
     else if (a == "--no-reference")
       s.reference = false;
     else if (a == "--no-aggregation")
@@ -277,6 +283,10 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
 #if PUSHGN_BENCH_TORCH
   TorchPeer torch(params);
 #endif
+#if PUSHGN_BENCH_ONEDNN
+  OnednnPeer onednn(params);
+  double onednn_rate = 0;
+#endif
   std::vector<int> torch_threads = s.torch_threads;
   if (torch_threads.empty()) {
     for (int t = 1; t <= cores; ++t) torch_threads.push_back(t);
@@ -301,6 +311,18 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
           race_of.push_back({"libtorch", t, [&torch, t] {
                                TorchPeer::set_threads(t);
                                torch.run();
+                             }});
+        }
+      }
+#endif
+#if PUSHGN_BENCH_ONEDNN
+      const bool with_onednn = s.onednn && !over_budget(flops, onednn_rate, s);
+      if (with_onednn) {
+        onednn.prepare(batch);
+        for (int t : torch_threads) {
+          race_of.push_back({"onednn-fp32", t, [&onednn, t] {
+                               OnednnPeer::set_threads(t);
+                               onednn.run();
                              }});
         }
       }
@@ -330,6 +352,9 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
       for (const Row& r : rows) {
         if (r.objects != n || r.batch != b) continue;
         if (r.impl == "libtorch") torch_rate = flops / r.seconds;
+#if PUSHGN_BENCH_ONEDNN
+        if (r.impl == "onednn-fp32") onednn_rate = flops / r.seconds;
+#endif
         if (r.impl == "reference") reference_rate = flops / r.seconds;
       }
 #if PUSHGN_BENCH_TORCH
@@ -343,27 +368,43 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
           std::fprintf(stderr, "warning: LibTorch and pushgn differ by %g at %d objects, batch %d\n", worst, n, b);
       }
 #endif
+#if PUSHGN_BENCH_ONEDNN
+      if (with_onednn) {  // every row: the peer's node outputs must match pushgn's
+        const std::vector<float> theirs = onednn.last_nodes();
+        double worst = theirs.size() == out.nodes.size() ? 0 : INFINITY;
+        for (std::size_t i = 0; i < theirs.size() && i < out.nodes.size(); ++i) {
+          worst = std::max(worst, double(std::abs(theirs[i] - out.nodes[i])) / (1 + std::abs(out.nodes[i])));
+        }
+        if (worst > 1e-3) {
+          std::fprintf(stderr, "error: oneDNN and pushgn differ by %g at %d objects, batch %d\n", worst, n, b);
+          std::exit(1);
+        }
+      }
+#endif
     }
   }
   return rows;
 }
 
 void print_rows(const std::vector<Row>& rows, const Peak& machine) {
-  std::printf("\n%7s %6s  %-12s %3s %11s %13s %8s %6s %9s\n", "objects", "batch", "impl", "thr", "ms/batch",
-              "candidates/s", "GFLOP/s", "peak", "vs torch");
+  std::printf("\n%7s %6s  %-12s %3s %11s %13s %8s %6s %9s %10s\n", "objects", "batch", "impl", "thr", "ms/batch",
+              "candidates/s", "GFLOP/s", "peak", "vs torch", "vs oneDNN");
   for (const Row& r : rows) {
-    double torch_seconds = 0;
+    double torch_seconds = 0, onednn_seconds = 0;
     for (const Row& t : rows) {
       if (t.objects == r.objects && t.batch == r.batch && t.impl == "libtorch") torch_seconds = t.seconds;
+      if (t.objects == r.objects && t.batch == r.batch && t.impl == "onednn-fp32") onednn_seconds = t.seconds;
     }
-    char ratio[32] = "";
+    char ratio[32] = "", ratio_dnn[32] = "";
     if (torch_seconds > 0 && r.impl != "libtorch")
       std::snprintf(ratio, sizeof ratio, "%.2fx", torch_seconds / r.seconds);
+    if (onednn_seconds > 0 && r.impl != "onednn-fp32")
+      std::snprintf(ratio_dnn, sizeof ratio_dnn, "%.2fx", onednn_seconds / r.seconds);
     char frac[16] = "-";
     if (!std::isnan(r.peak_fraction(machine)))
       std::snprintf(frac, sizeof frac, "%.0f%%", 100 * r.peak_fraction(machine));
-    std::printf("%7d %6d  %-12s %3d %11.3f %13.0f %8.1f %6s %9s\n", r.objects, r.batch, r.impl.c_str(), r.threads,
-                r.seconds * 1e3, r.batch / r.seconds, r.gflops(), frac, ratio);
+    std::printf("%7d %6d  %-12s %3d %11.3f %13.0f %8.1f %6s %9s %10s\n", r.objects, r.batch, r.impl.c_str(), r.threads,
+                r.seconds * 1e3, r.batch / r.seconds, r.gflops(), frac, ratio, ratio_dnn);
   }
 }
 
@@ -486,6 +527,11 @@ int main(int argc, char** argv) {
     std::printf(", LibTorch %s", TorchPeer::version());
 #else
     std::printf(", LibTorch peer not built");
+#endif
+#if PUSHGN_BENCH_ONEDNN
+    std::printf(", %s", OnednnPeer::version().c_str());
+#else
+    std::printf(", oneDNN peer not built");
 #endif
     std::printf("\nmodel: %s (%lld parameters)\n",
                 s.weights.empty() ? "paper architecture, random weights" : s.weights.c_str(),

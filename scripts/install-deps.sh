@@ -6,7 +6,7 @@ packages=(
   build-essential cmake git pkgconf clang clang-format-14 libclang-rt-14-dev
   libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libembree-dev libsuitesparse-dev
-  libtorch-dev libopenblas0-openmp
+  libtorch-dev libopenblas0-openmp libdnnl-dev
   python3 python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
