@@ -22,9 +22,13 @@ void Executor::run_chunk(void* context, int index, int slot) {
 void Executor::run(const GraphBatch& batch, GraphPrediction& out, bool edges) {
   validate_graph_batch(batch);
   const long long rows = static_cast<long long>(batch.total_nodes()) + batch.total_edges();
-  const int target = static_cast<int>(
-      std::clamp<long long>(rows / (4LL * runner_.slots()), config_.chunk_rows_min, config_.chunk_rows_max));
-  const ChunkSize most = plan_chunks(batch, target, config_.chunk_graphs, chunks_);
+  const long long slots = runner_.slots();
+  long long target = std::clamp<long long>(rows / (4 * slots), config_.chunk_rows_min, config_.chunk_rows_max);
+  // A batch smaller than one minimum chunk per thread (200 one-object scenes are 200 rows) is
+  // still spread over every thread, in chunks of at least kSmallChunkRows.
+  if (rows < slots * config_.chunk_rows_min)
+    target = std::max<long long>(ExecutorConfig::kSmallChunkRows, (rows + slots - 1) / slots);
+  const ChunkSize most = plan_chunks(batch, static_cast<int>(target), config_.chunk_graphs, chunks_);
   out.nodes.resize(static_cast<std::size_t>(batch.total_nodes()) * kNodeFeatures);
   out.edges.resize(edges ? static_cast<std::size_t>(batch.total_edges()) * kEdgeFeatures : 0);
   const std::size_t used = std::min(workspaces_.size(), chunks_.size());

@@ -23,7 +23,8 @@ struct ExecutorConfig {
   // more rows; smaller ones balance threads. Results do not depend on the chunking: every row's
   // arithmetic is the same whatever rows share its kernel calls.
   int chunk_rows_min = 256, chunk_rows_max = 768;
-  int chunk_graphs = 256;  // graphs per chunk at most
+  static constexpr int kSmallChunkRows = 32;  // the least rows per chunk of a batch spread thinner
+  int chunk_graphs = 256;                     // graphs per chunk at most
 };
 
 class Executor {
