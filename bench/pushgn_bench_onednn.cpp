@@ -174,7 +174,7 @@ struct Chunk {
           for (int n = 0; n < h; ++n) g[n] = s[n] + r[n] + q[n];
         }
       });
-      float* e1 = buffer(ne * h);
+      float* e1 = p.mlps[kCoreEdge].size() > 1 ? buffer(ne * h) : e_new;  // a one-layer MLP ends here
       const std::vector<float> be = bias_of(edge0, step);
       matmul(edges, E, h, e, folded(edge0, step, 0, E), &be, gather,
              p.mlps[kCoreEdge].size() > 1 || a.mlps[kCoreEdge].activate_final, e1);
@@ -199,7 +199,7 @@ struct Chunk {
           std::copy(q, q + hn, gather_n + i * hn);
         }
       });
-      float* n1 = buffer(nv * hn);
+      float* n1 = p.mlps[kCoreNode].size() > 1 ? buffer(nv * hn) : v_new;
       const std::vector<float> bn = bias_of(node0, step);
       matmul(nodes, V + E, hn, node_in, folded(node0, step, 0, V + E), &bn, gather_n,
              p.mlps[kCoreNode].size() > 1 || a.mlps[kCoreNode].activate_final, n1);

@@ -279,11 +279,11 @@ void bind_planner(py::module_& m) {
           "plan",
           [](Planner& planner, const PlanningScene& ps, const std::string& goal, int max_pushes, std::uint64_t seed,
              int candidates, bool stay_put) {
+            Goal g = parse_goal(goal, ps.scene);   // before the setup changes: a bad goal changes nothing
             PlannerSetup setup = planner.setup();  // the file's obstacles and region, as `pushgn plan`
             setup.obstacles = ps.obstacles;
             if (ps.reachable) setup.reachable = *ps.reachable;
             planner.set_setup(std::move(setup));
-            Goal g = parse_goal(goal, ps.scene);
             g.frame = ps.frame;
             g.stay_put = stay_put;
             return plan_with(planner, ps.scene, g, max_pushes, seed, candidates);

@@ -150,7 +150,7 @@ TEST_F(PlanCli, PhysicsPlanningAndEvaluationInMujoco) {
   r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --family chaos");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("unknown task family 'chaos'"), std::string::npos) << r.out;
-  for (const char* bad : {"0.01", "0.01,x", "-1,2", "0.01,90", "nan,1"}) {
+  for (const char* bad : {"0.01", "0.01,x", "-1,2", "0.01,90", "nan,1", "0.01,", ",2"}) {
     r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --pose-noise " + bad);
     EXPECT_EQ(r.code, 2) << bad;
     EXPECT_NE(r.out.find("--pose-noise expects"), std::string::npos) << r.out;

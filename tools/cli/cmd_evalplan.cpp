@@ -236,9 +236,10 @@ int run_evalplan(const std::vector<std::string>& argv) {
     const std::string text = args.get("pose-noise", "");
     char* end = nullptr;
     noise.position_m = std::strtod(text.c_str(), &end);
-    const bool comma = end != nullptr && *end == ',';
-    noise.yaw_deg = comma ? std::strtod(end + 1, &end) : -1;
-    if (!comma || *end != '\0' || !std::isfinite(noise.position_m) || !std::isfinite(noise.yaw_deg) ||
+    const bool comma = end != text.c_str() && *end == ',';
+    const char* yaw = comma ? end + 1 : "";
+    noise.yaw_deg = comma ? std::strtod(yaw, &end) : -1;
+    if (!comma || end == yaw || *end != '\0' || !std::isfinite(noise.position_m) || !std::isfinite(noise.yaw_deg) ||
         noise.position_m < 0 || noise.position_m > 0.1 || noise.yaw_deg < 0 || noise.yaw_deg > 45) {
       throw UsageError{"--pose-noise expects M,DEG with 0 <= M <= 0.1 (metres) and 0 <= DEG <= 45, got '" + text + "'"};
     }

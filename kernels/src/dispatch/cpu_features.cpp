@@ -2,6 +2,10 @@
 // wider registers (XGETBV), so a feature it reports is safe to use.
 #include "pushgn/kernels/cpu_features.hpp"
 
+#if PUSHGN_KERNELS_X86
+#include <cpuid.h>
+#endif
+
 namespace pushgn::kernels {
 namespace {
 
@@ -19,7 +23,12 @@ CpuFeatureSet detect() {
   if (__builtin_cpu_supports("avx512vl")) f |= kCpuAvx512vl;
   if (__builtin_cpu_supports("avx512bf16")) f |= kCpuAvx512bf16;
   if (__builtin_cpu_supports("avx512vnni")) f |= kCpuAvx512vnni;
-  if (__builtin_cpu_supports("avxvnni")) f |= kCpuAvxVnni;
+  // Clang 14's __builtin_cpu_supports does not know "avxvnni": CPUID leaf 7, subleaf 1, EAX bit 4,
+  // usable where the OS saves the ymm registers (which the avx2 answer above includes).
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  if ((f & kCpuAvx2) != 0 && __get_cpuid_count(7, 1, &eax, &ebx, &ecx, &edx) != 0 && (eax & (1u << 4)) != 0) {
+    f |= kCpuAvxVnni;
+  }
 #endif
   return f;
 }
