@@ -269,6 +269,17 @@ bool parse(int argc, char** argv, Settings& s) {
   return s.threads >= 0 && s.max_runs >= 1;
 }
 
+#if PUSHGN_BENCH_TORCH || PUSHGN_BENCH_ONEDNN
+// Largest |theirs - ours| / (1 + |ours|) over a peer's node outputs; infinite if the sizes differ.
+double largest_difference(const std::vector<float>& theirs, const std::vector<float>& ours) {
+  double worst = theirs.size() == ours.size() ? 0 : INFINITY;
+  for (std::size_t i = 0; i < theirs.size() && i < ours.size(); ++i) {
+    worst = std::max(worst, double(std::abs(theirs[i] - ours[i])) / (1 + std::abs(ours[i])));
+  }
+  return worst;
+}
+#endif
+
 // Expected seconds of one run at `flops` for an implementation last seen at `rate` FLOP/s.
 bool over_budget(double flops, double rate, const Settings& s) { return rate > 0 && flops / rate > s.budget; }
 
@@ -359,22 +370,14 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
       }
 #if PUSHGN_BENCH_TORCH
       if (with_torch) {  // same model: the peer's node outputs must match pushgn's
-        const std::vector<float> theirs = torch.last_nodes();
-        double worst = theirs.size() == out.nodes.size() ? 0 : INFINITY;
-        for (std::size_t i = 0; i < theirs.size() && i < out.nodes.size(); ++i) {
-          worst = std::max(worst, double(std::abs(theirs[i] - out.nodes[i])) / (1 + std::abs(out.nodes[i])));
-        }
+        const double worst = largest_difference(torch.last_nodes(), out.nodes);
         if (worst > 1e-3)
           std::fprintf(stderr, "warning: LibTorch and pushgn differ by %g at %d objects, batch %d\n", worst, n, b);
       }
 #endif
 #if PUSHGN_BENCH_ONEDNN
       if (with_onednn) {  // every row: the peer's node outputs must match pushgn's
-        const std::vector<float> theirs = onednn.last_nodes();
-        double worst = theirs.size() == out.nodes.size() ? 0 : INFINITY;
-        for (std::size_t i = 0; i < theirs.size() && i < out.nodes.size(); ++i) {
-          worst = std::max(worst, double(std::abs(theirs[i] - out.nodes[i])) / (1 + std::abs(out.nodes[i])));
-        }
+        const double worst = largest_difference(onednn.last_nodes(), out.nodes);
         if (worst > 1e-3) {
           std::fprintf(stderr, "error: oneDNN and pushgn differ by %g at %d objects, batch %d\n", worst, n, b);
           std::exit(1);

@@ -76,7 +76,7 @@ TEST(EvalTasks, FamiliesHaveTheirObjectCountsAndGoals) {
     EXPECT_NE(r1.reference, r2.reference);
     EXPECT_NE(r2.reference, r2.subject);
     EXPECT_FALSE(evaluate_goal(compound.scene, compound.scene, compound.goal).satisfied);
-    EXPECT_NE(cli::goal_to_string(compound.goal, compound.scene).find(" and "), std::string::npos);
+    EXPECT_NE(goal_to_string(compound.goal, compound.scene).find(" and "), std::string::npos);
   }
   // noisy: the basic task at even indices, the clutter task at odd ones.
   const EvalTask even = cli::make_task(config(), cli::TaskFamily::noisy, 7, 2);

@@ -80,10 +80,7 @@ std::string label(const Scene& s, int i) {
 }
 
 void print_plan(const Plan& plan, const PlanningScene& ps, const Goal& goal, const PlannerSetup& setup) {
-  std::string goal_text;
-  for (const Relation& r : goal.relations)
-    goal_text += (goal_text.empty() ? "" : " and ") + relation_to_string(r, ps.scene);
-  std::printf("goal: %s%s\n", goal_text.c_str(), goal.stay_put ? " (others stay put)" : "");
+  std::printf("goal: %s%s\n", goal_to_string(goal, ps.scene).c_str(), goal.stay_put ? " (others stay put)" : "");
   std::printf("plan: %zu push%s, goal %s\n", plan.pushes.size(), plan.pushes.size() == 1 ? "" : "es",
               plan.satisfied ? "reached (predicted)" : "NOT reached");
   for (std::size_t k = 0; k < plan.pushes.size(); ++k) {

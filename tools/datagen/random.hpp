@@ -1,6 +1,8 @@
 // The generator's random numbers: one stream per scene, identical on every platform and thread count.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -21,6 +23,11 @@ class Rng {
   double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   // Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  // Standard normal (Box-Muller on two uniforms; u kept above 0 for the logarithm).
+  double normal() {
+    const double u = std::max(uniform(), 1e-300), v = uniform();
+    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
+  }
   // Uniform integer in [lo, hi], by rejection (no modulo bias).
   std::uint64_t integer(std::uint64_t lo, std::uint64_t hi) {
     const std::uint64_t span = hi - lo + 1;

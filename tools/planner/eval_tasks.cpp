@@ -103,16 +103,11 @@ Scene observe(const Scene& truth, const PoseNoise& noise, std::uint64_t seed, st
               std::uint64_t observation) {
   if (!noise.any()) return truth;
   datagen::Rng rng(seed, task, 1000 + observation);
-  // Box-Muller from the generator's uniform stream (the same bits on every platform).
-  const auto gaussian = [&rng] {
-    const double u = std::max(rng.uniform(), 1e-300), v = rng.uniform();
-    return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * M_PI * v);
-  };
   Scene seen = truth;
   for (Object& o : seen.objects) {
-    o.position[0] += noise.position_m * gaussian();
-    o.position[1] += noise.position_m * gaussian();
-    const double yaw = noise.yaw_deg * M_PI / 180.0 * gaussian(), c = std::cos(yaw), s = std::sin(yaw);
+    o.position[0] += noise.position_m * rng.normal();
+    o.position[1] += noise.position_m * rng.normal();
+    const double yaw = noise.yaw_deg * M_PI / 180.0 * rng.normal(), c = std::cos(yaw), s = std::sin(yaw);
     const Mat3 r = o.rotation;
     for (int col = 0; col < 3; ++col) {  // R' = Rz(yaw) R
       o.rotation[col] = c * r[col] - s * r[3 + col];
@@ -120,12 +115,6 @@ Scene observe(const Scene& truth, const PoseNoise& noise, std::uint64_t seed, st
     }
   }
   return seen;
-}
-
-std::string goal_to_string(const Goal& goal, const Scene& scene) {
-  std::string out;
-  for (const Relation& r : goal.relations) out += (out.empty() ? "" : " and ") + relation_to_string(r, scene);
-  return out;
 }
 
 Scene execute_pushes(const EvalTask& task, const datagen::GeneratorConfig& config, const std::vector<Push>& pushes,

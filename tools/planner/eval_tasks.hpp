@@ -45,9 +45,6 @@ struct PoseNoise {
 Scene observe(const Scene& truth, const PoseNoise& noise, std::uint64_t seed, std::uint64_t task,
               std::uint64_t observation);
 
-// The goal as text: its relations joined by " and ".
-std::string goal_to_string(const Goal& goal, const Scene& scene);
-
 // Executes pushes one after another in one MuJoCo scene started from `scene`, each starting before
 // its target's actual pose; returns the final scene.
 Scene execute_pushes(const EvalTask& task, const datagen::GeneratorConfig& config, const std::vector<Push>& pushes,

@@ -114,6 +114,9 @@ const char* relation_name(RelationKind kind);
 // "right_of(brown_box, orange_box)" with the scene's names (or indices for unnamed objects).
 std::string relation_to_string(const Relation& relation, const Scene& scene);
 
+// The goal's relations as goal text ("right_of(a, b) and near(a, c)"), what parse_goal reads back.
+std::string goal_to_string(const Goal& goal, const Scene& scene);
+
 // Whether the relation is one of the four directions (right_of, left_of, behind, in_front_of).
 bool is_directional(RelationKind kind);
 

@@ -86,6 +86,12 @@ std::string relation_to_string(const Relation& r, const Scene& scene) {
   return std::string(relation_name(r.kind)) + "(" + name(r.subject) + ", " + name(r.reference) + ")";
 }
 
+std::string goal_to_string(const Goal& goal, const Scene& scene) {
+  std::string out;
+  for (const Relation& r : goal.relations) out += (out.empty() ? "" : " and ") + relation_to_string(r, scene);
+  return out;
+}
+
 RelationResult evaluate_relation(const Scene& scene, const Relation& r, const ViewerFrame& frame,
                                  const RelationThresholds& th) {
   const int n = static_cast<int>(scene.objects.size());
