@@ -30,14 +30,20 @@ endif()
 
 # The oneDNN peer (Debian libdnnl-dev, OpenMP runtime): a benchmark peer only, never linked by the
 # runtime library.
-find_package(dnnl CONFIG QUIET)
+# Debian's dnnl package config calls find_package(OpenCL REQUIRED) (its GPU runtime is OpenCL), which
+# would stop the configuration on a machine without OpenCL's development files: look for OpenCL
+# first and leave the peer out without it.
+find_package(OpenCL QUIET)
+if(OpenCL_FOUND)
+  find_package(dnnl CONFIG QUIET)
+endif()
 find_package(OpenMP QUIET COMPONENTS CXX)
 if(dnnl_FOUND AND OpenMP_CXX_FOUND)
   target_sources(pushgn-bench PRIVATE pushgn_bench_onednn.cpp)
   target_link_libraries(pushgn-bench PRIVATE DNNL::dnnl OpenMP::OpenMP_CXX)
   target_compile_definitions(pushgn-bench PRIVATE PUSHGN_BENCH_ONEDNN=1)
 else()
-  message(STATUS "oneDNN (libdnnl-dev) or OpenMP not found: pushgn-bench runs without its oneDNN peer")
+  message(STATUS "oneDNN (libdnnl-dev, with OpenCL's development files) or OpenMP not found: pushgn-bench runs without its oneDNN peer")
 endif()
 
 # The accuracy cost of bf16 on recorded pushes (needs the accuracy evaluation library).

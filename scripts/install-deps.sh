@@ -7,6 +7,9 @@ packages=(
   libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libembree-dev libsuitesparse-dev
   libtorch-dev libopenblas0-openmp libdnnl-dev
+  # Debian's dnnl CMake package (built with an OpenCL GPU runtime) requires OpenCL's headers and
+  # library at configure time even for a CPU-only user.
+  ocl-icd-opencl-dev opencl-headers
   python3 python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
