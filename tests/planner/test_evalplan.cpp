@@ -87,6 +87,83 @@ TEST(EvalTasks, FamiliesHaveTheirObjectCountsAndGoals) {
             cli::make_task(config(), cli::TaskFamily::clutter, 7, 3).scene.objects[0].position);
 }
 
+// Volume enclosed by a closed triangle mesh, positive when its triangles turn counter-clockwise
+// seen from outside (divergence theorem).
+double signed_volume(const TriangleMesh& m) {
+  double v = 0;
+  for (const auto& t : m.triangles) {
+    const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    v += a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) + a[2] * (b[0] * c[1] - b[1] * c[0]);
+  }
+  return v / 6;
+}
+
+TEST(EvalTasks, ObstacleTasksHaveFixturesTheBoxesDoNotOverlap) {
+  EXPECT_EQ(cli::parse_task_family("obstacles"), cli::TaskFamily::obstacles);
+  for (std::uint64_t i = 0; i < 4; ++i) {
+    const EvalTask a = cli::make_task(config(), cli::TaskFamily::obstacles, 9, i),
+                   b = cli::make_task(config(), cli::TaskFamily::obstacles, 9, i);
+    const std::size_t n = a.scene.objects.size();
+    ASSERT_GE(n, 2u);
+    ASSERT_LE(n, 5u);
+    ASSERT_EQ(a.obstacles.meshes.size(), 1u);  // one L-shaped fixture, 0-2 plain boxes
+    ASSERT_LE(a.obstacles.boxes.size(), 2u);
+    ASSERT_EQ(a.fixtures.size(), 2 + a.obstacles.boxes.size());  // the L simulated as its two arms
+    ASSERT_EQ(a.fixtures.size(), b.fixtures.size());
+    for (std::size_t k = 0; k < a.fixtures.size(); ++k) EXPECT_EQ(a.fixtures[k].position, b.fixtures[k].position);
+    ASSERT_EQ(a.goal.relations.size(), 1u);
+    EXPECT_LT(a.goal.relations[0].subject, static_cast<int>(n));
+    EXPECT_LT(a.goal.relations[0].reference, static_cast<int>(n));
+    EXPECT_FALSE(evaluate_goal(a.scene, a.scene, a.goal).satisfied);
+    // The L's mesh: closed, outward, and as large as the two boxes MuJoCo simulates.
+    const TriangleMesh& l = a.obstacles.meshes[0];
+    EXPECT_EQ(l.vertices.size(), 12u);
+    EXPECT_EQ(l.triangles.size(), 20u);
+    const double arms = a.fixtures[0].size[0] * a.fixtures[0].size[1] * a.fixtures[0].size[2] +
+                        a.fixtures[1].size[0] * a.fixtures[1].size[1] * a.fixtures[1].size[2];
+    EXPECT_NEAR(signed_volume(l), arms, 1e-9 * (1 + arms));
+    EXPECT_GT(arms, 0);
+    // Settled boxes and fixtures do not overlap (beyond contact softness).
+    for (const Object& o : a.scene.objects) {
+      for (const Object& f : a.fixtures) EXPECT_GT(footprint_gap(footprint(o), footprint(f)), -2e-3);
+    }
+  }
+}
+
+TEST(EvalTasks, PusherMeetsAFixtureOnlyWhereItSweeps) {
+  const Pusher pusher;  // 3 cm along the travel, 8 cm across, 5 mm to 12.5 cm above the table
+  const Vec3 start{0, 0, 0.065}, end{0.3, 0, 0.065};
+  auto meets = [&](double x, double y, double size, double height) {
+    Object post = box("post", x, y, size, size, height);
+    return cli::pusher_meets_fixture(start, end, pusher, {post});
+  };
+  EXPECT_TRUE(meets(0.15, 0.035, 0.02, 0.1));   // inside the pusher's width along the way
+  EXPECT_FALSE(meets(0.15, 0.055, 0.02, 0.1));  // beside it
+  EXPECT_TRUE(meets(-0.02, 0.0, 0.02, 0.1));    // clipped by the start pose's rear
+  EXPECT_FALSE(meets(-0.05, 0.0, 0.02, 0.1));   // behind the start
+  EXPECT_FALSE(meets(0.34, 0.0, 0.02, 0.1));    // beyond the end (front face at 0.315)
+  EXPECT_FALSE(meets(0.15, 0.0, 0.02, 0.004));  // lower than the pusher's clearance
+  // A diagonal travel: the same post met on the diagonal, missed off it.
+  EXPECT_TRUE(
+      cli::pusher_meets_fixture({0, 0, 0.065}, {0.3, 0.3, 0.065}, pusher, {box("p", 0.15, 0.15, 0.02, 0.02, 0.1)}));
+  EXPECT_FALSE(
+      cli::pusher_meets_fixture({0, 0, 0.065}, {0.3, 0.3, 0.065}, pusher, {box("p", 0.15, 0.0, 0.02, 0.02, 0.1)}));
+}
+
+TEST(MujocoOutcome, AFixtureStopsTheBoxAndStaysWhereItIs) {
+  const Scene scene = {{box("a", 0, 0, 0.1, 0.1, 0.1)}};
+  const Push push{{1, 0, 0}, {0, 0, 0.065}};                 // free, the box's centre ends near x = 0.065
+  const Object wall = box("wall", 0.09, 0, 0.02, 0.4, 0.1);  // near face at x = 0.08: room for 3 cm
+  cli::MujocoOutcomeModel free(physics(), config().settle, config().shortcuts);
+  cli::MujocoOutcomeModel walled(physics(), config().settle, config().shortcuts, {wall});
+  const double x_free = free.simulate(scene, push).objects[0].position[0];
+  const Scene blocked = walled.simulate(scene, push);
+  EXPECT_GT(x_free, 0.05);
+  EXPECT_LT(blocked.objects[0].position[0], 0.035);          // against the wall, not through it
+  EXPECT_NEAR(blocked.objects[0].position[2], 0.05, 0.005);  // still on the table
+  ASSERT_EQ(blocked.objects.size(), 1u);                     // fixtures are not objects of the scene
+}
+
 TEST(EvalTasks, PoseNoiseIsDeterministicKeepsBoxesUprightAndHasItsSize) {
   const EvalTask task = cli::make_task(config(), cli::TaskFamily::clutter, 3, 0);
   const cli::PoseNoise none, noise{0.005, 2.0};

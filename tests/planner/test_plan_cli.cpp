@@ -147,6 +147,23 @@ TEST_F(PlanCli, PhysicsPlanningAndEvaluationInMujoco) {
   for (const auto& row : noisy["rows"]) EXPECT_NE(row["goal"].get<std::string>().find(" and "), std::string::npos);
   const auto ci = noisy["methods"][0]["success_rate_feasible_ci95"];
   EXPECT_LE(ci[0].get<double>(), ci[1].get<double>());
+  // Obstacles: fixtures in every task, and no plan (of the model or of MuJoCo) that the
+  // planner's swept-path filter let through makes the pusher meet one in execution.
+  r = run("evalplan --weights " + weights + " --tasks 3 --seed 2 --candidates 16 --family obstacles --physics " +
+          "--heuristic --json " + json);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("pushes whose pusher met a fixture"), std::string::npos) << r.out;
+  const nlohmann::json fixed = nlohmann::json::parse(slurp(json));
+  EXPECT_EQ(fixed["family"], "obstacles");
+  for (const auto& row : fixed["rows"]) {
+    EXPECT_GE(row["fixtures"].get<int>(), 1);
+    EXPECT_LE(row["fixtures"].get<int>(), 3);
+    EXPECT_EQ(row["model"]["pushes_meeting_fixtures"], 0);
+    EXPECT_EQ(row["physics"]["pushes_meeting_fixtures"], 0);
+  }
+  ASSERT_EQ(fixed["methods"].size(), 3u);
+  EXPECT_EQ(fixed["methods"][1]["pushes_meeting_fixtures"], 0);
+  EXPECT_GT(fixed["methods"][1]["pushes_executed"].get<int>(), 0) << "the physics planner executed nothing";
   r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --family chaos");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("unknown task family 'chaos'"), std::string::npos) << r.out;

@@ -163,6 +163,14 @@ TEST(Prefilter, StaticObstaclesInThePath) {
   m.obstacles.meshes.push_back(load_obj(path));
   EXPECT_EQ(m.obstacles.meshes[0].triangles.size(), 12u);
   EXPECT_EQ(m.run(), Verdict::obstacle_in_path);
+  // A thin rod between two of the front face's ray columns (1.95 cm apart) and one beyond the
+  // outermost column but inside the pusher's side: the swept box meets both.
+  Case rod;
+  rod.obstacles.boxes.push_back(box("rod", -0.09, 0.0098, 0.004, 0.004, 0.2));
+  EXPECT_EQ(rod.run(), Verdict::obstacle_in_path);
+  Case edge;
+  edge.obstacles.boxes.push_back(box("rod", -0.09, 0.0405, 0.004, 0.002, 0.2));
+  EXPECT_EQ(edge.run(), Verdict::obstacle_in_path);
   // Moved out of the pusher's width (0.04 either side), it no longer matters.
   Case clear;
   clear.obstacles.boxes.push_back(box("post", -0.09, 0.06, 0.02, 0.02, 0.2));

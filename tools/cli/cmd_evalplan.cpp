@@ -40,7 +40,8 @@ const char* const kEvalplanUsage =
     "                  the simulated scene, replan with the pushes left)\n"
     "  --family F      basic (2-5 boxes, one relation; default), clutter (6-10 boxes, one relation),\n"
     "                  compound (3-5 boxes, two relations sharing their subject; use --max-pushes 3),\n"
-    "                  noisy (basic and clutter tasks alternating; --pose-noise 0.005,2 unless given)\n"
+    "                  noisy (basic and clutter tasks alternating; --pose-noise 0.005,2 unless given),\n"
+    "                  obstacles (2-5 boxes among 1-3 static fixtures the pusher must not touch)\n"
     "  --pose-noise M,DEG  perturb every observed box at every (re)planning step: Gaussian, M metres\n"
     "                  in x and y, DEG degrees about the vertical; execution uses the true poses\n"
     "  --json OUT      write the figures and every task as JSON\n"
@@ -53,16 +54,17 @@ using Clock = std::chrono::steady_clock;
 struct MethodStats {
   std::string name;
   int tasks = 0, feasible = 0, success = 0, success_feasible = 0, predicted = 0, false_positive = 0;
-  long long pushes = 0;
+  long long pushes = 0, fixture_hits = 0;
   std::vector<double> plan_ms;
 };
 
 struct Outcome {
   bool predicted = false, success = false;
   int pushes = 0;
+  int fixture_hits = 0;  // executed pushes whose pusher met a static fixture
   double plan_ms = 0;
   double predicted_margin = 0;  // smallest normalised relation margin the first plan predicted
-  std::string failed;           // "relation", "stay_put" or "" (what MuJoCo's result broke)
+  std::string failed;           // "relation", "stay_put", "fixture" or "" (what the execution broke)
 };
 
 // What a simulated result breaks: a relation, the stay-put constraint, or nothing.
@@ -138,13 +140,14 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
       origin.pushed[plan.pushes[k].target] = 1;
     }
     left -= static_cast<int>(take);
-    now = execute_pushes(task, config, pushes, targets);
+    now = execute_pushes(task, config, pushes, targets, &o.fixture_hits);
     if (evaluate_goal(initial, now, task.goal, origin.pushed).satisfied) break;
   }
   o.pushes = static_cast<int>(pushes.size());
   const GoalResult result = evaluate_goal(initial, now, task.goal, origin.pushed);
-  o.success = result.satisfied;
-  o.failed = broken(result);
+  // A push that met a fixture fails the task, whatever became of the goal.
+  o.success = result.satisfied && o.fixture_hits == 0;
+  o.failed = o.fixture_hits > 0 ? "fixture" : broken(result);
   return o;
 }
 
@@ -164,10 +167,10 @@ Outcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, 
         heuristic_push(observe(now, noise, seed, index, static_cast<std::uint64_t>(k)), task.goal, pusher, target));
     targets.push_back(target);
     movable[target] = 1;
-    now = execute_pushes(task, config, pushes, targets);
+    now = execute_pushes(task, config, pushes, targets, &o.fixture_hits);
   }
   o.pushes = static_cast<int>(pushes.size());
-  o.success = evaluate_goal(task.scene, now, task.goal, movable).satisfied;
+  o.success = evaluate_goal(task.scene, now, task.goal, movable).satisfied && o.fixture_hits == 0;
   return o;
 }
 
@@ -179,6 +182,7 @@ void add(MethodStats& m, const Outcome& o, bool feasible) {
   m.predicted += o.predicted;
   m.false_positive += o.predicted && !o.success;
   m.pushes += o.pushes;
+  m.fixture_hits += o.fixture_hits;
   m.plan_ms.push_back(o.plan_ms);
 }
 
@@ -194,6 +198,7 @@ nlohmann::json stats_json(const MethodStats& m) {
           {"predicted_success", m.predicted},
           {"predicted_but_failed", m.false_positive},
           {"pushes_executed", m.pushes},
+          {"pushes_meeting_fixtures", m.fixture_hits},
           {"plan_ms_mean", mean(m.plan_ms)},
           {"plan_ms_median", median(m.plan_ms)}};
 }
@@ -271,8 +276,12 @@ int run_evalplan(const std::vector<std::string>& argv) {
   nlohmann::json rows = nlohmann::json::array();
   for (long long t = first; t < first + tasks; ++t) {
     const EvalTask task = make_task(config, family, static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
-    MujocoOutcomeModel mujoco(task.physics, config.settle, config.shortcuts);
-    Planner physics_planner(mujoco, setup);
+    const std::size_t fixtures = task.obstacles.boxes.size() + task.obstacles.meshes.size();
+    MujocoOutcomeModel mujoco(task.physics, config.settle, config.shortcuts, task.fixtures);
+    PlannerSetup task_setup = setup;
+    task_setup.obstacles = task.obstacles;
+    if (family == TaskFamily::obstacles) model_planner.set_setup(task_setup);
+    Planner physics_planner(mujoco, task_setup);
     PlanOptions o = oracle_options;
     o.seed = static_cast<std::uint64_t>(t) + 1;
     const Plan oracle = physics_planner.plan(task.scene, task.goal, o);
@@ -286,6 +295,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
     add(model, mr, feasible);
     nlohmann::json row = {{"task", t},
                           {"objects", task.scene.objects.size()},
+                          {"fixtures", fixtures},
                           {"goal", goal_to_string(task.goal, task.scene)},
                           {"feasible", feasible},
                           {"oracle_pushes", oracle.pushes.size()},
@@ -295,11 +305,13 @@ int run_evalplan(const std::vector<std::string>& argv) {
                             {"success", mr.success},
                             {"failed", mr.failed},
                             {"pushes", mr.pushes},
+                            {"pushes_meeting_fixtures", mr.fixture_hits},
                             {"ms", mr.plan_ms}}}};
     std::string line = "task " + std::to_string(t) + ": " + std::to_string(task.scene.objects.size()) + " boxes, " +
+                       (fixtures ? std::to_string(fixtures) + " fixtures, " : std::string()) +
                        goal_to_string(task.goal, task.scene) + ", feasible " + (feasible ? "yes" : "no") +
                        "; model: predicted " + (mr.predicted ? "yes" : "no") + ", MuJoCo " +
-                       (mr.success ? "yes" : "no");
+                       (mr.success ? "yes" : "no") + (mr.fixture_hits ? " (the pusher met a fixture)" : "");
     if (args.has("physics")) {
       const Outcome pr = run_planner(physics_planner, task, config, mo, closed_loop, noise,
                                      static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
@@ -308,6 +320,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                         {"success", pr.success},
                         {"failed", pr.failed},
                         {"pushes", pr.pushes},
+                        {"pushes_meeting_fixtures", pr.fixture_hits},
                         {"ms", pr.plan_ms}};
       line += std::string("; physics: ") + (pr.success ? "yes" : "no");
     }
@@ -315,8 +328,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
       const Outcome hr = heuristic(task, config, options.max_pushes, noise, static_cast<std::uint64_t>(seed),
                                    static_cast<std::uint64_t>(t));
       add(floor, hr, feasible);
-      row["heuristic"] = {{"success", hr.success}, {"pushes", hr.pushes}};
-      line += std::string("; heuristic: ") + (hr.success ? "yes" : "no");
+      row["heuristic"] = {{"success", hr.success}, {"pushes", hr.pushes}, {"pushes_meeting_fixtures", hr.fixture_hits}};
+      line += std::string("; heuristic: ") + (hr.success ? "yes" : "no") + (hr.fixture_hits ? " (met a fixture)" : "");
     }
     simulated += mujoco.simulated();
     rows.push_back(row);
@@ -338,6 +351,13 @@ int run_evalplan(const std::vector<std::string>& argv) {
                 m->success_feasible, m->feasible, m->feasible ? 100.0 * m->success_feasible / m->feasible : 0.0,
                 100 * lo, 100 * hi, m->success, m->tasks, m->false_positive, m->predicted, mean(m->plan_ms),
                 median(m->plan_ms));
+  }
+  if (family == TaskFamily::obstacles) {
+    std::printf("pushes whose pusher met a fixture in execution:");
+    for (const MethodStats* m : {&model, &physics, &floor}) {
+      if (m->tasks) std::printf(" %s %lld of %lld;", m->name.c_str(), m->fixture_hits, m->pushes);
+    }
+    std::printf("\n");
   }
   if (args.has("json")) {
     nlohmann::json doc = {{"tasks", tasks},

@@ -42,12 +42,12 @@ double distance3(const mjtNum* a, const mjtNum* b) { return std::hypot(a[0] - b[
 }  // namespace
 
 PushSimulator::PushSimulator(const std::vector<Object>& boxes, const ScenePhysics& physics, const SettleParams& settle,
-                             const Shortcuts& shortcuts)
+                             const Shortcuts& shortcuts, const std::vector<Object>& fixtures)
     : physics_(physics), settle_(settle), shortcuts_(shortcuts) {
   silence_mujoco_warnings();
   std::vector<Vec3> sizes;
   for (const Object& b : boxes) sizes.push_back(b.size);
-  model_ = compile_mjcf(scene_mjcf(sizes, physics_));
+  model_ = compile_mjcf(scene_mjcf(sizes, physics_, fixtures));
   data_ = mj_makeData(model_.get());
   if (!data_) throw Error("MuJoCo: cannot allocate the simulation data");
   pusher_geom_ = static_cast<int>(boxes.size()) + 1;

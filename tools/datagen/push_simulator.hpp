@@ -21,9 +21,10 @@ struct PushOutcome {
 
 class PushSimulator {
  public:
-  // Builds the scene from `boxes` (positions, rotations, sizes), the pusher parked out of reach.
+  // Builds the scene from `boxes` (positions, rotations, sizes), the pusher parked out of reach,
+  // and static `fixtures` (boxes that never move; scene_mjcf) beside them.
   PushSimulator(const std::vector<Object>& boxes, const ScenePhysics& physics, const SettleParams& settle,
-                const Shortcuts& shortcuts);
+                const Shortcuts& shortcuts, const std::vector<Object>& fixtures = {});
   ~PushSimulator();
   PushSimulator(const PushSimulator&) = delete;
   PushSimulator& operator=(const PushSimulator&) = delete;

@@ -22,10 +22,11 @@ std::mutex& compile_mutex() {
 
 }  // namespace
 
-std::string scene_mjcf(const std::vector<Vec3>& sizes, const ScenePhysics& p) {
-  const std::size_t n = sizes.size();
-  // Room for every pair in contact at once: box-table 4, box-box and pusher-box up to 8 each.
-  const std::size_t contacts = 4 * n + 8 * (n * (n - 1) / 2) + 8 * n + 16;
+std::string scene_mjcf(const std::vector<Vec3>& sizes, const ScenePhysics& p, const std::vector<Object>& fixtures) {
+  const std::size_t n = sizes.size(), f = fixtures.size();
+  // Room for every pair in contact at once: box-table 4, box-box, pusher-box and box-fixture up
+  // to 8 each.
+  const std::size_t contacts = 4 * n + 8 * (n * (n - 1) / 2) + 8 * n + 8 * n * f + 16;
   std::string x = "<mujoco model=\"pushgn-scene\">\n";
   x += "  <compiler angle=\"radian\"/>\n";
   // No equality constraints, limits, friction loss, actuators, sensors or passive forces exist in
@@ -52,6 +53,18 @@ std::string scene_mjcf(const std::vector<Vec3>& sizes, const ScenePhysics& p) {
   x += "      <geom type=\"box\" size=\"" + num(p.pusher.depth / 2) + " " + num(p.pusher.width / 2) + " " +
        num(p.pusher.height / 2) + "\" contype=\"" + std::to_string(kPusherBits) + "\" conaffinity=\"" +
        std::to_string(kPusherBits) + "\"/>\n    </body>\n";
+  if (f > 0) {
+    x += "    <body name=\"fixtures\">\n";
+    for (const Object& o : fixtures) {
+      mjtNum quat[4];
+      mju_mat2Quat(quat, o.rotation.data());
+      x += "      <geom type=\"box\" size=\"" + num(o.size[0] / 2) + " " + num(o.size[1] / 2) + " " +
+           num(o.size[2] / 2) + "\" pos=\"" + num(o.position[0]) + " " + num(o.position[1]) + " " + num(o.position[2]) +
+           "\" quat=\"" + num(quat[0]) + " " + num(quat[1]) + " " + num(quat[2]) + " " + num(quat[3]) +
+           "\" contype=\"" + std::to_string(kBoxBits) + "\" conaffinity=\"" + std::to_string(kBoxBits) + "\"/>\n";
+    }
+    x += "    </body>\n";
+  }
   x += "  </worldbody>\n</mujoco>\n";
   return x;
 }

@@ -47,7 +47,68 @@ std::vector<Object> settled_boxes(datagen::SceneParams params, const datagen::Ge
   }
 }
 
+// Turns the fixture box `b` into an L-shaped fixture inside its footprint: two arms a third of the
+// box's width thick along its -y and -x sides. Appends the arms to `boxes` (for MuJoCo) and
+// returns the L prism as a closed triangle mesh (for the planner), counter-clockwise outside.
+TriangleMesh l_fixture(const Object& b, std::vector<Object>& boxes) {
+  const double sx = b.size[0], sy = b.size[1], sz = b.size[2];
+  const double ta = sy / 3, tb = sx / 3;  // thickness of the arm along x, of the arm along y
+  const Mat3& r = b.rotation;
+  auto world = [&](double x, double y, double z) {
+    return Vec3{b.position[0] + r[0] * x + r[1] * y + r[2] * z, b.position[1] + r[3] * x + r[4] * y + r[5] * z,
+                b.position[2] + r[6] * x + r[7] * y + r[8] * z};
+  };
+  Object arm_x = b, arm_y = b;
+  arm_x.size = {sx, ta, sz};
+  arm_x.position = world(0, -sy / 2 + ta / 2, 0);
+  arm_y.size = {tb, sy - ta, sz};
+  arm_y.position = world(-sx / 2 + tb / 2, ta / 2, 0);
+  boxes.push_back(arm_x);
+  boxes.push_back(arm_y);
+  // The outline, counter-clockwise from above; vertex 3 is the reflex corner, which sees the whole
+  // outline, so a fan from it triangulates the top and the bottom.
+  const std::array<Point2, 6> outline{{{-sx / 2, -sy / 2},
+                                       {sx / 2, -sy / 2},
+                                       {sx / 2, -sy / 2 + ta},
+                                       {-sx / 2 + tb, -sy / 2 + ta},
+                                       {-sx / 2 + tb, sy / 2},
+                                       {-sx / 2, sy / 2}}};
+  TriangleMesh m;
+  for (double z : {-sz / 2, sz / 2}) {
+    for (const Point2& p : outline) m.vertices.push_back(world(p[0], p[1], z));
+  }
+  for (int k : {4, 5, 0, 1}) {
+    m.triangles.push_back({3 + 6, k + 6, (k + 1) % 6 + 6});  // top, seen from above
+    m.triangles.push_back({3, (k + 1) % 6, k});              // bottom, seen from below
+  }
+  for (int k = 0; k < 6; ++k) {  // sides: (a, b) along the outline, outward to its right
+    const int a = k, c = (k + 1) % 6;
+    m.triangles.push_back({a, c, c + 6});
+    m.triangles.push_back({a, c + 6, a + 6});
+  }
+  return m;
+}
+
 }  // namespace
+
+bool pusher_meets_fixture(const Vec3& start, const Vec3& end, const Pusher& pusher,
+                          const std::vector<Object>& fixtures) {
+  const double dx = end[0] - start[0], dy = end[1] - start[1], travel = std::hypot(dx, dy);
+  const double yaw = travel > 0 ? std::atan2(dy, dx) : 0.0, c = std::cos(yaw), s = std::sin(yaw);
+  Object swept;
+  swept.position = {0.5 * (start[0] + end[0]), 0.5 * (start[1] + end[1]), start[2]};
+  swept.rotation = {c, -s, 0, s, c, 0, 0, 0, 1};
+  swept.size = {pusher.length + travel, pusher.width, pusher.height};
+  const Footprint sf = footprint(swept);
+  for (const Object& f : fixtures) {
+    const Mat3& r = f.rotation;
+    const double half_z = 0.5 * (std::abs(r[6]) * f.size[0] + std::abs(r[7]) * f.size[1] + std::abs(r[8]) * f.size[2]);
+    const bool heights_overlap = f.position[2] - half_z < start[2] + 0.5 * pusher.height &&
+                                 f.position[2] + half_z > start[2] - 0.5 * pusher.height;
+    if (heights_overlap && footprint_gap(sf, footprint(f)) < 0) return true;
+  }
+  return false;
+}
 
 const char* task_family_name(TaskFamily family) {
   switch (family) {
@@ -59,15 +120,18 @@ const char* task_family_name(TaskFamily family) {
       return "compound";
     case TaskFamily::noisy:
       return "noisy";
+    case TaskFamily::obstacles:
+      return "obstacles";
   }
   return "unknown";
 }
 
 TaskFamily parse_task_family(const std::string& name) {
-  for (TaskFamily f : {TaskFamily::basic, TaskFamily::clutter, TaskFamily::compound, TaskFamily::noisy}) {
+  for (TaskFamily f :
+       {TaskFamily::basic, TaskFamily::clutter, TaskFamily::compound, TaskFamily::noisy, TaskFamily::obstacles}) {
     if (name == task_family_name(f)) return f;
   }
-  throw Error("unknown task family '" + name + "' (basic, clutter, compound or noisy)");
+  throw Error("unknown task family '" + name + "' (basic, clutter, compound, noisy or obstacles)");
 }
 
 EvalTask make_task(const datagen::GeneratorConfig& config, TaskFamily family, std::uint64_t seed, std::uint64_t index) {
@@ -77,15 +141,30 @@ EvalTask make_task(const datagen::GeneratorConfig& config, TaskFamily family, st
   EvalTask task;
   task.physics = datagen::draw_physics(config, rng);
   datagen::SceneParams params = config.scene;
+  int fixtures = 0;
   if (family == TaskFamily::clutter) {
     params.min_objects = 6, params.max_objects = 10;
   } else if (family == TaskFamily::compound) {
     params.min_objects = 3, params.max_objects = 5;
+  } else if (family == TaskFamily::obstacles) {
+    // The fixtures are drawn as boxes of the scene (so nothing overlaps) and frozen after settling.
+    fixtures = static_cast<int>(rng.integer(1, 3));
+    params.min_objects = params.max_objects = static_cast<int>(rng.integer(2, 5)) + fixtures;
   } else {
     params.min_objects = std::max(params.min_objects, 2);
     params.max_objects = std::max(params.max_objects, params.min_objects);
   }
   task.scene.objects = settled_boxes(params, config, task.physics, rng);
+  if (fixtures > 0) {
+    const std::size_t movable = task.scene.objects.size() - static_cast<std::size_t>(fixtures);
+    task.obstacles.meshes.push_back(l_fixture(task.scene.objects[movable], task.fixtures));
+    for (std::size_t i = movable + 1; i < task.scene.objects.size(); ++i) {
+      task.fixtures.push_back(task.scene.objects[i]);
+      task.obstacles.boxes.push_back(task.scene.objects[i]);
+      task.obstacles.boxes.back().name = "fixture" + std::to_string(i - movable);
+    }
+    task.scene.objects.resize(movable);
+  }
   const int n = static_cast<int>(task.scene.objects.size());
   for (int i = 0; i < n; ++i) task.scene.objects[i].name = "box" + std::to_string(i);
   // Redraw until the goal does not hold yet; a scene where every goal holds keeps the last.
@@ -118,14 +197,17 @@ Scene observe(const Scene& truth, const PoseNoise& noise, std::uint64_t seed, st
 }
 
 Scene execute_pushes(const EvalTask& task, const datagen::GeneratorConfig& config, const std::vector<Push>& pushes,
-                     const std::vector<int>& targets) {
-  datagen::PushSimulator sim(task.scene.objects, task.physics, config.settle, config.shortcuts);
+                     const std::vector<int>& targets, int* fixture_hits) {
+  datagen::PushSimulator sim(task.scene.objects, task.physics, config.settle, config.shortcuts, task.fixtures);
   sim.settle();
   const Pusher pusher = planner_pusher(task.physics.pusher);
   Scene now = task.scene;
+  if (fixture_hits) *fixture_hits = 0;
   for (std::size_t k = 0; k < pushes.size(); ++k) {
     const int t = targets[k];
-    sim.push(push_start(now.objects[t], pushes[k], pusher), pushes[k].endpoint, static_cast<std::uint32_t>(t));
+    const Vec3 start = push_start(now.objects[t], pushes[k], pusher);
+    if (fixture_hits) *fixture_hits += pusher_meets_fixture(start, pushes[k].endpoint, pusher, task.fixtures);
+    sim.push(start, pushes[k].endpoint, static_cast<std::uint32_t>(t));
     sim.read_objects(now.objects);
   }
   for (std::size_t i = 0; i < now.objects.size(); ++i) now.objects[i].name = task.scene.objects[i].name;

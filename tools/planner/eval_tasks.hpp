@@ -16,16 +16,22 @@ struct EvalTask {
   Scene scene;  // settled in MuJoCo
   Goal goal;
   datagen::ScenePhysics physics;
+  // Static fixtures (obstacles family): the boxes MuJoCo simulates, and the same fixtures as the
+  // planner is told of them (plain boxes, and the L-shaped fixture as one triangle mesh).
+  std::vector<Object> fixtures;
+  Obstacles obstacles;
 };
 
 // Families of tasks (docs/planner.md, "Evaluation"):
-//   basic:    2-5 boxes, one relation that does not hold yet, stay-put on;
-//   clutter:  6-10 boxes (the region grown if they do not fit), one relation, stay-put on;
-//   compound: 3-5 boxes, two relations sharing their subject, not both holding yet;
-//   noisy:    basic tasks at even indices, clutter tasks at odd ones (run with pose noise).
-enum class TaskFamily { basic, clutter, compound, noisy };
+//   basic:     2-5 boxes, one relation that does not hold yet, stay-put on;
+//   clutter:   6-10 boxes (the region grown if they do not fit), one relation, stay-put on;
+//   compound:  3-5 boxes, two relations sharing their subject, not both holding yet;
+//   noisy:     basic tasks at even indices, clutter tasks at odd ones (run with pose noise);
+//   obstacles: 2-5 boxes and 1-3 static fixtures among them (an L-shaped one given to the planner
+//              as a mesh, the others boxes), one relation, stay-put on.
+enum class TaskFamily { basic, clutter, compound, noisy, obstacles };
 
-// "basic", "clutter", "compound" or "noisy".
+// "basic", "clutter", "compound", "noisy" or "obstacles".
 const char* task_family_name(TaskFamily family);
 // Parses a family name; throws Error listing the names otherwise.
 TaskFamily parse_task_family(const std::string& name);
@@ -45,10 +51,18 @@ struct PoseNoise {
 Scene observe(const Scene& truth, const PoseNoise& noise, std::uint64_t seed, std::uint64_t task,
               std::uint64_t observation);
 
-// Executes pushes one after another in one MuJoCo scene started from `scene`, each starting before
-// its target's actual pose; returns the final scene.
+// Executes pushes one after another in one MuJoCo scene started from `scene` (with the task's
+// fixtures), each starting before its target's actual pose; returns the final scene and, in
+// `fixture_hits` if given, how many of the pushes met a fixture with the pusher.
 Scene execute_pushes(const EvalTask& task, const datagen::GeneratorConfig& config, const std::vector<Push>& pushes,
-                     const std::vector<int>& targets);
+                     const std::vector<int>& targets, int* fixture_hits = nullptr);
+
+// Whether the pusher, its centre moving straight from `start` to `end` with its x axis along the
+// travel (as PushSimulator moves it), meets one of `fixtures`. MuJoCo makes no contacts between
+// the pusher and the fixtures, so this is decided on geometry: the footprint of the box the
+// pusher sweeps against each fixture's, and their heights.
+bool pusher_meets_fixture(const Vec3& start, const Vec3& end, const Pusher& pusher,
+                          const std::vector<Object>& fixtures);
 
 // The no-model floor: push the subject of the first failing relation straight towards where the
 // relation would hold (a sector's centre line, or closer / farther for near / apart).

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "push_simulator.hpp"
 #include "random.hpp"
@@ -39,12 +40,16 @@ int push_target(const Scene& scene, const Push& push) {
 }
 
 MujocoOutcomeModel::MujocoOutcomeModel(const datagen::ScenePhysics& physics, const datagen::SettleParams& settle,
-                                       const datagen::Shortcuts& shortcuts)
-    : physics_(physics), settle_(settle), shortcuts_(shortcuts), pusher_(planner_pusher(physics.pusher)) {}
+                                       const datagen::Shortcuts& shortcuts, std::vector<Object> fixtures)
+    : physics_(physics),
+      settle_(settle),
+      shortcuts_(shortcuts),
+      pusher_(planner_pusher(physics.pusher)),
+      fixtures_(std::move(fixtures)) {}
 
 Scene MujocoOutcomeModel::simulate(const Scene& scene, const Push& push) const {
   const int target = push_target(scene, push);
-  datagen::PushSimulator sim(scene.objects, physics_, settle_, shortcuts_);
+  datagen::PushSimulator sim(scene.objects, physics_, settle_, shortcuts_, fixtures_);
   sim.settle();  // read poses lose the contacts' slight penetration; let them find it again
   sim.push(push_start(scene.objects[target], push, pusher_), push.endpoint, static_cast<std::uint32_t>(target));
   Scene out;

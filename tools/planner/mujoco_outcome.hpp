@@ -17,9 +17,9 @@ Pusher planner_pusher(const datagen::PusherParams& p);
 // with the pusher starting as the planner's pusher does, and reads where the boxes settle.
 class MujocoOutcomeModel final : public PushOutcomeModel {
  public:
-  // Physics and settling as in the generator.
+  // Physics and settling as in the generator; `fixtures` are static boxes in every simulation.
   MujocoOutcomeModel(const datagen::ScenePhysics& physics, const datagen::SettleParams& settle,
-                     const datagen::Shortcuts& shortcuts);
+                     const datagen::Shortcuts& shortcuts, std::vector<Object> fixtures = {});
   // Simulates each push on the same scene.
   void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) override;
   // Simulates pushes[i] on scenes[i].
@@ -34,6 +34,7 @@ class MujocoOutcomeModel final : public PushOutcomeModel {
   datagen::SettleParams settle_;
   datagen::Shortcuts shortcuts_;
   Pusher pusher_;
+  std::vector<Object> fixtures_;
   mutable long long simulated_ = 0;
 };
 

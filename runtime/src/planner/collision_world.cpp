@@ -272,10 +272,6 @@ RayHit CollisionWorld::first_object_hit(std::span<const Vec3> origins, const Vec
   return impl_->objects->first_hit(origins, dir, t_max);
 }
 
-bool CollisionWorld::rays_hit_obstacle(std::span<const Vec3> origins, const Vec3& dir, double t_max) const {
-  return impl_->obstacles->first_hit(origins, dir, t_max).object >= 0;
-}
-
 bool CollisionWorld::has_obstacles() const { return impl_->obstacles->size() > 0; }
 
 }  // namespace pushgn::detail

@@ -36,8 +36,6 @@ class CollisionWorld {
   bool box_hits_obstacle(const OrientedBox& box) const;
   // The nearest object hit by up to 16 parallel rays origin + t dir, 0 <= t <= t_max (one packet).
   RayHit first_object_hit(std::span<const Vec3> origins, const Vec3& dir, double t_max) const;
-  // Whether any of up to 16 parallel rays meets a static obstacle within t_max.
-  bool rays_hit_obstacle(std::span<const Vec3> origins, const Vec3& dir, double t_max) const;
   bool has_obstacles() const;
 
  private:

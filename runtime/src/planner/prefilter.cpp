@@ -44,10 +44,17 @@ Verdict prefilter(const CollisionWorld& world, int target, const Push& push, con
                                   up};
     }
   }
+  // The pusher travels along its own x axis, so the volume it sweeps is a box too: the start box
+  // stretched by the travel. Testing that box is exact, where rays could pass either side of an
+  // obstacle thinner than their spacing.
+  if (world.has_obstacles()) {
+    const Vec3 middle{path.start[0] + 0.5 * path.length * dx, path.start[1] + 0.5 * path.length * dy, path.start[2]};
+    Pusher swept = pusher;
+    swept.length += path.length;
+    if (world.box_hits_obstacle(pusher_box(middle, push.direction, swept))) return Verdict::obstacle_in_path;
+  }
   const RayHit first = world.first_object_hit(origins, dir, path.length);
   const int first_object = first.object;
-  const bool obstacle = world.has_obstacles() && world.rays_hit_obstacle(origins, dir, path.length);
-  if (obstacle) return Verdict::obstacle_in_path;
   if (first_object < 0) return Verdict::no_contact;
   if (first_object != target) return Verdict::other_object_first;
   return Verdict::pass;
