@@ -205,8 +205,8 @@ int usage(int code) {
       "                    [--no-aggregation] [--no-process] [--cpu-clock]\n"
       "Times the paper model (random weights unless --weights) on one scene of N objects with B\n"
       "candidate pushes: pushgn fp32/bf16 on T threads (default all cores), LibTorch and oneDNN\n"
-      "(where built) with each thread count (best reported), the reference forward; the best of\n"
-      "repeated runs each.\n"
+      "(where built; oneDNN in fp32, and in bf16 beside pushgn bf16) with each thread count (best\n"
+      "reported), the reference forward; the best of repeated runs each.\n"
       "gflops counts the FLOPs pushgn executes for the batch (the first core layers split per\n"
       "node and graph) for every implementation: a rate of useful work; peak_fraction divides it\n"
       "by the FMA peak (bf16 rows: the bf16 peak): the best of the microbenchmark, which runs in\n"
@@ -296,7 +296,9 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
 #endif
 #if PUSHGN_BENCH_ONEDNN
   OnednnPeer onednn(params);
-  double onednn_rate = 0;
+  std::optional<OnednnPeer> onednn16;  // beside pushgn-bf16, where oneDNN has a bf16 matmul
+  if (bf16) onednn16.emplace(params, true);
+  double onednn_rate = 0, onednn16_rate = 0;
 #endif
   std::vector<int> torch_threads = s.torch_threads;
   if (torch_threads.empty()) {
@@ -337,6 +339,24 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
                              }});
         }
       }
+      bool with_onednn16 = onednn16 && s.onednn && !over_budget(flops, onednn16_rate, s);
+      if (with_onednn16) {
+        try {
+          onednn16->prepare(batch);
+        } catch (const std::runtime_error& e) {
+          std::fprintf(stderr, "note: no oneDNN bf16 row (%s)\n", e.what());
+          onednn16.reset();
+          with_onednn16 = false;
+        }
+      }
+      if (with_onednn16) {
+        for (int t : torch_threads) {
+          race_of.push_back({"onednn-bf16", t, [&onednn16, t] {
+                               OnednnPeer::set_threads(t);
+                               onednn16->run();
+                             }});
+        }
+      }
 #endif
       if (s.reference && !over_budget(flops, reference_rate, s)) {
         race_of.push_back({"reference", 1, [&] { reference.predict_graphs(batch, out_ref); }});
@@ -357,7 +377,7 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
           }
           continue;
         }
-        rows.push_back({n, b, e.threads, e.impl, e.best, flops, e.impl == "pushgn-bf16", peak, e.median(),
+        rows.push_back({n, b, e.threads, e.impl, e.best, flops, e.impl.ends_with("bf16"), peak, e.median(),
                         static_cast<int>(e.times.size())});
       }
       for (const Row& r : rows) {
@@ -365,6 +385,7 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
         if (r.impl == "libtorch") torch_rate = flops / r.seconds;
 #if PUSHGN_BENCH_ONEDNN
         if (r.impl == "onednn-fp32") onednn_rate = flops / r.seconds;
+        if (r.impl == "onednn-bf16") onednn16_rate = flops / r.seconds;
 #endif
         if (r.impl == "reference") reference_rate = flops / r.seconds;
       }
@@ -383,6 +404,16 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
           std::exit(1);
         }
       }
+      if (with_onednn16) {  // bf16 rounds differently: as close to pushgn fp32 as pushgn bf16 is
+        const double ours = largest_difference(out16.nodes, out.nodes);
+        const double theirs = largest_difference(onednn16->last_nodes(), out.nodes);
+        if (theirs > std::max(4 * ours, 1e-2)) {
+          std::fprintf(
+              stderr, "error: oneDNN bf16 differs from pushgn fp32 by %g (pushgn bf16 by %g) at %d objects, batch %d\n",
+              theirs, ours, n, b);
+          std::exit(1);
+        }
+      }
 #endif
     }
   }
@@ -393,15 +424,18 @@ void print_rows(const std::vector<Row>& rows, const Peak& machine) {
   std::printf("\n%7s %6s  %-12s %3s %11s %13s %8s %6s %9s %10s\n", "objects", "batch", "impl", "thr", "ms/batch",
               "candidates/s", "GFLOP/s", "peak", "vs torch", "vs oneDNN");
   for (const Row& r : rows) {
+    // pushgn bf16 against oneDNN bf16, everything else against oneDNN fp32.
+    const bool half = r.impl.ends_with("bf16");
+    const char* dnn = half ? "onednn-bf16" : "onednn-fp32";
     double torch_seconds = 0, onednn_seconds = 0;
     for (const Row& t : rows) {
       if (t.objects == r.objects && t.batch == r.batch && t.impl == "libtorch") torch_seconds = t.seconds;
-      if (t.objects == r.objects && t.batch == r.batch && t.impl == "onednn-fp32") onednn_seconds = t.seconds;
+      if (t.objects == r.objects && t.batch == r.batch && t.impl == dnn) onednn_seconds = t.seconds;
     }
     char ratio[32] = "", ratio_dnn[32] = "";
     if (torch_seconds > 0 && r.impl != "libtorch")
       std::snprintf(ratio, sizeof ratio, "%.2fx", torch_seconds / r.seconds);
-    if (onednn_seconds > 0 && r.impl != "onednn-fp32")
+    if (onednn_seconds > 0 && !r.impl.starts_with("onednn"))
       std::snprintf(ratio_dnn, sizeof ratio_dnn, "%.2fx", onednn_seconds / r.seconds);
     char frac[16] = "-";
     if (!std::isnan(r.peak_fraction(machine)))

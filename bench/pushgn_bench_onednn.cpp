@@ -9,9 +9,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <dnnl.hpp>
 #include <functional>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace pushgn::bench {
@@ -42,29 +44,52 @@ std::vector<float> bias_of(const LayerParams& layer, int set) {
 // The program of one chunk of whole graphs, run by one thread (inside an OpenMP parallel region
 // oneDNN runs a primitive on the calling thread), so that its activations stay in that core's caches.
 struct Chunk {
-  Chunk(const ModelParams& params, const dnnl::engine& e) : p(params), engine(e), stream(engine) {}
+  Chunk(const ModelParams& params, const dnnl::engine& e, bool half)
+      : p(params), engine(e), stream(engine), bf16(half) {}
 
   const ModelParams& p;
   dnnl::engine engine;
   dnnl::stream stream;
+  bool bf16 = false;  // products in bf16 (see the header)
   int nodes = 0, edges = 0, graphs = 0;
   std::vector<int> senders, receivers, node_graph, edge_graph;
   std::vector<float> raw_nodes, raw_edges;
   std::deque<std::vector<float>> buffers;  // stable addresses for the program's memory objects
+  std::deque<std::vector<std::uint16_t>> buffers16;
   std::vector<std::function<void()>> program;
   std::vector<float> nodes_out, edges_out;
 
   float* buffer(std::size_t n) { return buffers.emplace_back(n, 0.0f).data(); }
 
-  // Appends dst[M x N] = act(src[M x K] W[K x N] + bias (+ add[M x N])).
-  void matmul(int m, int k, int n, const float* src, const std::vector<float>& w, const std::vector<float>* bias,
-              const float* add, bool relu, float* dst) {
+  // The products' data type, and a buffer of n values of it.
+  dt product_type() const { return bf16 ? dt::bf16 : dt::f32; }
+  void* product_buffer(std::size_t n) {
+    return bf16 ? static_cast<void*>(buffers16.emplace_back(n, std::uint16_t{0}).data()) : buffer(n);
+  }
+
+  // The fp32 rows [m x k] as a product's input: themselves in fp32; in bf16 a reorder into a
+  // new buffer, appended to the program.
+  const void* product_input(int m, int k, const float* x) {
+    if (!bf16 || m == 0) return x;
+    void* y = product_buffer(static_cast<std::size_t>(m) * k);
+    memory from(memory::desc({m, k}, dt::f32, tag::ab), engine, const_cast<float*>(x));
+    memory to(memory::desc({m, k}, dt::bf16, tag::ab), engine, y);
+    program.push_back([this, r = dnnl::reorder(from, to), from, to]() mutable { r.execute(stream, from, to); });
+    return y;
+  }
+
+  // Appends dst[M x N] = act(src[M x K] W[K x N] + bias (+ add[M x N])); src is of the product
+  // type, dst fp32 or (dst_product) of the product type, add fp32.
+  void matmul(int m, int k, int n, const void* src, const std::vector<float>& w, const std::vector<float>* bias,
+              const float* add, bool relu, void* dst, bool dst_product = false) {
     if (m == 0) return;
-    const memory::desc src_md({m, k}, dt::f32, tag::ab), dst_md({m, n}, dt::f32, tag::ab);
-    const memory::desc w_any({k, n}, dt::f32, tag::any), w_user({k, n}, dt::f32, tag::ab);
+    const memory::desc src_md({m, k}, product_type(), tag::ab);
+    const memory::desc dst_md({m, n}, dst_product ? product_type() : dt::f32, tag::ab);
+    const memory::desc add_md({m, n}, dt::f32, tag::ab);
+    const memory::desc w_any({k, n}, product_type(), tag::any), w_user({k, n}, dt::f32, tag::ab);
     const memory::desc b_md({1, n}, dt::f32, tag::ab);
     dnnl::post_ops ops;
-    if (add != nullptr) ops.append_binary(dnnl::algorithm::binary_add, dst_md);
+    if (add != nullptr) ops.append_binary(dnnl::algorithm::binary_add, add_md);
     if (relu) ops.append_eltwise(1.0f, dnnl::algorithm::eltwise_relu, 0.0f, 0.0f);
     dnnl::primitive_attr attr;
     attr.set_post_ops(ops);
@@ -75,7 +100,7 @@ struct Chunk {
     memory user(w_user, engine, const_cast<float*>(w.data()));
     dnnl::reorder(user, weights).execute(stream, user, weights);
     stream.wait();
-    std::unordered_map<int, memory> args{{DNNL_ARG_SRC, memory(src_md, engine, const_cast<float*>(src))},
+    std::unordered_map<int, memory> args{{DNNL_ARG_SRC, memory(src_md, engine, const_cast<void*>(src))},
                                          {DNNL_ARG_WEIGHTS, weights},
                                          {DNNL_ARG_DST, memory(dst_md, engine, dst)}};
     if (bias != nullptr) {
@@ -84,26 +109,33 @@ struct Chunk {
       args.emplace(DNNL_ARG_BIAS, b);
     }
     if (add != nullptr) {
-      args.emplace(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_SRC_1, memory(dst_md, engine, const_cast<float*>(add)));
+      args.emplace(DNNL_ARG_ATTR_MULTIPLE_POST_OP(0) | DNNL_ARG_SRC_1, memory(add_md, engine, const_cast<float*>(add)));
     }
     program.push_back([this, prim = dnnl::matmul(pd), args] { prim.execute(stream, args); });
   }
 
-  // The layers [first, end) of MLP `id` on m rows of `in` for norm set `set`; the last writes `out`
-  // (a new buffer when null). Returns the output.
-  float* chain(int id, int set, int m, const float* in, std::size_t first, float* out = nullptr) {
+  // The layers [first, end) of MLP `id` on m rows of `in` (of the product type) for norm set
+  // `set`; hidden layers hand the product type on, the last writes fp32 to `out` (a new buffer
+  // when null). Returns the output.
+  float* chain_products(int id, int set, int m, const void* in, std::size_t first, float* out = nullptr) {
     const std::vector<LayerParams>& layers = p.mlps[id];
-    const float* x = in;
+    const void* x = in;
     for (std::size_t l = first; l < layers.size(); ++l) {
       const LayerParams& layer = layers[l];
       const bool last = l + 1 == layers.size();
-      float* y = last && out != nullptr ? out : buffer(static_cast<std::size_t>(m) * layer.out);
+      void* y = last ? (out != nullptr ? out : buffer(static_cast<std::size_t>(m) * layer.out))
+                     : product_buffer(static_cast<std::size_t>(m) * layer.out);
       const std::vector<float> b = bias_of(layer, set);
       matmul(m, layer.in, layer.out, x, folded(layer, set, 0, layer.in), &b, nullptr,
-             !last || p.arch.mlps[id].activate_final, y);
+             !last || p.arch.mlps[id].activate_final, y, !last);
       x = y;
     }
-    return const_cast<float*>(x);
+    return static_cast<float*>(const_cast<void*>(x));
+  }
+
+  // chain_products on fp32 rows.
+  float* chain(int id, int set, int m, const float* in, std::size_t first, float* out = nullptr) {
+    return chain_products(id, set, m, product_input(m, p.mlps[id][first].in, in), first, out);
   }
 
   void normalise_op(const float* raw, int rows, const FeatureNorm& norm, float* out) {
@@ -163,8 +195,12 @@ struct Chunk {
           w_sr[static_cast<std::size_t>(k) * 2 * h + h + n] = wr[static_cast<std::size_t>(k) * h + n];
         }
       }
-      matmul(nodes, V, 2 * h, v, w_sr, nullptr, nullptr, false, sr);
-      matmul(graphs, U, h, u, folded(edge0, step, E + 2 * V, U), nullptr, nullptr, false, qe);
+      // The latent states as the products read them, converted once per step in bf16.
+      const void* v_in = product_input(nodes, V, v);
+      const void* e_in = product_input(edges, E, e);
+      const void* u_in = product_input(graphs, U, u);
+      matmul(nodes, V, 2 * h, v_in, w_sr, nullptr, nullptr, false, sr);
+      matmul(graphs, U, h, u_in, folded(edge0, step, E + 2 * V, U), nullptr, nullptr, false, qe);
       program.push_back([=, this] {
         for (int k = 0; k < edges; ++k) {
           const float* s = sr + static_cast<std::size_t>(senders[k]) * 2 * h;
@@ -174,11 +210,12 @@ struct Chunk {
           for (int n = 0; n < h; ++n) g[n] = s[n] + r[n] + q[n];
         }
       });
-      float* e1 = p.mlps[kCoreEdge].size() > 1 ? buffer(ne * h) : e_new;  // a one-layer MLP ends here
+      const bool edge_deep = p.mlps[kCoreEdge].size() > 1;  // a one-layer MLP ends here
+      void* e1 = edge_deep ? product_buffer(ne * h) : e_new;
       const std::vector<float> be = bias_of(edge0, step);
-      matmul(edges, E, h, e, folded(edge0, step, 0, E), &be, gather,
-             p.mlps[kCoreEdge].size() > 1 || a.mlps[kCoreEdge].activate_final, e1);
-      chain(kCoreEdge, step, edges, e1, 1, e_new);
+      matmul(edges, E, h, e_in, folded(edge0, step, 0, E), &be, gather, edge_deep || a.mlps[kCoreEdge].activate_final,
+             e1, edge_deep);
+      if (edge_deep) chain_products(kCoreEdge, step, edges, e1, 1, e_new);
 
       // Node update on [v, sum of incoming e', u]: v | incoming in one buffer, u's term gathered.
       program.push_back([=, this] {
@@ -192,18 +229,19 @@ struct Chunk {
           for (int c = 0; c < E; ++c) dst[c] += src[c];
         }
       });
-      matmul(graphs, U, hn, u, folded(node0, step, V + E, U), nullptr, nullptr, false, qn);
+      matmul(graphs, U, hn, u_in, folded(node0, step, V + E, U), nullptr, nullptr, false, qn);
       program.push_back([=, this] {
         for (std::size_t i = 0; i < nv; ++i) {
           const float* q = qn + static_cast<std::size_t>(node_graph[i]) * hn;
           std::copy(q, q + hn, gather_n + i * hn);
         }
       });
-      float* n1 = p.mlps[kCoreNode].size() > 1 ? buffer(nv * hn) : v_new;
+      const bool node_deep = p.mlps[kCoreNode].size() > 1;
+      void* n1 = node_deep ? product_buffer(nv * hn) : v_new;
       const std::vector<float> bn = bias_of(node0, step);
-      matmul(nodes, V + E, hn, node_in, folded(node0, step, 0, V + E), &bn, gather_n,
-             p.mlps[kCoreNode].size() > 1 || a.mlps[kCoreNode].activate_final, n1);
-      chain(kCoreNode, step, nodes, n1, 1, v_new);
+      matmul(nodes, V + E, hn, product_input(nodes, V + E, node_in), folded(node0, step, 0, V + E), &bn, gather_n,
+             node_deep || a.mlps[kCoreNode].activate_final, n1, node_deep);
+      if (node_deep) chain_products(kCoreNode, step, nodes, n1, 1, v_new);
 
       // Global update on [u, sum v', sum e'].
       program.push_back([=, this] {
@@ -279,13 +317,14 @@ GraphBatch sub_batch(const GraphBatch& batch, int g0, int g1) {
 }  // namespace
 
 struct OnednnPeer::Impl {
-  explicit Impl(const ModelParams& params) : p(params) {}
+  Impl(const ModelParams& params, bool half) : p(params), bf16(half) {}
 
   // Chunks of about this many node + edge rows, their count a multiple of the cores so that
   // every thread gets the same share (chosen by measuring 512, 1536 and 4096 on 2 cores).
   static constexpr int kChunkRows = 1536;
 
   ModelParams p;
+  bool bf16 = false;
   dnnl::engine engine{dnnl::engine::kind::cpu, 0};
   std::vector<std::unique_ptr<Chunk>> chunks;
   std::vector<int> chunk_node_offset;  // first node of each chunk in the batch
@@ -301,7 +340,7 @@ struct OnednnPeer::Impl {
     for (int c = 0; c < count; ++c) {
       const int g0 = static_cast<int>(static_cast<long long>(graphs) * c / count);
       const int g1 = static_cast<int>(static_cast<long long>(graphs) * (c + 1) / count);
-      chunks.push_back(std::make_unique<Chunk>(p, engine));
+      chunks.push_back(std::make_unique<Chunk>(p, engine, bf16));
       chunks.back()->prepare(sub_batch(batch, g0, g1));
       chunk_node_offset.push_back(batch.node_offset[g0]);
     }
@@ -320,12 +359,19 @@ struct OnednnPeer::Impl {
   }
 };
 
-OnednnPeer::OnednnPeer(const ModelParams& params) : impl_(std::make_unique<Impl>(params)) {}
+OnednnPeer::OnednnPeer(const ModelParams& params, bool bf16) : impl_(std::make_unique<Impl>(params, bf16)) {}
 OnednnPeer::~OnednnPeer() = default;
 
 void OnednnPeer::set_threads(int threads) { omp_set_num_threads(threads); }
 
-void OnednnPeer::prepare(const GraphBatch& batch) { impl_->prepare(batch); }
+void OnednnPeer::prepare(const GraphBatch& batch) {
+  try {
+    impl_->prepare(batch);
+  } catch (const dnnl::error& e) {
+    impl_->chunks.clear();
+    throw std::runtime_error(std::string("oneDNN: ") + e.what());
+  }
+}
 
 void OnednnPeer::run() { impl_->run(); }
 

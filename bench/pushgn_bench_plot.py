@@ -12,6 +12,8 @@ import math
 SERIES = [  # impl, label, colour
     ("pushgn-bf16", "pushgn bf16", "#1b7837"),
     ("pushgn-fp32", "pushgn fp32", "#2166ac"),
+    ("onednn-bf16", "oneDNN bf16 (best thread count)", "#e08214"),
+    ("onednn-fp32", "oneDNN fp32 (best thread count)", "#8c510a"),
     ("libtorch", "LibTorch (best thread count)", "#b2182b"),
     ("reference", "pushgn reference forward (Eigen, 1 thread)", "#888888"),
 ]
