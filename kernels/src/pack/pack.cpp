@@ -1,6 +1,9 @@
 // Weight packing (layout in pack.hpp) and scalar bf16 conversions.
 #include "pushgn/kernels/pack.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "scalar-bf16.hpp"
 
 namespace pushgn::kernels {
@@ -18,7 +21,7 @@ void pack(std::size_t k, std::size_t n, std::size_t nr, std::size_t kpack, const
       for (std::size_t j = 0; j < nr; ++j) {
         for (std::size_t q = 0; q < kpack; ++q) {
           const std::size_t col = p + j, row = kk + q;
-          panel[kk * nr + j * kpack + q] = convert(col < n && row < k ? w[col * w_stride + row] : 0.0f);
+          panel[kk * nr + j * kpack + q] = convert(col < n && row < k ? w[col * w_stride + row] : 0.0f, col);
         }
       }
     }
@@ -36,7 +39,7 @@ std::size_t packed_gemm_size(std::size_t k, std::size_t n, std::size_t nr, std::
 }
 
 void pack_f32_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w, std::size_t w_stride, float* packed) {
-  pack(k, n, nr, 1, w, w_stride, packed, [](float x) { return x; });
+  pack(k, n, nr, 1, w, w_stride, packed, [](float x, std::size_t) { return x; });
 }
 
 void pack_f32_gemm_rows(std::size_t k, std::size_t n, std::size_t nr, const float* b, std::size_t b_stride,
@@ -55,7 +58,25 @@ void pack_f32_gemm_rows(std::size_t k, std::size_t n, std::size_t nr, const floa
 }
 
 void pack_bf16_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w, std::size_t w_stride, bf16* packed) {
-  pack(k, n, nr, 2, w, w_stride, packed, [](float x) { return scalar::to_bf16(x); });
+  pack(k, n, nr, 2, w, w_stride, packed, [](float x, std::size_t) { return scalar::to_bf16(x); });
+}
+
+void pack_s8_gemm(std::size_t k, std::size_t n, std::size_t nr, const float* w, std::size_t w_stride,
+                  std::int8_t* packed, float* scale, std::int32_t* colsum) {
+  const std::size_t np = round_up(n, nr);
+  for (std::size_t j = 0; j < np; ++j) {
+    float largest = 0.0f;
+    for (std::size_t i = 0; j < n && i < k; ++i) largest = std::max(largest, std::abs(w[j * w_stride + i]));
+    scale[j] = largest > 0.0f ? largest / 127.0f : 1.0f;
+    colsum[j] = 0;
+  }
+  const auto quantise = [scale](float x, std::size_t col) {
+    return static_cast<std::int8_t>(std::clamp(std::nearbyint(x / scale[col]), -127.0f, 127.0f));
+  };
+  pack(k, n, nr, 4, w, w_stride, packed, quantise);
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t i = 0; i < k; ++i) colsum[j] += quantise(w[j * w_stride + i], j);
+  }
 }
 
 bf16 bf16_from_f32(float x) { return scalar::to_bf16(x); }

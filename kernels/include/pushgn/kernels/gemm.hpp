@@ -44,6 +44,31 @@ using F32GemmFn = void (*)(std::size_t mr, std::size_t nc, std::size_t kc, const
 using Bf16GemmFn = void (*)(std::size_t mr, std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride,
                             const bf16* w, void* c, std::size_t c_stride, const GemmEpilogue& ep);
 
+// Quantised products (the int8 path): uint8 activations with a zero point z (0 for values after a
+// ReLU, 128 for signed ones), int8 weights packed with KPACK = 4 by pack_s8_gemm, int32 sums
+// (exact, so independent of their order). GemmEpilogue's start values, scale, shift and ReLU then
+// act on
+//   x[m][n] = s[m][n] + dequant[n] * (sum_k a[m][k] Wq[k][n] + zero_sum[n]),
+// with dequant[n] = activation scale x weight scale[n] and zero_sum[n] = -z sum_k Wq[k][n] (x is the
+// product of the dequantised values), each step one fused multiply-add in fp32; the result is
+// stored as fp32, or (store_u8) as uint8 clamp(round(y * out_inv_scale) + out_zero, 0, 255), the
+// next quantised layer's input (rounding to nearest even). The same operations in the same order
+// on every ISA: every kernel gives the same bits.
+struct QuantEpilogue {
+  const float* dequant = nullptr;          // per column, at least nc rounded up to NR values
+  const std::int32_t* zero_sum = nullptr;  // per column, as dequant; null: 0
+  bool store_u8 = false;
+  float out_inv_scale = 1.0f;
+  std::int32_t out_zero = 0;
+};
+
+// uint8 activations, int8 weights; KPACK = 4: kc is a multiple of 4 and a[m][0..kc) must be
+// readable (weights at k >= K are zero). c is float* or uint8_t* as q.store_u8 says; unlike the
+// fp32 kernels', init must not alias c.
+using U8S8GemmFn = void (*)(std::size_t mr, std::size_t nc, std::size_t kc, const std::uint8_t* a, std::size_t a_stride,
+                            const std::int8_t* w, void* c, std::size_t c_stride, const GemmEpilogue& ep,
+                            const QuantEpilogue& q);
+
 // C (+)= A^T B for one tile, m < mr (<= the kernel's MR), n < nc (<= its NR), both operands
 // k-major and unpacked: c[m][n] = (accumulate ? c[m][n] : 0) + sum_k a[k][m] * b[k][n], with
 // a[k][m] at a + k a_stride + m and b[k][n] at b + k b_stride + n; the sum over k runs in
@@ -56,6 +81,9 @@ void f32_gemm_tn_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, con
                              const float* b, std::size_t b_stride, float* c, std::size_t c_stride, bool accumulate);
 void f32_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
                           const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep);
+void u8s8_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const std::uint8_t* a, std::size_t a_stride,
+                           const std::int8_t* w, void* c, std::size_t c_stride, const GemmEpilogue& ep,
+                           const QuantEpilogue& q);
 void bf16_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride,
                            const bf16* w, void* c, std::size_t c_stride, const GemmEpilogue& ep);
 #if PUSHGN_KERNELS_X86
@@ -73,6 +101,9 @@ void bf16_gemm_1x128__avx512bf16(std::size_t mr, std::size_t nc, std::size_t kc,
                                  const bf16* w, void* c, std::size_t c_stride, const GemmEpilogue& ep);
 void bf16_gemm_8x32__avx512bf16(std::size_t mr, std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride,
                                 const bf16* w, void* c, std::size_t c_stride, const GemmEpilogue& ep);
+void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, const std::uint8_t* a,
+                                std::size_t a_stride, const std::int8_t* w, void* c, std::size_t c_stride,
+                                const GemmEpilogue& ep, const QuantEpilogue& q);
 #endif
 
 }  // namespace pushgn::kernels
