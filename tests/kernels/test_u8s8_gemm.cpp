@@ -11,6 +11,7 @@
 #include "pushgn/kernels/cpu_features.hpp"
 #include "pushgn/kernels/gemm.hpp"
 #include "pushgn/kernels/pack.hpp"
+#include "pushgn/kernels/rows.hpp"
 
 namespace pushgn::kernels {
 namespace {
@@ -45,7 +46,7 @@ struct Problem {
   std::vector<std::uint8_t> a;
   std::vector<float> w;  // [n x k]
   std::vector<std::int8_t> packed;
-  std::vector<float> wscale, dequant, start, scale, shift;
+  std::vector<float> wscale, dequant, start, scale, shift, row_scale;
   std::vector<std::int32_t> colsum, zero_sum;
   float sa = 0.0f;
 };
@@ -68,6 +69,7 @@ Problem make_problem(std::size_t mr, std::size_t k, std::size_t n, std::size_t n
     p.zero_sum.push_back(-z * p.colsum[j]);
   }
   p.start = uniform(mr * p.ldc, -1.0f, 1.0f, rng);
+  p.row_scale = uniform(mr, 0.5f, 1.5f, rng);
   p.scale = uniform(np, 0.5f, 1.5f, rng);
   p.shift = uniform(np, -0.5f, 0.5f, rng);
   return p;
@@ -156,6 +158,7 @@ TEST(U8S8Gemm, MatchesTheDequantisedProduct) {
             QuantEpilogue q;
             q.dequant = p.dequant.data();
             q.zero_sum = p.zero_sum.data();
+            q.row_scale = (mr + n) % 3 != 0 ? p.row_scale.data() : nullptr;
             const GemmEpilogue ep = epilogue(p, init, relu);
             std::vector<float> c(mr * p.ldc, 777.0f);
             kernel.fn(mr, n, p.kc, p.a.data(), p.lda, p.packed.data(), c.data(), p.ldc, ep, q);
@@ -174,8 +177,9 @@ TEST(U8S8Gemm, MatchesTheDequantisedProduct) {
                 }
                 double x = init ? p.start[m * p.ldc + j] : 0.0, mag = std::abs(x);
                 for (std::size_t i = 0; i < k; ++i) {
+                  const double rs = q.row_scale != nullptr ? p.row_scale[m] : 1.0;
                   const double term =
-                      double(p.sa) * (p.a[m * p.lda + i] - z) * (double(p.wscale[j]) * quantised(p, j, i));
+                      double(p.sa) * rs * (p.a[m * p.lda + i] - z) * (double(p.wscale[j]) * quantised(p, j, i));
                   x += term;
                   mag += std::abs(term);
                 }
@@ -214,6 +218,7 @@ TEST(U8S8Gemm, EveryKernelGivesThePortableKernelsBits) {
           QuantEpilogue q;
           q.dequant = p.dequant.data();
           q.zero_sum = p.zero_sum.data();
+          q.row_scale = p.row_scale.data();
           q.store_u8 = u8;
           q.out_inv_scale = 25.0f;
           q.out_zero = 128;
@@ -224,11 +229,58 @@ TEST(U8S8Gemm, EveryKernelGivesThePortableKernelsBits) {
             const std::size_t rows = std::min<std::size_t>(4, mr - m0);
             GemmEpilogue e = ep;
             e.init = p.start.data() + m0 * p.ldc;
+            QuantEpilogue qs = q;
+            qs.row_scale = p.row_scale.data() + m0;
             void* out = u8 ? static_cast<void*>(reinterpret_cast<std::uint8_t*>(c_ref.data()) + m0 * p.ldc)
                            : static_cast<void*>(c_ref.data() + m0 * p.ldc);
-            u8s8_gemm_4x8__scalar(rows, n, p.kc, p.a.data() + m0 * p.lda, p.lda, s.packed.data(), out, p.ldc, e, q);
+            u8s8_gemm_4x8__scalar(rows, n, p.kc, p.a.data() + m0 * p.lda, p.lda, s.packed.data(), out, p.ldc, e, qs);
           }
           ASSERT_EQ(std::memcmp(c_fast.data(), c_ref.data(), c_ref.size() * sizeof(float)), 0);
+        }
+      }
+    }
+  }
+}
+
+TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
+  std::mt19937_64 rng(5);
+  std::vector<F32U8QuantFn> kernels{f32_u8_quant__scalar};
+#if PUSHGN_KERNELS_X86
+  if (cpu_has(kCpuAvx512f | kCpuAvx512bw | kCpuAvx512vl)) kernels.push_back(f32_u8_quant__avx512bw);
+#endif
+  for (std::size_t cols : {std::size_t{1}, std::size_t{15}, std::size_t{16}, std::size_t{97}}) {
+    for (bool nonnegative : {false, true}) {
+      const std::size_t rows = 5, padded = packed_k(cols, 4), ld = cols + 3, lq = padded + 4;
+      std::vector<float> x = uniform(rows * ld, nonnegative ? 0.0f : -3.0f, 3.0f, rng);
+      for (std::size_t c = 0; c < cols; ++c) x[2 * ld + c] = 0.0f;  // a row of zeros
+      std::vector<std::uint8_t> ref;
+      std::vector<float> ref_scale;
+      for (F32U8QuantFn quant : kernels) {
+        SCOPED_TRACE(::testing::Message() << "cols " << cols << " nonnegative " << nonnegative);
+        std::vector<std::uint8_t> q(rows * lq, 7);
+        std::vector<float> scale(rows, -1.0f);
+        quant(rows, cols, padded, x.data(), ld, nonnegative, q.data(), lq, scale.data());
+        const int zero = nonnegative ? 0 : 128;
+        for (std::size_t i = 0; i < rows; ++i) {
+          float largest = 0.0f;
+          for (std::size_t c = 0; c < cols; ++c) largest = std::max(largest, std::abs(x[i * ld + c]));
+          EXPECT_FLOAT_EQ(scale[i], largest > 0 ? largest / (nonnegative ? 255.0f : 127.0f) : 1.0f);
+          for (std::size_t c = 0; c < lq; ++c) {
+            const int got = q[i * lq + c];
+            if (c >= padded) {
+              ASSERT_EQ(got, 7) << "wrote past the padded row";
+            } else if (c >= cols) {
+              ASSERT_EQ(got, zero) << "padding holds the zero point";
+            } else {  // the dequantised value is within half a step of x
+              ASSERT_NEAR((got - zero) * double(scale[i]), x[i * ld + c], 0.5001 * scale[i]) << i << "," << c;
+            }
+          }
+        }
+        if (ref.empty()) {
+          ref = q, ref_scale = scale;
+        } else {
+          EXPECT_EQ(q, ref);
+          EXPECT_EQ(scale, ref_scale);
         }
       }
     }

@@ -40,7 +40,8 @@ void u8s8_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const
         float start = init != nullptr ? init[n] : 0.0f;
         if (init2 != nullptr) start += init2[n];
         const std::int32_t sum = acc[m][j] + (q.zero_sum != nullptr ? q.zero_sum[n] : 0);
-        const float x = std::fma(q.dequant[n], static_cast<float>(sum), start);
+        const float d = q.row_scale != nullptr ? q.dequant[n] * q.row_scale[m] : q.dequant[n];
+        const float x = std::fma(d, static_cast<float>(sum), start);
         float y = std::fma(x, ep.scale != nullptr ? ep.scale[n] : 1.0f, ep.shift != nullptr ? ep.shift[n] : 0.0f);
         if (ep.relu && !(y > 0.0f)) y = 0.0f;
         if (q.store_u8) {

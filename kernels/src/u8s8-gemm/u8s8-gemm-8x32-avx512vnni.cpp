@@ -75,8 +75,14 @@ void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, 
           start1 = _mm512_add_ps(start1, _mm512_maskz_loadu_ps(m1, jr[m] + n0 + 16));
         }
       }
-      const __m512 x0 = _mm512_fmadd_ps(d0, _mm512_cvtepi32_ps(_mm512_add_epi32(acc[m][0], z0)), start0);
-      const __m512 x1 = _mm512_fmadd_ps(d1, _mm512_cvtepi32_ps(_mm512_add_epi32(acc[m][1], z1)), start1);
+      __m512 e0 = d0, e1 = d1;
+      if (q.row_scale != nullptr) {
+        const __m512 r = _mm512_set1_ps(q.row_scale[m < mr ? m : mr - 1]);
+        e0 = _mm512_mul_ps(d0, r);
+        e1 = _mm512_mul_ps(d1, r);
+      }
+      const __m512 x0 = _mm512_fmadd_ps(e0, _mm512_cvtepi32_ps(_mm512_add_epi32(acc[m][0], z0)), start0);
+      const __m512 x1 = _mm512_fmadd_ps(e1, _mm512_cvtepi32_ps(_mm512_add_epi32(acc[m][1], z1)), start1);
       __m512 y0 = _mm512_fmadd_ps(x0, s0, t0);
       __m512 y1 = _mm512_fmadd_ps(x1, s1, t1);
       if (ep.relu) {  // max(y, 0) returns 0 for NaN, as the scalar kernel's !(y > 0)

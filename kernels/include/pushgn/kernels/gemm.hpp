@@ -48,15 +48,17 @@ using Bf16GemmFn = void (*)(std::size_t mr, std::size_t nc, std::size_t kc, cons
 // ReLU, 128 for signed ones), int8 weights packed with KPACK = 4 by pack_s8_gemm, int32 sums
 // (exact, so independent of their order). GemmEpilogue's start values, scale, shift and ReLU then
 // act on
-//   x[m][n] = s[m][n] + dequant[n] * (sum_k a[m][k] Wq[k][n] + zero_sum[n]),
-// with dequant[n] = activation scale x weight scale[n] and zero_sum[n] = -z sum_k Wq[k][n] (x is the
-// product of the dequantised values), each step one fused multiply-add in fp32; the result is
+//   x[m][n] = s[m][n] + (dequant[n] row_scale[m]) (sum_k a[m][k] Wq[k][n] + zero_sum[n]),
+// with dequant[n] the weight scale of column n (times a static activation scale, if any),
+// row_scale[m] the activation scale of row m and zero_sum[n] = -z sum_k Wq[k][n] (x is the product
+// of the dequantised values): one fp32 multiply, then fused multiply-adds; the result is
 // stored as fp32, or (store_u8) as uint8 clamp(round(y * out_inv_scale) + out_zero, 0, 255), the
 // next quantised layer's input (rounding to nearest even). The same operations in the same order
 // on every ISA: every kernel gives the same bits.
 struct QuantEpilogue {
   const float* dequant = nullptr;          // per column, at least nc rounded up to NR values
   const std::int32_t* zero_sum = nullptr;  // per column, as dequant; null: 0
+  const float* row_scale = nullptr;        // per output row m < mr; null: 1
   bool store_u8 = false;
   float out_inv_scale = 1.0f;
   std::int32_t out_zero = 0;

@@ -10,7 +10,7 @@ enum class Isa : int {
   scalar = 0,  // portable C++, any architecture
   avx2,        // x86-64 AVX2 + FMA
   avx512,      // x86-64 AVX-512F (+ FMA)
-  avx512bf16,  // x86-64 AVX-512F, BW, VL and BF16 (vdpbf16ps, vcvtneps2bf16)
+  avx512bf16,  // x86-64 AVX-512F, BW, VL, BF16 (vdpbf16ps, vcvtneps2bf16) and VNNI (vpdpbusd)
 };
 inline constexpr int kIsaCount = 4;
 
@@ -24,7 +24,9 @@ constexpr CpuFeatureSet isa_features(Isa isa) {
     case Isa::avx512:
       return kCpuAvx2 | kCpuFma | kCpuAvx512f;
     case Isa::avx512bf16:
-      return kCpuAvx2 | kCpuFma | kCpuAvx512f | kCpuAvx512bw | kCpuAvx512vl | kCpuAvx512bf16;
+      // Every CPU with AVX512_BF16 so far has AVX512_VNNI too (Cooper Lake, Sapphire Rapids, Zen 4
+      // and 5), so the int8 kernels live at this level rather than at one of their own.
+      return kCpuAvx2 | kCpuFma | kCpuAvx512f | kCpuAvx512bw | kCpuAvx512vl | kCpuAvx512bf16 | kCpuAvx512vnni;
   }
   return ~CpuFeatureSet{0};  // not a level: nothing has every feature
 }

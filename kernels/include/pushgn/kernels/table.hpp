@@ -18,10 +18,13 @@ struct KernelTable {
   Bf16GemmFn bf16_gemm;
   int bf16_gemm_mr, bf16_gemm_nr;  // tile of bf16_gemm (KPACK 2)
   Bf16GemmFn bf16_gemm_one_row;    // for mr = 1, same packing and the same results as bf16_gemm
+  U8S8GemmFn u8s8_gemm;
+  int u8s8_gemm_mr, u8s8_gemm_nr;  // tile of u8s8_gemm (KPACK 4)
   F32SegsumFn f32_segsum;
   F32GatherAddFn f32_gather_add;
   F32VaddFn f32_vadd;
   F32Bf16CvtFn f32_bf16_cvt;
+  F32U8QuantFn f32_u8_quant;
 };
 
 // The kernels of level `isa`; isa must be supported (isa_supported), or the program may fault.
