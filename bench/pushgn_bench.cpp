@@ -165,13 +165,14 @@ struct Row {
   std::string impl;
   double seconds = 0, flops = 0;
   bool bf16 = false;  // measured against the bf16 peak
+  bool int8 = false;  // no int8 peak is measured: no peak fraction
   Peak race_peak;     // measured in the same race
   double median_seconds = 0;
   int runs = 0;
   double gflops() const { return flops / seconds * 1e-9; }
   // Against the machine's peak: the best the microbenchmark reached in any race of the run.
   double peak_fraction(const Peak& machine) const {
-    const double pk = bf16 ? machine.bf16 : machine.fp32;
+    const double pk = int8 ? 0.0 : (bf16 ? machine.bf16 : machine.fp32);
     return pk > 0 ? gflops() / pk : NAN;
   }
   json to_json(const Peak& machine) const {
@@ -290,6 +291,8 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
   Predictor fp32(Model(params), PredictorOptions{threads, Isa::automatic, Precision::fp32});
   std::optional<Predictor> half;
   if (bf16) half.emplace(Model(params), PredictorOptions{threads, Isa::automatic, Precision::bf16});
+  std::optional<Predictor> quarter;  // int8, where the kernels have VNNI (the same level as bf16's)
+  if (bf16) quarter.emplace(Model(params), PredictorOptions{threads, Isa::automatic, Precision::int8});
   Predictor reference(Model(params), PredictorOptions{1, Isa::automatic, Precision::fp32, true});
 #if PUSHGN_BENCH_TORCH
   TorchPeer torch(params);
@@ -312,10 +315,11 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
       const GraphBatch batch = build_push_graphs(scene, random_pushes(scene, b, rng));
       const double flops =
           detail::forward_flops(params.arch, batch.total_nodes(), batch.total_edges(), batch.graphs(), true);
-      GraphPrediction out, out16, out_ref;
+      GraphPrediction out, out16, out8, out_ref;
       std::vector<Entrant> race_of;
       race_of.push_back({"pushgn-fp32", threads, [&] { fp32.predict_graphs(batch, out); }});
       if (half) race_of.push_back({"pushgn-bf16", threads, [&] { half->predict_graphs(batch, out16); }});
+      if (quarter) race_of.push_back({"pushgn-int8", threads, [&] { quarter->predict_graphs(batch, out8); }});
 #if PUSHGN_BENCH_TORCH
       const bool with_torch = s.torch && !over_budget(flops, torch_rate, s);
       if (with_torch) {
@@ -377,8 +381,8 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
           }
           continue;
         }
-        rows.push_back({n, b, e.threads, e.impl, e.best, flops, e.impl.ends_with("bf16"), peak, e.median(),
-                        static_cast<int>(e.times.size())});
+        rows.push_back({n, b, e.threads, e.impl, e.best, flops, e.impl.ends_with("bf16"), e.impl.ends_with("int8"),
+                        peak, e.median(), static_cast<int>(e.times.size())});
       }
       for (const Row& r : rows) {
         if (r.objects != n || r.batch != b) continue;
@@ -424,13 +428,18 @@ void print_rows(const std::vector<Row>& rows, const Peak& machine) {
   std::printf("\n%7s %6s  %-12s %3s %11s %13s %8s %6s %9s %10s\n", "objects", "batch", "impl", "thr", "ms/batch",
               "candidates/s", "GFLOP/s", "peak", "vs torch", "vs oneDNN");
   for (const Row& r : rows) {
-    // pushgn bf16 against oneDNN bf16, everything else against oneDNN fp32.
-    const bool half = r.impl.ends_with("bf16");
+    // pushgn bf16 against oneDNN bf16, int8 against oneDNN's faster row, the rest against oneDNN fp32.
+    const bool half = r.impl.ends_with("bf16"), quarter = r.impl.ends_with("int8");
     const char* dnn = half ? "onednn-bf16" : "onednn-fp32";
     double torch_seconds = 0, onednn_seconds = 0;
     for (const Row& t : rows) {
-      if (t.objects == r.objects && t.batch == r.batch && t.impl == "libtorch") torch_seconds = t.seconds;
-      if (t.objects == r.objects && t.batch == r.batch && t.impl == dnn) onednn_seconds = t.seconds;
+      if (t.objects != r.objects || t.batch != r.batch) continue;
+      if (t.impl == "libtorch") torch_seconds = t.seconds;
+      if (quarter && t.impl.starts_with("onednn")) {
+        onednn_seconds = onednn_seconds > 0 ? std::min(onednn_seconds, t.seconds) : t.seconds;
+      } else if (t.impl == dnn) {
+        onednn_seconds = t.seconds;
+      }
     }
     char ratio[32] = "", ratio_dnn[32] = "";
     if (torch_seconds > 0 && r.impl != "libtorch")
@@ -460,8 +469,8 @@ std::vector<Row> process_rows(int cores, int threads, const Settings& s) {
     const GraphBatch batch = build_push_graphs(scene, random_pushes(scene, b, rng));
     const double flops = detail::forward_flops(ten, batch.total_nodes(), batch.total_edges(), batch.graphs(), true) -
                          detail::forward_flops(one, batch.total_nodes(), batch.total_edges(), batch.graphs(), true);
-    for (Precision precision : {Precision::fp32, Precision::bf16}) {
-      if (precision == Precision::bf16 && !bf16) continue;
+    for (Precision precision : {Precision::fp32, Precision::bf16, Precision::int8}) {
+      if (precision != Precision::fp32 && !bf16) continue;  // bf16 and int8 kernels need the avx512bf16 level
       Predictor a(Model(p10), PredictorOptions{threads, Isa::automatic, precision});
       Predictor c(Model(p1), PredictorOptions{threads, Isa::automatic, precision});
       GraphPrediction out;
@@ -470,9 +479,12 @@ std::vector<Row> process_rows(int cores, int threads, const Settings& s) {
       Peak peak;
       add_peak_entrants(pair, peak, s.cpu_clock ? 1 : cores, s.cpu_clock);
       race(pair, s);
-      const bool half = precision == Precision::bf16;
-      rows.push_back({5, b, threads, half ? "pushgn-bf16-process" : "pushgn-fp32-process", pair[0].best - pair[1].best,
-                      flops, half, peak, pair[0].median() - pair[1].median(),
+      const bool half = precision == Precision::bf16, quarter = precision == Precision::int8;
+      rows.push_back({5, b, threads,
+                      half      ? "pushgn-bf16-process"
+                      : quarter ? "pushgn-int8-process"
+                                : "pushgn-fp32-process",
+                      pair[0].best - pair[1].best, flops, half, quarter, peak, pair[0].median() - pair[1].median(),
                       static_cast<int>(std::min(pair[0].times.size(), pair[1].times.size()))});
     }
     std::fprintf(stderr, "  process block, batch %d done\n", b);

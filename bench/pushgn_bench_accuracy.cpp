@@ -1,6 +1,7 @@
-// pushgn-bench-accuracy: what bf16 costs in accuracy. Predicts every push of a dataset with the
-// fp32 and the bf16 path of the runtime and reports both Table III errors (docs/accuracy.md)
-// and their difference; the budget for bf16 is +0.05 cm mean position error.
+// pushgn-bench-accuracy: what bf16 or int8 costs in accuracy. Predicts every push of a dataset with
+// the fp32 path of the runtime and with the other and reports both Table III errors
+// (docs/accuracy.md) and their difference; the budgets are +0.05 cm mean position error for bf16,
+// +0.03 cm and +0.1 deg for int8.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -17,10 +18,10 @@ namespace {
 int usage(int code) {
   std::fputs(
       "usage: pushgn-bench-accuracy --weights W.pgnw --data D [--split all|train|validation|test]\n"
-      "                             [--allow-unfinished]\n"
-      "Predicts every push of D (default split: test) with fp32 and with bf16 and prints the mean\n"
-      "position and orientation errors of both, their difference, and the largest position\n"
-      "difference between the two predictions of one object.\n",
+      "                             [--precision bf16|int8] [--allow-unfinished]\n"
+      "Predicts every push of D (default split: test) with fp32 and with bf16 (or int8) and prints\n"
+      "the mean position and orientation errors of both, their difference, and the largest\n"
+      "position difference between the two predictions of one object.\n",
       code == 0 ? stdout : stderr);
   return code;
 }
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   using namespace pushgn;
   std::string weights, data, split = "test";
   bool unfinished = false;
+  Precision other = Precision::bf16;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string {
@@ -43,7 +45,11 @@ int main(int argc, char** argv) {
       data = value();
     else if (a == "--split")
       split = value();
-    else if (a == "--allow-unfinished")
+    else if (a == "--precision") {
+      const std::string p = value();
+      if (p != "bf16" && p != "int8") return usage(2);
+      other = p == "int8" ? Precision::int8 : Precision::bf16;
+    } else if (a == "--allow-unfinished")
       unfinished = true;
     else if (a == "--help" || a == "-h")
       return usage(0);
@@ -54,7 +60,8 @@ int main(int argc, char** argv) {
   try {
     const Model model = Model::load(weights);
     Predictor fp32(model, PredictorOptions{0, Isa::automatic, Precision::fp32});
-    Predictor bf16(model, PredictorOptions{0, Isa::automatic, Precision::bf16});
+    Predictor bf16(model, PredictorOptions{0, Isa::automatic, other});
+    const char* name = other == Precision::int8 ? "int8" : "bf16";
     eval::PushSource source(data, eval::parse_split_option(split),
                             unfinished ? data::OpenMode::allow_unfinished : data::OpenMode::finished_only);
     eval::AccuracyTable table32, table16;
@@ -94,11 +101,11 @@ int main(int argc, char** argv) {
     std::printf("%-6s %22s %22s\n", "", "position error cm", "orientation error deg");
     std::printf("%-6s %14.4f (%5.3f) %14.4f (%5.3f)\n", "fp32", a.position_cm.mean(), a.position_cm.std(),
                 a.orientation_deg.mean(), a.orientation_deg.std());
-    std::printf("%-6s %14.4f (%5.3f) %14.4f (%5.3f)\n", "bf16", b.position_cm.mean(), b.position_cm.std(),
+    std::printf("%-6s %14.4f (%5.3f) %14.4f (%5.3f)\n", name, b.position_cm.mean(), b.position_cm.std(),
                 b.orientation_deg.mean(), b.orientation_deg.std());
-    std::printf("bf16 - fp32: %+.4f cm, %+.4f deg (budget +0.05 cm); largest position difference %.4f cm\n",
+    std::printf("%s - fp32: %+.4f cm, %+.4f deg (budget %s); largest position difference %.4f cm\n", name,
                 b.position_cm.mean() - a.position_cm.mean(), b.orientation_deg.mean() - a.orientation_deg.mean(),
-                largest_cm);
+                other == Precision::int8 ? "+0.03 cm, +0.1 deg" : "+0.05 cm", largest_cm);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pushgn-bench-accuracy: %s\n", e.what());
     return 1;

@@ -20,7 +20,8 @@ inline Isa parse_isa(const std::string& name) {
 inline Precision parse_precision(const std::string& name) {
   if (name == "fp32") return Precision::fp32;
   if (name == "bf16") return Precision::bf16;
-  throw py::value_error("precision: unknown '" + name + "' (fp32 or bf16)");
+  if (name == "int8") return Precision::int8;
+  throw py::value_error("precision: unknown '" + name + "' (fp32, bf16 or int8)");
 }
 
 // The options of a Predictor made from Python (the library checks the ranges).

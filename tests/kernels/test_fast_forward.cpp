@@ -1,5 +1,5 @@
 // The batched executor (Predictor's fast path) against the reference forward pass: every ISA
-// level on this machine, fp32 and bf16, random models and batches of mixed object counts, other
+// level on this machine, fp32, bf16 and int8, random models and batches of mixed object counts, other
 // architectures, arbitrary edge lists, and the determinism the executor promises.
 #include <gtest/gtest.h>
 
@@ -21,6 +21,11 @@ constexpr double kFp32Tolerance = 1e-4;
 // model the mean position error does not change measurably).
 constexpr double kBf16Worst = 0.1;
 constexpr double kBf16Rms = 0.02;
+// int8 paths quantise every process-block input per row to 8 bits and the weights per output
+// channel (docs/performance.md): on these random models, every ISA, at most 0.180 (worst element)
+// and 0.039 (RMS), about twice bf16's.
+constexpr double kInt8Worst = 0.25;
+constexpr double kInt8Rms = 0.05;
 
 GraphPrediction reference(const ModelParams& p, const GraphBatch& b) {
   GraphPrediction out;
@@ -35,15 +40,18 @@ GraphPrediction fast(const ModelParams& p, const GraphBatch& b, PredictorOptions
   return out;
 }
 
-// fp32: worst element within kFp32Tolerance. bf16: worst element within kBf16Worst and RMS
-// error within kBf16Rms of the output's RMS.
-void expect_close(const GraphPrediction& got, const GraphPrediction& want, bool bf16) {
-  const double worst = bf16 ? kBf16Worst : kFp32Tolerance;
+// fp32: worst element within kFp32Tolerance. bf16 / int8: worst element within kBf16Worst /
+// kInt8Worst and RMS error within kBf16Rms / kInt8Rms of the output's RMS.
+void expect_close(const GraphPrediction& got, const GraphPrediction& want, Precision precision) {
+  const double worst = precision == Precision::bf16   ? kBf16Worst
+                       : precision == Precision::int8 ? kInt8Worst
+                                                      : kFp32Tolerance;
   EXPECT_LE(test::relative_error(got.nodes, want.nodes), worst);
   EXPECT_LE(test::relative_error(got.edges, want.edges), worst);
-  if (bf16) {
-    EXPECT_LE(test::rms_relative_error(got.nodes, want.nodes), kBf16Rms);
-    EXPECT_LE(test::rms_relative_error(got.edges, want.edges), kBf16Rms);
+  if (precision != Precision::fp32) {
+    const double rms = precision == Precision::bf16 ? kBf16Rms : kInt8Rms;
+    EXPECT_LE(test::rms_relative_error(got.nodes, want.nodes), rms);
+    EXPECT_LE(test::rms_relative_error(got.edges, want.edges), rms);
   }
 }
 
@@ -61,6 +69,7 @@ std::vector<Path> all_paths() {
   for (Isa isa : test::supported_isas()) {
     out.push_back({isa, Precision::fp32});
     out.push_back({isa, Precision::bf16});
+    out.push_back({isa, Precision::int8});
   }
   return out;
 }
@@ -68,14 +77,14 @@ std::vector<Path> all_paths() {
 class FastForward : public ::testing::TestWithParam<Path> {
  protected:
   PredictorOptions options(int threads = 2) const { return {threads, GetParam().isa, GetParam().precision, false}; }
-  bool bf16() const { return GetParam().precision == Precision::bf16; }
+  Precision precision() const { return GetParam().precision; }
 };
 
 TEST_P(FastForward, PaperModelMixedObjectCounts) {
   std::mt19937_64 rng(20);
   const ModelParams p = ModelParams::random(Architecture::paper(), 31);
   const GraphBatch b = test::random_batch(test::random_counts(24, 1, 10, rng), rng);
-  expect_close(fast(p, b, options()), reference(p, b), bf16());
+  expect_close(fast(p, b, options()), reference(p, b), precision());
 }
 
 TEST_P(FastForward, OtherArchitectures) {
@@ -93,7 +102,7 @@ TEST_P(FastForward, OtherArchitectures) {
   for (const Architecture& a : {odd, flat, test::small_architecture(32, 2)}) {
     const ModelParams p = ModelParams::random(a, 32);
     const GraphBatch b = test::random_batch(test::random_counts(17, 1, 10, rng), rng);
-    expect_close(fast(p, b, options()), reference(p, b), bf16());
+    expect_close(fast(p, b, options()), reference(p, b), precision());
   }
 }
 
@@ -101,7 +110,7 @@ TEST_P(FastForward, SingleObjectGraphsAndEmptyBatch) {
   std::mt19937_64 rng(22);
   const ModelParams p = ModelParams::random(Architecture::paper(), 33);
   const GraphBatch ones = test::random_batch(std::vector<int>(9, 1), rng);
-  expect_close(fast(p, ones, options()), reference(p, ones), bf16());
+  expect_close(fast(p, ones, options()), reference(p, ones), precision());
   const GraphPrediction none = fast(p, GraphBatch{}, options());
   EXPECT_TRUE(none.nodes.empty());
   EXPECT_TRUE(none.edges.empty());
@@ -130,7 +139,7 @@ TEST_P(FastForward, ArbitraryEdgeLists) {
     b.edge_offset.push_back(static_cast<std::int32_t>(b.senders.size()));
   }
   ASSERT_LT(b.total_edges(), full.total_edges());
-  expect_close(fast(p, b, options()), reference(p, b), bf16());
+  expect_close(fast(p, b, options()), reference(p, b), precision());
 }
 
 // Same bytes for any thread count, and a graph's result does not depend on its batch.
@@ -187,8 +196,10 @@ TEST_P(FastForward, ScenePredictionMatchesReferencePredictor) {
 
 INSTANTIATE_TEST_SUITE_P(Path, FastForward, ::testing::ValuesIn(all_paths()),
                          [](const ::testing::TestParamInfo<Path>& i) {
-                           return std::string(isa_name(i.param.isa)) +
-                                  (i.param.precision == Precision::bf16 ? "_bf16" : "_fp32");
+                           return std::string(isa_name(i.param.isa)) + (i.param.precision == Precision::bf16 ? "_bf16"
+                                                                        : i.param.precision == Precision::int8
+                                                                            ? "_int8"
+                                                                            : "_fp32");
                          });
 
 TEST(FastForwardInput, InconsistentBatchesAreRejected) {

@@ -16,6 +16,13 @@ constexpr std::size_t kNr = 32;
 
 __mmask16 lanes(std::size_t n) { return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u); }
 
+// acc += the four uint8 x int8 products of each lane (vpdpbusd). Inline assembly ties the
+// accumulator to its register: with _mm512_dpbusd_epi32 GCC 12 copied all 16 accumulators every
+// k step and spilled two, which made this kernel no faster than the bf16 one.
+inline void dpbusd(__m512i& acc, __m512i u8, __m512i s8) {
+  asm("vpdpbusd %[s8], %[u8], %[acc]" : [acc] "+v"(acc) : [u8] "v"(u8), [s8] "v"(s8));
+}
+
 }  // namespace
 
 void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, const std::uint8_t* a,
@@ -51,8 +58,8 @@ void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, 
         std::int32_t quad;
         std::memcpy(&quad, ar[m] + k, sizeof quad);
         const __m512i x = _mm512_set1_epi32(quad);
-        acc[m][0] = _mm512_dpbusd_epi32(acc[m][0], x, b0);
-        acc[m][1] = _mm512_dpbusd_epi32(acc[m][1], x, b1);
+        dpbusd(acc[m][0], x, b0);
+        dpbusd(acc[m][1], x, b1);
       }
     }
     const __m512i z0 = q.zero_sum != nullptr ? _mm512_loadu_si512(q.zero_sum + n0) : _mm512_setzero_si512();

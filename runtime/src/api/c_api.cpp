@@ -60,7 +60,8 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
     return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
                 "pushgn_predictor_create_with_options: unknown isa " + std::to_string(options->isa));
   }
-  if (options->precision != PUSHGN_PRECISION_FP32 && options->precision != PUSHGN_PRECISION_BF16) {
+  if (options->precision != PUSHGN_PRECISION_FP32 && options->precision != PUSHGN_PRECISION_BF16 &&
+      options->precision != PUSHGN_PRECISION_INT8) {
     return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
                 "pushgn_predictor_create_with_options: unknown precision " + std::to_string(options->precision));
   }

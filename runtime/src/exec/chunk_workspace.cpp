@@ -72,6 +72,11 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
     node_in16.reserve(n * s.node_in16);
     graph_in16.reserve(g * s.graph_in16);
   }
+  if (m.precision == Precision::int8) {
+    const std::size_t most = std::max({n, k, g});
+    quant.reserve(most * m.int8_widest_kc);
+    quant_scale.reserve(most);
+  }
   sender.reserve(k);
   receiver.reserve(k);
   node_graph.reserve(n);

@@ -30,6 +30,8 @@ struct ChunkWorkspace {
   AlignedBuffer<float> pair_terms;  // per node: [W_s v | W_r v + W_u u]
   AlignedBuffer<float> u_terms;     // per graph: [W_u u of the edge layer | of the node layer]
   AlignedBuffer<kernels::bf16> e16, node_in16, graph_in16, edge_h16[2], node_h16[2], graph_h16[2];
+  AlignedBuffer<std::uint8_t> quant;  // int8: a layer's quantised input rows (rows x its kc)
+  AlignedBuffer<float> quant_scale;   // int8: their scales
 
   AlignedBuffer<std::int32_t> sender, receiver, node_graph;  // chunk-local indices
   AlignedBuffer<std::int32_t> receiver_offset;               // [nodes + 1] incoming edges per node

@@ -39,6 +39,24 @@ void dense_f32(const kernels::KernelTable& kt, const PackedDense& layer, int set
   }
 }
 
+void dense_int8(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, const float* a,
+                std::size_t a_stride, float* c, std::size_t c_stride, QuantRows scratch, const StartRows& start) {
+  kt.f32_u8_quant(rows, static_cast<std::size_t>(layer.in), layer.kc, a, a_stride, layer.nonnegative_input, scratch.q,
+                  layer.kc, scratch.row_scale);
+  kernels::GemmEpilogue ep = epilogue(layer, set, start);
+  kernels::QuantEpilogue q;
+  q.dequant = layer.wscale.data();
+  q.zero_sum = layer.nonnegative_input ? nullptr : layer.zero_sum.data();
+  const std::size_t mr = static_cast<std::size_t>(kt.u8s8_gemm_mr);
+  for (std::size_t m = 0; m < rows; m += mr) {
+    start_at(ep, start, m);
+    q.row_scale = scratch.row_scale + m;
+    const std::size_t count = rows - m < mr ? rows - m : mr;
+    kt.u8s8_gemm(count, layer.out, layer.kc, scratch.q + m * layer.kc, layer.kc, layer.w8.data(), c + m * c_stride,
+                 c_stride, ep, q);
+  }
+}
+
 void dense_bf16(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows,
                 const kernels::bf16* a, std::size_t a_stride, void* c, std::size_t c_stride, bool store_bf16,
                 const StartRows& start) {

@@ -25,8 +25,11 @@ Rows f32(float* p, std::size_t stride) { return {p, stride, false}; }
 Rows b16(kernels::bf16* p, std::size_t stride) { return {p, stride, true}; }
 
 void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, Rows in, Rows out,
-           const StartRows& start = {}) {
-  if (layer.bf16) {
+           QuantRows scratch, const StartRows& start = {}) {
+  if (layer.int8) {  // fp32 in and out (as the fp32 path), quantised inside
+    dense_int8(kt, layer, set, rows, static_cast<const float*>(in.data), in.stride, static_cast<float*>(out.data),
+               out.stride, scratch, start);
+  } else if (layer.bf16) {
     dense_bf16(kt, layer, set, rows, static_cast<const kernels::bf16*>(in.data), in.stride, out.data, out.stride,
                out.bf16, start);
   } else {
@@ -38,13 +41,14 @@ void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, st
 // Runs `first` (if given, from `start`) and then `rest` over `rows`; hidden activations
 // alternate between hidden[0] and hidden[1], the last layer writes `out`.
 void chain(const kernels::KernelTable& kt, int set, std::size_t rows, const PackedDense* first,
-           std::span<const PackedDense> rest, Rows in, const StartRows& start, const Rows hidden[2], Rows out) {
+           std::span<const PackedDense> rest, Rows in, const StartRows& start, const Rows hidden[2], Rows out,
+           QuantRows scratch) {
   const std::size_t count = rest.size() + (first != nullptr ? 1 : 0);
   Rows cur = in;
   for (std::size_t i = 0; i < count; ++i) {
     const PackedDense& layer = first != nullptr ? (i == 0 ? *first : rest[i - 1]) : rest[i];
     const Rows dst = i + 1 == count ? out : hidden[i % 2];
-    apply(kt, layer, set, rows, cur, dst, i == 0 ? start : StartRows{});
+    apply(kt, layer, set, rows, cur, dst, scratch, i == 0 ? start : StartRows{});
     cur = dst;
   }
 }
@@ -127,9 +131,9 @@ class ChunkForward {
     const Rows node_hidden[2] = {f32(ws_.node_h[0].data(), s_.node_h), f32(ws_.node_h[1].data(), s_.node_h)};
     const Rows edge_hidden[2] = {f32(ws_.edge_h[0].data(), s_.edge_h), f32(ws_.edge_h[1].data(), s_.edge_h)};
     chain(kt_, 0, nodes_, nullptr, m_.encoder_node, f32(ws_.node_x.data(), kNodeFeatures), {}, node_hidden,
-          f32(ws_.node_in.data(), s_.node_in));
+          f32(ws_.node_in.data(), s_.node_in), quant());
     chain(kt_, 0, edges_, nullptr, m_.encoder_edge, f32(ws_.edge_x.data(), kEdgeFeatures), {}, edge_hidden,
-          f32(ws_.e.data(), s_.e));
+          f32(ws_.e.data(), s_.e), quant());
     ws_.graph_in.zero(graphs_ * s_.graph_in);  // u = 0
     if (m_.precision == Precision::bf16) {
       ws_.graph_in16.zero(graphs_ * s_.graph_in16);
@@ -150,9 +154,9 @@ class ChunkForward {
     // Per-node and per-graph terms of the first edge and node layers; the receiver's and the
     // graph's edge terms combined per node: pair = [W_s v | W_r v + (W_u u)[graph]].
     const Rows v_rows = bf16 ? b16(ws_.node_in16.data(), s_.node_in16) : f32(node_in, s_.node_in);
-    apply(kt_, m_.edge_sr, 0, nodes_, v_rows, f32(pair, s_.pair_terms));
+    apply(kt_, m_.edge_sr, 0, nodes_, v_rows, f32(pair, s_.pair_terms), quant());
     const Rows u_rows = bf16 ? b16(ws_.graph_in16.data(), s_.graph_in16) : f32(graph_in, s_.graph_in);
-    apply(kt_, m_.u_terms, 0, graphs_, u_rows, f32(u_terms, s_.u_terms));
+    apply(kt_, m_.u_terms, 0, graphs_, u_rows, f32(u_terms, s_.u_terms), quant());
     kt_.f32_gather_add(nodes_, h, pair + h, s_.pair_terms, nullptr, u_terms, s_.u_terms, ws_.node_graph.data(),
                        pair + h, s_.pair_terms);
 
@@ -163,7 +167,7 @@ class ChunkForward {
         bf16 ? b16(ws_.edge_h16[0].data(), s_.edge_h16) : f32(ws_.edge_h[0].data(), s_.edge_h),
         bf16 ? b16(ws_.edge_h16[1].data(), s_.edge_h16) : f32(ws_.edge_h[1].data(), s_.edge_h)};
     float* e_new = ws_.e_new.data();
-    chain(kt_, step, edges_, &m_.edge_first, m_.edge_rest, e_rows, edge_start, edge_hidden, f32(e_new, s_.e));
+    chain(kt_, step, edges_, &m_.edge_first, m_.edge_rest, e_rows, edge_start, edge_hidden, f32(e_new, s_.e), quant());
 
     // Incoming sums per node, next to v in node_in; then the edge residual.
     kt_.f32_segsum(nodes_, e, e_new, s_.e, ws_.receiver_offset.data(), receiver_edges_, node_in + v, s_.node_in);
@@ -180,7 +184,8 @@ class ChunkForward {
         bf16 ? b16(ws_.node_h16[0].data(), s_.node_h16) : f32(ws_.node_h[0].data(), s_.node_h),
         bf16 ? b16(ws_.node_h16[1].data(), s_.node_h16) : f32(ws_.node_h[1].data(), s_.node_h)};
     float* v_new = ws_.v_new.data();
-    chain(kt_, step, nodes_, &m_.node_first, m_.node_rest, node_rows, node_start, node_hidden, f32(v_new, s_.v_new));
+    chain(kt_, step, nodes_, &m_.node_first, m_.node_rest, node_rows, node_start, node_hidden, f32(v_new, s_.v_new),
+          quant());
 
     // Global MLP on [u, sum v', sum e'] (sum e' over the graph = sum of its nodes' incoming sums).
     const std::int32_t* graph_offset = ws_.graph_offset.data();
@@ -193,7 +198,7 @@ class ChunkForward {
         bf16 ? b16(ws_.graph_h16[0].data(), s_.graph_h16) : f32(ws_.graph_h[0].data(), s_.graph_h),
         bf16 ? b16(ws_.graph_h16[1].data(), s_.graph_h16) : f32(ws_.graph_h[1].data(), s_.graph_h)};
     float* u_new = ws_.u_new.data();
-    chain(kt_, step, graphs_, nullptr, m_.core_global, u_rows, {}, graph_hidden, f32(u_new, s_.u_new));
+    chain(kt_, step, graphs_, nullptr, m_.core_global, u_rows, {}, graph_hidden, f32(u_new, s_.u_new), quant());
 
     update(nodes_, v, v_new, s_.v_new, node_in, s_.node_in);
     update(graphs_, u, u_new, s_.u_new, graph_in, s_.graph_in);
@@ -202,6 +207,8 @@ class ChunkForward {
       kt_.f32_bf16_cvt(graphs_, u, graph_in, s_.graph_in, ws_.graph_in16.data(), s_.graph_in16);
     }
   }
+
+  QuantRows quant() { return {ws_.quant.data(), ws_.quant_scale.data()}; }
 
   // latent += update (residual) or latent = update.
   void update(std::size_t rows, int cols, const float* delta, std::size_t delta_stride, float* latent,
@@ -217,12 +224,13 @@ class ChunkForward {
     const Rows node_hidden[2] = {f32(ws_.node_h[0].data(), s_.node_h), f32(ws_.node_h[1].data(), s_.node_h)};
     float* y = out.nodes.data() + n0_ * kNodeFeatures;
     chain(kt_, 0, nodes_, nullptr, m_.decoder_node, f32(ws_.node_in.data(), s_.node_in), {}, node_hidden,
-          f32(y, kNodeFeatures));
+          f32(y, kNodeFeatures), quant());
     finish(y, nodes_, m_.node_out_mean, m_.node_out_std, b_.nodes.data() + n0_ * kNodeFeatures, m_.delta);
     if (!edges || edges_ == 0) return;
     const Rows edge_hidden[2] = {f32(ws_.edge_h[0].data(), s_.edge_h), f32(ws_.edge_h[1].data(), s_.edge_h)};
     float* z = out.edges.data() + k0_ * kEdgeFeatures;
-    chain(kt_, 0, edges_, nullptr, m_.decoder_edge, f32(ws_.e.data(), s_.e), {}, edge_hidden, f32(z, kEdgeFeatures));
+    chain(kt_, 0, edges_, nullptr, m_.decoder_edge, f32(ws_.e.data(), s_.e), {}, edge_hidden, f32(z, kEdgeFeatures),
+          quant());
     finish(z, edges_, m_.edge_out_mean, m_.edge_out_std, b_.edges.data() + k0_ * kEdgeFeatures, m_.delta);
   }
 

@@ -8,22 +8,34 @@
 namespace pushgn::detail {
 namespace {
 
-// Packs an [n x k] weight (row stride w_stride) with optional per-set scale/shift [sets x n].
-PackedDense make_dense(const kernels::KernelTable& kt, bool bf16, int n, int k, const float* w, std::size_t w_stride,
-                       int sets, const float* scale, const float* shift, bool relu) {
+// Packs an [n x k] weight (row stride w_stride) with optional per-set scale/shift [sets x n] for
+// the kernels of `precision`; `nonnegative_input`: an int8 layer's input follows a ReLU.
+PackedDense make_dense(const kernels::KernelTable& kt, Precision precision, int n, int k, const float* w,
+                       std::size_t w_stride, int sets, const float* scale, const float* shift, bool relu,
+                       bool nonnegative_input = false) {
   PackedDense d;
   d.in = k;
   d.out = n;
   d.sets = sets;
   d.relu = relu;
-  d.bf16 = bf16;
+  d.bf16 = precision == Precision::bf16;
+  d.int8 = precision == Precision::int8;
+  d.nonnegative_input = d.int8 && nonnegative_input;
   d.affine = scale != nullptr;
-  const std::size_t nr = static_cast<std::size_t>(bf16 ? kt.bf16_gemm_nr : kt.f32_gemm_nr);
-  const std::size_t kpack = bf16 ? 2 : 1;
+  const std::size_t nr =
+      static_cast<std::size_t>(d.int8 ? kt.u8s8_gemm_nr : (d.bf16 ? kt.bf16_gemm_nr : kt.f32_gemm_nr));
+  const std::size_t kpack = d.int8 ? 4 : (d.bf16 ? 2 : 1);
   d.kc = kernels::packed_k(k, kpack);
   d.np = kernels::packed_n(n, nr);
   const std::size_t size = kernels::packed_gemm_size(k, n, nr, kpack);
-  if (bf16) {
+  if (d.int8) {
+    d.w8.reserve(size);
+    d.wscale.reserve(d.np);
+    d.zero_sum.reserve(d.np);
+    kernels::pack_s8_gemm(k, n, nr, w, w_stride, d.w8.data(), d.wscale.data(), d.zero_sum.data());
+    const std::int32_t zero = d.nonnegative_input ? 0 : 128;
+    for (std::size_t j = 0; j < d.np; ++j) d.zero_sum.data()[j] *= -zero;  // colsum -> -zero x colsum
+  } else if (d.bf16) {
     d.w16.reserve(size);
     kernels::pack_bf16_gemm(k, n, nr, w, w_stride, d.w16.data());
   } else {
@@ -42,17 +54,25 @@ PackedDense make_dense(const kernels::KernelTable& kt, bool bf16, int n, int k, 
 }
 
 // A whole layer: y = act(scale[s] * (W x) + shift[s]).
-PackedDense make_layer(const kernels::KernelTable& kt, bool bf16, const LayerParams& p, bool relu) {
-  return make_dense(kt, bf16, p.out, p.in, p.weight.data(), p.in, p.sets, p.scale.data(), p.shift.data(), relu);
+PackedDense make_layer(const kernels::KernelTable& kt, Precision precision, const LayerParams& p, bool relu,
+                       bool nonnegative_input) {
+  return make_dense(kt, precision, p.out, p.in, p.weight.data(), p.in, p.sets, p.scale.data(), p.shift.data(), relu,
+                    nonnegative_input);
 }
 
-// Layers [first, size) of an MLP.
-std::vector<PackedDense> make_layers(const kernels::KernelTable& kt, bool bf16, const std::vector<LayerParams>& mlp,
-                                     bool activate_final, std::size_t first) {
+// Layers [first, size) of an MLP (every layer but the first reads its predecessor's ReLU).
+std::vector<PackedDense> make_layers(const kernels::KernelTable& kt, Precision precision,
+                                     const std::vector<LayerParams>& mlp, bool activate_final, std::size_t first) {
   std::vector<PackedDense> out;
   for (std::size_t l = first; l < mlp.size(); ++l)
-    out.push_back(make_layer(kt, bf16, mlp[l], l + 1 < mlp.size() || activate_final));
+    out.push_back(make_layer(kt, precision, mlp[l], l + 1 < mlp.size() || activate_final, l > 0));
   return out;
+}
+
+std::size_t widest_kc(const std::vector<PackedDense>& layers) {
+  std::size_t w = 0;
+  for (const PackedDense& l : layers) w = std::max(w, l.kc);
+  return w;
 }
 
 }  // namespace
@@ -65,7 +85,8 @@ int widest_hidden(const std::vector<PackedDense>& layers) {
 
 PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, Precision core_precision)
     : kernels(&kt), precision(core_precision) {
-  const bool bf16 = precision == Precision::bf16;  // how the core layers are packed
+  const Precision core = precision;  // how the core layers are packed
+  const Precision outer = Precision::fp32;
   const Architecture& a = p.arch;
   node_latent = a.node_latent;
   edge_latent = a.edge_latent;
@@ -75,11 +96,11 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   delta = a.output == OutputMode::delta;
   const auto final_relu = [&](MlpId id) { return a.mlps[id].activate_final; };
 
-  encoder_node = make_layers(kt, false, p.mlps[kEncoderNode], final_relu(kEncoderNode), 0);
-  encoder_edge = make_layers(kt, false, p.mlps[kEncoderEdge], final_relu(kEncoderEdge), 0);
-  decoder_node = make_layers(kt, false, p.mlps[kDecoderNode], final_relu(kDecoderNode), 0);
-  decoder_edge = make_layers(kt, false, p.mlps[kDecoderEdge], final_relu(kDecoderEdge), 0);
-  core_global = make_layers(kt, bf16, p.mlps[kCoreGlobal], final_relu(kCoreGlobal), 0);
+  encoder_node = make_layers(kt, outer, p.mlps[kEncoderNode], final_relu(kEncoderNode), 0);
+  encoder_edge = make_layers(kt, outer, p.mlps[kEncoderEdge], final_relu(kEncoderEdge), 0);
+  decoder_node = make_layers(kt, outer, p.mlps[kDecoderNode], final_relu(kDecoderNode), 0);
+  decoder_edge = make_layers(kt, outer, p.mlps[kDecoderEdge], final_relu(kDecoderEdge), 0);
+  core_global = make_layers(kt, core, p.mlps[kCoreGlobal], final_relu(kCoreGlobal), 0);
 
   const int v = node_latent, e = edge_latent, u = global_latent;
   const LayerParams& edge0 = p.mlps[kCoreEdge][0];  // inputs [e, v_sender, v_receiver, u]
@@ -88,24 +109,29 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   const bool edge_relu = p.mlps[kCoreEdge].size() > 1 || final_relu(kCoreEdge);
   const bool node_relu = p.mlps[kCoreNode].size() > 1 || final_relu(kCoreNode);
 
-  edge_first = make_dense(kt, bf16, h, e, edge0.weight.data(), edge0.in, edge0.sets, edge0.scale.data(),
+  edge_first = make_dense(kt, core, h, e, edge0.weight.data(), edge0.in, edge0.sets, edge0.scale.data(),
                           edge0.shift.data(), edge_relu);
   std::vector<float> sr(static_cast<std::size_t>(2 * h) * v);
   for (int j = 0; j < h; ++j) {
     std::copy_n(&edge0.weight[j * edge0.in + e], v, &sr[j * v]);
     std::copy_n(&edge0.weight[j * edge0.in + e + v], v, &sr[(h + j) * v]);
   }
-  edge_sr = make_dense(kt, bf16, 2 * h, v, sr.data(), v, 1, nullptr, nullptr, false);
-  edge_rest = make_layers(kt, bf16, p.mlps[kCoreEdge], final_relu(kCoreEdge), 1);
+  edge_sr = make_dense(kt, core, 2 * h, v, sr.data(), v, 1, nullptr, nullptr, false);
+  edge_rest = make_layers(kt, core, p.mlps[kCoreEdge], final_relu(kCoreEdge), 1);
 
-  node_first = make_dense(kt, bf16, hn, v + e, node0.weight.data(), node0.in, node0.sets, node0.scale.data(),
+  node_first = make_dense(kt, core, hn, v + e, node0.weight.data(), node0.in, node0.sets, node0.scale.data(),
                           node0.shift.data(), node_relu);
-  node_rest = make_layers(kt, bf16, p.mlps[kCoreNode], final_relu(kCoreNode), 1);
+  node_rest = make_layers(kt, core, p.mlps[kCoreNode], final_relu(kCoreNode), 1);
 
   std::vector<float> wu(static_cast<std::size_t>(h + hn) * u);
   for (int j = 0; j < h; ++j) std::copy_n(&edge0.weight[j * edge0.in + e + 2 * v], u, &wu[j * u]);
   for (int j = 0; j < hn; ++j) std::copy_n(&node0.weight[j * node0.in + v + e], u, &wu[(h + j) * u]);
-  u_terms = make_dense(kt, bf16, h + hn, u, wu.data(), u, 1, nullptr, nullptr, false);
+  u_terms = make_dense(kt, core, h + hn, u, wu.data(), u, 1, nullptr, nullptr, false);
+
+  if (precision == Precision::int8) {
+    int8_widest_kc = std::max({widest_kc(core_global), edge_first.kc, edge_sr.kc, widest_kc(edge_rest), node_first.kc,
+                               widest_kc(node_rest), u_terms.kc});
+  }
 
   node_in_mean = p.node_in.mean;
   node_in_std = p.node_in.std;

@@ -17,11 +17,17 @@ struct PackedDense {
   int in = 0, out = 0, sets = 1;
   std::size_t kc = 0, np = 0;  // K rounded to KPACK, N rounded to NR
   bool relu = false;
-  bool bf16 = false;   // packed for the bf16 kernel (weights in w16), else w32
+  bool bf16 = false;   // packed for the bf16 kernel (weights in w16)
+  bool int8 = false;   // packed for the int8 kernel (w8, wscale, zero_sum), else fp32 (w32)
   bool affine = true;  // false: no scale/shift (plain product, for split layers)
+  // int8: the input follows a ReLU (quantised with zero point 0, else 128).
+  bool nonnegative_input = false;
   AlignedBuffer<float> w32;
   AlignedBuffer<kernels::bf16> w16;
-  AlignedBuffer<float> scale, shift;  // [sets x np]
+  AlignedBuffer<std::int8_t> w8;
+  AlignedBuffer<float> wscale;           // [np] int8: the weight scale per output channel
+  AlignedBuffer<std::int32_t> zero_sum;  // [np] int8: -zero point x sum of the channel's weights
+  AlignedBuffer<float> scale, shift;     // [sets x np]
 
   const float* scale_of(int set) const { return affine ? scale.data() + static_cast<std::size_t>(set) * np : nullptr; }
   const float* shift_of(int set) const { return affine ? shift.data() + static_cast<std::size_t>(set) * np : nullptr; }
@@ -29,7 +35,7 @@ struct PackedDense {
 
 struct PackedModel {
   const kernels::KernelTable* kernels = nullptr;
-  Precision precision = Precision::fp32;  // bf16: the core (process block) layers run in bf16
+  Precision precision = Precision::fp32;  // bf16 / int8: the core (process block) layers run so
 
   int node_latent = 0, edge_latent = 0, global_latent = 0, steps = 0;
   bool residual = true, delta = true;
@@ -51,9 +57,12 @@ struct PackedModel {
   std::vector<float> node_in_mean, node_in_std, edge_in_mean, edge_in_std;
   std::vector<float> node_out_mean, node_out_std, edge_out_mean, edge_out_std;
 
-  // Packs `params` for `table`; Precision::bf16 puts the core layers in bf16 (encoders and decoders stay
-  // fp32: they are a few percent of the work and see the raw inputs and the outputs).
+  // Packs `params` for `table`; Precision::bf16 / int8 put the core layers in bf16 / int8 (encoders
+  // and decoders stay fp32: they are a few percent of the work and see the raw inputs and the outputs).
   PackedModel(const ModelParams& params, const kernels::KernelTable& table, Precision precision);
+
+  // int8: the widest packed input (kc) of an int8 layer, which sizes the quantised-row buffers.
+  std::size_t int8_widest_kc = 0;
 };
 
 // Widest output of any layer in `layers` except the last (0 if it has one layer).

@@ -66,7 +66,7 @@ ExecutorConfig resolve_options(PredictorOptions& o) {
     o.threads = o.caller_pool.concurrency;
   }
   if (o.threads == 0) o.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (o.precision != Precision::fp32 && o.precision != Precision::bf16) {
+  if (o.precision != Precision::fp32 && o.precision != Precision::bf16 && o.precision != Precision::int8) {
     throw Error("predictor options: unknown precision " + std::to_string(static_cast<unsigned>(o.precision)));
   }
   if (o.isa == Isa::automatic) {
