@@ -63,6 +63,16 @@ def test_batch_equals_one_at_a_time_and_mixed_scenes(model):
     assert after[0].names == scene.names
 
 
+def test_bf16_and_int8_are_close_to_fp32(model):
+    scene = pushgn.load_scene("examples/five_boxes.json")
+    d, e = [[1, 0.2, 0]], [[0.47, 0.01, 0.065]]
+    want, _ = pushgn.Predictor(model, precision="fp32").predict(*scene_arrays(scene), d, e)
+    for precision in ("bf16", "int8"):
+        got, _ = pushgn.Predictor(model, precision=precision).predict(*scene_arrays(scene), d, e)
+        assert np.abs(got - want).max() < 0.01, precision  # metres: within a centimetre here
+        assert not np.array_equal(got, want), precision     # and really another path
+
+
 def test_bad_input_raises_value_error(model):
     predictor = pushgn.Predictor(model)
     scene = pushgn.load_scene(SCENE)

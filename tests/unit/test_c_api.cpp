@@ -89,6 +89,8 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   const std::vector<pushgn_object> scalar = run(&one_thread);
   const pushgn_predictor_options bf16 = {2, PUSHGN_ISA_AUTOMATIC, PUSHGN_PRECISION_BF16, 0};
   const std::vector<pushgn_object> low = run(&bf16);
+  const pushgn_predictor_options int8 = {2, PUSHGN_ISA_AUTOMATIC, PUSHGN_PRECISION_INT8, 0};
+  const std::vector<pushgn_object> quantised = run(&int8);
 
   // The same options through the C++ API give the same bytes.
   PredictorOptions o;
@@ -103,6 +105,8 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
       EXPECT_EQ(scalar[i].position[c], expect[0].objects[i].position[c]);
       EXPECT_NEAR(defaults[i].position[c], scalar[i].position[c], 1e-4);  // fp32 paths agree to rounding
       EXPECT_NEAR(low[i].position[c], scalar[i].position[c], 0.1);        // bf16: a coarser bound
+      EXPECT_NEAR(quantised[i].position[c], scalar[i].position[c], 0.1);  // int8 likewise
+      EXPECT_NE(quantised[i].position[c], low[i].position[c]);            // and another path than bf16's
     }
   }
 
