@@ -185,7 +185,7 @@ struct Row {
             {"candidates_per_s", batch / seconds},
             {"gflops", gflops()},
             {"peak_fraction", std::isnan(f) ? json(nullptr) : json(f)},
-            {"race_peak_gflops", bf16 ? race_peak.bf16 : race_peak.fp32},
+            {"race_peak_gflops", int8 ? json(nullptr) : json(bf16 ? race_peak.bf16 : race_peak.fp32)},
             {"ms_median", median_seconds * 1e3},
             {"runs", runs}};
   }
@@ -393,6 +393,13 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
 #endif
         if (r.impl == "reference") reference_rate = flops / r.seconds;
       }
+      if (quarter) {  // int8 is a coarser path: report how far it is from fp32
+        double worst = 0;
+        for (std::size_t i = 0; i < out8.nodes.size() && i < out.nodes.size(); ++i)
+          worst = std::max(worst, double(std::abs(out8.nodes[i] - out.nodes[i])) / (1 + std::abs(out.nodes[i])));
+        if (worst > 0.1 || out8.nodes.size() != out.nodes.size())
+          std::fprintf(stderr, "warning: pushgn int8 differs from fp32 by %g at %d objects, batch %d\n", worst, n, b);
+      }
 #if PUSHGN_BENCH_TORCH
       if (with_torch) {  // same model: the peer's node outputs must match pushgn's
         const double worst = largest_difference(torch.last_nodes(), out.nodes);
@@ -496,8 +503,10 @@ void print_process_rows(const std::vector<Row>& rows, const Peak& machine) {
   std::printf("\nprocess block alone (time of the 10-step model minus the 1-step model, 5 objects):\n");
   std::printf("%6s  %-20s %13s %8s %6s\n", "batch", "impl", "ms (9 steps)", "GFLOP/s", "peak");
   for (const Row& r : rows) {
-    std::printf("%6d  %-20s %13.3f %8.1f %5.0f%%\n", r.batch, r.impl.c_str(), r.seconds * 1e3, r.gflops(),
-                100 * r.peak_fraction(machine));
+    char frac[16] = "-";
+    if (!std::isnan(r.peak_fraction(machine)))
+      std::snprintf(frac, sizeof frac, "%.0f%%", 100 * r.peak_fraction(machine));
+    std::printf("%6d  %-20s %13.3f %8.1f %6s\n", r.batch, r.impl.c_str(), r.seconds * 1e3, r.gflops(), frac);
   }
 }
 

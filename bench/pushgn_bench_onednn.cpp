@@ -138,6 +138,16 @@ struct Chunk {
     return chain_products(id, set, m, product_input(m, p.mlps[id][first].in, in), first, out);
   }
 
+  // An encoder or decoder: fp32 in every precision, as pushgn's (they see the raw inputs and
+  // produce the outputs).
+  float* outer_chain(int id, int m, const float* in, float* out = nullptr) {
+    const bool core = bf16;
+    bf16 = false;
+    float* y = chain(id, 0, m, in, 0, out);
+    bf16 = core;
+    return y;
+  }
+
   void normalise_op(const float* raw, int rows, const FeatureNorm& norm, float* out) {
     const int cols = static_cast<int>(norm.mean.size());
     program.push_back([=] {
@@ -169,8 +179,8 @@ struct Chunk {
     float* e = buffer(ne * E);
     float* u = buffer(ng * U);  // u = 0 at the start of every run
     program.push_back([=] { std::fill(u, u + ng * U, 0.0f); });
-    chain(kEncoderNode, 0, nodes, node_x, 0, v);
-    chain(kEncoderEdge, 0, edges, edge_x, 0, e);
+    outer_chain(kEncoderNode, nodes, node_x, v);
+    outer_chain(kEncoderEdge, edges, edge_x, e);
 
     const LayerParams& edge0 = p.mlps[kCoreEdge][0];
     const LayerParams& node0 = p.mlps[kCoreNode][0];
@@ -268,8 +278,8 @@ struct Chunk {
         update(u, u_new, ng * U);
       });
     }
-    const float* node_y = chain(kDecoderNode, 0, nodes, v, 0);
-    const float* edge_y = chain(kDecoderEdge, 0, edges, e, 0);
+    const float* node_y = outer_chain(kDecoderNode, nodes, v);
+    const float* edge_y = outer_chain(kDecoderEdge, edges, e);
     nodes_out.assign(nv * kNodeFeatures, 0.0f);
     edges_out.assign(ne * kEdgeFeatures, 0.0f);
     const bool delta = a.output == OutputMode::delta;

@@ -4,7 +4,8 @@
 // gathered sender/receiver/graph terms of the split first layers as post-ops, oneDNN's own
 // threads (OpenMP) over the batch. In bf16 the products take bf16 inputs and weights (fp32 sums,
 // bias and post-ops), a hidden layer hands bf16 to the next, and the latent states, gathers and
-// sums stay fp32 (converted by a reorder before each product), as pushgn's bf16 path does.
+// sums stay fp32 (converted by a reorder before each product), and the encoders and decoders run
+// in fp32, as pushgn's bf16 path does.
 #pragma once
 
 #include <memory>

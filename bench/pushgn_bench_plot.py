@@ -10,6 +10,7 @@ import json
 import math
 
 SERIES = [  # impl, label, colour
+    ("pushgn-int8", "pushgn int8", "#762a83"),
     ("pushgn-bf16", "pushgn bf16", "#1b7837"),
     ("pushgn-fp32", "pushgn fp32", "#2166ac"),
     ("onednn-bf16", "oneDNN bf16 (best thread count)", "#e08214"),

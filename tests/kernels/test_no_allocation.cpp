@@ -50,9 +50,11 @@ TEST_P(NoAllocation, ScenePredictionInSteadyState) {
   EXPECT_EQ(counts[1], 0);
 }
 
-INSTANTIATE_TEST_SUITE_P(Precision, NoAllocation, ::testing::Values(Precision::fp32, Precision::bf16),
+INSTANTIATE_TEST_SUITE_P(Precision, NoAllocation, ::testing::Values(Precision::fp32, Precision::bf16, Precision::int8),
                          [](const ::testing::TestParamInfo<Precision>& i) {
-                           return std::string(i.param == Precision::fp32 ? "fp32" : "bf16");
+                           return std::string(i.param == Precision::fp32   ? "fp32"
+                                              : i.param == Precision::bf16 ? "bf16"
+                                                                           : "int8");
                          });
 
 }  // namespace

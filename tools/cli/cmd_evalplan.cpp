@@ -64,7 +64,7 @@ struct Outcome {
   int fixture_hits = 0;  // executed pushes whose pusher met a static fixture
   double plan_ms = 0;
   double predicted_margin = 0;  // smallest normalised relation margin the first plan predicted
-  std::string failed;           // "relation", "stay_put", "fixture" or "" (what the execution broke)
+  std::string failed;           // "relation", "stay_put", "fixture", "simulation" (MuJoCo gave up) or "" (what broke)
 };
 
 // What a simulated result breaks: a relation, the stay-put constraint, or nothing.
@@ -140,7 +140,13 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
       origin.pushed[plan.pushes[k].target] = 1;
     }
     left -= static_cast<int>(take);
-    now = execute_pushes(task, config, pushes, targets, &o.fixture_hits);
+    try {
+      now = execute_pushes(task, config, pushes, targets, &o.fixture_hits);
+    } catch (const Error&) {  // MuJoCo gave up on the executed plan: a failure of the plan
+      o.pushes = static_cast<int>(pushes.size());
+      o.failed = "simulation";
+      return o;
+    }
     if (evaluate_goal(initial, now, task.goal, origin.pushed).satisfied) break;
   }
   o.pushes = static_cast<int>(pushes.size());
@@ -167,7 +173,12 @@ Outcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, 
         heuristic_push(observe(now, noise, seed, index, static_cast<std::uint64_t>(k)), task.goal, pusher, target));
     targets.push_back(target);
     movable[target] = 1;
-    now = execute_pushes(task, config, pushes, targets, &o.fixture_hits);
+    try {
+      now = execute_pushes(task, config, pushes, targets, &o.fixture_hits);
+    } catch (const Error&) {
+      o.pushes = static_cast<int>(pushes.size());
+      return o;
+    }
   }
   o.pushes = static_cast<int>(pushes.size());
   o.success = evaluate_goal(task.scene, now, task.goal, movable).satisfied && o.fixture_hits == 0;
@@ -272,7 +283,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
   MethodStats model, physics, floor;
   model.name = "model", physics.name = "physics", floor.name = "heuristic";
   int feasible_tasks = 0;
-  long long simulated = 0;
+  long long simulated = 0, simulation_failures = 0;  // of the MuJoCo outcome model's pushes
   nlohmann::json rows = nlohmann::json::array();
   for (long long t = first; t < first + tasks; ++t) {
     const EvalTask task = make_task(config, family, static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
@@ -332,6 +343,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
       line += std::string("; heuristic: ") + (hr.success ? "yes" : "no") + (hr.fixture_hits ? " (met a fixture)" : "");
     }
     simulated += mujoco.simulated();
+    simulation_failures += mujoco.failed();
     rows.push_back(row);
     if (!quiet) std::printf("%s\n", line.c_str());
     std::fflush(stdout);
@@ -339,9 +351,11 @@ int run_evalplan(const std::vector<std::string>& argv) {
 
   std::printf(
       "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg), %d "
-      "feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics planner\n",
+      "feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics planner (%lld "
+      "given up by MuJoCo, counted as moving nothing)\n",
       tasks, task_family_name(family), seed, max_pushes, max_pushes == 1 ? "" : "es", candidates,
-      closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg, feasible_tasks, simulated);
+      closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg, feasible_tasks, simulated,
+      simulation_failures);
   std::printf("%-10s %22s %14s %14s %26s %18s\n", "method", "success among feasible", "95 % interval", "success (all)",
               "predicted success, failed", "plan ms mean/med");
   for (const MethodStats* m : {&model, &physics, &floor}) {
@@ -370,6 +384,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
                           {"pose_noise", {{"position_m", noise.position_m}, {"yaw_deg", noise.yaw_deg}}},
                           {"candidates", candidates},
                           {"feasible", feasible_tasks},
+                          {"simulated", simulated},
+                          {"simulations_given_up", simulation_failures},
                           {"methods", nlohmann::json::array()},
                           {"rows", rows}};
     for (const MethodStats* m : {&model, &physics, &floor}) {

@@ -49,13 +49,18 @@ MujocoOutcomeModel::MujocoOutcomeModel(const datagen::ScenePhysics& physics, con
 
 Scene MujocoOutcomeModel::simulate(const Scene& scene, const Push& push) const {
   const int target = push_target(scene, push);
-  datagen::PushSimulator sim(scene.objects, physics_, settle_, shortcuts_, fixtures_);
-  sim.settle();  // read poses lose the contacts' slight penetration; let them find it again
-  sim.push(push_start(scene.objects[target], push, pusher_), push.endpoint, static_cast<std::uint32_t>(target));
-  Scene out;
-  sim.read_objects(out.objects);
-  for (std::size_t i = 0; i < out.objects.size(); ++i) out.objects[i].name = scene.objects[i].name;
   ++simulated_;
+  Scene out;
+  try {
+    datagen::PushSimulator sim(scene.objects, physics_, settle_, shortcuts_, fixtures_);
+    sim.settle();  // read poses lose the contacts' slight penetration; let them find it again
+    sim.push(push_start(scene.objects[target], push, pusher_), push.endpoint, static_cast<std::uint32_t>(target));
+    sim.read_objects(out.objects);
+  } catch (const Error&) {
+    ++failed_;
+    return scene;
+  }
+  for (std::size_t i = 0; i < out.objects.size(); ++i) out.objects[i].name = scene.objects[i].name;
   return out;
 }
 

@@ -24,10 +24,13 @@ class MujocoOutcomeModel final : public PushOutcomeModel {
   void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) override;
   // Simulates pushes[i] on scenes[i].
   void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) override;
-  // Simulates one push on one scene.
+  // Simulates one push on one scene. A simulation MuJoCo gives up on (an unstable contact: a box
+  // crushed between the pusher and a fixture, say) returns the scene unchanged, as a push that
+  // moved nothing, and is counted in failed().
   Scene simulate(const Scene& scene, const Push& push) const;
-  // Pushes simulated so far.
+  // Pushes simulated so far, and of them those MuJoCo gave up on.
   long long simulated() const { return simulated_; }
+  long long failed() const { return failed_; }
 
  private:
   datagen::ScenePhysics physics_;
@@ -35,7 +38,7 @@ class MujocoOutcomeModel final : public PushOutcomeModel {
   datagen::Shortcuts shortcuts_;
   Pusher pusher_;
   std::vector<Object> fixtures_;
-  mutable long long simulated_ = 0;
+  mutable long long simulated_ = 0, failed_ = 0;
 };
 
 // The object a push is aimed at: the one whose footprint holds the endpoint, else the nearest.
