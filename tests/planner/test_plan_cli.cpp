@@ -164,6 +164,12 @@ TEST_F(PlanCli, PhysicsPlanningAndEvaluationInMujoco) {
   ASSERT_EQ(fixed["methods"].size(), 3u);
   EXPECT_EQ(fixed["methods"][1]["pushes_meeting_fixtures"], 0);
   EXPECT_GT(fixed["methods"][1]["pushes_executed"].get<int>(), 0) << "the physics planner executed nothing";
+  // The model's precision is an option and is recorded.
+  r = run("evalplan --weights " + weights + " --tasks 1 --seed 3 --candidates 8 --int8 --json " + json);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(slurp(json))["precision"], "int8");
+  EXPECT_NE(r.out.find("model in int8"), std::string::npos) << r.out;
+  EXPECT_EQ(run("evalplan --weights " + weights + " --tasks 1 --seed 1 --int8 --bf16").code, 2);
   r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --family chaos");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("unknown task family 'chaos'"), std::string::npos) << r.out;

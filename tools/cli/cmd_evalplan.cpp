@@ -21,7 +21,7 @@ namespace pushgn::cli {
 const char* const kEvalplanUsage =
     "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
     "                       [--physics] [--heuristic] [--open-loop] [--first T] [--cone C] [--json OUT.json]\n"
-    "                       [--family F] [--pose-noise M,DEG] [--quiet]\n"
+    "                       [--family F] [--pose-noise M,DEG] [--bf16 | --int8] [--quiet]\n"
     "\n"
     "Random scenes of the generator's distribution and random relation goals that do not hold\n"
     "yet (docs/planner.md, \"Evaluation\"). A task is feasible when the planner driven by MuJoCo, sampling without\n"
@@ -44,6 +44,7 @@ const char* const kEvalplanUsage =
     "                  obstacles (2-5 boxes among 1-3 static fixtures the pusher must not touch)\n"
     "  --pose-noise M,DEG  perturb every observed box at every (re)planning step: Gaussian, M metres\n"
     "                  in x and y, DEG degrees about the vertical; execution uses the true poses\n"
+    "  --bf16, --int8  run the model's process block in bf16 or int8 (default fp32)\n"
     "  --json OUT      write the figures and every task as JSON\n"
     "  --quiet         no line per task\n";
 
@@ -230,6 +231,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
                          {"open-loop", false},
                          {"family", true},
                          {"pose-noise", true},
+                         {"bf16", false},
+                         {"int8", false},
                          {"cone", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const long long tasks = args.integer("tasks", -1), seed = args.integer("seed", -1), first = args.integer("first", 0);
@@ -278,7 +281,15 @@ int run_evalplan(const std::vector<std::string>& argv) {
   PlannerSetup setup;
   setup.pusher = planner_pusher(config.pusher);
   setup.reachable = {{-2.0, -2.0}, {2.0, 2.0}};  // the evaluation has no robot: everything is in reach
-  Planner model_planner(std::move(learned), setup);
+  PredictorOptions run;
+  if (args.has("bf16") && args.has("int8")) throw UsageError{"--bf16 and --int8: choose one"};
+  if (args.has("bf16")) run.precision = Precision::bf16;
+  if (args.has("int8")) run.precision = Precision::int8;
+  const char* precision = run.precision == Precision::bf16   ? "bf16"
+                          : run.precision == Precision::int8 ? "int8"
+                                                             : "fp32";
+  PredictorOutcomeModel outcomes(std::move(learned), run);
+  Planner model_planner(outcomes, setup);
 
   MethodStats model, physics, floor;
   model.name = "model", physics.name = "physics", floor.name = "heuristic";
@@ -350,12 +361,12 @@ int run_evalplan(const std::vector<std::string>& argv) {
   }
 
   std::printf(
-      "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg), %d "
-      "feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics planner (%lld "
+      "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg, model "
+      "in %s), %d feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics planner (%lld "
       "given up by MuJoCo, counted as moving nothing)\n",
       tasks, task_family_name(family), seed, max_pushes, max_pushes == 1 ? "" : "es", candidates,
-      closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg, feasible_tasks, simulated,
-      simulation_failures);
+      closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg, precision, feasible_tasks,
+      simulated, simulation_failures);
   std::printf("%-10s %22s %14s %14s %26s %18s\n", "method", "success among feasible", "95 % interval", "success (all)",
               "predicted success, failed", "plan ms mean/med");
   for (const MethodStats* m : {&model, &physics, &floor}) {
@@ -381,6 +392,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                           {"closed_loop", closed_loop},
                           {"cone", cone},
                           {"family", task_family_name(family)},
+                          {"precision", precision},
                           {"pose_noise", {{"position_m", noise.position_m}, {"yaw_deg", noise.yaw_deg}}},
                           {"candidates", candidates},
                           {"feasible", feasible_tasks},
