@@ -270,8 +270,8 @@ bool parse(int argc, char** argv, Settings& s) {
   return s.threads >= 0 && s.max_runs >= 1;
 }
 
-#if PUSHGN_BENCH_TORCH || PUSHGN_BENCH_ONEDNN
-// Largest |theirs - ours| / (1 + |ours|) over a peer's node outputs; infinite if the sizes differ.
+// Largest |theirs - ours| / (1 + |ours|) over node outputs (a peer's, or another precision's);
+// infinite if the sizes differ.
 double largest_difference(const std::vector<float>& theirs, const std::vector<float>& ours) {
   double worst = theirs.size() == ours.size() ? 0 : INFINITY;
   for (std::size_t i = 0; i < theirs.size() && i < ours.size(); ++i) {
@@ -279,7 +279,6 @@ double largest_difference(const std::vector<float>& theirs, const std::vector<fl
   }
   return worst;
 }
-#endif
 
 // Expected seconds of one run at `flops` for an implementation last seen at `rate` FLOP/s.
 bool over_budget(double flops, double rate, const Settings& s) { return rate > 0 && flops / rate > s.budget; }
@@ -394,10 +393,8 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
         if (r.impl == "reference") reference_rate = flops / r.seconds;
       }
       if (quarter) {  // int8 is a coarser path: report how far it is from fp32
-        double worst = 0;
-        for (std::size_t i = 0; i < out8.nodes.size() && i < out.nodes.size(); ++i)
-          worst = std::max(worst, double(std::abs(out8.nodes[i] - out.nodes[i])) / (1 + std::abs(out.nodes[i])));
-        if (worst > 0.1 || out8.nodes.size() != out.nodes.size())
+        const double worst = largest_difference(out8.nodes, out.nodes);
+        if (worst > 0.1)
           std::fprintf(stderr, "warning: pushgn int8 differs from fp32 by %g at %d objects, batch %d\n", worst, n, b);
       }
 #if PUSHGN_BENCH_TORCH

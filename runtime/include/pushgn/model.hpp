@@ -158,7 +158,7 @@ struct GraphPrediction {
 enum class Isa : std::uint32_t { automatic = 0, scalar, avx2, avx512, avx512bf16 };
 // Arithmetic of the process block (PredictorOptions::precision).
 // int8: the process block's products on uint8 activations (a scale per row, computed as each
-// layer reads them) and int8 weights (a scale per output channel), int32 sums (docs/model.md).
+// layer reads them) and int8 weights (a scale per output channel), int32 sums (docs/performance.md).
 enum class Precision : std::uint32_t { fp32 = 0, bf16 = 1, int8 = 2 };
 
 // A thread pool the program already runs (TBB, its own, ...), for a Predictor that should start
