@@ -1,5 +1,5 @@
 // fp32 GEMM, 8 rows x 32 columns per tile (16 zmm accumulators), AVX-512F.
-// Rows beyond mr alias the last valid row: they repeat its work and store the same values.
+// A call with mr < 8 rows runs a tile compiled for exactly mr rows (no work on absent rows).
 #include <immintrin.h>
 
 #include "pushgn/kernels/gemm.hpp"
@@ -12,44 +12,42 @@ constexpr std::size_t kNr = 32;
 
 __mmask16 lanes(std::size_t n) { return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u); }
 
-}  // namespace
-
-void f32_gemm_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
-                            const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep) {
-  const float* ar[kMr];
-  const float* ir[kMr];
-  const float* jr[kMr];
-  float* cr[kMr];
-  for (std::size_t m = 0; m < kMr; ++m) {
-    const std::size_t row = m < mr ? m : mr - 1;
-    ar[m] = a + row * a_stride;
-    cr[m] = c + row * c_stride;
-    ir[m] =
-        ep.init != nullptr ? ep.init + (ep.init_index != nullptr ? ep.init_index[row] : row) * ep.init_stride : nullptr;
-    jr[m] = ep.init2 != nullptr ? ep.init2 + (ep.init2_index != nullptr ? ep.init2_index[row] : row) * ep.init2_stride
+// A tile of MR rows (1..8): every row loop unrolled for exactly the rows there are.
+template <std::size_t MR>
+void tile(std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride, const float* w, float* c,
+          std::size_t c_stride, const GemmEpilogue& ep) {
+  const float* ar[MR];
+  const float* ir[MR];
+  const float* jr[MR];
+  float* cr[MR];
+  for (std::size_t m = 0; m < MR; ++m) {
+    ar[m] = a + m * a_stride;
+    cr[m] = c + m * c_stride;
+    ir[m] = ep.init != nullptr ? ep.init + (ep.init_index != nullptr ? ep.init_index[m] : m) * ep.init_stride : nullptr;
+    jr[m] = ep.init2 != nullptr ? ep.init2 + (ep.init2_index != nullptr ? ep.init2_index[m] : m) * ep.init2_stride
                                 : nullptr;
   }
   const __m512 zero = _mm512_setzero_ps();
   for (std::size_t n0 = 0; n0 < nc; n0 += kNr) {
     const std::size_t left = nc - n0;
     const __mmask16 m0 = lanes(left), m1 = lanes(left > 16 ? left - 16 : 0);
-    __m512 acc[kMr][2];
+    __m512 acc[MR][2];
     if (ep.init != nullptr) {
 #pragma GCC unroll 8
-      for (std::size_t m = 0; m < kMr; ++m) {
+      for (std::size_t m = 0; m < MR; ++m) {
         acc[m][0] = _mm512_maskz_loadu_ps(m0, ir[m] + n0);
         acc[m][1] = _mm512_maskz_loadu_ps(m1, ir[m] + n0 + 16);
       }
       if (ep.init2 != nullptr) {
 #pragma GCC unroll 8
-        for (std::size_t m = 0; m < kMr; ++m) {
+        for (std::size_t m = 0; m < MR; ++m) {
           acc[m][0] = _mm512_add_ps(acc[m][0], _mm512_maskz_loadu_ps(m0, jr[m] + n0));
           acc[m][1] = _mm512_add_ps(acc[m][1], _mm512_maskz_loadu_ps(m1, jr[m] + n0 + 16));
         }
       }
     } else {
 #pragma GCC unroll 8
-      for (std::size_t m = 0; m < kMr; ++m) acc[m][0] = acc[m][1] = zero;
+      for (std::size_t m = 0; m < MR; ++m) acc[m][0] = acc[m][1] = zero;
     }
     const float* wp = w + (n0 / kNr) * kc * kNr;
     for (std::size_t k = 0; k < kc; ++k) {
@@ -57,7 +55,7 @@ void f32_gemm_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, cons
       const __m512 b1 = _mm512_loadu_ps(wp + 16);
       wp += kNr;
 #pragma GCC unroll 8
-      for (std::size_t m = 0; m < kMr; ++m) {
+      for (std::size_t m = 0; m < MR; ++m) {
         const __m512 x = _mm512_set1_ps(ar[m][k]);
         acc[m][0] = _mm512_fmadd_ps(x, b0, acc[m][0]);
         acc[m][1] = _mm512_fmadd_ps(x, b1, acc[m][1]);
@@ -68,7 +66,7 @@ void f32_gemm_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, cons
     const __m512 t0 = ep.shift != nullptr ? _mm512_loadu_ps(ep.shift + n0) : zero;
     const __m512 t1 = ep.shift != nullptr ? _mm512_loadu_ps(ep.shift + n0 + 16) : zero;
 #pragma GCC unroll 8
-    for (std::size_t m = 0; m < kMr; ++m) {
+    for (std::size_t m = 0; m < MR; ++m) {
       __m512 y0 = _mm512_fmadd_ps(acc[m][0], s0, t0);
       __m512 y1 = _mm512_fmadd_ps(acc[m][1], s1, t1);
       if (ep.relu) {
@@ -79,6 +77,15 @@ void f32_gemm_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, cons
       _mm512_mask_storeu_ps(cr[m] + n0 + 16, m1, y1);
     }
   }
+}
+
+}  // namespace
+
+void f32_gemm_8x32__avx512f(std::size_t mr, std::size_t nc, std::size_t kc, const float* a, std::size_t a_stride,
+                            const float* w, float* c, std::size_t c_stride, const GemmEpilogue& ep) {
+  static constexpr decltype(&tile<1>) kTiles[kMr] = {tile<1>, tile<2>, tile<3>, tile<4>,
+                                                     tile<5>, tile<6>, tile<7>, tile<8>};
+  kTiles[(mr < kMr ? mr : kMr) - 1](nc, kc, a, a_stride, w, c, c_stride, ep);
 }
 
 }  // namespace pushgn::kernels

@@ -1,7 +1,7 @@
 // uint8 x int8 GEMM with int32 sums, 8 rows x 32 columns per tile, AVX-512 VNNI (vpdpbusd: four
 // products of a uint8 and an int8 per int32 lane and step, so the packed weights interleave k
 // quadruples per column). The epilogue is the scalar kernel's, vectorised (gemm.hpp).
-// Rows beyond mr alias the last valid row: they repeat its work and store the same values.
+// A call with mr < 8 rows runs a tile compiled for exactly mr rows (no work on absent rows).
 #include <immintrin.h>
 
 #include <cstring>
@@ -23,38 +23,35 @@ inline void dpbusd(__m512i& acc, __m512i u8, __m512i s8) {
   asm("vpdpbusd %[s8], %[u8], %[acc]" : [acc] "+v"(acc) : [u8] "v"(u8), [s8] "v"(s8));
 }
 
-}  // namespace
-
-void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, const std::uint8_t* a,
-                                std::size_t a_stride, const std::int8_t* w, void* c, std::size_t c_stride,
-                                const GemmEpilogue& ep, const QuantEpilogue& q) {
-  const std::uint8_t* ar[kMr];
-  const float* ir[kMr];
-  const float* jr[kMr];
-  std::size_t cr[kMr];  // element offset of each output row
-  for (std::size_t m = 0; m < kMr; ++m) {
-    const std::size_t row = m < mr ? m : mr - 1;
-    ar[m] = a + row * a_stride;
-    cr[m] = row * c_stride;
-    ir[m] =
-        ep.init != nullptr ? ep.init + (ep.init_index != nullptr ? ep.init_index[row] : row) * ep.init_stride : nullptr;
-    jr[m] = ep.init2 != nullptr ? ep.init2 + (ep.init2_index != nullptr ? ep.init2_index[row] : row) * ep.init2_stride
+// A tile of MR rows (1..8): every row loop unrolled for exactly the rows there are.
+template <std::size_t MR>
+void tile(std::size_t nc, std::size_t kc, const std::uint8_t* a, std::size_t a_stride, const std::int8_t* w, void* c,
+          std::size_t c_stride, const GemmEpilogue& ep, const QuantEpilogue& q) {
+  const std::uint8_t* ar[MR];
+  const float* ir[MR];
+  const float* jr[MR];
+  std::size_t cr[MR];  // element offset of each output row
+  for (std::size_t m = 0; m < MR; ++m) {
+    ar[m] = a + m * a_stride;
+    cr[m] = m * c_stride;
+    ir[m] = ep.init != nullptr ? ep.init + (ep.init_index != nullptr ? ep.init_index[m] : m) * ep.init_stride : nullptr;
+    jr[m] = ep.init2 != nullptr ? ep.init2 + (ep.init2_index != nullptr ? ep.init2_index[m] : m) * ep.init2_stride
                                 : nullptr;
   }
   const __m512 zero = _mm512_setzero_ps();
   for (std::size_t n0 = 0; n0 < nc; n0 += kNr) {
     const std::size_t left = nc - n0;
     const __mmask16 m0 = lanes(left), m1 = lanes(left > 16 ? left - 16 : 0);
-    __m512i acc[kMr][2];
+    __m512i acc[MR][2];
 #pragma GCC unroll 8
-    for (std::size_t m = 0; m < kMr; ++m) acc[m][0] = acc[m][1] = _mm512_setzero_si512();
+    for (std::size_t m = 0; m < MR; ++m) acc[m][0] = acc[m][1] = _mm512_setzero_si512();
     const std::int8_t* wp = w + (n0 / kNr) * kc * kNr;
     for (std::size_t k = 0; k < kc; k += 4) {
       const __m512i b0 = _mm512_loadu_si512(wp);
       const __m512i b1 = _mm512_loadu_si512(wp + 64);
       wp += 4 * kNr;
 #pragma GCC unroll 8
-      for (std::size_t m = 0; m < kMr; ++m) {
+      for (std::size_t m = 0; m < MR; ++m) {
         std::int32_t quad;
         std::memcpy(&quad, ar[m] + k, sizeof quad);
         const __m512i x = _mm512_set1_epi32(quad);
@@ -72,7 +69,7 @@ void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, 
     const __m512 inv = _mm512_set1_ps(q.out_inv_scale), out_zero = _mm512_set1_ps(static_cast<float>(q.out_zero));
     const __m512 top = _mm512_set1_ps(255.0f);
 #pragma GCC unroll 8
-    for (std::size_t m = 0; m < kMr; ++m) {
+    for (std::size_t m = 0; m < MR; ++m) {
       __m512 start0 = zero, start1 = zero;
       if (ep.init != nullptr) {
         start0 = _mm512_maskz_loadu_ps(m0, ir[m] + n0);
@@ -84,7 +81,7 @@ void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, 
       }
       __m512 e0 = d0, e1 = d1;
       if (q.row_scale != nullptr) {
-        const __m512 r = _mm512_set1_ps(q.row_scale[m < mr ? m : mr - 1]);
+        const __m512 r = _mm512_set1_ps(q.row_scale[m]);
         e0 = _mm512_mul_ps(d0, r);
         e1 = _mm512_mul_ps(d1, r);
       }
@@ -112,6 +109,16 @@ void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, 
       }
     }
   }
+}
+
+}  // namespace
+
+void u8s8_gemm_8x32__avx512vnni(std::size_t mr, std::size_t nc, std::size_t kc, const std::uint8_t* a,
+                                std::size_t a_stride, const std::int8_t* w, void* c, std::size_t c_stride,
+                                const GemmEpilogue& ep, const QuantEpilogue& q) {
+  static constexpr decltype(&tile<1>) kTiles[kMr] = {tile<1>, tile<2>, tile<3>, tile<4>,
+                                                     tile<5>, tile<6>, tile<7>, tile<8>};
+  kTiles[(mr < kMr ? mr : kMr) - 1](nc, kc, a, a_stride, w, c, c_stride, ep, q);
 }
 
 }  // namespace pushgn::kernels
