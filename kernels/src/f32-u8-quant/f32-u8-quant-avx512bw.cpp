@@ -1,5 +1,7 @@
 // Rows to uint8 with a scale per row (rows.hpp), AVX-512 (BW and VL for the byte stores): the
-// scalar kernel's operations, 16 columns at a time.
+// scalar kernel's results, bit for bit. Rows go in blocks of 8: the maxima of a block first, its
+// scales by one vector division (a scalar division per row, and the reduction before it, are a
+// long dependency chain next to a row of 64-256 columns), then the bytes, 64 columns per store.
 #include <immintrin.h>
 
 #include <cstring>
@@ -9,35 +11,76 @@
 namespace pushgn::kernels {
 namespace {
 
+constexpr std::size_t kBlock = 8;
+
 __mmask16 lanes(std::size_t n) { return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u); }
+
+// max_c x[c] (nonnegative) or max_c |x[c]|; masked lanes read 0.
+float largest(const float* x, std::size_t cols, bool nonnegative) {
+  __m512 m = _mm512_setzero_ps();
+  for (std::size_t c = 0; c < cols; c += 16) {
+    const __m512 v = _mm512_maskz_loadu_ps(lanes(cols - c), x + c);
+    m = _mm512_max_ps(m, nonnegative ? v : _mm512_abs_ps(v));
+  }
+  return _mm512_reduce_max_ps(m);
+}
+
+// One row's bytes: q = clamp(round(x * inv) + zero, 0, 255) as integers.
+template <bool kNonnegative>
+void quantise_row(const float* in, std::size_t cols, __m512 inv, std::uint8_t* out) {
+  const __m512 low = _mm512_setzero_ps(), top = _mm512_set1_ps(255.0f), zero_point = _mm512_set1_ps(128.0f);
+  const auto level = [&](__m512 v) {
+    __m512 r = _mm512_mul_ps(v, inv);
+    if constexpr (kNonnegative) {  // zero point 0: clamping before rounding gives the same integers
+      r = _mm512_min_ps(_mm512_max_ps(r, low), top);
+      return _mm512_cvt_roundps_epi32(r, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    } else {
+      r = _mm512_add_ps(_mm512_roundscale_ps(r, _MM_FROUND_TO_NEAREST_INT), zero_point);
+      return _mm512_cvtps_epi32(_mm512_min_ps(_mm512_max_ps(r, low), top));  // NaN to 0, at most 255
+    }
+  };
+  // Two saturating packs put 4 bytes of each source in every dword, interleaved by 128-bit lane;
+  // one permutation restores column order.
+  const __m512i order = _mm512_setr_epi32(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
+  std::size_t c = 0;
+  for (; c + 64 <= cols; c += 64) {
+    const __m512i ab = _mm512_packus_epi32(level(_mm512_loadu_ps(in + c)), level(_mm512_loadu_ps(in + c + 16)));
+    const __m512i cd = _mm512_packus_epi32(level(_mm512_loadu_ps(in + c + 32)), level(_mm512_loadu_ps(in + c + 48)));
+    _mm512_storeu_si512(out + c, _mm512_permutexvar_epi32(order, _mm512_packus_epi16(ab, cd)));
+  }
+  for (; c < cols; c += 16) {
+    const __mmask16 k = lanes(cols - c);
+    _mm_mask_storeu_epi8(out + c, k, _mm512_cvtepi32_epi8(level(_mm512_maskz_loadu_ps(k, in + c))));
+  }
+}
 
 }  // namespace
 
 void f32_u8_quant__avx512bw(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
                             std::size_t x_stride, bool nonnegative, std::uint8_t* q, std::size_t q_stride,
                             float* row_scale) {
-  const float levels = nonnegative ? 255.0f : 127.0f, zero = nonnegative ? 0.0f : 128.0f;
-  const __m512 zero_point = _mm512_set1_ps(zero), low = _mm512_setzero_ps(), top = _mm512_set1_ps(255.0f);
-  for (std::size_t i = 0; i < rows; ++i) {
-    const float* in = x + i * x_stride;
-    std::uint8_t* out = q + i * q_stride;
-    __m512 largest = _mm512_setzero_ps();
-    for (std::size_t c = 0; c < cols; c += 16) {
-      const __m512 v = _mm512_maskz_loadu_ps(lanes(cols - c), in + c);  // masked lanes read 0
-      largest = _mm512_max_ps(largest, nonnegative ? v : _mm512_abs_ps(v));
+  const float levels = nonnegative ? 255.0f : 127.0f;
+  const int zero = nonnegative ? 0 : 128;
+  for (std::size_t i0 = 0; i0 < rows; i0 += kBlock) {
+    const std::size_t count = rows - i0 < kBlock ? rows - i0 : kBlock;
+    alignas(32) float m[kBlock] = {}, inv[kBlock];
+    for (std::size_t i = 0; i < count; ++i) m[i] = largest(x + (i0 + i) * x_stride, cols, nonnegative);
+    // scale = m / levels, or 1 for a row of zeros; inv = 1 / scale: IEEE divisions, as the scalar kernel's.
+    const __m256 mv = _mm256_load_ps(m);
+    const __m256 scale = _mm256_blendv_ps(_mm256_set1_ps(1.0f), _mm256_div_ps(mv, _mm256_set1_ps(levels)),
+                                          _mm256_cmp_ps(mv, _mm256_setzero_ps(), _CMP_GT_OQ));
+    _mm256_store_ps(inv, _mm256_div_ps(_mm256_set1_ps(1.0f), scale));
+    _mm256_mask_storeu_ps(row_scale + i0, static_cast<__mmask8>((1u << count) - 1u), scale);
+    for (std::size_t i = 0; i < count; ++i) {
+      const float* in = x + (i0 + i) * x_stride;
+      std::uint8_t* out = q + (i0 + i) * q_stride;
+      if (nonnegative) {
+        quantise_row<true>(in, cols, _mm512_set1_ps(inv[i]), out);
+      } else {
+        quantise_row<false>(in, cols, _mm512_set1_ps(inv[i]), out);
+      }
+      if (padded_cols > cols) std::memset(out + cols, zero, padded_cols - cols);
     }
-    const float m = _mm512_reduce_max_ps(largest);
-    const float scale = m > 0.0f ? m / levels : 1.0f, inv_scalar = 1.0f / scale;
-    row_scale[i] = scale;
-    const __m512 inv = _mm512_set1_ps(inv_scalar);
-    for (std::size_t c = 0; c < cols; c += 16) {
-      const __mmask16 k = lanes(cols - c);
-      const __m512 v = _mm512_maskz_loadu_ps(k, in + c);
-      __m512 r = _mm512_add_ps(_mm512_roundscale_ps(_mm512_mul_ps(v, inv), _MM_FROUND_TO_NEAREST_INT), zero_point);
-      r = _mm512_min_ps(_mm512_max_ps(r, low), top);
-      _mm_mask_storeu_epi8(out + c, k, _mm512_cvtepi32_epi8(_mm512_cvtps_epi32(r)));
-    }
-    if (padded_cols > cols) std::memset(out + cols, static_cast<int>(zero), padded_cols - cols);
   }
 }
 
