@@ -6,6 +6,9 @@
 // two outcomes A, B of the same input and any prediction m,
 // |A - B| <= |A - m| + |m - B|, so every model's mean error is at least half the mean distance
 // between two such outcomes (positions; the geodesic angle for orientations, also a metric).
+// --vary material | pusher | physics asks the same of what a model does not see in randomised
+// data: the same scene and push re-simulated with the scene's friction and density, or the
+// pusher's width and depth, or all four redrawn from the data's randomisation ranges.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -32,7 +35,7 @@ using namespace pushgn;
 int usage(int code) {
   std::fputs(
       "usage: pushgn-bench-noise-floor --data D [--split S] [--pushes N] [--yaws K] [--seed X]\n"
-      "                                [--cone C] [--json]\n"
+      "                                [--cone C] [--vary V] [--json]\n"
       "Re-simulates N pushes of D (default 300, spread evenly over split S, default test) in MuJoCo\n"
       "with the physics D's metadata records (friction, density, pusher, cones; per-scene draws of\n"
       "randomised physics re-derived from seed and scene): once as recorded and K times (default 3) with scene\n"
@@ -41,9 +44,41 @@ int usage(int code) {
       "bound on any model's mean error (position and orientation), printed beside the data's mean\n"
       "change: the relative-error floor. Also: how well the yaw-0 re-simulation reproduces the\n"
       "recorded outcome, and the error of predicting each outcome by the mean of the others.\n"
-      "--cone pyramidal|elliptic simulates with those friction cones instead of D's.\n",
+      "--cone pyramidal|elliptic simulates with those friction cones instead of D's.\n"
+      "--vary yaw (default) turns the scene as above; --vary material | pusher | physics instead\n"
+      "re-simulates the unturned scene K times with the scene's friction and density, or the\n"
+      "pusher's width and depth, or all four, redrawn from D's randomisation ranges (a model\n"
+      "that is not told them cannot tell those outcomes apart: the floor of not seeing them).\n",
       code == 0 ? stdout : stderr);
   return code;
+}
+
+// What the K extra simulations of a push change: its yaw, or physics the model is not told.
+enum class Vary { yaw, material, pusher, physics };
+
+Vary parse_vary(const std::string& v) {
+  if (v == "yaw") return Vary::yaw;
+  if (v == "material") return Vary::material;
+  if (v == "pusher") return Vary::pusher;
+  if (v == "physics") return Vary::physics;
+  throw cli::UsageError{"--vary must be yaw, material, pusher or physics, not '" + v + "'"};
+}
+
+// `base` with the varied quantities redrawn from their randomisation ranges.
+datagen::ScenePhysics redraw(datagen::ScenePhysics base, const datagen::Randomization& r, Vary vary,
+                             datagen::Rng& rng) {
+  const auto draw = [&rng](const std::optional<datagen::Range>& range, double& value) {
+    if (range) value = rng.uniform(range->lo, range->hi);
+  };
+  if (vary == Vary::material || vary == Vary::physics) {
+    draw(r.friction, base.friction);
+    draw(r.density, base.density);
+  }
+  if (vary == Vary::pusher || vary == Vary::physics) {
+    draw(r.pusher_width, base.pusher.width);
+    draw(r.pusher_depth, base.pusher.depth);
+  }
+  return base;
 }
 
 // The scene and push turned by `yaw` about the vertical through the push endpoint.
@@ -111,6 +146,8 @@ int main(int argc, char** argv) {
   long long pushes = 0, yaws = 0, seed = 0;
   bool json = false;
   std::optional<bool> elliptic;
+  Vary vary = Vary::yaw;
+  std::string vary_name;
   try {
     const cli::Args a(std::vector<std::string>(argv + 1, argv + argc), {{"data", true},
                                                                         {"split", true},
@@ -118,6 +155,7 @@ int main(int argc, char** argv) {
                                                                         {"yaws", true},
                                                                         {"seed", true},
                                                                         {"cone", true},
+                                                                        {"vary", true},
                                                                         {"json", false}});
     data = a.required("data");
     split_name = a.get("split", "test");
@@ -126,6 +164,8 @@ int main(int argc, char** argv) {
     seed = a.integer("seed", 1);
     if (a.has("cone")) elliptic = cli::parse_cone_option(a.get("cone", ""));
     json = a.has("json");
+    vary_name = a.get("vary", "yaw");
+    vary = parse_vary(vary_name);
     if (pushes < 1 || yaws < 1) throw cli::UsageError{"--pushes and --yaws must be at least 1"};
   } catch (const cli::HelpRequested&) {
     return usage(0);
@@ -147,6 +187,13 @@ int main(int argc, char** argv) {
     datagen::GeneratorConfig config = datagen::config_from_metadata(eval::PushSource(data, split).metadata_json());
     if (elliptic) config.physics.elliptic_cones = *elliptic;
     const char* cone = config.physics.elliptic_cones ? "elliptic" : "pyramidal";
+    const datagen::Randomization& ranges = config.randomization;
+    if ((vary == Vary::material && !ranges.friction && !ranges.density) ||
+        (vary == Vary::pusher && !ranges.pusher_width && !ranges.pusher_depth) ||
+        (vary == Vary::physics && !ranges.any())) {
+      throw Error(data + ": its metadata randomises none of what --vary " + vary_name +
+                  " redraws (\"randomization\" in docs/dataset-format.md)");
+    }
 
     // "all", "moved_over_1cm" (objects whose recorded centre travelled more than 1 cm) and one
     // group per object count of the scene.
@@ -161,12 +208,14 @@ int main(int argc, char** argv) {
       // push depend only on (seed, push index): the same on every platform.
       datagen::Rng rng(static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(index - 1));
       // The scene's own physics, re-derived when randomised per scene (the yaw-0 row checks it).
-      const cli::MujocoOutcomeModel mujoco(
-          datagen::scene_physics(config, static_cast<std::uint64_t>(std::max(0LL, record.scene_id))), config.settle,
-          config.shortcuts);
+      const datagen::ScenePhysics physics =
+          datagen::scene_physics(config, static_cast<std::uint64_t>(std::max(0LL, record.scene_id)));
       std::vector<std::vector<Object>> outcomes;
       for (long long k = 0; k <= yaws; ++k) {
-        const auto [scene, push] = turned(record.before, record.push, k == 0 ? 0.0 : rng.uniform(-M_PI, M_PI));
+        const bool turn = vary == Vary::yaw;
+        const auto [scene, push] = turned(record.before, record.push, k == 0 || !turn ? 0.0 : rng.uniform(-M_PI, M_PI));
+        const cli::MujocoOutcomeModel mujoco(k == 0 || turn ? physics : redraw(physics, ranges, vary, rng),
+                                             config.settle, config.shortcuts);
         const Scene after = mujoco.simulate(scene, push);
         const Frame f = push_frame(push);
         std::vector<Object> local;
@@ -202,21 +251,17 @@ int main(int argc, char** argv) {
       }
     }
     if (!json) std::fprintf(stderr, "\n");
-    nlohmann::json out = {{"data", data},
-                          {"split", split_name},
-                          {"pushes", done},
-                          {"yaws", yaws},
-                          {"seed", seed},
-                          {"cones", cone},
-                          {"groups", nlohmann::json::object()}};
+    nlohmann::json out = {
+        {"data", data}, {"split", split_name}, {"pushes", done},    {"yaws", yaws},
+        {"seed", seed}, {"cones", cone},       {"vary", vary_name}, {"groups", nlohmann::json::object()}};
     nlohmann::json& rows = out["groups"];
     for (const auto& [name, g] : groups) rows[name] = g.json();
     if (json) {
       std::printf("%s\n", out.dump(2).c_str());
       return 0;
     }
-    std::printf("%lld pushes of %s (%s split), %lld random yaws each, %s cones\n", done, data.c_str(),
-                split_name.c_str(), yaws, cone);
+    std::printf("%lld pushes of %s (%s split), %lld %s each, %s cones\n", done, data.c_str(), split_name.c_str(), yaws,
+                vary == Vary::yaw ? "random yaws" : ("redraws of the " + vary_name).c_str(), cone);
     std::printf("%-18s %8s | %22s | %22s | %22s | %22s\n", "objects", "count", "mean change", "floor (lower bound)",
                 "leave-one-out mean", "yaw 0 vs recorded");
     std::vector<std::string> order = {"all", "moved_over_1cm"};

@@ -1,6 +1,6 @@
 // pushgn-bench-noise-floor on the committed regression pushes: the yaw-0 re-simulation reproduces
 // the recorded outcomes, pyramidal cones (this data's, read from its metadata) leave a floor that
-// elliptic ones remove, bad input is named.
+// elliptic ones remove, redrawing randomised physics leaves a floor of its own, bad input is named.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -37,11 +37,38 @@ TEST(NoiseFloorCli, PyramidalConesLeaveAFloorEllipticOnesDoNot) {
   EXPECT_LT(elliptic["lower_bound"]["position_cm"].get<double>(), 0.1 * floor);
 }
 
+TEST(NoiseFloorCli, RedrawnPhysicsLeavesAFloorTurningDoesNotWithEllipticCones) {
+  // regression-general-v2: elliptic cones, friction, density and pusher randomised per scene.
+  const auto floor = [](const std::string& vary) {
+    const auto r = run(
+        "--data tests/data/regression-general-v2.pgnd --split all --pushes 12 --yaws 2 --json --vary " + vary, false);
+    EXPECT_EQ(r.code, 0) << r.out;
+    const nlohmann::json doc = nlohmann::json::parse(r.out);
+    EXPECT_EQ(doc["vary"], vary);
+    EXPECT_EQ(doc["cones"], "elliptic");
+    return doc["groups"]["all"];
+  };
+  const nlohmann::json yaw = floor("yaw"), physics = floor("physics");
+  const double change = physics["mean_change"]["position_cm"].get<double>();
+  EXPECT_GT(change, 0.3);
+  // The same pushes, so the same recorded change, and the k = 0 simulation is the recorded one.
+  EXPECT_DOUBLE_EQ(yaw["mean_change"]["position_cm"].get<double>(), change);
+  EXPECT_LT(physics["yaw0_vs_recorded"]["position_cm"].get<double>(), 0.05 * change);
+  // Other friction, density and pusher move the boxes differently; turning an isotropic scene does not.
+  EXPECT_GT(physics["lower_bound"]["position_cm"].get<double>(), 0.02 * change);
+  EXPECT_LT(yaw["lower_bound"]["position_cm"].get<double>(), 0.1 * physics["lower_bound"]["position_cm"].get<double>());
+}
+
 TEST(NoiseFloorCli, BadInputIsNamed) {
   EXPECT_EQ(run("", true).code, 2);
   const auto missing = run("--data no/such/file.pgnd", true);
   EXPECT_EQ(missing.code, 1);
   EXPECT_NE(missing.out.find("no/such/file.pgnd"), std::string::npos) << missing.out;
+  EXPECT_EQ(run("--data tests/data/regression-test.pgnd --vary wind", true).code, 2);
+  // Nothing to redraw in data of one fixed physics.
+  const auto fixed = run("--data tests/data/regression-test.pgnd --pushes 2 --vary material", true);
+  EXPECT_EQ(fixed.code, 1);
+  EXPECT_NE(fixed.out.find("--vary material"), std::string::npos) << fixed.out;
 }
 
 }  // namespace

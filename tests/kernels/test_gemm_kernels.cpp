@@ -41,7 +41,7 @@ std::vector<float> random_values(std::size_t n, std::mt19937_64& rng, bool bf16)
 
 std::vector<Case> cases(std::size_t mr_max, std::size_t nr) {
   std::vector<Case> out;
-  for (std::size_t mr : {std::size_t{1}, mr_max / 2, mr_max}) {
+  for (std::size_t mr = 1; mr <= mr_max; ++mr) {  // every row count: the kernels compile a tile for each
     for (std::size_t nc :
          {std::size_t{1}, std::size_t{3}, std::size_t{15}, nr - 1, nr, nr + 1, 2 * nr + 5, std::size_t{96}}) {
       for (std::size_t kc : {std::size_t{2}, std::size_t{16}, std::size_t{64}, std::size_t{98}}) {

@@ -254,13 +254,20 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
       const std::size_t rows = 11, padded = packed_k(cols, 4), ld = cols + 3, lq = padded + 4;  // 11: two blocks of 8
       std::vector<float> x = uniform(rows * ld, nonnegative ? 0.0f : -3.0f, 3.0f, rng);
       for (std::size_t c = 0; c < cols; ++c) x[2 * ld + c] = 0.0f;  // a row of zeros
+      // Edge rows, compared across ISAs only: denormal values (1 / scale overflows to infinity),
+      // and signed zeros among small values.
+      for (std::size_t c = 0; c < cols; ++c) x[4 * ld + c] = c % 3 == 0 ? 1e-44f : (c % 3 == 1 ? 0.0f : 3e-45f);
+      for (std::size_t c = 0; c < cols; ++c) x[5 * ld + c] = c % 2 == 0 ? -0.0f : 1e-3f * float(c);
+      const auto edge = [](std::size_t i) { return i == 4 || i == 5; };
       std::vector<std::uint8_t> ref;
       std::vector<float> ref_scale;
       for (F32U8QuantFn quant : kernels) {
         SCOPED_TRACE(::testing::Message() << "cols " << cols << " nonnegative " << nonnegative);
         std::vector<std::uint8_t> q(rows * lq, 7);
-        std::vector<float> scale(rows, -1.0f);
+        std::vector<float> scale(rows + 1, -1.0f);  // one more: a scale written past the rows shows
         quant(rows, cols, padded, x.data(), ld, nonnegative, q.data(), lq, scale.data());
+        ASSERT_EQ(scale[rows], -1.0f) << "wrote a scale past the last row";
+        scale.pop_back();
         const int zero = nonnegative ? 0 : 128;
         for (std::size_t i = 0; i < rows; ++i) {
           float largest = 0.0f;
@@ -272,7 +279,7 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
               ASSERT_EQ(got, 7) << "wrote past the padded row";
             } else if (c >= cols) {
               ASSERT_EQ(got, zero) << "padding holds the zero point";
-            } else {  // the dequantised value is within half a step of x
+            } else if (!edge(i)) {  // the dequantised value is within half a step of x
               ASSERT_NEAR((got - zero) * double(scale[i]), x[i * ld + c], 0.5001 * scale[i]) << i << "," << c;
             }
           }

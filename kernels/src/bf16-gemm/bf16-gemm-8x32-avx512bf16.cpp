@@ -107,6 +107,7 @@ void tile(std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride, c
 
 void bf16_gemm_8x32__avx512bf16(std::size_t mr, std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride,
                                 const bf16* w, void* c, std::size_t c_stride, const GemmEpilogue& ep) {
+  if (mr == 0) return;  // nothing to compute (as the scalar kernels)
   static constexpr decltype(&tile<1>) kTiles[kMr] = {tile<1>, tile<2>, tile<3>, tile<4>,
                                                      tile<5>, tile<6>, tile<7>, tile<8>};
   kTiles[(mr < kMr ? mr : kMr) - 1](nc, kc, a, a_stride, w, c, c_stride, ep);

@@ -1,4 +1,4 @@
-// Rows to uint8 with a scale per row (rows.hpp), AVX-512 (BW and VL for the byte stores): the
+// Rows to uint8 with a scale per row (rows.hpp), AVX-512 (BW and VL for the byte and scale stores): the
 // scalar kernel's results, bit for bit. Rows go in blocks of 8: the maxima of a block first, its
 // scales by one vector division (a scalar division per row, and the reduction before it, are a
 // long dependency chain next to a row of 64-256 columns), then the bytes, 64 columns per store.
@@ -39,8 +39,8 @@ void quantise_row(const float* in, std::size_t cols, __m512 inv, std::uint8_t* o
       return _mm512_cvtps_epi32(_mm512_min_ps(_mm512_max_ps(r, low), top));  // NaN to 0, at most 255
     }
   };
-  // Two saturating packs put 4 bytes of each source in every dword, interleaved by 128-bit lane;
-  // one permutation restores column order.
+  // After two saturating packs each dword holds 4 bytes of one source, the sources interleaved by
+  // 128-bit lane; one permutation restores column order.
   const __m512i order = _mm512_setr_epi32(0, 4, 8, 12, 1, 5, 9, 13, 2, 6, 10, 14, 3, 7, 11, 15);
   std::size_t c = 0;
   for (; c + 64 <= cols; c += 64) {
