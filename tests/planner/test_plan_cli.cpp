@@ -138,10 +138,12 @@ TEST_F(PlanCli, PhysicsPlanningAndEvaluationInMujoco) {
 
   // A compound family under pose noise: two relations per goal, the family and noise recorded.
   r = run("evalplan --weights " + weights + " --tasks 2 --seed 3 --candidates 8 --max-pushes 2 --family compound " +
-          "--pose-noise 0.01,3 --json " + json);
+          "--pose-noise 0.01,3 --noise-samples 2 --json " + json);
   ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("model told: 2 noisy copies"), std::string::npos) << r.out;
   const nlohmann::json noisy = nlohmann::json::parse(slurp(json));
   EXPECT_EQ(noisy["family"], "compound");
+  EXPECT_EQ(noisy["noise_samples"], 2);
   EXPECT_EQ(noisy["pose_noise"]["position_m"], 0.01);
   EXPECT_EQ(noisy["pose_noise"]["yaw_deg"], 3.0);
   for (const auto& row : noisy["rows"]) EXPECT_NE(row["goal"].get<std::string>().find(" and "), std::string::npos);
@@ -173,6 +175,10 @@ TEST_F(PlanCli, PhysicsPlanningAndEvaluationInMujoco) {
   r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --family chaos");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("unknown task family 'chaos'"), std::string::npos) << r.out;
+  r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --noise-samples 2");  // and no noise
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--noise-samples needs pose noise"), std::string::npos) << r.out;
+  EXPECT_EQ(run("evalplan --weights " + weights + " --tasks 1 --seed 1 --family noisy --noise-samples 65").code, 2);
   for (const char* bad : {"0.01", "0.01,x", "-1,2", "0.01,90", "nan,1", "0.01,", ",2"}) {
     r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --pose-noise " + bad);
     EXPECT_EQ(r.code, 2) << bad;

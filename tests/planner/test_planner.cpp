@@ -390,6 +390,70 @@ TEST(Trajectory, APluggedInScorerDecides) {
 namespace pushgn {
 namespace {
 
+// PlanOptions::noise_samples: no copies without pose noise; with it, every candidate is predicted
+// from each copy too (one more batch per expansion) and the candidates drawn are the same.
+TEST(Planner, NoisyCopiesCostTheirShareAndChangeNothingWithoutNoise) {
+  const Scene scene = corner_scene();
+  const Goal goal = parse_goal("right_of(a, b)", scene);
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  opt.refine_rounds = 0;
+  opt.extra_rounds = 0;
+  const auto run = [&](const PlanOptions& o, int& batches) {
+    SlideModel model;
+    Planner planner(model);
+    Plan plan = planner.plan(scene, goal, o);
+    batches = model.batches;
+    return plan;
+  };
+  int plain_batches = 0, quiet_batches = 0, noisy_batches = 0;
+  const Plan plain = run(opt, plain_batches);
+  PlanOptions quiet = opt;
+  quiet.noise_samples = 4;  // and no noise
+  const Plan q = run(quiet, quiet_batches);
+  ASSERT_TRUE(plain.satisfied);
+  ASSERT_EQ(q.pushes.size(), plain.pushes.size());
+  EXPECT_EQ(std::memcmp(&q.pushes[0].push, &plain.pushes[0].push, sizeof(Push)), 0);
+  EXPECT_EQ(quiet_batches, plain_batches);
+  EXPECT_EQ(q.filtered.predicted, plain.filtered.predicted);
+
+  PlanOptions noisy = opt;
+  noisy.noise_samples = 4;
+  noisy.pose_noise_m = 0.002;
+  noisy.pose_noise_deg = 1;
+  const Plan n = run(noisy, noisy_batches);
+  EXPECT_EQ(n.filtered.sampled, plain.filtered.sampled);
+  EXPECT_EQ(n.filtered.predicted, 5 * plain.filtered.predicted);
+  EXPECT_EQ(noisy_batches, 2 * plain_batches);
+  // A wide goal survives 2 mm of noise; the plan reported is the nominal prediction.
+  ASSERT_TRUE(n.satisfied);
+  expect_replay_satisfies(n, scene, goal);
+  noisy.pose_noise_m = -1;
+  EXPECT_THROW(run(noisy, noisy_batches), Error);
+  noisy.pose_noise_m = 0.002;
+  noisy.noise_samples = 65;
+  EXPECT_THROW(run(noisy, noisy_batches), Error);
+}
+
+// Under pose noise a push counts only if it succeeds from every copy: a goal that needs the pusher
+// placed within a few centimetres cannot be met when the boxes may be 10 cm from where they seem.
+TEST(Planner, UnderNoiseAPushMustSucceedFromEveryCopy) {
+  // Gap 0.18 m; near needs <= 0.10, and one push moves a box at most 0.115 m.
+  const Scene scene = {{box("a", 0.28, 0, 0.1, 0.1, 0.1), box("b", 0, 0, 0.1, 0.1, 0.1)}};
+  const Goal goal = parse_goal("near(a, b)", scene);
+  ASSERT_FALSE(evaluate_goal(scene, scene, goal).satisfied);
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  SlideModel model;
+  Planner planner(model);
+  ASSERT_TRUE(planner.plan(scene, goal, opt).satisfied);
+  opt.noise_samples = 8;
+  opt.pose_noise_m = 0.1;
+  const Plan p = planner.plan(scene, goal, opt);
+  EXPECT_FALSE(p.satisfied);
+  opt.pose_noise_m = 0.001;
+  EXPECT_TRUE(planner.plan(scene, goal, opt).satisfied);
+}
 // Planners on one shared Model (the learned model's packing shared, the default process-wide
 // pool), used at once from four threads: each plan is the one a lone planner makes. Run under
 // ThreadSanitizer in CI (scripts/test.sh --tsan).

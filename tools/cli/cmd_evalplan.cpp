@@ -21,7 +21,7 @@ namespace pushgn::cli {
 const char* const kEvalplanUsage =
     "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
     "                       [--physics] [--heuristic] [--open-loop] [--first T] [--cone C] [--json OUT.json]\n"
-    "                       [--family F] [--pose-noise M,DEG] [--bf16 | --int8] [--quiet]\n"
+    "                       [--family F] [--pose-noise M,DEG] [--noise-samples M] [--bf16 | --int8] [--quiet]\n"
     "\n"
     "Random scenes of the generator's distribution and random relation goals that do not hold\n"
     "yet (docs/planner.md, \"Evaluation\"). A task is feasible when the planner driven by MuJoCo, sampling without\n"
@@ -44,6 +44,8 @@ const char* const kEvalplanUsage =
     "                  obstacles (2-5 boxes among 1-3 static fixtures the pusher must not touch)\n"
     "  --pose-noise M,DEG  perturb every observed box at every (re)planning step: Gaussian, M metres\n"
     "                  in x and y, DEG degrees about the vertical; execution uses the true poses\n"
+    "  --noise-samples M  tell the model's planner the pose noise: it also predicts every candidate\n"
+    "                  from M noisy copies of the observed scene and keeps the worst (default 0)\n"
     "  --bf16, --int8  run the model's process block in bf16 or int8 (default fp32)\n"
     "  --json OUT      write the figures and every task as JSON\n"
     "  --quiet         no line per task\n";
@@ -231,6 +233,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                          {"open-loop", false},
                          {"family", true},
                          {"pose-noise", true},
+                         {"noise-samples", true},
                          {"bf16", false},
                          {"int8", false},
                          {"cone", true}});
@@ -270,6 +273,13 @@ int run_evalplan(const std::vector<std::string>& argv) {
   options.refine_candidates = std::max(1, options.candidates / 2);
   PlanOptions oracle_options = options;
   oracle_options.refine_rounds = 0;
+  const long long noise_samples = args.integer("noise-samples", 0);
+  if (noise_samples < 0 || noise_samples > 64) throw UsageError{"--noise-samples must be in 0..64"};
+  if (noise_samples > 0 && !noise.any())
+    throw UsageError{"--noise-samples needs pose noise (--pose-noise or --family noisy)"};
+  options.noise_samples = static_cast<int>(noise_samples);  // the model's planner only
+  options.pose_noise_m = noise.position_m;
+  options.pose_noise_deg = noise.yaw_deg;
   Model learned = Model::load(args.required("weights"));
   datagen::GeneratorConfig config;
   // The model is checked in the physics it learned, unless asked otherwise.
@@ -361,12 +371,13 @@ int run_evalplan(const std::vector<std::string>& argv) {
   }
 
   std::printf(
-      "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg, model "
-      "in %s), %d feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics planner (%lld "
-      "given up by MuJoCo, counted as moving nothing)\n",
+      "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg%s, "
+      "model in %s), %d feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics planner "
+      "(%lld given up by MuJoCo, counted as moving nothing)\n",
       tasks, task_family_name(family), seed, max_pushes, max_pushes == 1 ? "" : "es", candidates,
-      closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg, precision, feasible_tasks,
-      simulated, simulation_failures);
+      closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg,
+      noise_samples > 0 ? (" (model told: " + std::to_string(noise_samples) + " noisy copies)").c_str() : "", precision,
+      feasible_tasks, simulated, simulation_failures);
   std::printf("%-10s %22s %14s %14s %26s %18s\n", "method", "success among feasible", "95 % interval", "success (all)",
               "predicted success, failed", "plan ms mean/med");
   for (const MethodStats* m : {&model, &physics, &floor}) {
@@ -394,6 +405,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                           {"family", task_family_name(family)},
                           {"precision", precision},
                           {"pose_noise", {{"position_m", noise.position_m}, {"yaw_deg", noise.yaw_deg}}},
+                          {"noise_samples", noise_samples},
                           {"candidates", candidates},
                           {"feasible", feasible_tasks},
                           {"simulated", simulated},

@@ -184,14 +184,8 @@ Scene observe(const Scene& truth, const PoseNoise& noise, std::uint64_t seed, st
   datagen::Rng rng(seed, task, 1000 + observation);
   Scene seen = truth;
   for (Object& o : seen.objects) {
-    o.position[0] += noise.position_m * rng.normal();
-    o.position[1] += noise.position_m * rng.normal();
-    const double yaw = noise.yaw_deg * M_PI / 180.0 * rng.normal(), c = std::cos(yaw), s = std::sin(yaw);
-    const Mat3 r = o.rotation;
-    for (int col = 0; col < 3; ++col) {  // R' = Rz(yaw) R
-      o.rotation[col] = c * r[col] - s * r[3 + col];
-      o.rotation[3 + col] = s * r[col] + c * r[3 + col];
-    }
+    const double dx = noise.position_m * rng.normal(), dy = noise.position_m * rng.normal();
+    o = moved_on_table(o, dx, dy, noise.yaw_deg * M_PI / 180.0 * rng.normal());
   }
   return seen;
 }

@@ -24,6 +24,10 @@ Object to_frame(const Frame& frame, const Object& world);
 // Inverse of to_frame: a frame-local object back in world coordinates.
 Object from_frame(const Frame& frame, const Object& local);
 
+// `o` moved by (dx, dy) on the table and turned by `yaw` radians about the vertical through its
+// centre (rotation Rz(yaw) R): a planar change of pose that keeps the box on its face.
+Object moved_on_table(const Object& o, double dx, double dy, double yaw);
+
 // A relabelling of a box's axes, one of the 24 proper signed permutations: axis j of the
 // relabelled box is sign(a[j]) times axis |a[j]| - 1 of the given one, and so is its size j
 // (without the sign). {1, 2, 3} keeps the box as given.

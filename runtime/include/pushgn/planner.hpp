@@ -297,6 +297,15 @@ struct PlanOptions {
   double robust_margin_deg = 5.0;
   double robust_margin_m = 0.01;
   double robust_stay_fraction = 0.5;
+  // Perception error of the scene given to plan(), one standard deviation per box: metres in x
+  // and in y, degrees about the vertical. With noise_samples > 0 and an error, every candidate
+  // is also predicted from noise_samples copies of its scene with every box moved by a draw of
+  // that error (the same draws for all candidates of a call, from seed), and counts by its
+  // worst copy: a predicted success only if it succeeds from each, ranked by its smallest
+  // utility. Costs (1 + noise_samples) times the network work. 0: plan on the scene as given.
+  double pose_noise_m = 0.0;
+  double pose_noise_deg = 0.0;
+  int noise_samples = 0;
 };
 
 // How many candidates each stage removed (summed over the plan's expansions).

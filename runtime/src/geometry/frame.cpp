@@ -40,6 +40,18 @@ Object from_frame(const Frame& frame, const Object& local) {
   return world;
 }
 
+Object moved_on_table(const Object& o, double dx, double dy, double yaw) {
+  Object out = o;
+  out.position[0] += dx;
+  out.position[1] += dy;
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  for (int col = 0; col < 3; ++col) {  // rows 0 and 1 of Rz(yaw) R; row 2 unchanged
+    out.rotation[col] = c * o.rotation[col] - s * o.rotation[3 + col];
+    out.rotation[3 + col] = s * o.rotation[col] + c * o.rotation[3 + col];
+  }
+  return out;
+}
+
 Mat3 nearest_rotation(const Mat3& m) {
   if (!view(m).allFinite()) throw Error("nearest_rotation: matrix has a non-finite entry");
   const Eigen::JacobiSVD<RowMat3> svd(RowMat3(view(m)), Eigen::ComputeFullU | Eigen::ComputeFullV);

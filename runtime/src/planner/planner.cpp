@@ -81,9 +81,13 @@ void check_options(const PlanOptions& o) {
   in(o.elite, 1, 100000, "elite");
   in(o.beam_width, 1, 64, "beam_width");
   in(o.clearing_width, 0, 64, "clearing_width");
+  in(o.noise_samples, 0, 64, "noise_samples");
   for (double v :
        {o.weight_disturbance, o.weight_length, o.robust_margin_deg, o.robust_margin_m, o.robust_stay_fraction}) {
     if (!std::isfinite(v) || v < 0) throw Error("plan: weights and robustness margins must be finite and >= 0");
+  }
+  if (!(o.pose_noise_m >= 0 && o.pose_noise_m <= 1) || !(o.pose_noise_deg >= 0 && o.pose_noise_deg <= 180)) {
+    throw Error("plan: pose_noise_m must be in [0, 1] m and pose_noise_deg in [0, 180] deg");
   }
 }
 
@@ -116,6 +120,14 @@ struct Planner::Impl {
   std::vector<Push> pushes;
   std::vector<Scene> parents, predicted, round_out;
   const Scene* initial = nullptr;  // the scene stay-put compares with
+  // Pose noise (PlanOptions::noise_samples): per copy, one planar move per box; the initial
+  // scene moved alike (stay-put compares each copy with its own start).
+  struct Shift {
+    double dx, dy, yaw;
+  };
+  std::vector<std::vector<Shift>> shifts;
+  std::vector<Scene> initial_copies, copy_out;
+  std::vector<Push> copy_pushes;
   PlanTiming* timing = nullptr;
   FilterCounts* counts = nullptr;
   int* expansions = nullptr;
@@ -196,6 +208,80 @@ struct Planner::Impl {
       cands[kept++] = c;
     }
     cands.resize(kept);
+    timing->scoring += ms_between(t1, Clock::now());
+    if (!shifts.empty()) score_noisy_copies(nodes, goal, opt, cands, first);
+  }
+
+  // `scene` with the boxes moved by copy k's shifts.
+  Scene shifted(const Scene& scene, std::size_t k) const {
+    Scene out = scene;
+    for (std::size_t i = 0; i < out.objects.size(); ++i) {
+      const Shift& s = shifts[k][i];
+      out.objects[i] = moved_on_table(out.objects[i], s.dx, s.dy, s.yaw);
+    }
+    return out;
+  }
+
+  // Draws the copies' shifts for one plan() call (no copies without noise or samples).
+  void draw_shifts(const PlanOptions& opt, std::size_t n) {
+    shifts.clear();
+    initial_copies.clear();
+    if (opt.noise_samples == 0 || (opt.pose_noise_m == 0 && opt.pose_noise_deg == 0)) return;
+    // A stream of its own, so that the candidates drawn are those of a plan without copies.
+    detail::Rng rng(opt.seed ^ 0x6e6f697365636f70ull);
+    shifts.resize(static_cast<std::size_t>(opt.noise_samples));
+    for (std::vector<Shift>& copy : shifts) {
+      copy.resize(n);
+      for (Shift& s : copy) {
+        s.dx = opt.pose_noise_m * rng.normal();
+        s.dy = opt.pose_noise_m * rng.normal();
+        s.yaw = opt.pose_noise_deg * M_PI / 180.0 * rng.normal();
+      }
+    }
+    for (std::size_t k = 0; k < shifts.size(); ++k) initial_copies.push_back(shifted(*initial, k));
+  }
+
+  // Predicts candidates [first, end) from every noisy copy of their scenes and keeps, per
+  // candidate, the worst of its outcomes (the nominal one included).
+  void score_noisy_copies(const std::vector<Node>& nodes, const Goal& goal, const PlanOptions& opt,
+                          std::vector<Candidate>& cands, std::size_t first) {
+    if (first == cands.size()) return;
+    const auto t0 = Clock::now();
+    parents.clear();
+    copy_pushes.clear();
+    for (std::size_t k = 0; k < shifts.size(); ++k) {
+      for (std::size_t i = first; i < cands.size(); ++i) {
+        parents.push_back(shifted(nodes[cands[i].node].scene, k));
+        copy_pushes.push_back(cands[i].push);
+      }
+    }
+    model->predict(parents, copy_pushes, copy_out);
+    counts->predicted += static_cast<long long>(copy_pushes.size());
+    const auto t1 = Clock::now();
+    timing->predict += ms_between(t0, t1);
+    const std::size_t m = cands.size() - first;
+    std::vector<char> movable;
+    for (std::size_t i = first; i < cands.size(); ++i) {
+      Candidate& c = cands[i];
+      const Node& parent = nodes[c.node];
+      movable = parent.movable;
+      movable[c.params.target] = 1;
+      Outcome& worst = c.outcome;
+      for (std::size_t k = 0; k < shifts.size(); ++k) {
+        const Scene& after = copy_out[k * m + (i - first)];
+        if (after.objects.size() != parent.scene.objects.size())
+          throw Error("plan: the outcome model changed the object count");
+        const Outcome o =
+            detail::score_outcome(initial_copies[k], after, goal, movable, parent.length + c.path.length, opt);
+        worst.satisfied = worst.satisfied && o.satisfied;
+        worst.robust = worst.robust && o.robust;
+        worst.margin = std::min(worst.margin, o.margin);
+        worst.violation = std::max(worst.violation, o.violation);
+        worst.disturbance = std::max(worst.disturbance, o.disturbance);
+        worst.utility = std::min(worst.utility, o.utility);
+      }
+      if (!worst.satisfied && worst.violation == 0) worst.violation = 1e-3;  // failing in some copy
+    }
     timing->scoring += ms_between(t1, Clock::now());
   }
 
@@ -394,6 +480,7 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
   for (std::size_t i = 0; i < origin.pushed.size(); ++i) root.movable[i] = origin.pushed[i] ? 1 : 0;
   // Stay-put compares with the scene the task started from.
   im.initial = origin.initial ? origin.initial : &scene;
+  im.draw_shifts(opt, scene.objects.size());
   const auto done = [&](Plan plan) {
     plan.filtered = counts;
     plan.expansions = expansions;
