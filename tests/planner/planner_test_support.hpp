@@ -83,14 +83,17 @@ class SlideModel final : public PushOutcomeModel {
     out.resize(pushes.size());
     for (std::size_t i = 0; i < pushes.size(); ++i) out[i] = apply(scene, pushes[i]);
     ++batches;
+    scenes += static_cast<long long>(pushes.size());
   }
   void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) override {
     out.resize(pushes.size());
     for (std::size_t i = 0; i < pushes.size(); ++i) out[i] = apply(scenes[i], pushes[i]);
     ++batches;
+    this->scenes += static_cast<long long>(pushes.size());
   }
 
   int batches = 0;
+  long long scenes = 0;  // predicted, over all batches
 
  private:
   Pusher pusher_;

@@ -399,15 +399,18 @@ TEST(Planner, NoisyCopiesCostTheirShareAndChangeNothingWithoutNoise) {
   opt.max_pushes = 1;
   opt.refine_rounds = 0;
   opt.extra_rounds = 0;
+  long long predicted = 0;  // scenes the model predicted in the last run
   const auto run = [&](const PlanOptions& o, int& batches) {
     SlideModel model;
     Planner planner(model);
     Plan plan = planner.plan(scene, goal, o);
     batches = model.batches;
+    predicted = model.scenes;
     return plan;
   };
   int plain_batches = 0, quiet_batches = 0, noisy_batches = 0;
   const Plan plain = run(opt, plain_batches);
+  const long long plain_predicted = predicted;
   PlanOptions quiet = opt;
   quiet.noise_samples = 4;  // and no noise
   const Plan q = run(quiet, quiet_batches);
@@ -422,9 +425,14 @@ TEST(Planner, NoisyCopiesCostTheirShareAndChangeNothingWithoutNoise) {
   noisy.pose_noise_m = 0.002;
   noisy.pose_noise_deg = 1;
   const Plan n = run(noisy, noisy_batches);
+  EXPECT_EQ(predicted, 5 * plain_predicted);
+  // The same candidates sampled and filtered (FilterCounts counts candidates, not copies); one
+  // more model batch per expansion, with 4 copies of every candidate.
   EXPECT_EQ(n.filtered.sampled, plain.filtered.sampled);
-  EXPECT_EQ(n.filtered.predicted, 5 * plain.filtered.predicted);
+  EXPECT_EQ(n.filtered.predicted, plain.filtered.predicted);
+  expect_counts_add_up(n.filtered);
   EXPECT_EQ(noisy_batches, 2 * plain_batches);
+  EXPECT_EQ(n.expansions, 2 * plain.expansions);
   // A wide goal survives 2 mm of noise; the plan reported is the nominal prediction.
   ASSERT_TRUE(n.satisfied);
   expect_replay_satisfies(n, scene, goal);
@@ -435,8 +443,9 @@ TEST(Planner, NoisyCopiesCostTheirShareAndChangeNothingWithoutNoise) {
   EXPECT_THROW(run(noisy, noisy_batches), Error);
 }
 
-// Under pose noise a push counts only if it succeeds from every copy: a goal that needs the pusher
-// placed within a few centimetres cannot be met when the boxes may be 10 cm from where they seem.
+// Under pose noise a push ranks as a (robust) success only if it is one from every copy: a goal
+// that needs the pusher placed within a few centimetres has no such push when the boxes may be
+// 10 cm from where they seem, and keeps one at 1 mm.
 TEST(Planner, UnderNoiseAPushMustSucceedFromEveryCopy) {
   // Gap 0.18 m; near needs <= 0.10, and one push moves a box at most 0.115 m.
   const Scene scene = {{box("a", 0.28, 0, 0.1, 0.1, 0.1), box("b", 0, 0, 0.1, 0.1, 0.1)}};
@@ -446,13 +455,16 @@ TEST(Planner, UnderNoiseAPushMustSucceedFromEveryCopy) {
   opt.max_pushes = 1;
   SlideModel model;
   Planner planner(model);
-  ASSERT_TRUE(planner.plan(scene, goal, opt).satisfied);
+  const Plan plain = planner.plan(scene, goal, opt);
+  ASSERT_TRUE(plain.satisfied);
+  ASSERT_TRUE(plain.robust);
   opt.noise_samples = 8;
   opt.pose_noise_m = 0.1;
-  const Plan p = planner.plan(scene, goal, opt);
-  EXPECT_FALSE(p.satisfied);
+  EXPECT_FALSE(planner.plan(scene, goal, opt).robust);
   opt.pose_noise_m = 0.001;
-  EXPECT_TRUE(planner.plan(scene, goal, opt).satisfied);
+  const Plan small = planner.plan(scene, goal, opt);
+  EXPECT_TRUE(small.satisfied);
+  EXPECT_TRUE(small.robust);
 }
 // Planners on one shared Model (the learned model's packing shared, the default process-wide
 // pool), used at once from four threads: each plan is the one a lone planner makes. Run under

@@ -277,9 +277,10 @@ int run_evalplan(const std::vector<std::string>& argv) {
   if (noise_samples < 0 || noise_samples > 64) throw UsageError{"--noise-samples must be in 0..64"};
   if (noise_samples > 0 && !noise.any())
     throw UsageError{"--noise-samples needs pose noise (--pose-noise or --family noisy)"};
-  options.noise_samples = static_cast<int>(noise_samples);  // the model's planner only
-  options.pose_noise_m = noise.position_m;
-  options.pose_noise_deg = noise.yaw_deg;
+  PlanOptions model_options = options;  // the model's planner only is told the noise
+  model_options.noise_samples = static_cast<int>(noise_samples);
+  model_options.pose_noise_m = noise.position_m;
+  model_options.pose_noise_deg = noise.yaw_deg;
   Model learned = Model::load(args.required("weights"));
   datagen::GeneratorConfig config;
   // The model is checked in the physics it learned, unless asked otherwise.
@@ -320,7 +321,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
     const bool feasible = oracle.satisfied;
     feasible_tasks += feasible;
 
-    PlanOptions mo = options;
+    PlanOptions mo = model_options;
     mo.seed = o.seed;
     const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop, noise,
                                    static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
@@ -345,7 +346,9 @@ int run_evalplan(const std::vector<std::string>& argv) {
                        "; model: predicted " + (mr.predicted ? "yes" : "no") + ", MuJoCo " +
                        (mr.success ? "yes" : "no") + (mr.fixture_hits ? " (the pusher met a fixture)" : "");
     if (args.has("physics")) {
-      const Outcome pr = run_planner(physics_planner, task, config, mo, closed_loop, noise,
+      PlanOptions po = options;
+      po.seed = o.seed;
+      const Outcome pr = run_planner(physics_planner, task, config, po, closed_loop, noise,
                                      static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
       add(physics, pr, feasible);
       row["physics"] = {{"predicted", pr.predicted},

@@ -300,9 +300,12 @@ struct PlanOptions {
   // Perception error of the scene given to plan(), one standard deviation per box: metres in x
   // and in y, degrees about the vertical. With noise_samples > 0 and an error, every candidate
   // is also predicted from noise_samples copies of its scene with every box moved by a draw of
-  // that error (the same draws for all candidates of a call, from seed), and counts by its
-  // worst copy: a predicted success only if it succeeds from each, ranked by its smallest
-  // utility. Costs (1 + noise_samples) times the network work. 0: plan on the scene as given.
+  // that error (the same draws for all candidates of a call, from seed), and the search ranks it
+  // by its worst copy: a success only if it succeeds (and stays clear of obstacles) from each,
+  // by its smallest utility. Plan::satisfied stays the goal test on the chosen plan's nominal
+  // prediction; Plan::robust is the worst copy's. A plan of several pushes shifts each node's
+  // nominal scene (the noise is not carried through the plan). Costs (1 + noise_samples) times
+  // the network work. 0: plan on the scene as given.
   double pose_noise_m = 0.0;
   double pose_noise_deg = 0.0;
   int noise_samples = 0;

@@ -256,7 +256,7 @@ struct Planner::Impl {
       }
     }
     model->predict(parents, copy_pushes, copy_out);
-    counts->predicted += static_cast<long long>(copy_pushes.size());
+    ++*expansions;  // a model batch (the copies are not candidates: FilterCounts counts those)
     const auto t1 = Clock::now();
     timing->predict += ms_between(t0, t1);
     const std::size_t m = cands.size() - first;
@@ -271,8 +271,11 @@ struct Planner::Impl {
         const Scene& after = copy_out[k * m + (i - first)];
         if (after.objects.size() != parent.scene.objects.size())
           throw Error("plan: the outcome model changed the object count");
-        const Outcome o =
-            detail::score_outcome(initial_copies[k], after, goal, movable, parent.length + c.path.length, opt);
+        Outcome o = detail::score_outcome(initial_copies[k], after, goal, movable, parent.length + c.path.length, opt);
+        if (into_obstacle(parents[k * m + (i - first)], after)) {  // a failure from this copy
+          o.satisfied = o.robust = false;
+          o.violation = std::max(o.violation, 1.0);
+        }
         worst.satisfied = worst.satisfied && o.satisfied;
         worst.robust = worst.robust && o.robust;
         worst.margin = std::min(worst.margin, o.margin);
