@@ -126,7 +126,7 @@ struct Planner::Impl {
     double dx, dy, yaw;
   };
   std::vector<std::vector<Shift>> shifts;
-  std::vector<Scene> initial_copies, copy_out;
+  std::vector<Scene> initial_copies, node_copies, copy_out;
   std::vector<Push> copy_pushes;
   PlanTiming* timing = nullptr;
   FilterCounts* counts = nullptr;
@@ -247,11 +247,16 @@ struct Planner::Impl {
                           std::vector<Candidate>& cands, std::size_t first) {
     if (first == cands.size()) return;
     const auto t0 = Clock::now();
+    // Each node's copies once (a batch's candidates share a few nodes), then one per candidate.
+    const std::size_t copies = shifts.size();
+    node_copies.assign(nodes.size() * copies, Scene{});
     parents.clear();
     copy_pushes.clear();
-    for (std::size_t k = 0; k < shifts.size(); ++k) {
+    for (std::size_t k = 0; k < copies; ++k) {
       for (std::size_t i = first; i < cands.size(); ++i) {
-        parents.push_back(shifted(nodes[cands[i].node].scene, k));
+        Scene& copy = node_copies[static_cast<std::size_t>(cands[i].node) * copies + k];
+        if (copy.objects.empty()) copy = shifted(nodes[cands[i].node].scene, k);
+        parents.push_back(copy);
         copy_pushes.push_back(cands[i].push);
       }
     }
