@@ -321,6 +321,8 @@ GraphBatch sub_batch(const GraphBatch& batch, int g0, int g1) {
     out.senders.push_back(batch.senders[k] - n0);
     out.receivers.push_back(batch.receivers[k] - n0);
   }
+  out.pushers.assign(batch.pushers.begin() + std::ptrdiff_t(g0) * kPusherFeatures,
+                     batch.pushers.begin() + std::ptrdiff_t(g1) * kPusherFeatures);
   return out;
 }
 

@@ -52,6 +52,7 @@ pushgn_add_test(accuracy_tests
   SOURCES
     trainer/test_accuracy.cpp
     trainer/test_regression_accuracy.cpp
+    trainer/test_scene_pushers.cpp
   LIBS pushgn_accuracy nlohmann_json::nlohmann_json)
 add_dependencies(accuracy_tests pushgn_cli)
 

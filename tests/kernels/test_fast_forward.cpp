@@ -106,6 +106,38 @@ TEST_P(FastForward, OtherArchitectures) {
   }
 }
 
+// A model with pusher inputs (docs/model.md): each graph's own pusher, against the reference; the
+// pusher changes the prediction, and only of its own graph.
+TEST_P(FastForward, PusherInputs) {
+  std::mt19937_64 rng(27);
+  Architecture a = test::small_architecture(24, 3);
+  a.set_pusher_inputs(true);
+  ModelParams p = ModelParams::random(a, 38);
+  p.node_in.mean[15] = 0.08f;  // the pusher columns normalised as a trainer would
+  p.node_in.std[15] = 0.012f;
+  p.node_in.mean[16] = 0.035f;
+  p.node_in.std[16] = 0.009f;
+  GraphBatch b = test::random_batch(test::random_counts(15, 1, 10, rng), rng);
+  std::uniform_real_distribution<float> width(0.06f, 0.10f), depth(0.02f, 0.05f);
+  for (std::size_t g = 0; g < b.pushers.size() / 2; ++g) {
+    b.pushers[2 * g] = width(rng);
+    b.pushers[2 * g + 1] = depth(rng);
+  }
+  const GraphPrediction base = fast(p, b, options());
+  expect_close(base, reference(p, b), precision());
+
+  GraphBatch wider = b;
+  wider.pushers[2 * 4] += 0.02f;  // graph 4 only
+  const GraphPrediction moved = fast(p, wider, options());
+  expect_close(moved, reference(p, wider), precision());
+  for (int g = 0; g < b.graphs(); ++g) {
+    const auto first = base.nodes.begin() + b.node_offset[g] * kNodeFeatures;
+    const auto last = base.nodes.begin() + b.node_offset[g + 1] * kNodeFeatures;
+    const bool same = std::equal(first, last, moved.nodes.begin() + b.node_offset[g] * kNodeFeatures);
+    EXPECT_EQ(same, g != 4) << "graph " << g;
+  }
+}
+
 TEST_P(FastForward, SingleObjectGraphsAndEmptyBatch) {
   std::mt19937_64 rng(22);
   const ModelParams p = ModelParams::random(Architecture::paper(), 33);
@@ -124,6 +156,7 @@ TEST_P(FastForward, ArbitraryEdgeLists) {
   GraphBatch b;
   b.nodes = full.nodes;
   b.node_offset = full.node_offset;
+  b.pushers = full.pushers;
   for (int g = 0; g < full.graphs(); ++g) {
     std::vector<int> kept;
     for (int k = full.edge_offset[g]; k < full.edge_offset[g + 1]; ++k) {
@@ -163,6 +196,7 @@ TEST_P(FastForward, DeterministicAcrossThreadsAndBatches) {
       alone.senders.push_back(b.senders[k] - b.node_offset[g]);
       alone.receivers.push_back(b.receivers[k] - b.node_offset[g]);
     }
+    alone.pushers.assign(b.pushers.begin() + g * kPusherFeatures, b.pushers.begin() + (g + 1) * kPusherFeatures);
     alone.node_offset = {0, b.node_offset[g + 1] - b.node_offset[g]};
     alone.edge_offset = {0, b.edge_offset[g + 1] - b.edge_offset[g]};
     const GraphPrediction solo = fast(p, alone, options(1));
@@ -232,6 +266,15 @@ TEST(FastForwardInput, InconsistentBatchesAreRejected) {
   b = good;
   b.node_offset.clear();
   expect_rejected(b, "no node offsets");
+  b = good;
+  b.pushers.pop_back();
+  expect_rejected(b, "a graph without its pusher");
+  b = good;
+  b.pushers[1] = NAN;
+  expect_rejected(b, "NaN pusher depth");
+  b = good;
+  b.pushers[0] = 0;
+  expect_rejected(b, "zero pusher width");
 }
 
 TEST(FastForwardOptions, ResolutionAndEnvironment) {

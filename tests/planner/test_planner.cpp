@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "planner/planner_test_support.hpp"
+#include "unit/test_support.hpp"
 
 namespace pushgn {
 namespace {
@@ -319,8 +320,38 @@ class SmallModel final : public PushOutcomeModel {
     out.assign(scenes.begin(), scenes.end());
   }
   std::size_t max_objects() const override { return 2; }
+  void set_pusher(const Pusher& pusher) override { pushers.push_back(pusher); }
   int calls = 0;
+  std::vector<Pusher> pushers;  // every set_pusher
 };
+
+// The planner tells its outcome model the setup's pusher before planning and on every new setup;
+// a setup the planner refuses does not reach the model.
+TEST(Planner, TellsTheOutcomeModelItsPusher) {
+  SmallModel model;
+  PlannerSetup setup;
+  setup.pusher.width = 0.065;
+  Planner planner(model, setup);
+  ASSERT_EQ(model.pushers.size(), 1u);
+  EXPECT_EQ(model.pushers[0].width, 0.065);
+  setup.pusher.length = 0.045;
+  planner.set_setup(setup);
+  ASSERT_EQ(model.pushers.size(), 2u);
+  EXPECT_EQ(model.pushers[1].length, 0.045);
+  PlannerSetup bad = setup;
+  bad.pusher.width = -1;
+  EXPECT_THROW(planner.set_setup(bad), Error);
+  EXPECT_EQ(model.pushers.size(), 2u);
+
+  // The learned model with pusher inputs gets it as Predictor::set_pusher (width, length as depth):
+  // a setup pusher it cannot take (over 1 m wide) is refused.
+  Architecture a = test::small_architecture(8, 2);
+  a.set_pusher_inputs(true);
+  PlannerSetup huge;
+  huge.pusher.width = 1.5;
+  EXPECT_THROW(Planner(Model(ModelParams::random(a, 4)), huge), Error);
+  EXPECT_NO_THROW(Planner(Model(ModelParams::random(test::small_architecture(8, 2), 4)), huge));
+}
 
 TEST(Planner, RefusesMoreObjectsThanTheModelTakesBeforeAnyWork) {
   SmallModel model;

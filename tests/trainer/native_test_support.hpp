@@ -12,13 +12,18 @@
 namespace pushgn::test {
 
 // A batch of pushes with the given object counts (one push each), boxes in canonical frames.
+// With `pushers`, each push gets a random pusher of general-v2's ranges and the normalisation
+// the pusher columns of a model with pusher inputs.
 inline train::PushBatch native_batch(const std::vector<int>& objects, std::uint64_t seed,
-                                     train::Normalisation* norm = nullptr) {
+                                     train::Normalisation* norm = nullptr, bool pushers = false) {
   std::mt19937_64 rng(seed);
   train::PushGraphs graphs(BoxFrames::canonical);
-  for (std::size_t i = 0; i < objects.size(); ++i)
-    graphs.add(synthetic_push(objects[i], static_cast<long long>(i), rng));
-  if (norm != nullptr) *norm = graphs.normalisation(OutputMode::delta, 1e-3);
+  std::uniform_real_distribution<double> width(0.06, 0.10), depth(0.02, 0.05);
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const PushRecord record = synthetic_push(objects[i], static_cast<long long>(i), rng);
+    graphs.add(record, pushers ? PusherSize{width(rng), depth(rng)} : PusherSize{});
+  }
+  if (norm != nullptr) *norm = graphs.normalisation(OutputMode::delta, 1e-3, pushers);
   return graphs.range(0, graphs.size());
 }
 

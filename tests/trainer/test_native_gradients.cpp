@@ -35,6 +35,7 @@ TrainingBatch as_double(const TrainingBatch& b) {
   TrainingBatch d = b;
   d.input.nodes = b.input.nodes.to(torch::kFloat64);
   d.input.edges = b.input.edges.to(torch::kFloat64);
+  d.input.pushers = b.input.pushers.to(torch::kFloat64);
   d.after_nodes = b.after_nodes.to(torch::kFloat64);
   d.after_edges = b.after_edges.to(torch::kFloat64);
   return d;
@@ -58,6 +59,7 @@ torch::Tensor grad_of(const torch::Tensor& p) {
 struct Case {
   std::vector<int> objects;
   bool fp64;
+  bool pushers = false;  // a model with pusher inputs, each push its own pusher
 };
 
 // fp64: the reference path (EigenDense<double>); fp32: the fast path (KernelDense).
@@ -67,16 +69,18 @@ TEST_P(NativeAgainstTorch, LossGradientsAndRunningStatistics) {
   const Case c = GetParam();
   torch::manual_seed(21);
   Normalisation norm;
-  const PushBatch batch = native_batch(c.objects, 22, &norm);
-  GraphNetwork torch_net(canonical_paper(), norm);
+  const PushBatch batch = native_batch(c.objects, 22, &norm, c.pushers);
+  Architecture arch = canonical_paper();
+  arch.set_pusher_inputs(c.pushers);
+  GraphNetwork torch_net(arch, norm);
   torch_net->train();
   std::unique_ptr<Network<double>> net64;
   std::unique_ptr<Network<float>> net32;
   if (c.fp64) {
-    net64 = std::make_unique<Network<double>>(canonical_paper(), norm, std::make_unique<EigenDense<double>>());
+    net64 = std::make_unique<Network<double>>(arch, norm, std::make_unique<EigenDense<double>>());
     copy_from_torch(*net64, torch_net);
   } else {
-    net32 = std::make_unique<Network<float>>(canonical_paper(), norm, std::make_unique<KernelDense>(2));
+    net32 = std::make_unique<Network<float>>(arch, norm, std::make_unique<KernelDense>(2));
     copy_from_torch(*net32, torch_net);
   }
   // Torch computes in fp64 in both cases: the exact gradients of the (fp32) weights. Torch's own
@@ -140,9 +144,11 @@ INSTANTIATE_TEST_SUITE_P(Batches, NativeAgainstTorch,
                          ::testing::Values(Case{{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, true},
                                            Case{{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, false},
                                            Case{{1, 1, 1, 1}, true},  // N = 1: no edges at all
-                                           Case{{5, 1, 3, 2, 4, 3}, false}),
+                                           Case{{5, 1, 3, 2, 4, 3}, false}, Case{{5, 1, 3, 2, 4, 3, 10}, true, true},
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, false, true}),
                          [](const ::testing::TestParamInfo<Case>& i) {
-                           return std::string(i.param.fp64 ? "fp64" : "fp32") + "_" + std::to_string(i.index);
+                           return std::string(i.param.fp64 ? "fp64" : "fp32") + (i.param.pushers ? "_pusher" : "") +
+                                  "_" + std::to_string(i.index);
                          });
 
 }  // namespace

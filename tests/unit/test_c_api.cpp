@@ -144,6 +144,40 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   pushgn_model_free(model);
 }
 
+// pushgn_predictor_set_pusher: the C++ Predictor::set_pusher, with its errors as statuses.
+TEST(CApi, SetPusherMatchesTheCppPusher) {
+  const std::string path = testing::TempDir() + "/c_api_pusher.pgnw";
+  Architecture a = test::small_architecture(16, 3);
+  a.set_pusher_inputs(true);
+  ModelParams params = ModelParams::random(a, 3);
+  params.node_in.std[15] = params.node_in.std[16] = 0.01f;
+  write_weights(path, params);
+  pushgn_model* model = nullptr;
+  ASSERT_EQ(pushgn_model_load(path.c_str(), &model), PUSHGN_OK) << pushgn_last_error();
+  pushgn_predictor* predictor = nullptr;
+  ASSERT_EQ(pushgn_predictor_create(model, &predictor), PUSHGN_OK);
+  pushgn_model_free(model);
+  EXPECT_EQ(pushgn_predictor_set_pusher(nullptr, 0.08, 0.03), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(pushgn_predictor_set_pusher(predictor, NAN, 0.03), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("width"), std::string::npos) << pushgn_last_error();
+  EXPECT_EQ(pushgn_predictor_set_pusher(predictor, 0.08, 2.0), PUSHGN_ERROR_INVALID_ARGUMENT);
+  ASSERT_EQ(pushgn_predictor_set_pusher(predictor, 0.06, 0.045), PUSHGN_OK) << pushgn_last_error();
+
+  pushgn_object objects[2] = {{{0.5, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
+                              {{0.7, 0.1, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}}};
+  pushgn_push push = {{1, 0, 0}, {0.5, 0, 0.065}};
+  pushgn_object out[2];
+  ASSERT_EQ(pushgn_predict(predictor, objects, 2, &push, 1, out), PUSHGN_OK) << pushgn_last_error();
+  PredictorOptions o;
+  o.pusher = {0.06, 0.045};
+  Predictor cpp(Model(params), o);
+  std::vector<Scene> expect;
+  const Push p{{1, 0, 0}, {0.5, 0, 0.065}};
+  cpp.predict(scene_of(objects), std::span(&p, 1), expect);
+  for (int i = 0; i < 2; ++i) EXPECT_DOUBLE_EQ(out[i].position[0], expect[0].objects[i].position[0]);
+  pushgn_predictor_free(predictor);
+}
+
 TEST(CApi, CorruptFileIsAFormatError) {
   const std::string path = testing::TempDir() + "/corrupt.pgnw";
   std::vector<std::byte> bytes = serialize_weights(ModelParams::random(test::small_architecture(4, 1), 2));

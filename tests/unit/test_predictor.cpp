@@ -96,6 +96,60 @@ TEST(Predictor, ManyScenesMatchOneAtATime) {
   EXPECT_THROW(pred.predict(std::span(scenes).first(2), pushes, together), Error);
 }
 
+// Pusher inputs (docs/model.md): a model that reads the pusher predicts differently for another
+// one, per push when asked; a model that does not is unaffected; a bad size is refused.
+TEST(Predictor, PusherInputs) {
+  std::mt19937_64 rng(14);
+  Architecture a = Architecture::paper();
+  a.set_pusher_inputs(true);
+  ModelParams params = ModelParams::random(a, 22);
+  params.node_in.mean[15] = 0.08f;
+  params.node_in.std[15] = 0.012f;
+  params.node_in.mean[16] = 0.035f;
+  params.node_in.std[16] = 0.009f;
+  Predictor pred{Model(params)};
+  EXPECT_EQ(pred.options().pusher.width, 0.08);
+  EXPECT_EQ(pred.options().pusher.depth, 0.03);
+  std::vector<Scene> scenes;
+  std::vector<Push> pushes;
+  for (int n : {3, 1, 4}) {
+    scenes.push_back(test::random_scene(n, rng));
+    pushes.push_back(test::random_push(scenes.back(), rng));
+  }
+  const std::vector<PusherSize> pushers = {{0.06, 0.02}, {0.10, 0.05}, {0.08, 0.03}};
+  std::vector<Scene> each, one, defaults;
+  pred.predict(scenes, pushes, pushers, each);
+  pred.predict(scenes, pushes, defaults);
+  for (std::size_t g = 0; g < scenes.size(); ++g) {
+    pred.set_pusher(pushers[g]);
+    pred.predict(scenes[g], std::span(&pushes[g], 1), one);
+    EXPECT_EQ(one[0].objects[0].position, each[g].objects[0].position) << g;
+    // Only the default pusher (the third) predicts the default's outcome.
+    EXPECT_EQ(defaults[g].objects[0].position == each[g].objects[0].position, g == 2) << g;
+  }
+  EXPECT_THROW(pred.predict(scenes, pushes, std::span(pushers).first(2), each), Error);
+  EXPECT_THROW(pred.set_pusher({NAN, 0.03}), Error);
+  EXPECT_THROW(pred.set_pusher({0.08, 0}), Error);
+  EXPECT_THROW(pred.set_pusher({1.5, 0.03}), Error);
+  EXPECT_THROW(pred.predict(scenes, pushes, std::vector<PusherSize>{{0.08, 0.03}, {-1, 0.03}, {0.08, 0.03}}, each),
+               Error);
+  PredictorOptions bad;
+  bad.pusher.depth = INFINITY;
+  EXPECT_THROW(Predictor(Model(params), bad), Error);
+
+  // The paper model has no pusher inputs: every pusher gives the same bytes.
+  Predictor blind = random_predictor();
+  std::vector<Scene> x, y;
+  blind.predict(scenes, pushes, x);
+  blind.predict(scenes, pushes, pushers, y);
+  for (std::size_t g = 0; g < scenes.size(); ++g) {
+    for (std::size_t k = 0; k < scenes[g].objects.size(); ++k) {
+      EXPECT_EQ(x[g].objects[k].position, y[g].objects[k].position);
+      EXPECT_EQ(x[g].objects[k].rotation, y[g].objects[k].rotation);
+    }
+  }
+}
+
 // One Model, many predictors: made concurrently from four threads, each predicts the same bytes
 // as a predictor made alone (the shared packing is complete before anyone uses it).
 TEST(Predictor, PredictorsSharingAModelAgreeAcrossThreads) {

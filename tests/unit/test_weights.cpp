@@ -107,9 +107,10 @@ TEST(Weights, BadMagicVersionAndTrailingData) {
   EXPECT_NE(error_of(b).find("bad magic"), std::string::npos);
 
   b = valid_bytes();
-  put_u32(b, pgnw::kOffVersion, 3);
+  put_u32(b, pgnw::kOffVersion, pgnw::kVersionLatest + 1);
   fix_crc(b);
-  EXPECT_NE(error_of(b).find("unsupported format version 3"), std::string::npos);
+  EXPECT_NE(error_of(b).find("unsupported format version " + std::to_string(pgnw::kVersionLatest + 1)),
+            std::string::npos);
 
   // A version 1 file relabelled version 2 lacks the box_frames field.
   b = valid_bytes();
@@ -151,6 +152,37 @@ TEST(Weights, BoxFramesFieldMustBeZeroOrOne) {
   put_u32(b, desc + size - 4, 0);
   fix_crc(b);
   EXPECT_EQ(parse_weights(b).arch.box_frames, BoxFrames::given);
+}
+
+TEST(Weights, PusherInputsAreVersion3AndTheirFieldIsChecked) {
+  Architecture arch = test::small_architecture(8, 3);
+  EXPECT_EQ(get_u32(serialize_weights(ModelParams::random(arch, 5)), pgnw::kOffVersion), 1u);  // unchanged
+  arch.set_pusher_inputs(true);
+  EXPECT_EQ(arch.node_in, kNodeFeatures + kPusherFeatures);
+  const ModelParams p = ModelParams::random(arch, 5);
+  EXPECT_EQ(p.node_in.mean.size(), std::size_t(kNodeFeatures + kPusherFeatures));
+  std::vector<std::byte> b = serialize_weights(p);
+  EXPECT_EQ(get_u32(b, pgnw::kOffVersion), pgnw::kVersionPusher);
+  const ModelParams q = parse_weights(b);
+  EXPECT_TRUE(q.arch.pusher_inputs);
+  EXPECT_EQ(q.arch.node_in, 17);
+  EXPECT_EQ(q.arch.box_frames, BoxFrames::given);
+  EXPECT_EQ(serialize_weights(q), b);
+
+  const std::uint64_t desc = get_u64(b, pgnw::kOffDescOffset), size = get_u64(b, pgnw::kOffDescSize);
+  ASSERT_EQ(get_u32(b, desc + size - 4), 1u);  // pusher_inputs, the last field
+  put_u32(b, desc + size - 4, 2);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("pusher_inputs"), std::string::npos) << error_of(b);
+  // 0 with node_in 17: the widths no longer match what the flag says.
+  put_u32(b, desc + size - 4, 0);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("node feature width"), std::string::npos) << error_of(b);
+  // An older reader's view: version 2 has no pusher_inputs field, so the descriptor has a trailing word.
+  b = serialize_weights(p);
+  put_u32(b, pgnw::kOffVersion, 2);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("descriptor"), std::string::npos) << error_of(b);
 }
 
 TEST(Weights, NonFiniteValuesAndBadStdAreRejected) {

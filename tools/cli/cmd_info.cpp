@@ -42,6 +42,8 @@ int run_info(const std::vector<std::string>& argv) {
   std::printf("box frames:      %s\n", a.box_frames == BoxFrames::canonical
                                            ? "canonical (each box relabelled: up axis z, longer footprint edge x)"
                                            : "given (rotations and sizes as described)");
+  std::printf("pusher inputs:   %s\n", a.pusher_inputs ? "yes (each node also reads the pusher's width and depth)"
+                                                       : "no (the model is not told the pusher's size)");
   for (int m = 0; m < kMlpCount; ++m)
     std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
   std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());

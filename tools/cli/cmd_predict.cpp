@@ -12,7 +12,7 @@ namespace pushgn::cli {
 
 const char* const kPredictUsage =
     "usage: pushgn predict --weights W.pgnw --scene S.json --push \"dx,dy,dz;ex,ey,ez\" [--json]\n"
-    "                      [--max-objects 64]\n"
+    "                      [--max-objects 64] [--pusher W,D]\n"
     "\n"
     "Predicts where every object of the scene ends up after one push.\n"
     "  --weights W   model weight file (.pgnw)\n"
@@ -20,10 +20,14 @@ const char* const kPredictUsage =
     "  --push P      push direction d (horizontal) and endpoint e, world frame, metres:\n"
     "                \"dx,dy,dz;ex,ey,ez\"; e is where the pusher's centre stops\n"
     "  --json        print a JSON push record (objects_before, push, objects_after)\n"
-    "  --max-objects N  largest scene accepted, 1..256 (default 64; the work grows as N^2)\n";
+    "  --max-objects N  largest scene accepted, 1..256 (default 64; the work grows as N^2)\n"
+    "  --pusher W,D  the pusher's width across the push and depth along it, metres (default\n"
+    "                0.08,0.03); read by models with pusher inputs, ignored by others\n";
 
 int run_predict(const std::vector<std::string>& argv) {
-  const Args args(argv, {{"weights", true}, {"scene", true}, {"push", true}, {"json", false}, {"max-objects", true}});
+  const Args args(
+      argv,
+      {{"weights", true}, {"scene", true}, {"push", true}, {"json", false}, {"max-objects", true}, {"pusher", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   PredictorOptions options;
   const long long max_objects = args.integer("max-objects", options.max_objects);
@@ -31,6 +35,14 @@ int run_predict(const std::vector<std::string>& argv) {
     throw UsageError{"--max-objects must be in 1.." + std::to_string(kMaxObjects)};
   }
   options.max_objects = static_cast<int>(max_objects);
+  if (args.has("pusher")) {
+    const std::string spec = args.get("pusher", "");
+    char rest = 0;
+    if (std::sscanf(spec.c_str(), "%lf,%lf%c", &options.pusher.width, &options.pusher.depth, &rest) != 2) {
+      throw UsageError{"--pusher expects W,D in metres, e.g. 0.08,0.03, got '" + spec + "'"};
+    }
+    validate_pusher(options.pusher, "--pusher");
+  }
   const Push push = validated_push(parse_push_spec(args.required("push")), "--push");
   const Scene scene = load_scene(args.required("scene"));
   Predictor predictor(Model::load(args.required("weights")), options);

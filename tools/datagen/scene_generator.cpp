@@ -1,6 +1,10 @@
 // Draw order per scene: physics (if randomised), boxes, then per push its plan.
 #include "scene_generator.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+
 #include "motion.hpp"
 #include "push_simulator.hpp"
 #include "random.hpp"
@@ -37,6 +41,25 @@ std::vector<data::Sample> simulate_scene(const GeneratorConfig& config, std::uin
 ScenePhysics scene_physics(const GeneratorConfig& config, std::uint64_t scene, int attempt) {
   Rng rng(config.seed, scene, static_cast<std::uint64_t>(attempt));
   return draw_physics(config, rng);  // the first draws of a scene's stream (see simulate_scene)
+}
+
+ScenePhysics recorded_scene_physics(const GeneratorConfig& config, std::uint64_t scene,
+                                    const std::vector<Object>& objects) {
+  for (int attempt = 0; attempt < kSceneAttempts; ++attempt) {
+    Rng rng(config.seed, scene, static_cast<std::uint64_t>(attempt));
+    const ScenePhysics physics = draw_physics(config, rng);
+    const std::vector<Object> boxes = sample_boxes(config.scene, rng);
+    bool same = boxes.size() == objects.size();
+    for (std::size_t i = 0; same && i < boxes.size(); ++i) {
+      for (int k = 0; k < 3; ++k) {
+        // The dataset stores sizes as float32.
+        same = same && std::abs(boxes[i].size[k] - objects[i].size[k]) <= 1e-6 * std::max(1.0, boxes[i].size[k]);
+      }
+    }
+    if (same) return physics;
+  }
+  throw Error("scene " + std::to_string(scene) + ": its boxes are none of the generator's draws for this scene (" +
+              std::to_string(kSceneAttempts) + " random streams tried): data from other settings than its metadata");
 }
 
 SceneResult generate_scene(const GeneratorConfig& config, std::uint64_t scene, const std::function<bool()>& stop) {

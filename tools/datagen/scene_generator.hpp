@@ -28,4 +28,11 @@ SceneResult generate_scene(const GeneratorConfig& config, std::uint64_t scene, c
 // randomisation ranges (they are not stored; they follow from seed, scene and `attempt`).
 ScenePhysics scene_physics(const GeneratorConfig& config, std::uint64_t scene, int attempt = 0);
 
+// The physics a recorded scene was simulated with: the random stream (attempt) is found by
+// redrawing the scene's boxes and matching their count and sizes with `objects` (any recorded
+// state of the scene: pushes move boxes but never resize them). Throws Error naming the scene
+// when no attempt matches (data from other settings). Cheap: no simulation.
+ScenePhysics recorded_scene_physics(const GeneratorConfig& config, std::uint64_t scene,
+                                    const std::vector<Object>& objects);
+
 }  // namespace pushgn::datagen

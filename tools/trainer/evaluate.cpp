@@ -1,10 +1,12 @@
 // The loop of `pushgn eval`: read, filter, predict in chunks, compare.
 #include "evaluate.hpp"
 
+#include <optional>
 #include <vector>
 
 #include "motion.hpp"
 #include "push_source.hpp"
+#include "scene_pushers.hpp"
 
 namespace pushgn::eval {
 namespace {
@@ -31,14 +33,19 @@ EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
   std::vector<PushRecord> records;
   std::vector<Scene> scenes, predicted;
   std::vector<Push> pushes;
+  std::vector<PusherSize> pusher_sizes;
+  std::optional<ScenePushers> pushers;  // a model with pusher inputs gets each scene's own
+  if (predictor.model().architecture().pusher_inputs) pushers.emplace(source.metadata_json(), request.data);
   auto flush = [&] {
     scenes.clear();
     pushes.clear();
+    pusher_sizes.clear();
     for (const PushRecord& r : records) {
       scenes.push_back(r.before);
       pushes.push_back(r.push);
+      if (pushers) pusher_sizes.push_back(pushers->of(r));
     }
-    predictor.predict(scenes, pushes, predicted);
+    predictor.predict(scenes, pushes, pusher_sizes, predicted);
     for (std::size_t i = 0; i < records.size(); ++i)
       result.table.add(records[i].before, records[i].after, predicted[i]);
     records.clear();

@@ -13,6 +13,7 @@ struct PushBatch {
   std::vector<float> after_nodes, after_edges;       // raw features after, same frame and row order
   std::vector<std::int32_t> senders, receivers;      // [m], batch-global node rows
   std::vector<std::int32_t> node_graph, edge_graph;  // graph of each node [n] and edge [m]
+  std::vector<float> pushers;                        // [graphs x 2]: each push's pusher width, depth (m)
 
   std::int32_t total_nodes() const { return static_cast<std::int32_t>(node_graph.size()); }
   std::int32_t total_edges() const { return static_cast<std::int32_t>(edge_graph.size()); }

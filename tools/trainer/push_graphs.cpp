@@ -61,16 +61,17 @@ GraphBatch to_graph_batch(const PushBatch& b) {
   g.edges = b.edges;
   g.senders = b.senders;
   g.receivers = b.receivers;
+  g.pushers = b.pushers;
   return g;
 }
 
-void PushGraphs::add(const PushRecord& record) {
+void PushGraphs::add(const PushRecord& record, const PusherSize& pusher) {
   if (record.before.objects.size() != record.after.objects.size()) {
     throw Error("push record: " + std::to_string(record.before.objects.size()) + " objects before but " +
                 std::to_string(record.after.objects.size()) + " after");
   }
   const std::size_t first_node = before_.node_axes.size();
-  append_push_graph(before_, record.before, record.push, frames_);
+  append_push_graph(before_, record.before, record.push, frames_, pusher);
   scratch_.clear();
   append_push_graph(scratch_, record.after, record.push, std::span(before_.node_axes).subspan(first_node));
   after_nodes_.insert(after_nodes_.end(), scratch_.nodes.begin(), scratch_.nodes.end());
@@ -94,6 +95,7 @@ PushBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<con
   b.receivers.resize(static_cast<std::size_t>(edges));
   b.node_graph.resize(static_cast<std::size_t>(nodes));
   b.edge_graph.resize(static_cast<std::size_t>(edges));
+  b.pushers.resize(indices.size() * kPusherFeatures);
   float *xn = b.nodes.data(), *xe = b.edges.data();
   float *yn = b.after_nodes.data(), *ye = b.after_edges.data();
   std::int32_t *snd = b.senders.data(), *rcv = b.receivers.data();
@@ -123,6 +125,8 @@ PushBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<con
       mirror_push_features({xn + node_base * kNodeFeatures, nf}, {xe + edge_base * kEdgeFeatures, ef});
       mirror_push_features({yn + node_base * kNodeFeatures, nf}, {ye + edge_base * kEdgeFeatures, ef});
     }
+    for (int c = 0; c < kPusherFeatures; ++c)
+      b.pushers[k * kPusherFeatures + c] = before_.pushers[p * kPusherFeatures + c];
     for (std::int32_t i = n0; i < n1; ++i) ng[node_base + i - n0] = static_cast<std::int32_t>(k);
     for (std::int32_t j = e0; j < e1; ++j) {
       snd[edge_base + j - e0] = static_cast<std::int32_t>(before_.senders[j] - n0 + node_base);
@@ -145,13 +149,33 @@ std::uint32_t PushGraphs::checksum() const {
   auto bytes = [](const auto& v) { return std::as_bytes(std::span(v)); };
   std::uint32_t crc = crc32(bytes(before_.node_offset));
   for (const auto* v : {&before_.nodes, &before_.edges, &after_nodes_, &after_edges_}) crc = crc32(bytes(*v), crc);
+  // The pushers only when one differs from the default: data without them keeps its checksum.
+  const PusherSize fallback;
+  for (std::size_t i = 0; i < before_.pushers.size(); ++i) {
+    if (before_.pushers[i] != static_cast<float>(i % 2 ? fallback.depth : fallback.width)) {
+      return crc32(bytes(before_.pushers), crc);
+    }
+  }
   return crc;
 }
 
-Normalisation PushGraphs::normalisation(OutputMode output, double min_std) const {
+Normalisation PushGraphs::normalisation(OutputMode output, double min_std, bool pusher_inputs) const {
   const bool delta = output == OutputMode::delta;
-  return {column_stats(before_.nodes, nullptr, kNodeFeatures, min_std),
-          column_stats(before_.edges, nullptr, kEdgeFeatures, min_std),
+  FeatureNorm node_in = column_stats(before_.nodes, nullptr, kNodeFeatures, min_std);
+  if (pusher_inputs) {
+    std::vector<float> per_node;  // each graph's pusher once per node
+    per_node.reserve(before_.node_axes.size() * kPusherFeatures);
+    for (std::int64_t g = 0; g < size(); ++g) {
+      for (int i = 0; i < objects(g); ++i) {
+        per_node.insert(per_node.end(), before_.pushers.begin() + g * kPusherFeatures,
+                        before_.pushers.begin() + (g + 1) * kPusherFeatures);
+      }
+    }
+    const FeatureNorm pn = column_stats(per_node, nullptr, kPusherFeatures, min_std);
+    node_in.mean.insert(node_in.mean.end(), pn.mean.begin(), pn.mean.end());
+    node_in.std.insert(node_in.std.end(), pn.std.begin(), pn.std.end());
+  }
+  return {std::move(node_in), column_stats(before_.edges, nullptr, kEdgeFeatures, min_std),
           column_stats(after_nodes_, delta ? &before_.nodes : nullptr, kNodeFeatures, min_std),
           column_stats(after_edges_, delta ? &before_.edges : nullptr, kEdgeFeatures, min_std)};
 }

@@ -28,8 +28,8 @@ class PushGraphs {
  public:
   // Graphs with boxes as given or in their canonical frames (the model's input convention).
   explicit PushGraphs(BoxFrames frames = BoxFrames::given) : frames_(frames) {}
-  // Adds one push record. Throws Error if before and after differ in object count.
-  void add(const PushRecord& record);
+  // Adds one push record made by `pusher`. Throws Error if before and after differ in object count.
+  void add(const PushRecord& record, const PusherSize& pusher = {});
   // Number of pushes.
   std::int64_t size() const { return before_.graphs(); }
   // Objects of push i.
@@ -42,8 +42,10 @@ class PushGraphs {
   // CRC-32 over the stored features of all pushes (the data checksum of a training run).
   std::uint32_t checksum() const;
   // Feature normalisation from these pushes: inputs and targets (after - before in delta mode);
-  // features without variance get std 1, the others a std of at least `min_std`.
-  Normalisation normalisation(OutputMode output, double min_std) const;
+  // features without variance get std 1, the others a std of at least `min_std`. With
+  // `pusher_inputs`, node_in gets the pusher's width and depth as two more columns (over nodes,
+  // as the model reads them).
+  Normalisation normalisation(OutputMode output, double min_std, bool pusher_inputs = false) const;
 
  private:
   BoxFrames frames_;

@@ -43,8 +43,16 @@ GraphTensors to_tensors(const GraphBatch& batch) {
   g.receivers = index_tensor(batch.receivers);
   g.node_graph = owners(batch.node_offset);
   g.edge_graph = owners(batch.edge_offset);
+  g.pushers = vector_tensor(batch.pushers).reshape({batch.graphs(), kPusherFeatures});
   return g;
 }
+
+namespace detail {
+torch::Tensor node_inputs(const Architecture& arch, const GraphTensors& g) {
+  if (!arch.pusher_inputs) return g.nodes;
+  return torch::cat({g.nodes, g.pushers.index_select(0, g.node_graph)}, 1);
+}
+}  // namespace detail
 
 TrainingBatch to_tensors(const PushBatch& b) {
   TrainingBatch t;
@@ -55,6 +63,7 @@ TrainingBatch to_tensors(const PushBatch& b) {
   t.input.receivers = index_tensor(b.receivers);
   t.input.node_graph = index_tensor(b.node_graph);
   t.input.edge_graph = index_tensor(b.edge_graph);
+  t.input.pushers = float_rows(b.pushers, kPusherFeatures);
   t.after_nodes = float_rows(b.after_nodes, kNodeFeatures);
   t.after_edges = float_rows(b.after_edges, kEdgeFeatures);
   return t;
@@ -138,7 +147,8 @@ GraphNetworkImpl::GraphNetworkImpl(const Architecture& arch, const Normalisation
 }
 
 NetworkOutput GraphNetworkImpl::forward(const GraphTensors& g) {
-  return detail::run_graph_network(arch_, g, detail::normalised(g.nodes, node_in_mean_, node_in_std_),
+  return detail::run_graph_network(arch_, g,
+                                   detail::normalised(detail::node_inputs(arch_, g), node_in_mean_, node_in_std_),
                                    detail::normalised(g.edges, edge_in_mean_, edge_in_std_),
                                    [this](MlpId id, int set, torch::Tensor x) { return mlps_[id]->forward(x, set); });
 }
@@ -200,9 +210,10 @@ torch::Tensor FoldedGraphNetwork::run_mlp(MlpId id, int set, torch::Tensor x) co
 
 NetworkOutput FoldedGraphNetwork::predict(const GraphTensors& g) const {
   torch::NoGradGuard no_grad;
-  const NetworkOutput y = detail::run_graph_network(
-      arch_, g, detail::normalised(g.nodes, norm_[0], norm_[1]), detail::normalised(g.edges, norm_[2], norm_[3]),
-      [this](MlpId id, int set, torch::Tensor x) { return run_mlp(id, set, std::move(x)); });
+  const NetworkOutput y =
+      detail::run_graph_network(arch_, g, detail::normalised(detail::node_inputs(arch_, g), norm_[0], norm_[1]),
+                                detail::normalised(g.edges, norm_[2], norm_[3]),
+                                [this](MlpId id, int set, torch::Tensor x) { return run_mlp(id, set, std::move(x)); });
   const bool delta = arch_.output == OutputMode::delta;
   return {detail::denormalised(y.nodes, norm_[4], norm_[5], g.nodes, delta),
           detail::denormalised(y.edges, norm_[6], norm_[7], g.edges, delta)};

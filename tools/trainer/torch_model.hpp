@@ -39,8 +39,14 @@ struct GraphTensors {
   torch::Tensor receivers;   // [m] int64
   torch::Tensor node_graph;  // [n] int64, graph of each node
   torch::Tensor edge_graph;  // [m] int64, graph of each edge
+  torch::Tensor pushers;     // [graphs x 2] float: each graph's pusher width, depth (m)
   std::int64_t graphs = 0;
 };
+
+namespace detail {
+// The node input rows a model reads: g.nodes, with pusher inputs followed by each node's graph's pusher.
+torch::Tensor node_inputs(const Architecture& arch, const GraphTensors& g);
+}  // namespace detail
 
 // Copies a GraphBatch into tensors.
 GraphTensors to_tensors(const GraphBatch& batch);

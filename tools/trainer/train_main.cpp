@@ -64,6 +64,8 @@ const char* const kUsage =
     "  --output MODE           delta (default) | absolute\n"
     "  --box-frames F          canonical (default: each box in its canonical frame, docs/model.md)\n"
     "                          | given (rotations and sizes as recorded, the v1 models)\n"
+    "  --pusher-inputs         the model also reads the pusher's width and depth (each scene's, from\n"
+    "                          the data's generator settings; docs/model.md, \"Pusher inputs\")\n"
     "  --progress-every S      seconds between progress lines (default 30)\n";
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -96,7 +98,8 @@ Options parse(const std::vector<std::string>& argv) {
                                    {"max-validation", true}, {"objects", true},
                                    {"process-steps", true},  {"output", true},
                                    {"box-frames", true},     {"progress-every", true},
-                                   {"backend", true},        {"max-steps", true}});
+                                   {"backend", true},        {"max-steps", true},
+                                   {"pusher-inputs", false}});
   if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
   Options o;
   o.backend = a.get("backend", o.backend);
@@ -152,6 +155,7 @@ Options parse(const std::vector<std::string>& argv) {
     throw UsageError{"--box-frames expects canonical or given, got '" + frames + "'"};
   }
   s.arch.box_frames = frames == "canonical" ? pushgn::BoxFrames::canonical : pushgn::BoxFrames::given;
+  s.arch.set_pusher_inputs(a.has("pusher-inputs"));
   return o;
 }
 

@@ -8,6 +8,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "motion.hpp"
@@ -16,6 +17,7 @@
 #include "pushgn/geometry.hpp"
 #include "pushgn/model.hpp"
 #include "pushgn/version.hpp"
+#include "scene_pushers.hpp"
 
 namespace pushgn::train {
 namespace {
@@ -45,6 +47,9 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
   std::int64_t skipped = 0, tipped = 0;
   for (const std::string& path : s.data) {
     eval::PushSource source(path, std::nullopt, data::OpenMode::allow_unfinished);
+    std::optional<eval::ScenePushers> pushers;  // only a model with pusher inputs reads them
+    if (s.arch.pusher_inputs) pushers.emplace(source.metadata_json(), path);
+    const auto pusher_of = [&](const PushRecord& r) { return pushers ? pushers->of(r) : PusherSize{}; };
     std::int64_t train = 0, validation = 0, test = 0;
     while (source.next(record)) {
       if (record.scene_id < 0)
@@ -66,13 +71,13 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
       switch (data::split_of_scene(static_cast<std::uint64_t>(record.scene_id))) {
         case data::Split::train:
           if (s.max_train_pushes == 0 || d.train.size() < s.max_train_pushes) {
-            d.train.add(record);
+            d.train.add(record, pusher_of(record));
             ++train;
           }
           break;
         case data::Split::validation:
           if (d.validation.size() < s.max_validation_pushes) {
-            d.validation.add(record);
+            d.validation.add(record, pusher_of(record));
             ++validation;
           }
           break;
@@ -263,7 +268,8 @@ TrainResult train(const TrainSettings& s, const BackendFactory& make_backend, st
                static_cast<long long>(d.train.size()), static_cast<long long>(d.validation.size()),
                seconds_since(start), static_cast<long long>(steps_per_epoch));
 
-  const std::unique_ptr<TrainingBackend> backend = make_backend(s, d.train.normalisation(s.arch.output, s.min_std));
+  const std::unique_ptr<TrainingBackend> backend =
+      make_backend(s, d.train.normalisation(s.arch.output, s.min_std, s.arch.pusher_inputs));
   std::fprintf(log, "backend %s, %d threads\n", backend->name().c_str(), s.threads);
   RunProgress p;
   p.data_checksum = d.train.checksum();

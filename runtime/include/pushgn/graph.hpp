@@ -19,6 +19,8 @@ namespace pushgn {
 
 inline constexpr int kNodeFeatures = 15;
 inline constexpr int kEdgeFeatures = 3;
+// Per-graph pusher features of a model with pusher inputs: width, depth (docs/model.md, "Pusher inputs").
+inline constexpr int kPusherFeatures = 2;
 // The most objects a scene graph may have: a complete graph of N objects has N(N-1) edges, so the
 // work and memory of one push grow with N^2 (a table holds tens of boxes; the models saw <= 10).
 inline constexpr int kMaxObjects = 256;
@@ -38,6 +40,7 @@ struct GraphBatch {
   std::vector<std::int32_t> senders;         // [total edges]; batch-global node index
   std::vector<std::int32_t> receivers;       // [total edges]; batch-global node index
   std::vector<AxisMap> node_axes;            // [total nodes]; the relabelling behind each node's features
+  std::vector<float> pushers;                // [graphs x kPusherFeatures]; the pusher's width, depth (m)
 
   int graphs() const { return static_cast<int>(node_offset.size()) - 1; }
   int total_nodes() const { return node_offset.back(); }
@@ -53,17 +56,19 @@ void object_features(const Object& local, float out[kNodeFeatures]);
 // proper rotation.
 Object object_from_features(const float features[kNodeFeatures]);
 
-// Appends the graph of `world_scene` seen in the push frame of `push`, each box as given or in its
-// canonical frame. Throws Error on an invalid push, an empty scene or one of over kMaxObjects.
+// Appends the graph of `world_scene` seen in the push frame of `push` by `pusher`, each box as given
+// or in its canonical frame. Throws Error on an invalid push or pusher, an empty scene or one of
+// over kMaxObjects.
 void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
-                       BoxFrames frames = BoxFrames::given);
+                       BoxFrames frames = BoxFrames::given, const PusherSize& pusher = {});
 
 // The same with the relabelling of every object fixed by the caller (one per object): the scene
 // after a push, relabelled as it was before, for training targets.
-void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes);
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes,
+                       const PusherSize& pusher = {});
 
-// One graph per push, all of the same scene.
+// One graph per push, all of the same scene and pusher.
 GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes,
-                             BoxFrames frames = BoxFrames::given);
+                             BoxFrames frames = BoxFrames::given, const PusherSize& pusher = {});
 
 }  // namespace pushgn

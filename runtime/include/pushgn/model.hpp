@@ -57,10 +57,13 @@ struct Architecture {
   bool residual = true;           // core updates add to the latents
   OutputMode output = OutputMode::delta;
   BoxFrames box_frames = BoxFrames::given;  // input convention (docs/model.md, "Canonical box frames")
+  bool pusher_inputs = false;  // node rows end with the pusher's width and depth (docs/model.md, "Pusher inputs")
   std::array<MlpSpec, kMlpCount> mlps;
 
   // The paper's sizes (encoders [64,64], core edge [128,96], node [256,192,96], global [64,64]).
   static Architecture paper();
+  // Turns the pusher inputs on or off: sets pusher_inputs, node_in and the node encoder's input width.
+  void set_pusher_inputs(bool on);
   // Throws Error naming the first inconsistency (widths that do not chain, zero sizes...).
   void validate() const;
   // Normalisation sets (scale/shift rows) a layer of this MLP stores: steps for core MLPs, else 1.
@@ -195,6 +198,9 @@ struct PredictorOptions {
   // graph of N objects has N(N-1) edges, so 256 objects x 1,000 pushes already need ~2 GiB.
   std::size_t max_batch_bytes = std::size_t{1} << 30;
   CallerThreadPool caller_pool{};  // parallel_for set: run on the caller's pool instead of threads
+  // The pusher the predictions are for, read by models with pusher inputs (docs/model.md,
+  // "Pusher inputs"); sizes in (0, 1] m. Other models ignore it.
+  PusherSize pusher{};
 };
 
 // The memory the graphs of a predict call over `graphs` scenes of `nodes` objects in all and
@@ -223,6 +229,11 @@ class Predictor {
   void predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out);
   // The world-frame scene after pushes[i] applied to scenes[i] (equal lengths).
   void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out);
+  // The same with push i made by pushers[i] (equal lengths; empty: options().pusher for all).
+  void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::span<const PusherSize> pushers,
+               std::vector<Scene>& out);
+  // Changes the pusher later calls predict for (options().pusher); throws Error for a size outside (0, 1] m.
+  void set_pusher(const PusherSize& pusher);
   // Network output for an already built batch (built with the model's architecture().box_frames).
   void predict_graphs(const GraphBatch& batch, GraphPrediction& out);
 

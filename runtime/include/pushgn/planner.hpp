@@ -178,6 +178,8 @@ PlanningScene load_planning_scene(const std::string& path);
 // ---------------------------------------------------------------------------------------------
 // Outcome models: what the planner asks of a predictor.
 
+struct Pusher;  // below, with the arms and trajectories
+
 // Predicts scenes after pushes; the planner calls it with whole batches of candidates.
 class PushOutcomeModel {
  public:
@@ -188,6 +190,9 @@ class PushOutcomeModel {
   virtual void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) = 0;
   // The most objects per scene it predicts; the planner refuses larger scenes before any work.
   virtual std::size_t max_objects() const { return static_cast<std::size_t>(-1); }
+  // The pusher of the planner's setup, given before any prediction and whenever the setup
+  // changes; a model that depends on the pusher's size uses it (default: ignored). May throw Error.
+  virtual void set_pusher(const Pusher& /*pusher*/) {}
 };
 
 // The learned model as an outcome model (owns its Predictor workspace).
@@ -203,6 +208,9 @@ class PredictorOutcomeModel final : public PushOutcomeModel {
   void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) override;
   // The predictor's PredictorOptions::max_objects.
   std::size_t max_objects() const override;
+  // Predicts for this pusher (width, and length as the depth along the push) when the model has
+  // pusher inputs (Predictor::set_pusher); other models ignore it.
+  void set_pusher(const Pusher& pusher) override;
 
  private:
   Predictor predictor_;

@@ -32,6 +32,16 @@ struct Push {
   Vec3 endpoint{};
 };
 
+// The pusher's footprint as a model with pusher inputs sees it (docs/model.md, "Pusher inputs"):
+// `width` across the push direction, `depth` along it, metres; the data generator's default pusher.
+struct PusherSize {
+  double width = 0.08;
+  double depth = 0.03;
+};
+
+// Throws Error unless both sizes are finite and in (0, 1] m; `what` names the source in the message.
+void validate_pusher(const PusherSize& pusher, const char* what = "pusher");
+
 // One recorded push: the scene before, the push, and the scene after (same objects, same order).
 struct PushRecord {
   Scene before;

@@ -77,6 +77,11 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
 
 void pushgn_predictor_free(pushgn_predictor* predictor) { delete predictor; }
 
+pushgn_status pushgn_predictor_set_pusher(pushgn_predictor* p, double width, double depth) {
+  if (p == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predictor_set_pusher: NULL predictor");
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] { p->predictor.set_pusher({width, depth}); });
+}
+
 pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, size_t n_objects,
                              const pushgn_push* pushes, size_t n_pushes, pushgn_object* out) {
   if (p == nullptr || objects == nullptr || pushes == nullptr || out == nullptr) {

@@ -15,7 +15,8 @@ namespace pushgn {
 std::size_t batch_bytes(std::size_t nodes, std::size_t edges) {
   // Per node: features in, prediction out, the relabelling, the offsets' share (<= 1 graph per
   // node); per edge: features in and out, sender, receiver.
-  const std::size_t per_node = 2 * kNodeFeatures * sizeof(float) + sizeof(AxisMap) + 2 * sizeof(std::int32_t);
+  const std::size_t per_node =
+      2 * kNodeFeatures * sizeof(float) + sizeof(AxisMap) + 2 * sizeof(std::int32_t) + kPusherFeatures * sizeof(float);
   const std::size_t per_edge = 2 * kEdgeFeatures * sizeof(float) + 2 * sizeof(std::int32_t);
   return nodes * per_node + edges * per_edge;
 }
@@ -126,7 +127,9 @@ void Predictor::predict(const Scene& scene, std::span<const Push> pushes, std::v
   check_scene(scene);
   check_batch_size(ws_->options, pushes.size(), [&](std::size_t) -> const Scene& { return scene; });
   ws_->batch.clear();
-  for (const Push& p : pushes) append_push_graph(ws_->batch, scene, p, model_.architecture().box_frames);
+  for (const Push& p : pushes) {
+    append_push_graph(ws_->batch, scene, p, model_.architecture().box_frames, ws_->options.pusher);
+  }
   out.resize(pushes.size());
   if (pushes.empty()) return;
   forward(ws_->executor, model_.params(), ws_->batch, ws_->prediction, false);
@@ -135,14 +138,29 @@ void Predictor::predict(const Scene& scene, std::span<const Push> pushes, std::v
 }
 
 void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) {
+  predict(scenes, pushes, {}, out);
+}
+
+void Predictor::set_pusher(const PusherSize& pusher) {
+  validate_pusher(pusher, "predictor: pusher");
+  ws_->options.pusher = pusher;
+}
+
+void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pushes,
+                        std::span<const PusherSize> pushers, std::vector<Scene>& out) {
   if (scenes.size() != pushes.size())
     throw Error("predict: " + std::to_string(scenes.size()) + " scenes but " + std::to_string(pushes.size()) +
+                " pushes");
+  // Empty `pushers`: the public overload without them (options().pusher for every push).
+  if (!pushers.empty() && pushers.size() != pushes.size())
+    throw Error("predict: " + std::to_string(pushers.size()) + " pushers for " + std::to_string(pushes.size()) +
                 " pushes");
   check_batch_size(ws_->options, scenes.size(), [&](std::size_t i) -> const Scene& { return scenes[i]; });
   ws_->batch.clear();
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     check_scene(scenes[i]);
-    append_push_graph(ws_->batch, scenes[i], pushes[i], model_.architecture().box_frames);
+    append_push_graph(ws_->batch, scenes[i], pushes[i], model_.architecture().box_frames,
+                      pushers.empty() ? ws_->options.pusher : pushers[i]);
   }
   out.resize(pushes.size());
   if (pushes.empty()) return;

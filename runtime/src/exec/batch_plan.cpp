@@ -34,6 +34,16 @@ void validate_graph_batch(const GraphBatch& b) {
     throw Error("graph batch: " + std::to_string(b.nodes.size()) + " node features for " + std::to_string(nodes) +
                 " nodes");
   }
+  if (b.pushers.size() != graphs * kPusherFeatures) {
+    throw Error("graph batch: " + std::to_string(b.pushers.size()) + " pusher features for " + std::to_string(graphs) +
+                " graphs (" + std::to_string(kPusherFeatures) + " each: width, depth)");
+  }
+  for (std::size_t i = 0; i < b.pushers.size(); ++i) {
+    if (!(b.pushers[i] > 0 && b.pushers[i] <= 1)) {
+      throw Error("graph batch: pusher " + std::string(i % 2 ? "depth" : "width") + " of graph " +
+                  std::to_string(i / 2) + " must be in (0, 1] m, got " + std::to_string(b.pushers[i]));
+    }
+  }
   if (b.edges.size() != edges * kEdgeFeatures) {
     throw Error("graph batch: " + std::to_string(b.edges.size()) + " edge features for " + std::to_string(edges) +
                 " edges");

@@ -20,7 +20,7 @@ struct ChunkWorkspace {
     std::size_t e16 = 0, node_in16 = 0, graph_in16 = 0, edge_h16 = 0, node_h16 = 0, graph_h16 = 0;
   } stride;
 
-  AlignedBuffer<float> node_x, edge_x;  // normalised inputs [nodes x 15], [edges x 3]
+  AlignedBuffer<float> node_x, edge_x;  // normalised inputs [nodes x node_in], [edges x 3]
   AlignedBuffer<float> edge_h[2], node_h[2], graph_h[2];
   AlignedBuffer<float> e, e_new;  // edge latents and this step's update
   AlignedBuffer<float> node_in;   // [v | sum of incoming e'] per node

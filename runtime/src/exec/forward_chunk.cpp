@@ -62,6 +62,21 @@ void normalise(const float* raw, std::size_t rows, const std::vector<float>& mea
   }
 }
 
+// Normalised node inputs: each node's kNodeFeatures, then (when the model has pusher inputs,
+// mean.size() > kNodeFeatures) the pusher of its graph; node_graph is chunk-local, pushers start
+// at the chunk's first graph.
+void normalise_nodes(const float* raw, std::size_t rows, const std::int32_t* node_graph, const float* pushers,
+                     const std::vector<float>& mean, const std::vector<float>& std, float* out) {
+  const std::size_t cols = mean.size();
+  for (std::size_t i = 0; i < rows; ++i) {
+    for (std::size_t c = 0; c < kNodeFeatures; ++c) out[i * cols + c] = (raw[i * kNodeFeatures + c] - mean[c]) / std[c];
+    for (std::size_t c = kNodeFeatures; c < cols; ++c) {
+      const float x = pushers[std::size_t(node_graph[i]) * kPusherFeatures + (c - kNodeFeatures)];
+      out[i * cols + c] = (x - mean[c]) / std[c];
+    }
+  }
+}
+
 // Decoder output to features: y * std + mean, plus the raw input in delta mode.
 void finish(float* y, std::size_t rows, const std::vector<float>& mean, const std::vector<float>& std, const float* raw,
             bool delta) {
@@ -126,11 +141,13 @@ class ChunkForward {
   }
 
   void encode() {
-    normalise(b_.nodes.data() + n0_ * kNodeFeatures, nodes_, m_.node_in_mean, m_.node_in_std, ws_.node_x.data());
+    normalise_nodes(b_.nodes.data() + n0_ * kNodeFeatures, nodes_, ws_.node_graph.data(),
+                    b_.pushers.data() + std::size_t(g0_) * kPusherFeatures, m_.node_in_mean, m_.node_in_std,
+                    ws_.node_x.data());
     normalise(b_.edges.data() + k0_ * kEdgeFeatures, edges_, m_.edge_in_mean, m_.edge_in_std, ws_.edge_x.data());
     const Rows node_hidden[2] = {f32(ws_.node_h[0].data(), s_.node_h), f32(ws_.node_h[1].data(), s_.node_h)};
     const Rows edge_hidden[2] = {f32(ws_.edge_h[0].data(), s_.edge_h), f32(ws_.edge_h[1].data(), s_.edge_h)};
-    chain(kt_, 0, nodes_, nullptr, m_.encoder_node, f32(ws_.node_x.data(), kNodeFeatures), {}, node_hidden,
+    chain(kt_, 0, nodes_, nullptr, m_.encoder_node, f32(ws_.node_x.data(), m_.node_in_mean.size()), {}, node_hidden,
           f32(ws_.node_in.data(), s_.node_in), quant());
     chain(kt_, 0, edges_, nullptr, m_.encoder_edge, f32(ws_.edge_x.data(), kEdgeFeatures), {}, edge_hidden,
           f32(ws_.e.data(), s_.e), quant());

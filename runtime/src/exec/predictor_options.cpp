@@ -58,6 +58,7 @@ ExecutorConfig resolve_options(PredictorOptions& o) {
                 std::to_string(kMaxObjects) + "] (kMaxObjects)");
   }
   if (o.max_batch_bytes == 0) throw Error("predictor options: max_batch_bytes is 0, must be > 0");
+  validate_pusher(o.pusher, "predictor options: pusher");
   if (o.caller_pool.parallel_for != nullptr) {
     if (o.caller_pool.concurrency < 1 || o.caller_pool.concurrency > kMaxThreads) {
       throw Error("predictor options: caller_pool.concurrency is " + std::to_string(o.caller_pool.concurrency) +

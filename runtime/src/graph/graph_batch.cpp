@@ -1,5 +1,6 @@
 // Building complete directed graphs in the push frame (layout documented in pushgn/graph.hpp).
 #include <string>
+#include <utility>
 
 #include "pushgn/geometry.hpp"
 #include "pushgn/graph.hpp"
@@ -14,6 +15,7 @@ void GraphBatch::clear() {
   senders.clear();
   receivers.clear();
   node_axes.clear();
+  pushers.clear();
 }
 
 void object_features(const Object& local, float out[kNodeFeatures]) {
@@ -37,7 +39,8 @@ namespace {
 // The graph of `world_scene` in the push frame; object i relabelled by axes[i], or by its
 // canonical axes when `axes` is empty.
 void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, BoxFrames frames,
-                  std::span<const AxisMap> axes) {
+                  std::span<const AxisMap> axes, const PusherSize& pusher) {
+  validate_pusher(pusher, "graph: pusher");
   const std::size_t count = world_scene.objects.size();
   if (count == 0) throw Error("graph: scene has no objects");
   if (count > static_cast<std::size_t>(kMaxObjects)) {
@@ -72,27 +75,40 @@ void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
       batch.receivers.push_back(first + r);
     }
   }
+  batch.pushers.push_back(static_cast<float>(pusher.width));
+  batch.pushers.push_back(static_cast<float>(pusher.depth));
   batch.node_offset.push_back(first + n);
   batch.edge_offset.push_back(batch.total_edges() + n * (n - 1));
 }
 
 }  // namespace
 
-void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, BoxFrames frames) {
-  append_graph(batch, world_scene, push, frames, {});
+void validate_pusher(const PusherSize& pusher, const char* what) {
+  for (const auto& [name, v] : {std::pair{"width", pusher.width}, std::pair{"depth", pusher.depth}}) {
+    if (!(v > 0 && v <= 1)) {  // NaN fails too
+      throw Error(std::string(what) + " " + name + " must be in (0, 1] m, got " + std::to_string(v));
+    }
+  }
 }
 
-void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes) {
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, BoxFrames frames,
+                       const PusherSize& pusher) {
+  append_graph(batch, world_scene, push, frames, {}, pusher);
+}
+
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes,
+                       const PusherSize& pusher) {
   if (axes.size() != world_scene.objects.size()) {
     throw Error("graph: " + std::to_string(axes.size()) + " axis relabellings for " +
                 std::to_string(world_scene.objects.size()) + " objects");
   }
-  append_graph(batch, world_scene, push, BoxFrames::given, axes);
+  append_graph(batch, world_scene, push, BoxFrames::given, axes, pusher);
 }
 
-GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes, BoxFrames frames) {
+GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes, BoxFrames frames,
+                             const PusherSize& pusher) {
   GraphBatch batch;
-  for (const Push& p : pushes) append_push_graph(batch, world_scene, p, frames);
+  for (const Push& p : pushes) append_push_graph(batch, world_scene, p, frames, pusher);
   return batch;
 }
 

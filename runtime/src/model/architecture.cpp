@@ -36,10 +36,19 @@ void require(bool ok, const std::string& what) {
 
 }  // namespace
 
+void Architecture::set_pusher_inputs(bool on) {
+  pusher_inputs = on;
+  node_in = kNodeFeatures + (on ? kPusherFeatures : 0);
+  mlps[kEncoderNode].input = node_in;
+}
+
 void Architecture::validate() const {
-  require(node_in == kNodeFeatures && node_out == kNodeFeatures,
-          "node feature width must be " + std::to_string(kNodeFeatures) + " (got in " + std::to_string(node_in) +
-              ", out " + std::to_string(node_out) + ")");
+  const int want_node_in = kNodeFeatures + (pusher_inputs ? kPusherFeatures : 0);
+  require(node_in == want_node_in && node_out == kNodeFeatures,
+          "node feature width must be " + std::to_string(want_node_in) + " in" +
+              (pusher_inputs ? " (15 box features + pusher width and depth)" : "") + " and " +
+              std::to_string(kNodeFeatures) + " out (got in " + std::to_string(node_in) + ", out " +
+              std::to_string(node_out) + ")");
   require(edge_in == kEdgeFeatures && edge_out == kEdgeFeatures,
           "edge feature width must be " + std::to_string(kEdgeFeatures) + " (got in " + std::to_string(edge_in) +
               ", out " + std::to_string(edge_out) + ")");

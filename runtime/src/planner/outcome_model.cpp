@@ -21,4 +21,9 @@ std::size_t PredictorOutcomeModel::max_objects() const {
   return static_cast<std::size_t>(predictor_.options().max_objects);
 }
 
+void PredictorOutcomeModel::set_pusher(const Pusher& pusher) {
+  // Only a model that reads the pusher can object to its size.
+  if (predictor_.model().architecture().pusher_inputs) predictor_.set_pusher({pusher.width, pusher.length});
+}
+
 }  // namespace pushgn

@@ -134,6 +134,7 @@ struct Planner::Impl {
 
   Impl(PushOutcomeModel* m, PlannerSetup s) : model(m), setup(std::move(s)), world(checked_obstacles(setup)) {
     scorer = setup.scorer ? setup.scorer : std::make_shared<WorkspaceScorer>();
+    model->set_pusher(setup.pusher);
   }
 
   // Pre-filters freshly drawn candidates of one node (its scene already in the world).
@@ -422,6 +423,7 @@ const PlannerSetup& Planner::setup() const { return impl_->setup; }
 void Planner::set_setup(PlannerSetup setup) {
   detail::CollisionWorld world(checked_obstacles(setup));  // first: a throw changes nothing
   Impl& i = *impl_;
+  i.model->set_pusher(setup.pusher);  // the last step that may throw
   i.scorer = setup.scorer ? setup.scorer : std::make_shared<WorkspaceScorer>();
   i.setup = std::move(setup);
   i.world = std::move(world);

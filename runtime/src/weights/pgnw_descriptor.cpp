@@ -26,7 +26,8 @@ bool as_bool(std::uint32_t v, const char* field) {
 }  // namespace
 
 std::uint32_t format_version(const Architecture& a) {
-  return a.box_frames == BoxFrames::given ? kVersionGiven : kVersionLatest;
+  if (a.pusher_inputs) return kVersionPusher;
+  return a.box_frames == BoxFrames::given ? kVersionGiven : kVersionCanonical;
 }
 
 std::vector<std::byte> encode_descriptor(const Architecture& a) {
@@ -47,7 +48,9 @@ std::vector<std::byte> encode_descriptor(const Architecture& a) {
     w.u32(static_cast<std::uint32_t>(m.layers.size()));
     for (int width : m.layers) w.u32(static_cast<std::uint32_t>(width));
   }
-  if (format_version(a) >= 2) w.u32(static_cast<std::uint32_t>(a.box_frames));
+  const std::uint32_t version = format_version(a);
+  if (version >= kVersionCanonical) w.u32(static_cast<std::uint32_t>(a.box_frames));
+  if (version >= kVersionPusher) w.u32(a.pusher_inputs);
   return std::move(w.bytes());
 }
 
@@ -82,11 +85,12 @@ Architecture decode_descriptor(std::span<const std::byte> block, std::uint32_t v
     m.layers.resize(layers);
     for (int& width : m.layers) width = as_int(r.u32(), "layer width");
   }
-  if (version >= 2) {
+  if (version >= kVersionCanonical) {
     const std::uint32_t frames = r.u32();
     if (frames > 1) throw Error("weights: descriptor box_frames must be 0 or 1, got " + std::to_string(frames));
     a.box_frames = static_cast<BoxFrames>(frames);
   }
+  if (version >= kVersionPusher) a.pusher_inputs = as_bool(r.u32(), "pusher_inputs");
   if (r.remaining() != 0) throw Error("weights: descriptor has " + std::to_string(r.remaining()) + " trailing bytes");
   try {
     a.validate();

@@ -445,7 +445,21 @@ double Network<T>::train_step(const PushBatch& b) {
       }
     }
   };
-  normalise(w.xn, b.nodes, nullptr, nodes, kNodeFeatures, norm_.node_in);
+  if (a.pusher_inputs) {
+    // Each node's 15 features, then its graph's pusher width and depth (docs/model.md).
+    if (b.pushers.size() != graphs * kPusherFeatures) throw Error("native trainer: batch without its pushers");
+    const std::size_t cols = static_cast<std::size_t>(a.node_in);
+    w.xn.shape(nodes, cols);
+    for (std::size_t r = 0; r < nodes; ++r) {
+      const float* pusher = b.pushers.data() + std::size_t(b.node_graph[r]) * kPusherFeatures;
+      for (std::size_t c = 0; c < cols; ++c) {
+        const T raw = c < kNodeFeatures ? T(b.nodes[r * kNodeFeatures + c]) : T(pusher[c - kNodeFeatures]);
+        w.xn.data[r * cols + c] = (raw - T(norm_.node_in.mean[c])) / T(norm_.node_in.std[c]);
+      }
+    }
+  } else {
+    normalise(w.xn, b.nodes, nullptr, nodes, kNodeFeatures, norm_.node_in);
+  }
   normalise(w.xe, b.edges, nullptr, edges, kEdgeFeatures, norm_.edge_in);
   normalise(w.tn, b.after_nodes, delta ? &b.nodes : nullptr, nodes, kNodeFeatures, norm_.node_out);
   normalise(w.te, b.after_edges, delta ? &b.edges : nullptr, edges, kEdgeFeatures, norm_.edge_out);
