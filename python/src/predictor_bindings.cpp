@@ -1,6 +1,8 @@
 // pushgn.Model and pushgn.Predictor: batch prediction on arrays, the GIL released inside.
 #include <pybind11/stl.h>
 
+#include <utility>
+
 #include "arrays.hpp"
 #include "options.hpp"
 
@@ -15,6 +17,7 @@ py::dict architecture_dict(const Architecture& a) {
   d["global_latent"] = a.global_latent;
   d["steps"] = a.steps;
   d["box_frames"] = a.box_frames == BoxFrames::canonical ? "canonical" : "given";
+  d["pusher_inputs"] = a.pusher_inputs;
   return d;
 }
 
@@ -50,11 +53,15 @@ void bind_predictor(py::module_& m) {
 
   py::class_<Predictor>(m, "Predictor", "Runs a model; one per thread (its workspace is reused between calls).")
       .def(py::init([](const Model& model, int threads, const std::string& isa, const std::string& precision,
-                       int max_objects) {
-             return Predictor(model, predictor_options(threads, isa, precision, max_objects));
+                       int max_objects, std::pair<double, double> pusher) {
+             PredictorOptions o = predictor_options(threads, isa, precision, max_objects);
+             o.pusher = {pusher.first, pusher.second};
+             return Predictor(model, o);
            }),
            py::arg("model"), py::arg("threads") = 0, py::arg("isa") = "automatic", py::arg("precision") = "fp32",
-           py::arg("max_objects") = 64, "threads 0: the process-wide pool of all cores; 1: the calling thread only.")
+           py::arg("max_objects") = 64, py::arg("pusher") = std::pair<double, double>{0.08, 0.03},
+           "threads 0: the process-wide pool of all cores; 1: the calling thread only. pusher: (width, depth) in "
+           "metres, read by models with pusher inputs.")
       .def(
           "predict",
           [](Predictor& p, const Array& positions, const Array& rotations, const Array& sizes, const Array& directions,

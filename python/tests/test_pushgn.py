@@ -27,6 +27,19 @@ def test_model_properties(model):
     assert model.parameter_count == 255826
     assert model.architecture["steps"] == 10
     assert model.architecture["box_frames"] == "canonical"
+    assert model.architecture["pusher_inputs"] is False
+
+
+def test_pusher_option(model):
+    # The shipped model does not read the pusher: any valid pusher gives the same bytes; a bad one
+    # is an error naming it.
+    scene = pushgn.load_scene(SCENE)
+    args = (*scene_arrays(scene), [[1, 0.2, 0]], [[0.47, 0.01, 0.065]])
+    a = pushgn.Predictor(model, threads=1).predict(*args)
+    b = pushgn.Predictor(model, threads=1, pusher=(0.06, 0.045)).predict(*args)
+    assert np.array_equal(a[0], b[0])
+    with pytest.raises(ValueError, match="pusher width"):
+        pushgn.Predictor(model, pusher=(float("nan"), 0.03))
     assert json.loads(model.metadata)["backend"] == "native-fp32"
 
 
