@@ -12,6 +12,7 @@
 #include "accuracy.hpp"
 #include "push_source.hpp"
 #include "pushgn/pushgn.hpp"
+#include "scene_pushers.hpp"
 
 namespace {
 
@@ -69,15 +70,20 @@ int main(int argc, char** argv) {
     std::vector<PushRecord> records;
     std::vector<Scene> scenes, out32, out16;
     std::vector<Push> pushes;
+    std::vector<PusherSize> pusher_sizes;
+    std::optional<eval::ScenePushers> pushers;  // a model with pusher inputs gets each scene's own
+    if (model.architecture().pusher_inputs) pushers.emplace(source.metadata_json(), data);
     const auto flush = [&] {
       scenes.clear();
       pushes.clear();
+      pusher_sizes.clear();
       for (const PushRecord& r : records) {
         scenes.push_back(r.before);
         pushes.push_back(r.push);
+        if (pushers) pusher_sizes.push_back(pushers->of(r));
       }
-      fp32.predict(scenes, pushes, out32);
-      bf16.predict(scenes, pushes, out16);
+      fp32.predict(scenes, pushes, pusher_sizes, out32);
+      bf16.predict(scenes, pushes, pusher_sizes, out16);
       for (std::size_t i = 0; i < records.size(); ++i) {
         table32.add(records[i].before, records[i].after, out32[i]);
         table16.add(records[i].before, records[i].after, out16[i]);

@@ -371,7 +371,11 @@ struct OnednnPeer::Impl {
   }
 };
 
-OnednnPeer::OnednnPeer(const ModelParams& params, bool bf16) : impl_(std::make_unique<Impl>(params, bf16)) {}
+OnednnPeer::OnednnPeer(const ModelParams& params, bool bf16) {
+  // The peer writes the paper's input rows (15 box features); a model with pusher inputs reads 17.
+  if (params.arch.pusher_inputs) throw Error("oneDNN peer: models with pusher inputs are not supported");
+  impl_ = std::make_unique<Impl>(params, bf16);
+}
 OnednnPeer::~OnednnPeer() = default;
 
 void OnednnPeer::set_threads(int threads) { omp_set_num_threads(threads); }

@@ -28,6 +28,7 @@ def test_model_properties(model):
     assert model.architecture["steps"] == 10
     assert model.architecture["box_frames"] == "canonical"
     assert model.architecture["pusher_inputs"] is False
+    assert json.loads(model.metadata)["backend"] == "native-fp32"
 
 
 def test_pusher_option(model):
@@ -40,7 +41,6 @@ def test_pusher_option(model):
     assert np.array_equal(a[0], b[0])
     with pytest.raises(ValueError, match="pusher width"):
         pushgn.Predictor(model, pusher=(float("nan"), 0.03))
-    assert json.loads(model.metadata)["backend"] == "native-fp32"
 
 
 def test_predict_matches_the_cli_bytes(model):

@@ -148,6 +148,28 @@ TEST(Generate, ResumesAfterAHardKillInTheMiddleOfAScene) {
   EXPECT_EQ(file_bytes(out), file_bytes(whole));
 }
 
+// A run killed as it started leaves an empty (or torn-header) partial file: the next run starts
+// afresh instead of refusing it.
+TEST(Generate, StartsAfreshFromAPartialFileKilledBeforeItsFirstRecord) {
+  const GeneratorConfig c = tiny(2, 3);
+  const std::string whole = temp_path("whole.pgnd"), out = temp_path("out.pgnd");
+  run(c, whole, 1);
+  const auto full = file_bytes(whole);
+  for (std::size_t keep : {std::size_t{0}, std::size_t{10}, std::size_t{64 + 5}}) {
+    std::filesystem::remove(out);
+    test::write_bytes(out + ".partial", std::vector<char>(full.begin(), full.begin() + keep));
+    EXPECT_TRUE(data::ends_before_first_record(out + ".partial")) << keep;
+    const RunResult r = run(c, out, 1);
+    EXPECT_EQ(r.scenes_resumed, 0u);
+    EXPECT_EQ(file_bytes(out), full) << keep;
+  }
+  EXPECT_FALSE(data::ends_before_first_record(whole));
+  test::write_bytes(out + ".partial", std::vector<char>(64, 'x'));  // not a dataset at all: still refused
+  EXPECT_FALSE(data::ends_before_first_record(out + ".partial"));
+  std::filesystem::remove(out);
+  EXPECT_THROW(run(c, out, 1), Error);
+}
+
 TEST(Generate, RefusesToResumeAPartialFileOfOtherSettings) {
   GeneratorConfig c = tiny(2, 3);
   const std::string out = temp_path("out.pgnd");

@@ -266,15 +266,34 @@ TEST(FastForwardInput, InconsistentBatchesAreRejected) {
   b = good;
   b.node_offset.clear();
   expect_rejected(b, "no node offsets");
+  // A model without pusher inputs never reads them: a hand-built batch may leave them out.
   b = good;
-  b.pushers.pop_back();
-  expect_rejected(b, "a graph without its pusher");
-  b = good;
-  b.pushers[1] = NAN;
-  expect_rejected(b, "NaN pusher depth");
-  b = good;
-  b.pushers[0] = 0;
-  expect_rejected(b, "zero pusher width");
+  b.pushers.clear();
+  EXPECT_NO_THROW(pred.predict_graphs(b, out));
+  // One with pusher inputs needs every graph's, in range, on either path.
+  Architecture a = test::small_architecture(8, 1);
+  a.set_pusher_inputs(true);
+  for (bool reference : {false, true}) {
+    PredictorOptions o;
+    o.reference = reference;
+    Predictor pusher_pred(Model(ModelParams::random(a, 37)), o);
+    pusher_pred.predict_graphs(good, out);
+    auto expect_refused = [&](GraphBatch bad, const char* what) {
+      EXPECT_THROW(pusher_pred.predict_graphs(bad, out), Error) << what << (reference ? " (reference)" : "");
+    };
+    b = good;
+    b.pushers.pop_back();
+    expect_refused(b, "a graph without its pusher");
+    b = good;
+    b.pushers.clear();
+    expect_refused(b, "no pushers");
+    b = good;
+    b.pushers[1] = NAN;
+    expect_refused(b, "NaN pusher depth");
+    b = good;
+    b.pushers[0] = 0;
+    expect_refused(b, "zero pusher width");
+  }
 }
 
 TEST(FastForwardOptions, ResolutionAndEnvironment) {

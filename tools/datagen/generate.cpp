@@ -65,7 +65,8 @@ RunResult generate_dataset(const GeneratorConfig& config, const std::string& out
   RunResult result;
   result.partial_path = out + ".partial";
   std::unique_ptr<data::Writer> writer;
-  if (std::filesystem::exists(result.partial_path)) {
+  // A partial file killed before its header and metadata were written holds nothing: start afresh.
+  if (std::filesystem::exists(result.partial_path) && !data::ends_before_first_record(result.partial_path)) {
     const ResumePoint point = find_resume_point(result.partial_path, metadata, first, config.scene.pushes);
     writer = std::make_unique<data::Writer>(result.partial_path, point.bytes);
     result.scenes_resumed = point.scenes;

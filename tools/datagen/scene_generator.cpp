@@ -48,7 +48,12 @@ ScenePhysics recorded_scene_physics(const GeneratorConfig& config, std::uint64_t
   for (int attempt = 0; attempt < kSceneAttempts; ++attempt) {
     Rng rng(config.seed, scene, static_cast<std::uint64_t>(attempt));
     const ScenePhysics physics = draw_physics(config, rng);
-    const std::vector<Object> boxes = sample_boxes(config.scene, rng);
+    std::vector<Object> boxes;
+    try {
+      boxes = sample_boxes(config.scene, rng);
+    } catch (const Error&) {
+      continue;  // this stream's boxes did not fit: the generator went on to the next one too
+    }
     bool same = boxes.size() == objects.size();
     for (std::size_t i = 0; same && i < boxes.size(); ++i) {
       for (int k = 0; k < 3; ++k) {

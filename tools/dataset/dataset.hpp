@@ -57,6 +57,11 @@ class Writer {
   std::unique_ptr<Impl> impl_;
 };
 
+// True for a file that ends before its header and metadata do: what a writer leaves when it is
+// killed as it starts (it holds no record, so there is nothing to resume). False for anything
+// else, valid or not (the Reader names what is wrong with it). Throws Error if it cannot be read.
+bool ends_before_first_record(const std::string& path);
+
 // Streams a dataset, one sample at a time, in file order, with bounded memory.
 class Reader {
  public:

@@ -43,13 +43,16 @@ GraphTensors to_tensors(const GraphBatch& batch) {
   g.receivers = index_tensor(batch.receivers);
   g.node_graph = owners(batch.node_offset);
   g.edge_graph = owners(batch.edge_offset);
-  g.pushers = vector_tensor(batch.pushers).reshape({batch.graphs(), kPusherFeatures});
+  // Only models with pusher inputs read them (node_inputs), and only they need a batch to have them.
+  if (batch.pushers.size() == static_cast<std::size_t>(batch.graphs()) * kPusherFeatures)
+    g.pushers = vector_tensor(batch.pushers).reshape({batch.graphs(), kPusherFeatures});
   return g;
 }
 
 namespace detail {
 torch::Tensor node_inputs(const Architecture& arch, const GraphTensors& g) {
   if (!arch.pusher_inputs) return g.nodes;
+  if (!g.pushers.defined()) throw Error("torch model: a model with pusher inputs got graphs without their pushers");
   return torch::cat({g.nodes, g.pushers.index_select(0, g.node_graph)}, 1);
 }
 }  // namespace detail

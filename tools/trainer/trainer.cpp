@@ -203,6 +203,7 @@ nlohmann::json settings_json(const TrainSettings& s, const std::string& backend)
           {"latent", {s.arch.node_latent, s.arch.edge_latent, s.arch.global_latent}},
           {"output", s.arch.output == OutputMode::delta ? "delta" : "absolute"},
           {"box_frames", s.arch.box_frames == BoxFrames::canonical ? "canonical" : "given"},
+          {"pusher_inputs", s.arch.pusher_inputs},
           {"loss", "MSE(node features without size) + MSE(edge features), normalised targets"},
           {"optimizer", "Adam"}};
 }

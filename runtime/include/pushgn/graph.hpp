@@ -40,7 +40,8 @@ struct GraphBatch {
   std::vector<std::int32_t> senders;         // [total edges]; batch-global node index
   std::vector<std::int32_t> receivers;       // [total edges]; batch-global node index
   std::vector<AxisMap> node_axes;            // [total nodes]; the relabelling behind each node's features
-  std::vector<float> pushers;                // [graphs x kPusherFeatures]; the pusher's width, depth (m)
+  std::vector<float> pushers;                // [graphs x kPusherFeatures]; the pusher's width, depth (m);
+                                             // read (and required) only by models with pusher inputs
 
   int graphs() const { return static_cast<int>(node_offset.size()) - 1; }
   int total_nodes() const { return node_offset.back(); }

@@ -199,7 +199,7 @@ struct PredictorOptions {
   std::size_t max_batch_bytes = std::size_t{1} << 30;
   CallerThreadPool caller_pool{};  // parallel_for set: run on the caller's pool instead of threads
   // The pusher the predictions are for, read by models with pusher inputs (docs/model.md,
-  // "Pusher inputs"); sizes in (0, 1] m. Other models ignore it.
+  // "Pusher inputs"); sizes in [0.001, 1] m (checked for every model). Other models ignore it.
   PusherSize pusher{};
 };
 
@@ -232,7 +232,7 @@ class Predictor {
   // The same with push i made by pushers[i] (equal lengths; empty: options().pusher for all).
   void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::span<const PusherSize> pushers,
                std::vector<Scene>& out);
-  // Changes the pusher later calls predict for (options().pusher); throws Error for a size outside (0, 1] m.
+  // Changes the pusher later calls predict for (options().pusher); throws Error for a size outside [0.001, 1] m.
   void set_pusher(const PusherSize& pusher);
   // Network output for an already built batch (built with the model's architecture().box_frames).
   void predict_graphs(const GraphBatch& batch, GraphPrediction& out);

@@ -101,7 +101,7 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
 /* Frees a predictor (NULL is allowed). */
 void pushgn_predictor_free(pushgn_predictor* predictor);
 /* Sets the pusher later predictions are for: width across the push, depth along it, metres, each
-   in (0, 1]; read by models with pusher inputs (default 0.08 x 0.03), ignored by others. */
+   in [0.001, 1]; read by models with pusher inputs (default 0.08 x 0.03), ignored by others. */
 pushgn_status pushgn_predictor_set_pusher(pushgn_predictor* predictor, double width, double depth);
 /* Predicts the scene after each push: out[p * n_objects + i] is object i after push p. */
 pushgn_status pushgn_predict(pushgn_predictor* predictor, const pushgn_object* objects, size_t n_objects,

@@ -39,7 +39,8 @@ struct PusherSize {
   double depth = 0.03;
 };
 
-// Throws Error unless both sizes are finite and in (0, 1] m; `what` names the source in the message.
+// Throws Error unless both sizes are finite and in [0.001, 1] m (a millimetre to a metre), for
+// every model; `what` names the source in the message.
 void validate_pusher(const PusherSize& pusher, const char* what = "pusher");
 
 // One recorded push: the scene before, the push, and the scene after (same objects, same order).

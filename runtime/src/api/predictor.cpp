@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "exec/batch_plan.hpp"
 #include "exec/executor.hpp"
 #include "exec/predictor_options.hpp"
 #include "model/reference_forward.hpp"
@@ -14,7 +15,7 @@ namespace pushgn {
 
 std::size_t batch_bytes(std::size_t nodes, std::size_t edges) {
   // Per node: features in, prediction out, the relabelling, the offsets' share (<= 1 graph per
-  // node); per edge: features in and out, sender, receiver.
+  // node), the pusher's share (<= 1 graph per node); per edge: features in and out, sender, receiver.
   const std::size_t per_node =
       2 * kNodeFeatures * sizeof(float) + sizeof(AxisMap) + 2 * sizeof(std::int32_t) + kPusherFeatures * sizeof(float);
   const std::size_t per_edge = 2 * kEdgeFeatures * sizeof(float) + 2 * sizeof(std::int32_t);
@@ -49,8 +50,9 @@ namespace {
 void forward(std::optional<detail::Executor>& executor, const ModelParams& params, const GraphBatch& batch,
              GraphPrediction& out, bool edges) {
   if (executor) {
-    executor->run(batch, out, edges);
+    executor->run(batch, out, edges);  // validates the batch
   } else {
+    detail::validate_graph_batch(batch, params.arch.pusher_inputs);
     detail::reference_forward(params, batch, out);
   }
 }

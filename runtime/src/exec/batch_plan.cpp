@@ -23,7 +23,7 @@ void check_offsets(const std::vector<std::int32_t>& offset, const char* what, st
 
 }  // namespace
 
-void validate_graph_batch(const GraphBatch& b) {
+void validate_graph_batch(const GraphBatch& b, bool pusher_inputs) {
   if (b.node_offset.empty()) throw Error("graph batch: node_offset is empty (needs graphs + 1 entries)");
   const std::size_t graphs = b.node_offset.size() - 1;
   check_offsets(b.node_offset, "node", graphs);
@@ -34,11 +34,11 @@ void validate_graph_batch(const GraphBatch& b) {
     throw Error("graph batch: " + std::to_string(b.nodes.size()) + " node features for " + std::to_string(nodes) +
                 " nodes");
   }
-  if (b.pushers.size() != graphs * kPusherFeatures) {
+  if (pusher_inputs && b.pushers.size() != graphs * kPusherFeatures) {
     throw Error("graph batch: " + std::to_string(b.pushers.size()) + " pusher features for " + std::to_string(graphs) +
                 " graphs (" + std::to_string(kPusherFeatures) + " each: width, depth)");
   }
-  for (std::size_t i = 0; i < b.pushers.size(); ++i) {
+  for (std::size_t i = 0; pusher_inputs && i < b.pushers.size(); ++i) {
     if (!(b.pushers[i] > 0 && b.pushers[i] <= 1)) {
       throw Error("graph batch: pusher " + std::string(i % 2 ? "depth" : "width") + " of graph " +
                   std::to_string(i / 2) + " must be in (0, 1] m, got " + std::to_string(b.pushers[i]));

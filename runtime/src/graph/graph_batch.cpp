@@ -1,4 +1,5 @@
 // Building complete directed graphs in the push frame (layout documented in pushgn/graph.hpp).
+#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -85,8 +86,10 @@ void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
 
 void validate_pusher(const PusherSize& pusher, const char* what) {
   for (const auto& [name, v] : {std::pair{"width", pusher.width}, std::pair{"depth", pusher.depth}}) {
-    if (!(v > 0 && v <= 1)) {  // NaN fails too
-      throw Error(std::string(what) + " " + name + " must be in (0, 1] m, got " + std::to_string(v));
+    if (!(v >= 0.001 && v <= 1)) {  // NaN fails too
+      char got[32];
+      std::snprintf(got, sizeof got, "%g", v);
+      throw Error(std::string(what) + " " + name + " must be in [0.001, 1] m, got " + got);
     }
   }
 }

@@ -1,4 +1,5 @@
 // Streaming .pgnd reader: one record in memory at a time, every record checked.
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -147,6 +148,25 @@ Reader::Reader(const std::string& path, OpenMode mode) : impl_(std::make_unique<
 Reader::~Reader() = default;
 
 const std::string& Reader::metadata_json() const { return impl_->metadata; }
+bool ends_before_first_record(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw Error(path + ": cannot open dataset: " + ec.message());
+  if (size < detail::kHeaderBytes) return true;
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw Error(path + ": cannot open dataset: " + std::strerror(errno));
+  std::array<std::byte, detail::kHeaderBytes> head{};
+  const bool read = std::fread(head.data(), 1, head.size(), f) == head.size();
+  std::fclose(f);
+  if (!read) throw Error(path + ": cannot read its header");
+  try {
+    const detail::Header h = detail::decode_header(head, path);
+    return size < detail::kHeaderBytes + h.metadata_bytes;
+  } catch (const Error&) {
+    return false;  // not a torn start: the Reader reports what it is
+  }
+}
+
 std::uint64_t Reader::pushes() const { return impl_->header.pushes; }
 std::uint64_t Reader::scenes() const { return impl_->header.scenes; }
 bool Reader::finished() const { return impl_->header.finished; }
