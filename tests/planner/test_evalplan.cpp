@@ -33,6 +33,44 @@ TEST(MujocoOutcome, ACentredPushSlidesTheBoxAlongD) {
   EXPECT_EQ(model.simulated(), 2);
 }
 
+// Many pushes of one scene share one settled simulation, each started from its saved state: the
+// same bytes as a fresh simulation per push, whatever ran before (a clutter task of 8 boxes; pushes
+// that move several boxes, one that misses, and the sleep and fast-forward shortcuts on).
+TEST(MujocoOutcome, OneSettledSceneForManyPushes) {
+  const EvalTask task = cli::make_task(config(), cli::TaskFamily::clutter, 5, 3);
+  ASSERT_GE(task.scene.objects.size(), 6u);
+  std::vector<Push> pushes;
+  for (std::size_t i = 0; i < task.scene.objects.size(); ++i) {
+    const Vec3& c = task.scene.objects[i].position;
+    const double yaw = 0.7 * static_cast<double>(i);
+    pushes.push_back({{std::cos(yaw), std::sin(yaw), 0}, {c[0], c[1], 0.065}});
+  }
+  pushes.push_back({{1, 0, 0}, {5, 5, 0.065}});  // far from everything
+  cli::MujocoOutcomeModel shared(task.physics, config().settle, config().shortcuts);
+  cli::MujocoOutcomeModel fresh(task.physics, config().settle, config().shortcuts);
+  std::vector<Scene> together;
+  shared.predict(task.scene, pushes, together);
+  std::vector<Scene> scenes(pushes.size(), task.scene), runs;
+  scenes[3].objects[0].position[0] += 0.01;  // three runs of one scene in the multi-scene call
+  shared.predict(scenes, pushes, runs);
+  ASSERT_EQ(together.size(), pushes.size());
+  double moved = 0;
+  for (std::size_t i = 0; i < pushes.size(); ++i) {
+    const Scene alone = fresh.simulate(task.scene, pushes[i]);
+    const Scene alone_run = fresh.simulate(scenes[i], pushes[i]);
+    for (std::size_t k = 0; k < alone.objects.size(); ++k) {
+      EXPECT_EQ(together[i].objects[k].position, alone.objects[k].position) << i << " " << k;
+      EXPECT_EQ(together[i].objects[k].rotation, alone.objects[k].rotation) << i << " " << k;
+      EXPECT_EQ(together[i].objects[k].name, alone.objects[k].name);
+      EXPECT_EQ(runs[i].objects[k].position, alone_run.objects[k].position) << i << " " << k;
+      const Vec3 &a = alone.objects[k].position, &b = task.scene.objects[k].position;
+      moved = std::max(moved, std::hypot(a[0] - b[0], a[1] - b[1]));
+    }
+  }
+  EXPECT_GT(moved, 0.02);  // the pushes did move boxes
+  EXPECT_EQ(shared.simulated(), 2 * static_cast<long long>(pushes.size()));
+}
+
 TEST(MujocoOutcome, TheTargetIsTheBoxUnderTheEndpoint) {
   const Scene s = {{box("a", 0, 0, 0.1, 0.1, 0.1), box("b", 0.3, 0, 0.1, 0.1, 0.1)}};
   EXPECT_EQ(cli::push_target(s, {{1, 0, 0}, {0.31, 0.02, 0.065}}), 1);

@@ -85,6 +85,42 @@ void PushSimulator::set_shortcuts(const Shortcuts& shortcuts) {
   }
 }
 
+PushSimulator::State PushSimulator::save() const {
+  const mjModel& m = *model_;
+  auto copy = [](const mjtNum* p, int n) { return std::vector<mjtNum>(p, p + n); };
+  State s;
+  s.time = data_->time;
+  s.qpos = copy(data_->qpos, m.nq);
+  s.qvel = copy(data_->qvel, m.nv);
+  s.qacc_warmstart = copy(data_->qacc_warmstart, m.nv);
+  s.mocap_pos = copy(data_->mocap_pos, 3 * m.nmocap);
+  s.mocap_quat = copy(data_->mocap_quat, 4 * m.nmocap);
+  std::copy(std::begin(data_->warning), std::end(data_->warning), s.warning.begin());
+  s.boxes = boxes_;
+  s.rest_run = rest_run_;
+  s.quiet_run = quiet_run_;
+  return s;
+}
+
+void PushSimulator::restore(const State& s) {
+  if (s.boxes.size() != boxes_.size() || s.qpos.size() != static_cast<std::size_t>(model_->nq))
+    throw Error("simulator: a state of another scene");
+  data_->time = s.time;
+  std::copy(s.qpos.begin(), s.qpos.end(), data_->qpos);
+  std::copy(s.qvel.begin(), s.qvel.end(), data_->qvel);
+  std::copy(s.qacc_warmstart.begin(), s.qacc_warmstart.end(), data_->qacc_warmstart);
+  std::copy(s.mocap_pos.begin(), s.mocap_pos.end(), data_->mocap_pos);
+  std::copy(s.mocap_quat.begin(), s.mocap_quat.end(), data_->mocap_quat);
+  std::copy(s.warning.begin(), s.warning.end(), std::begin(data_->warning));
+  boxes_ = s.boxes;
+  for (const Box& b : boxes_) model_->geom_contype[b.geom] = model_->geom_conaffinity[b.geom] = b.asleep ? 0 : kBoxBits;
+  rest_run_ = s.rest_run;
+  quiet_run_ = s.quiet_run;
+  // Reset by every push before use; cleared here so that a state is the whole story.
+  pusher_moving_ = pusher_in_contact_ = path_blocked_ = touched_ = false;
+  touched_geom_ = -1;
+}
+
 void PushSimulator::set_asleep(Box& b, bool asleep) {
   b.asleep = asleep;
   // Without collision bits the box has no contacts, so it adds no rows to the constraint solver.

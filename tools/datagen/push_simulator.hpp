@@ -47,6 +47,14 @@ class PushSimulator {
   // scene can be continued with and without them from one state.
   void set_shortcuts(const Shortcuts& shortcuts);
 
+  // Everything the next steps depend on: MuJoCo's state (time, poses, velocities, warm start,
+  // pusher, warnings) and the rest, sleep and fast-forward bookkeeping. restore() returns the
+  // simulator exactly to a saved state, so many pushes can start from one settled scene without
+  // building it again (a 10-box scene's MuJoCo data is tens of MB, zeroed on every build).
+  struct State;
+  State save() const;
+  void restore(const State& state);
+
  private:
   struct Box {
     Vec3 size{};
@@ -57,6 +65,16 @@ class PushSimulator {
     std::array<mjtNum, 7> held{};  // pose while asleep
   };
 
+ public:
+  struct State {
+    mjtNum time = 0;
+    std::vector<mjtNum> qpos, qvel, qacc_warmstart, mocap_pos, mocap_quat;
+    std::array<mjWarningStat, mjNWARNING> warning{};
+    std::vector<Box> boxes;
+    int rest_run = 0, quiet_run = 0;
+  };
+
+ private:
   void step();  // one mj_step, then sleep, rest and contact bookkeeping
   void update_sleep();
   void set_asleep(Box& box, bool asleep);

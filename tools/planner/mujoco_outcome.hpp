@@ -13,8 +13,9 @@ datagen::ScenePhysics fixed_physics(const datagen::GeneratorConfig& config);
 // The planner's pusher for the generator's pusher parameters.
 Pusher planner_pusher(const datagen::PusherParams& p);
 
-// Simulates every push from its scene in a fresh MuJoCo model (the scene taken to be at rest),
-// with the pusher starting as the planner's pusher does, and reads where the boxes settle.
+// Simulates every push from its scene (the scene taken to be at rest, settled once and every push
+// started from that state), with the pusher starting as the planner's pusher does, and reads where
+// the boxes settle.
 class MujocoOutcomeModel final : public PushOutcomeModel {
  public:
   // Physics and settling as in the generator; `fixtures` are static boxes in every simulation.
@@ -33,6 +34,9 @@ class MujocoOutcomeModel final : public PushOutcomeModel {
   long long failed() const { return failed_; }
 
  private:
+  // Simulates each of `pushes` on `scene` into out[0..pushes.size()), from one settled simulation.
+  void simulate_all(const Scene& scene, std::span<const Push> pushes, Scene* out) const;
+
   datagen::ScenePhysics physics_;
   datagen::SettleParams settle_;
   datagen::Shortcuts shortcuts_;
