@@ -113,7 +113,7 @@ void PushSimulator::restore(const State& s) {
   std::copy(s.mocap_quat.begin(), s.mocap_quat.end(), data_->mocap_quat);
   std::copy(s.warning.begin(), s.warning.end(), std::begin(data_->warning));
   boxes_ = s.boxes;
-  for (const Box& b : boxes_) model_->geom_contype[b.geom] = model_->geom_conaffinity[b.geom] = b.asleep ? 0 : kBoxBits;
+  for (const Box& b : boxes_) set_collides(b);
   rest_run_ = s.rest_run;
   quiet_run_ = s.quiet_run;
   // Reset by every push before use; cleared here so that a state is the whole story.
@@ -121,10 +121,14 @@ void PushSimulator::restore(const State& s) {
   touched_geom_ = -1;
 }
 
+void PushSimulator::set_collides(const Box& b) {
+  // Without collision bits a sleeping box has no contacts, so it adds no rows to the constraint solver.
+  model_->geom_contype[b.geom] = model_->geom_conaffinity[b.geom] = b.asleep ? 0 : kBoxBits;
+}
+
 void PushSimulator::set_asleep(Box& b, bool asleep) {
   b.asleep = asleep;
-  // Without collision bits the box has no contacts, so it adds no rows to the constraint solver.
-  model_->geom_contype[b.geom] = model_->geom_conaffinity[b.geom] = asleep ? 0 : kBoxBits;
+  set_collides(b);
   if (asleep) std::copy(data_->qpos + b.qpos, data_->qpos + b.qpos + 7, b.held.begin());
   std::fill(data_->qvel + b.dof, data_->qvel + b.dof + 6, 0.0);
 }

@@ -78,6 +78,7 @@ class PushSimulator {
   void step();  // one mj_step, then sleep, rest and contact bookkeeping
   void update_sleep();
   void set_asleep(Box& box, bool asleep);
+  void set_collides(const Box& box);  // the box's collision bits as its sleep flag says
   // How far the pusher, at `along` on its path from `start` in `direction`, can move before it comes
   // within the fast-forward margin of any object (infinity if nothing is ahead).
   double free_travel(const Vec3& start, const Vec3& direction, double along);

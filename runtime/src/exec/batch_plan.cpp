@@ -38,11 +38,9 @@ void validate_graph_batch(const GraphBatch& b, bool pusher_inputs) {
     throw Error("graph batch: " + std::to_string(b.pushers.size()) + " pusher features for " + std::to_string(graphs) +
                 " graphs (" + std::to_string(kPusherFeatures) + " each: width, depth)");
   }
-  for (std::size_t i = 0; pusher_inputs && i < b.pushers.size(); ++i) {
-    if (!(b.pushers[i] > 0 && b.pushers[i] <= 1)) {
-      throw Error("graph batch: pusher " + std::string(i % 2 ? "depth" : "width") + " of graph " +
-                  std::to_string(i / 2) + " must be in (0, 1] m, got " + std::to_string(b.pushers[i]));
-    }
+  for (std::size_t g = 0; pusher_inputs && g < graphs; ++g) {
+    validate_pusher({b.pushers[g * kPusherFeatures], b.pushers[g * kPusherFeatures + 1]},
+                    ("graph batch: pusher of graph " + std::to_string(g) + ":").c_str());
   }
   if (b.edges.size() != edges * kEdgeFeatures) {
     throw Error("graph batch: " + std::to_string(b.edges.size()) + " edge features for " + std::to_string(edges) +

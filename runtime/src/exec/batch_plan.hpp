@@ -22,7 +22,7 @@ struct ChunkSize {
 // Throws Error naming the first inconsistency: offsets that do not start at 0, decrease or
 // disagree with the feature arrays, sender/receiver lists of the wrong length, or an edge whose
 // sender or receiver lies outside its own graph; for a model with `pusher_inputs`, pushers
-// missing or outside (0, 1] m (other models never read them).
+// missing or outside validate_pusher's range (other models never read them).
 void validate_graph_batch(const GraphBatch& batch, bool pusher_inputs);
 
 // Splits `batch` into consecutive chunks of at most `target_rows` nodes + edges (a larger graph
