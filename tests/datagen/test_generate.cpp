@@ -36,6 +36,23 @@ RunResult run(const GeneratorConfig& c, const std::string& out, int threads, Sha
   return generate_dataset(c, out, o);
 }
 
+// The metadata with generator.version (or another generator field) set to v, as another pushgn
+// release would write it.
+std::string with_generator_field(const std::string& metadata, const char* key, const nlohmann::json& v) {
+  nlohmann::json j = nlohmann::json::parse(metadata);
+  j["generator"][key] = v;
+  return j.dump();
+}
+
+// Copies a dataset's records under other metadata.
+void copy_with_metadata(const std::string& from, const std::string& to, const std::string& metadata) {
+  data::Reader r(from, data::OpenMode::allow_unfinished);
+  data::Writer w(to, metadata);
+  data::Sample s;
+  while (r.next(s)) w.write(s);
+  w.close();
+}
+
 TEST(Generate, SameSeedGivesTheSameBytesWhateverTheThreadCount) {
   const GeneratorConfig c = tiny(4, 6);
   const std::string a = temp_path("a.pgnd"), b = temp_path("b.pgnd"), one = temp_path("one.pgnd");
@@ -105,6 +122,24 @@ TEST(Generate, ShardsMergeIntoTheSingleRun) {
     EXPECT_NE(std::string(e.what()).find("seed"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(temp_path("foreign_merge.pgnd")));
+
+  // A part written by another pushgn release of the same generator revision merges; the output
+  // keeps the first input's metadata. Another revision does not merge.
+  const std::string other_release = temp_path("part1-other-release.pgnd");
+  copy_with_metadata(parts[1], other_release,
+                     with_generator_field(data::Reader(parts[1]).metadata_json(), "version", "0.0.1"));
+  const std::string merged2 = temp_path("merged2.pgnd");
+  merge_shards({parts[2], parts[0], other_release}, merged2);
+  EXPECT_EQ(file_bytes(merged2), file_bytes(single));
+  const std::string other_revision = temp_path("part1-other-revision.pgnd");
+  copy_with_metadata(parts[1], other_revision,
+                     with_generator_field(data::Reader(parts[1]).metadata_json(), "revision", 0));
+  try {
+    merge_shards({parts[0], other_revision, parts[2]}, temp_path("revision_merge.pgnd"));
+    ADD_FAILURE() << "merged shards of different generator revisions";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("revision"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Generate, AnInterruptedRunLeavesAValidPartialFileAndResumesToTheSameBytes) {
@@ -167,6 +202,32 @@ TEST(Generate, StartsAfreshFromAPartialFileKilledBeforeItsFirstRecord) {
   test::write_bytes(out + ".partial", std::vector<char>(64, 'x'));  // not a dataset at all: still refused
   EXPECT_FALSE(data::ends_before_first_record(out + ".partial"));
   std::filesystem::remove(out);
+  EXPECT_THROW(run(c, out, 1), Error);
+}
+
+// A run started by another pushgn release of the same generator revision is resumed: the same
+// pushes, the metadata the run was started with. Another revision is refused.
+TEST(Generate, ResumesARunOfAnotherReleaseOfTheSameRevision) {
+  const GeneratorConfig c = tiny(3, 4);
+  const std::string whole = temp_path("whole.pgnd"), out = temp_path("out.pgnd");
+  run(c, whole, 1);
+  const std::string older = with_generator_field(metadata_json(c, {}), "version", "0.0.1");
+  {
+    data::Writer w(out + ".partial", older);
+    for (const auto& s : generate_scene(c, 0).samples) w.write(s);
+  }
+  const RunResult r = run(c, out, 1);
+  EXPECT_EQ(r.scenes_resumed, 1u);
+  EXPECT_EQ(data::Reader(out).metadata_json(), older);
+  const std::string expected = temp_path("expected.pgnd");
+  copy_with_metadata(whole, expected, older);
+  EXPECT_EQ(file_bytes(out), file_bytes(expected));
+
+  std::filesystem::remove(out);
+  {
+    data::Writer w(out + ".partial", with_generator_field(metadata_json(c, {}), "revision", 0));
+    for (const auto& s : generate_scene(c, 0).samples) w.write(s);
+  }
   EXPECT_THROW(run(c, out, 1), Error);
 }
 

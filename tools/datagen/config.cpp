@@ -148,6 +148,11 @@ void read_optional_range(const json& j, const char* key, std::optional<Range>& o
 
 }  // namespace
 
+void drop_writer_version(json& metadata) {
+  if (metadata.is_object() && metadata.contains("generator") && metadata["generator"].is_object())
+    metadata["generator"].erase("version");
+}
+
 GeneratorConfig config_from_metadata(const std::string& text) {
   const json j = json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object()) throw Error("dataset metadata is not a JSON object");

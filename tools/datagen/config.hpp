@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 
@@ -89,5 +90,9 @@ std::string metadata_json(const GeneratorConfig& config, const Shard& shard);
 // lacks keep the defaults, except the friction cone: data recorded without one predates elliptic
 // cones and was pyramidal. Throws Error naming a malformed value.
 GeneratorConfig config_from_metadata(const std::string& metadata_json);
+// Removes what may differ between the runs of one generation, the pushgn version that wrote it
+// ("generator"."version"): the generator's revision, not the library's version, says when a seed's
+// pushes change, so a generation may be resumed or merged across pushgn releases of one revision.
+void drop_writer_version(nlohmann::json& metadata);
 
 }  // namespace pushgn::datagen

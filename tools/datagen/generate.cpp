@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
 
@@ -30,7 +31,11 @@ struct ResumePoint {
 ResumePoint find_resume_point(const std::string& partial, const std::string& metadata, std::uint64_t first,
                               int pushes) {
   data::Reader reader(partial, data::OpenMode::allow_unfinished);
-  if (reader.metadata_json() != metadata) {
+  nlohmann::json found = nlohmann::json::parse(reader.metadata_json(), nullptr, false),
+                 wanted = nlohmann::json::parse(metadata);
+  drop_writer_version(found);  // a newer pushgn of the same generator revision goes on where an older one stopped
+  drop_writer_version(wanted);
+  if (found.is_discarded() || found != wanted) {  // discarded: not JSON, so not from pushgn datagen
     throw Error(partial +
                 ": an interrupted generation with different settings (metadata differs); delete it or rerun "
                 "with the settings it was started with");

@@ -75,7 +75,7 @@ void copy_checked(const ShardFile& shard, std::uint64_t scenes, std::uint64_t pu
 MergeReport merge_shards(const std::vector<std::string>& inputs, const std::string& out) {
   if (inputs.empty()) throw Error("merge needs at least one input");
   if (std::filesystem::exists(out)) throw Error(out + ": already exists");
-  json common;
+  json common, common_identity;
   std::vector<ShardFile> shards;
   for (const std::string& path : inputs) {
     json meta = json::parse(data::Reader(path).metadata_json());
@@ -85,11 +85,14 @@ MergeReport merge_shards(const std::vector<std::string>& inputs, const std::stri
       f.count = shard_field(meta, "count", path);
       meta.erase("shard");
     }
+    json identity = meta;  // shards of one generation written by different pushgn versions merge
+    drop_writer_version(identity);
     if (shards.empty()) {
-      common = meta;
-    } else if (meta != common) {
+      common = meta;  // the output says which version wrote its first shard
+      common_identity = identity;
+    } else if (identity != common_identity) {
       throw Error(path + ": not from the same generation as " + inputs[0] + " (metadata \"" +
-                  first_difference(meta, common) + "\" differs)");
+                  first_difference(identity, common_identity) + "\" differs)");
     }
     if (!shards.empty() && f.count != shards[0].count) {
       throw Error(path + ": shard of " + std::to_string(f.count) + ", " + inputs[0] + " is a shard of " +
