@@ -53,15 +53,18 @@ void bind_predictor(py::module_& m) {
 
   py::class_<Predictor>(m, "Predictor", "Runs a model; one per thread (its workspace is reused between calls).")
       .def(py::init([](const Model& model, int threads, const std::string& isa, const std::string& precision,
-                       int max_objects, std::pair<double, double> pusher) {
+                       int max_objects, std::pair<double, double> pusher, bool mirror_average) {
              PredictorOptions o = predictor_options(threads, isa, precision, max_objects);
              o.pusher = {pusher.first, pusher.second};
+             o.mirror_average = mirror_average;
              return Predictor(model, o);
            }),
            py::arg("model"), py::arg("threads") = 0, py::arg("isa") = "automatic", py::arg("precision") = "fp32",
            py::arg("max_objects") = 64, py::arg("pusher") = std::pair<double, double>{0.08, 0.03},
+           py::arg("mirror_average") = false,
            "threads 0: the process-wide pool of all cores; 1: the calling thread only. pusher: (width, depth) in "
-           "metres, read by models with pusher inputs.")
+           "metres, read by models with pusher inputs. mirror_average: also predict each push's mirror image and "
+           "average the two (more accurate, twice the cost).")
       .def(
           "predict",
           [](Predictor& p, const Array& positions, const Array& rotations, const Array& sizes, const Array& directions,

@@ -58,6 +58,22 @@ def test_predict_matches_the_cli_bytes(model):
         assert rot[0, i].reshape(9).tolist() == o["rotation"]
 
 
+def test_mirror_average_matches_the_cli_bytes(model):
+    # The same option through the CLI and Python; and it changes the prediction.
+    push = "1,0.2,0;0.47,0.01,0.065"
+    cli = subprocess.run([os.environ["PUSHGN_CLI"], "predict", "--weights", WEIGHTS, "--scene", SCENE, "--push", push,
+                          "--json", "--mirror-average"], check=True, capture_output=True, text=True).stdout
+    want = json.loads(cli)["objects_after"]
+    scene = pushgn.load_scene(SCENE)
+    args = (*scene_arrays(scene), [[1, 0.2, 0]], [[0.47, 0.01, 0.065]])
+    pos, rot = pushgn.Predictor(model, threads=1, mirror_average=True).predict(*args)
+    plain, _ = pushgn.Predictor(model, threads=1).predict(*args)
+    for i, o in enumerate(want):
+        assert pos[0, i].tolist() == o["position"]
+        assert rot[0, i].reshape(9).tolist() == o["rotation"]
+    assert not np.array_equal(pos, plain)
+
+
 def test_batch_equals_one_at_a_time_and_mixed_scenes(model):
     rng = np.random.default_rng(3)
     scene = pushgn.load_scene("examples/five_boxes.json")
@@ -196,6 +212,11 @@ def test_eval_equals_the_cli_and_an_independent_computation(model):
     assert pushgn.eval(WEIGHTS, DATA, split="test") == cli
     by_model = pushgn.eval(model, DATA, split="test", threads=1)
     assert "weights" not in by_model and by_model == {k: v for k, v in cli.items() if k != "weights"}
+    mirrored = json.loads(subprocess.run([os.environ["PUSHGN_CLI"], "eval", "--json", "--weights", WEIGHTS, "--data",
+                                          DATA, "--split", "test", "--mirror-average"], check=True, capture_output=True,
+                                         text=True).stdout)
+    assert mirrored["mirror_average"] is True and cli["mirror_average"] is False
+    assert pushgn.eval(WEIGHTS, DATA, split="test", mirror_average=True) == mirrored
 
     # The position error recomputed here from read_dataset and predict_scenes.
     predictor = pushgn.Predictor(model)

@@ -37,17 +37,17 @@ TEST_P(NoAllocation, ScenePredictionInSteadyState) {
   const Scene s = test::random_scene(5, rng);
   std::vector<Push> pushes;
   for (int i = 0; i < 400; ++i) pushes.push_back(test::random_push(s, rng));
-  long counts[2];
-  int i = 0;
-  for (std::size_t n : {std::size_t{5}, std::size_t{400}}) {
-    Predictor pred(model, PredictorOptions{2, Isa::automatic, GetParam()});
-    std::vector<Scene> out;
-    const std::span<const Push> some(pushes.data(), n);
-    pred.predict(s, some, out);
-    counts[i++] = count_allocations([&] { pred.predict(s, some, out); });
+  for (const bool mirror : {false, true}) {  // mirror averaging reuses its scenes too
+    for (std::size_t n : {std::size_t{5}, std::size_t{400}}) {
+      PredictorOptions options{2, Isa::automatic, GetParam()};
+      options.mirror_average = mirror;
+      Predictor pred(model, options);
+      std::vector<Scene> out;
+      const std::span<const Push> some(pushes.data(), n);
+      pred.predict(s, some, out);
+      EXPECT_EQ(count_allocations([&] { pred.predict(s, some, out); }), 0) << n << " pushes, mirror " << mirror;
+    }
   }
-  EXPECT_EQ(counts[0], 0);
-  EXPECT_EQ(counts[1], 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Precision, NoAllocation, ::testing::Values(Precision::fp32, Precision::bf16, Precision::int8),

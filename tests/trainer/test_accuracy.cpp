@@ -76,35 +76,43 @@ struct EvalCli : ::testing::Test {
   }
 };
 
+// With and without --mirror-average (PredictorOptions::mirror_average).
 TEST_F(EvalCli, JsonMatchesAnIndependentComputation) {
-  const CliResult r = run_cli("eval --weights " + (dir / "w.pgnw").string() + " --data " + (dir / "p.jsonl").string() +
-                              " --split test --json");
-  ASSERT_EQ(r.code, 0) << r.out;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
+  for (const bool mirror : {false, true}) {
+    SCOPED_TRACE(mirror ? "mirror-averaged" : "plain");
+    const CliResult r =
+        run_cli("eval --weights " + (dir / "w.pgnw").string() + " --data " + (dir / "p.jsonl").string() +
+                " --split test --json" + (mirror ? " --mirror-average" : ""));
+    ASSERT_EQ(r.code, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["mirror_average"], mirror);
 
-  // The same figures computed here from the runtime's Predictor.
-  Predictor predictor{Model(params)};
-  RunningStats pos, base;
-  long long pushes = 0;
-  std::vector<Scene> after;
-  for (const PushRecord& rec : records) {
-    if (data::split_of_scene(static_cast<std::uint64_t>(rec.scene_id)) != data::Split::test) continue;
-    ++pushes;
-    predictor.predict(rec.before, std::span(&rec.push, 1), after);
-    for (std::size_t i = 0; i < rec.before.objects.size(); ++i) {
-      const Vec3 &p = after[0].objects[i].position, &t = rec.after.objects[i].position,
-                 &b = rec.before.objects[i].position;
-      pos.add(100 * std::hypot(p[0] - t[0], p[1] - t[1], p[2] - t[2]));
-      base.add(100 * std::hypot(b[0] - t[0], b[1] - t[1], b[2] - t[2]));
+    // The same figures computed here from the runtime's Predictor.
+    PredictorOptions options;
+    options.mirror_average = mirror;
+    Predictor predictor{Model(params), options};
+    RunningStats pos, base;
+    long long pushes = 0;
+    std::vector<Scene> after;
+    for (const PushRecord& rec : records) {
+      if (data::split_of_scene(static_cast<std::uint64_t>(rec.scene_id)) != data::Split::test) continue;
+      ++pushes;
+      predictor.predict(rec.before, std::span(&rec.push, 1), after);
+      for (std::size_t i = 0; i < rec.before.objects.size(); ++i) {
+        const Vec3 &p = after[0].objects[i].position, &t = rec.after.objects[i].position,
+                   &b = rec.before.objects[i].position;
+        pos.add(100 * std::hypot(p[0] - t[0], p[1] - t[1], p[2] - t[2]));
+        base.add(100 * std::hypot(b[0] - t[0], b[1] - t[1], b[2] - t[2]));
+      }
     }
+    ASSERT_GT(pushes, 0);
+    EXPECT_EQ(j["pushes"], pushes);
+    EXPECT_NEAR(j["position_error_cm"]["mean"].get<double>(), pos.mean(), 1e-6);
+    EXPECT_NEAR(j["position_error_cm"]["std"].get<double>(), pos.std(), 1e-6);
+    EXPECT_NEAR(j["baseline_no_change"]["position_error_cm"]["mean"].get<double>(), base.mean(), 1e-9);
+    EXPECT_TRUE(j["orientation_error_deg"].contains("mean"));
+    EXPECT_TRUE(j["baseline_no_change"]["orientation_error_deg"].contains("std"));
   }
-  ASSERT_GT(pushes, 0);
-  EXPECT_EQ(j["pushes"], pushes);
-  EXPECT_NEAR(j["position_error_cm"]["mean"].get<double>(), pos.mean(), 1e-6);
-  EXPECT_NEAR(j["position_error_cm"]["std"].get<double>(), pos.std(), 1e-6);
-  EXPECT_NEAR(j["baseline_no_change"]["position_error_cm"]["mean"].get<double>(), base.mean(), 1e-9);
-  EXPECT_TRUE(j["orientation_error_deg"].contains("mean"));
-  EXPECT_TRUE(j["baseline_no_change"]["orientation_error_deg"].contains("std"));
 }
 
 TEST_F(EvalCli, PrintsTableForAllPushes) {

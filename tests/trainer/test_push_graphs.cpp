@@ -8,6 +8,7 @@
 #include "push_graphs.hpp"
 #include "torch_model.hpp"
 #include "trainer/synthetic_pushes.hpp"
+#include "unit/test_support.hpp"
 
 namespace pushgn::train {
 namespace {
@@ -44,39 +45,14 @@ TEST(PushGraphsNormalisation, FloorsJitterKeepsRealVariationAndConstants) {
   EXPECT_FLOAT_EQ(floored.node_in.std[0], raw.node_in.std[0]);
 }
 
-// The scene mirrored in world coordinates across the vertical plane through the push line:
-// p -> H p about the endpoint, H = I - 2 n n^T with n the horizontal normal of d, and R -> H R S:
-// H R maps the box onto its mirror image but is improper; S = diag(1, -1, 1), a reflection of the
-// box's own y axis that maps the box onto itself, makes it a rotation again.
-Scene mirrored_scene(const Scene& scene, const Push& push) {
-  const Vec3 n = {-push.direction[1], push.direction[0], 0};
-  Mat3 h{};
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) h[i * 3 + j] = (i == j ? 1.0 : 0.0) - 2 * n[i] * n[j];
-  Scene out = scene;
-  for (Object& o : out.objects) {
-    double along = 0;
-    for (int i = 0; i < 3; ++i) along += (o.position[i] - push.endpoint[i]) * n[i];
-    for (int i = 0; i < 3; ++i) o.position[i] -= 2 * along * n[i];
-    Mat3 hrs{};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) {
-        for (int k = 0; k < 3; ++k) hrs[i * 3 + j] += h[i * 3 + k] * o.rotation[k * 3 + j];
-        if (j == 1) hrs[i * 3 + j] = -hrs[i * 3 + j];
-      }
-    o.rotation = hrs;
-  }
-  return out;
-}
-
 TEST(PushGraphsMirror, MatchesMirroringTheSceneItself) {
   PushGraphs original, mirrored;
   const std::vector<PushRecord> records = test::synthetic_pushes(6, 4, 11);
   for (const PushRecord& r : records) {
     original.add(r);
     PushRecord m = r;
-    m.before = mirrored_scene(r.before, r.push);
-    m.after = mirrored_scene(r.after, r.push);
+    m.before = test::mirrored_scene(r.before, r.push);
+    m.after = test::mirrored_scene(r.after, r.push);
     mirrored.add(m);
   }
   std::vector<std::int64_t> all(records.size());

@@ -85,24 +85,31 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
     return out;
   };
   const std::vector<pushgn_object> defaults = run(nullptr);
-  const pushgn_predictor_options one_thread = {1, PUSHGN_ISA_SCALAR, 0, 0};
+  const pushgn_predictor_options one_thread = {1, PUSHGN_ISA_SCALAR, 0, 0, 0};
   const std::vector<pushgn_object> scalar = run(&one_thread);
-  const pushgn_predictor_options bf16 = {2, PUSHGN_ISA_AUTOMATIC, PUSHGN_PRECISION_BF16, 0};
+  const pushgn_predictor_options bf16 = {2, PUSHGN_ISA_AUTOMATIC, PUSHGN_PRECISION_BF16, 0, 0};
   const std::vector<pushgn_object> low = run(&bf16);
-  const pushgn_predictor_options int8 = {2, PUSHGN_ISA_AUTOMATIC, PUSHGN_PRECISION_INT8, 0};
+  const pushgn_predictor_options int8 = {2, PUSHGN_ISA_AUTOMATIC, PUSHGN_PRECISION_INT8, 0, 0};
   const std::vector<pushgn_object> quantised = run(&int8);
+  const pushgn_predictor_options mirror = {1, PUSHGN_ISA_SCALAR, 0, 0, 1};
+  const std::vector<pushgn_object> averaged = run(&mirror);
 
   // The same options through the C++ API give the same bytes.
   PredictorOptions o;
   o.threads = 1;
   o.isa = Isa::scalar;
   Predictor cpp(Model(params), o);
+  o.mirror_average = true;
+  Predictor cpp_mirror(Model(params), o);
   const Scene scene = scene_of(objects);
-  std::vector<Scene> expect;
+  std::vector<Scene> expect, expect_mirror;
   cpp.predict(scene, std::vector<Push>{{{1, 0.3, 0}, {0.5, 0.01, 0.065}}}, expect);
+  cpp_mirror.predict(scene, std::vector<Push>{{{1, 0.3, 0}, {0.5, 0.01, 0.065}}}, expect_mirror);
   for (int i = 0; i < 2; ++i) {
     for (int c = 0; c < 3; ++c) {
       EXPECT_EQ(scalar[i].position[c], expect[0].objects[i].position[c]);
+      EXPECT_EQ(averaged[i].position[c], expect_mirror[0].objects[i].position[c]);
+      EXPECT_NE(averaged[i].position[c], scalar[i].position[c]);
       EXPECT_NEAR(defaults[i].position[c], scalar[i].position[c], 1e-4);  // fp32 paths agree to rounding
       EXPECT_NEAR(low[i].position[c], scalar[i].position[c], 0.1);        // bf16: a coarser bound
       EXPECT_NEAR(quantised[i].position[c], scalar[i].position[c], 0.1);  // int8 likewise
@@ -111,18 +118,21 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   }
 
   pushgn_predictor* p = nullptr;
-  const pushgn_predictor_options negative = {-1, PUSHGN_ISA_AUTOMATIC, 0, 0};
+  const pushgn_predictor_options negative = {-1, PUSHGN_ISA_AUTOMATIC, 0, 0, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &negative, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("threads"), std::string::npos);
-  const pushgn_predictor_options unknown = {0, 9, 0, 0};
+  const pushgn_predictor_options unknown = {0, 9, 0, 0, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &unknown, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("unknown isa 9"), std::string::npos);
-  const pushgn_predictor_options int4 = {0, PUSHGN_ISA_AUTOMATIC, 7, 0};
+  const pushgn_predictor_options int4 = {0, PUSHGN_ISA_AUTOMATIC, 7, 0, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &int4, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("unknown precision 7"), std::string::npos);
-  const pushgn_predictor_options too_many = {0, PUSHGN_ISA_AUTOMATIC, 0, 257};
+  const pushgn_predictor_options too_many = {0, PUSHGN_ISA_AUTOMATIC, 0, 257, 0};
   EXPECT_EQ(pushgn_predictor_create_with_options(model, &too_many, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("max_objects is 257"), std::string::npos);
+  const pushgn_predictor_options maybe = {0, PUSHGN_ISA_AUTOMATIC, 0, 0, 2};
+  EXPECT_EQ(pushgn_predictor_create_with_options(model, &maybe, &p), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("mirror_average must be 0 or 1, got 2"), std::string::npos);
   EXPECT_EQ(p, nullptr);
 
   // 65 objects: refused by default (naming the limit) before anything is allocated, accepted
@@ -135,7 +145,7 @@ TEST(CApi, PredictorOptionsMatchTheCppOptions) {
   EXPECT_EQ(pushgn_predict(p, crowd.data(), crowd.size(), &ahead, 1, after.data()), PUSHGN_ERROR_INVALID_ARGUMENT);
   EXPECT_NE(std::string(pushgn_last_error()).find("limit of 64"), std::string::npos) << pushgn_last_error();
   pushgn_predictor_free(p);
-  const pushgn_predictor_options roomy = {1, PUSHGN_ISA_AUTOMATIC, 0, 65};
+  const pushgn_predictor_options roomy = {1, PUSHGN_ISA_AUTOMATIC, 0, 65, 0};
   ASSERT_EQ(pushgn_predictor_create_with_options(model, &roomy, &p), PUSHGN_OK);
   EXPECT_EQ(pushgn_predict(p, crowd.data(), crowd.size(), &ahead, 1, after.data()), PUSHGN_OK) << pushgn_last_error();
   pushgn_predictor_free(p);

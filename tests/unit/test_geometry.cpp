@@ -39,6 +39,34 @@ TEST(Geometry, FrameRoundTrip) {
   }
 }
 
+// The mirror image across the push line: the world-frame reflection written out in the tests, a
+// proper rotation, the same size, and mirroring twice gives the object back.
+TEST(Geometry, MirrorAcrossThePushLine) {
+  std::mt19937_64 rng(31);
+  const Scene s = test::random_scene(6, rng);
+  const Push push = test::random_push(s, rng);
+  const Frame f = push_frame(push);
+  const Scene want = test::mirrored_scene(s, push);
+  for (std::size_t k = 0; k < s.objects.size(); ++k) {
+    const Object m = mirrored_across_push(f, s.objects[k]);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(m.position[i], want.objects[k].position[i], 1e-12);
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(m.rotation[i], want.objects[k].rotation[i], 1e-12);
+    EXPECT_EQ(m.size, s.objects[k].size);
+    EXPECT_NEAR(determinant(m.rotation), 1.0, 1e-12);
+    const Object back = mirrored_across_push(f, m);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(back.position[i], s.objects[k].position[i], 1e-12);
+    for (int i = 0; i < 9; ++i) EXPECT_NEAR(back.rotation[i], s.objects[k].rotation[i], 1e-12);
+  }
+  // A point on the push line is its own image; one beside it lands on the other side.
+  const Object on_line = {"", push.endpoint, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}};
+  const Object image = mirrored_across_push(f, on_line);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(image.position[i], push.endpoint[i], 1e-12);
+  Object beside = on_line;
+  beside.position[0] -= 0.2 * push.direction[1];  // 0.2 m along y of the push frame
+  beside.position[1] += 0.2 * push.direction[0];
+  EXPECT_NEAR(to_frame(f, mirrored_across_push(f, beside)).position[1], -0.2, 1e-12);
+}
+
 TEST(Geometry, NearestRotationOfRotationIsItself) {
   const Mat3 r = test::rotation_ypr(0.4, -0.2, 1.1);
   const Mat3 n = nearest_rotation(r);

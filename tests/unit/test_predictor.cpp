@@ -96,6 +96,64 @@ TEST(Predictor, ManyScenesMatchOneAtATime) {
   EXPECT_THROW(pred.predict(std::span(scenes).first(2), pushes, together), Error);
 }
 
+// Mirror averaging: the mean of the push's outcome and its mirror image's outcome mirrored back,
+// computed here from two plain predictions; the result is mirror-equivariant (the mirrored scene
+// gets the mirror image of the prediction); batch limits count both copies.
+TEST(Predictor, MirrorAverage) {
+  std::mt19937_64 rng(14);
+  const Model model(ModelParams::random(Architecture::paper(), 22));
+  PredictorOptions options;
+  Predictor plain(model, options);
+  options.mirror_average = true;
+  Predictor averaged(model, options);
+  std::vector<Scene> scenes;
+  std::vector<Push> pushes;
+  for (int n : {4, 1, 3}) {
+    scenes.push_back(test::random_scene(n, rng));
+    pushes.push_back(test::random_push(scenes.back(), rng));
+  }
+  std::vector<Scene> got, a, b, mirrored_got;
+  averaged.predict(scenes, pushes, got);
+  ASSERT_EQ(got.size(), scenes.size());
+  double largest_change = 0;
+  for (std::size_t g = 0; g < scenes.size(); ++g) {
+    const Scene mirrored = test::mirrored_scene(scenes[g], pushes[g]);
+    plain.predict(scenes[g], std::span(&pushes[g], 1), a);
+    plain.predict(mirrored, std::span(&pushes[g], 1), b);
+    const Scene back = test::mirrored_scene(b[0], pushes[g]);
+    averaged.predict(mirrored, std::span(&pushes[g], 1), mirrored_got);
+    const Scene equivariant = test::mirrored_scene(mirrored_got[0], pushes[g]);
+    for (std::size_t k = 0; k < scenes[g].objects.size(); ++k) {
+      const Object& o = got[g].objects[k];
+      EXPECT_EQ(o.name, scenes[g].objects[k].name);
+      EXPECT_EQ(o.size, scenes[g].objects[k].size);
+      Mat3 mean;
+      for (int i = 0; i < 9; ++i) mean[i] = 0.5 * (a[0].objects[k].rotation[i] + back.objects[k].rotation[i]);
+      const Mat3 want = nearest_rotation(mean);
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(o.position[i], 0.5 * (a[0].objects[k].position[i] + back.objects[k].position[i]), 1e-5);
+        EXPECT_NEAR(o.position[i], equivariant.objects[k].position[i], 1e-5);
+        largest_change = std::max(largest_change, std::abs(o.position[i] - a[0].objects[k].position[i]));
+      }
+      for (int i = 0; i < 9; ++i) {
+        EXPECT_NEAR(o.rotation[i], want[i], 1e-5);
+        EXPECT_NEAR(o.rotation[i], equivariant.objects[k].rotation[i], 1e-5);
+      }
+      EXPECT_NEAR(determinant(o.rotation), 1.0, 1e-9);
+    }
+  }
+  EXPECT_GT(largest_change, 1e-3) << "a random model is not mirror-symmetric: averaging must change something";
+
+  // One push's two copies must fit the memory limit that one copy alone fits.
+  const Scene& big = scenes[0];
+  options.max_batch_bytes = batch_bytes(big.objects.size(), big.objects.size() * (big.objects.size() - 1));
+  Predictor tight(model, options);
+  EXPECT_THROW(tight.predict(big, std::span(&pushes[0], 1), got), Error);
+  options.mirror_average = false;
+  Predictor tight_plain(model, options);
+  EXPECT_NO_THROW(tight_plain.predict(big, std::span(&pushes[0], 1), got));
+}
+
 // Pusher inputs (docs/model.md): a model that reads the pusher predicts differently for another
 // one, per push when asked; a model that does not is unaffected; a bad size is refused.
 TEST(Predictor, PusherInputs) {

@@ -46,6 +46,32 @@ inline Push random_push(const Scene& s, std::mt19937_64& rng) {
   return {{std::cos(a), std::sin(a), 0.0}, {t[0] + off(rng), t[1] + off(rng), 0.065}};
 }
 
+// The scene mirrored in world coordinates across the vertical plane through the push line
+// (written out independently of pushgn::mirrored_across_push, which it checks):
+// p -> H p about the endpoint, H = I - 2 n n^T with n the horizontal normal of d (unit), and R -> H R S:
+// H R maps the box onto its mirror image but is improper; S = diag(1, -1, 1), a reflection of the
+// box's own y axis that maps the box onto itself, makes it a rotation again.
+inline Scene mirrored_scene(const Scene& scene, const Push& push) {
+  const Vec3 n = {-push.direction[1], push.direction[0], 0};
+  Mat3 h{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) h[i * 3 + j] = (i == j ? 1.0 : 0.0) - 2 * n[i] * n[j];
+  Scene out = scene;
+  for (Object& o : out.objects) {
+    double along = 0;
+    for (int i = 0; i < 3; ++i) along += (o.position[i] - push.endpoint[i]) * n[i];
+    for (int i = 0; i < 3; ++i) o.position[i] -= 2 * along * n[i];
+    Mat3 hrs{};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        for (int k = 0; k < 3; ++k) hrs[i * 3 + j] += h[i * 3 + k] * o.rotation[k * 3 + j];
+        if (j == 1) hrs[i * 3 + j] = -hrs[i * 3 + j];
+      }
+    o.rotation = hrs;
+  }
+  return out;
+}
+
 // The paper architecture shrunk to width w (fast tests), same structure.
 inline Architecture small_architecture(int w, int steps) {
   Architecture a = Architecture::paper();

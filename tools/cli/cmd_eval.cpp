@@ -11,7 +11,7 @@ namespace pushgn::cli {
 
 const char* const kEvalUsage =
     "usage: pushgn eval --weights W.pgnw --data D [--split all|train|validation|test] [--json]\n"
-    "                   [--boxes all|off-base|base] [--allow-unfinished]\n"
+    "                   [--boxes all|off-base|base] [--mirror-average] [--allow-unfinished]\n"
     "\n"
     "Predicts every recorded push of D with the runtime and compares with what really happened\n"
     "(docs/accuracy.md): mean and std of the position error (cm, box centres) and orientation error\n"
@@ -23,6 +23,8 @@ const char* const kEvalUsage =
     "  --split S     only pushes of scenes in split S (70/20/10 by scene); default all\n"
     "  --boxes B     off-base: only pushes whose scene before has a box lying on another face (its\n"
     "                z axis over 5 degrees from up); base: only the others; default all\n"
+    "  --mirror-average  predict each push and its mirror image and average the two (twice the\n"
+    "                cost; PredictorOptions::mirror_average)\n"
     "  --json        print one JSON object instead of the table\n"
     "  --allow-unfinished  read a dataset still being generated up to its last complete record\n";
 
@@ -32,6 +34,7 @@ int run_eval(const std::vector<std::string>& argv) {
                          {"split", true},
                          {"boxes", true},
                          {"json", false},
+                         {"mirror-average", false},
                          {"allow-unfinished", false}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const std::string weights = args.required("weights");
@@ -45,7 +48,9 @@ int run_eval(const std::vector<std::string>& argv) {
   } catch (const Error& e) {
     throw UsageError{std::string("--") + e.what()};
   }
-  Predictor predictor(Model::load(weights));
+  PredictorOptions options;
+  options.mirror_average = args.has("mirror-average");
+  Predictor predictor(Model::load(weights), options);
   const eval::EvalResult result = eval::evaluate(predictor, request);
 
   if (args.has("json")) {
@@ -53,8 +58,9 @@ int run_eval(const std::vector<std::string>& argv) {
     j["weights"] = weights;
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("weights: %s\ndata: %s (split %s%s%s)\n%s", weights.c_str(), request.data.c_str(),
-                request.split.c_str(), request.boxes == "all" ? "" : (", boxes " + request.boxes).c_str(),
+    std::printf("weights: %s%s\ndata: %s (split %s%s%s)\n%s", weights.c_str(),
+                options.mirror_average ? " (mirror-averaged)" : "", request.data.c_str(), request.split.c_str(),
+                request.boxes == "all" ? "" : (", boxes " + request.boxes).c_str(),
                 result.data_finished ? "" : ", unfinished file", result.table.to_text().c_str());
   }
   return 0;

@@ -21,7 +21,8 @@ namespace pushgn::cli {
 const char* const kEvalplanUsage =
     "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
     "                       [--physics] [--heuristic] [--open-loop] [--first T] [--cone C] [--json OUT.json]\n"
-    "                       [--family F] [--pose-noise M,DEG] [--noise-samples M] [--bf16 | --int8] [--quiet]\n"
+    "                       [--family F] [--pose-noise M,DEG] [--noise-samples M] [--bf16 | --int8]\n"
+    "                       [--mirror-average] [--quiet]\n"
     "\n"
     "Random scenes of the generator's distribution and random relation goals that do not hold\n"
     "yet (docs/planner.md, \"Evaluation\"). A task is feasible when the planner driven by MuJoCo, sampling without\n"
@@ -47,6 +48,7 @@ const char* const kEvalplanUsage =
     "  --noise-samples M  tell the model's planner the pose noise: it also predicts every candidate\n"
     "                  from M noisy copies of the observed scene and keeps the worst (default 0)\n"
     "  --bf16, --int8  run the model's process block in bf16 or int8 (default fp32)\n"
+    "  --mirror-average  the model predicts every candidate and its mirror image, averaged\n"
     "  --json OUT      write the figures and every task as JSON\n"
     "  --quiet         no line per task\n";
 
@@ -236,6 +238,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                          {"noise-samples", true},
                          {"bf16", false},
                          {"int8", false},
+                         {"mirror-average", false},
                          {"cone", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const long long tasks = args.integer("tasks", -1), seed = args.integer("seed", -1), first = args.integer("first", 0);
@@ -296,6 +299,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
   if (args.has("bf16") && args.has("int8")) throw UsageError{"--bf16 and --int8: choose one"};
   if (args.has("bf16")) run.precision = Precision::bf16;
   if (args.has("int8")) run.precision = Precision::int8;
+  run.mirror_average = args.has("mirror-average");
   const char* precision = run.precision == Precision::bf16   ? "bf16"
                           : run.precision == Precision::int8 ? "int8"
                                                              : "fp32";
@@ -375,12 +379,13 @@ int run_evalplan(const std::vector<std::string>& argv) {
 
   std::printf(
       "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg%s, "
-      "model in %s), %d feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics planner "
+      "model in %s%s), %d feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics "
+      "planner "
       "(%lld given up by MuJoCo, counted as moving nothing)\n",
       tasks, task_family_name(family), seed, max_pushes, max_pushes == 1 ? "" : "es", candidates,
       closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg,
       noise_samples > 0 ? (" (model told: " + std::to_string(noise_samples) + " noisy copies)").c_str() : "", precision,
-      feasible_tasks, simulated, simulation_failures);
+      run.mirror_average ? ", mirror-averaged" : "", feasible_tasks, simulated, simulation_failures);
   std::printf("%-10s %22s %14s %14s %26s %18s\n", "method", "success among feasible", "95 % interval", "success (all)",
               "predicted success, failed", "plan ms mean/med");
   for (const MethodStats* m : {&model, &physics, &floor}) {
@@ -407,6 +412,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                           {"cone", cone},
                           {"family", task_family_name(family)},
                           {"precision", precision},
+                          {"mirror_average", run.mirror_average},
                           {"pose_noise", {{"position_m", noise.position_m}, {"yaw_deg", noise.yaw_deg}}},
                           {"noise_samples", noise_samples},
                           {"candidates", candidates},

@@ -21,7 +21,8 @@ const char* const kPlanUsage =
     "usage: pushgn plan (--weights W.pgnw | --physics) --scene S.json --goal \"right_of(a, b)\" [--goal ...]\n"
     "                   [--candidates 200] [--max-pushes 3] [--refine-rounds 2] [--extra-rounds 4] [--seed 1]\n"
     "                   [--no-stay-put]\n"
-    "                   [--bf16 | --int8] [--threads T] [--max-objects 64] [--json OUT.json] [--svg OUT.svg]\n"
+    "                   [--bf16 | --int8] [--mirror-average] [--threads T] [--max-objects 64]\n"
+    "                   [--json OUT.json] [--svg OUT.svg]\n"
     "\n"
     "Plans up to --max-pushes pushes that make every goal relation true (docs/planner.md).\n"
     "  --weights W        model weight file (.pgnw)\n"
@@ -38,6 +39,8 @@ const char* const kPlanUsage =
     "  --no-stay-put      let objects that are no subject move\n"
     "  --bf16             run the model's process block in bf16 (fast with AVX512_BF16; docs/performance.md)\n"
     "  --int8             run it in int8 (fast with AVX512_VNNI)\n"
+    "  --mirror-average   predict every candidate and its mirror image, averaged (more accurate\n"
+    "                     predictions, twice the model time; docs/accuracy.md)\n"
     "  --threads T        model threads (default 0: all cores); plans are the same for any T\n"
     "  --max-objects N    largest scene the model accepts, 1..256 (default 64; the work grows as N^2)\n"
     "  --json OUT         write the plan as JSON (\"-\": standard output)\n"
@@ -134,6 +137,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
                          {"no-stay-put", false},
                          {"bf16", false},
                          {"int8", false},
+                         {"mirror-average", false},
                          {"threads", true},
                          {"max-objects", true},
                          {"json", true},
@@ -151,14 +155,17 @@ int run_plan(const std::vector<std::string>& argv_in) {
   options.seed = static_cast<std::uint64_t>(seed);
   if (args.has("physics") == args.has("weights")) throw UsageError{"give either --weights or --physics"};
   if (args.has("cone") && !args.has("physics")) throw UsageError{"--cone sets the physics of --physics"};
-  if (args.has("physics") && (args.has("bf16") || args.has("int8") || args.has("threads")))
-    throw UsageError{"--bf16, --int8 and --threads choose how the model runs; --physics has no model"};
+  if (args.has("physics") &&
+      (args.has("bf16") || args.has("int8") || args.has("threads") || args.has("mirror-average")))
+    throw UsageError{
+        "--bf16, --int8, --mirror-average and --threads choose how the model runs; --physics has no model"};
   if (args.has("bf16") && args.has("int8")) throw UsageError{"--bf16 and --int8: choose one"};
   PredictorOptions run;
   run.threads = bounded(args, "threads", 0, 0, 1024);
   run.max_objects = bounded(args, "max-objects", run.max_objects, 1, kMaxObjects);
   if (args.has("bf16")) run.precision = Precision::bf16;
   if (args.has("int8")) run.precision = Precision::int8;
+  run.mirror_average = args.has("mirror-average");
 
   const PlanningScene ps = load_planning_scene(args.required("scene"));
   Goal goal;

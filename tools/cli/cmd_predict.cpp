@@ -12,7 +12,7 @@ namespace pushgn::cli {
 
 const char* const kPredictUsage =
     "usage: pushgn predict --weights W.pgnw --scene S.json --push \"dx,dy,dz;ex,ey,ez\" [--json]\n"
-    "                      [--max-objects 64] [--pusher W,D]\n"
+    "                      [--max-objects 64] [--pusher W,D] [--mirror-average]\n"
     "\n"
     "Predicts where every object of the scene ends up after one push.\n"
     "  --weights W   model weight file (.pgnw)\n"
@@ -22,12 +22,18 @@ const char* const kPredictUsage =
     "  --json        print a JSON push record (objects_before, push, objects_after)\n"
     "  --max-objects N  largest scene accepted, 1..256 (default 64; the work grows as N^2)\n"
     "  --pusher W,D  the pusher's width across the push and depth along it, metres (default\n"
-    "                0.08,0.03); read by models with pusher inputs, ignored by others\n";
+    "                0.08,0.03); read by models with pusher inputs, ignored by others\n"
+    "  --mirror-average  also predict the push's mirror image and average the two (more accurate,\n"
+    "                twice the cost; docs/accuracy.md)\n";
 
 int run_predict(const std::vector<std::string>& argv) {
-  const Args args(
-      argv,
-      {{"weights", true}, {"scene", true}, {"push", true}, {"json", false}, {"max-objects", true}, {"pusher", true}});
+  const Args args(argv, {{"weights", true},
+                         {"scene", true},
+                         {"push", true},
+                         {"json", false},
+                         {"max-objects", true},
+                         {"pusher", true},
+                         {"mirror-average", false}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   PredictorOptions options;
   const long long max_objects = args.integer("max-objects", options.max_objects);
@@ -35,6 +41,7 @@ int run_predict(const std::vector<std::string>& argv) {
     throw UsageError{"--max-objects must be in 1.." + std::to_string(kMaxObjects)};
   }
   options.max_objects = static_cast<int>(max_objects);
+  options.mirror_average = args.has("mirror-average");
   if (args.has("pusher")) {
     const std::string spec = args.get("pusher", "");
     char rest = 0;

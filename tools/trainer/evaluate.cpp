@@ -62,6 +62,7 @@ EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
                 (all_boxes ? std::string() : " with --boxes " + request.boxes));
   }
   result.data_finished = source.finished();
+  result.mirror_average = predictor.options().mirror_average;
   return result;
 }
 
@@ -71,6 +72,7 @@ nlohmann::json result_json(const EvalResult& result, const EvalRequest& request)
   j["split"] = request.split;
   j["boxes"] = request.boxes;
   j["data_finished"] = result.data_finished;
+  j["mirror_average"] = result.mirror_average;
   return j;
 }
 

@@ -21,6 +21,7 @@ struct EvalRequest {
 struct EvalResult {
   AccuracyTable table;
   bool data_finished = true;
+  bool mirror_average = false;  // the predictor's PredictorOptions::mirror_average
 };
 
 // Throws Error naming the option unless `request`'s split and boxes are known values.

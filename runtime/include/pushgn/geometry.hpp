@@ -24,6 +24,12 @@ Object to_frame(const Frame& frame, const Object& world);
 // Inverse of to_frame: a frame-local object back in world coordinates.
 Object from_frame(const Frame& frame, const Object& local);
 
+// The mirror image of a world-frame object across the vertical plane through the push line (push
+// frame y -> -y), with its own y axis negated so that it stays a right-handed box (a box is its
+// own mirror image; the size is unchanged): R -> M R M in the push frame, M = diag(1, -1, 1).
+// Mirroring twice gives the object back exactly. The push itself is its own mirror image.
+Object mirrored_across_push(const Frame& push_frame, const Object& world);
+
 // `o` moved by (dx, dy) on the table and turned by `yaw` radians about the vertical through its
 // centre (rotation Rz(yaw) R): a planar change of pose that keeps the box on its face.
 Object moved_on_table(const Object& o, double dx, double dy, double yaw);

@@ -201,6 +201,12 @@ struct PredictorOptions {
   // The pusher the predictions are for, read by models with pusher inputs (docs/model.md,
   // "Pusher inputs"); sizes in [0.001, 1] m (checked for every model). Other models ignore it.
   PusherSize pusher{};
+  // Also predict each push's mirror image (the scene mirrored across the vertical plane through
+  // the push line, which maps the push onto itself) and return the mean of the two outcomes,
+  // mirrored back: positions averaged, rotations the nearest rotation to the mean matrix. The
+  // physics is mirror-symmetric, the model only approximately: the mean is more accurate
+  // (docs/accuracy.md, "Mirror averaging") at twice the cost of a call.
+  bool mirror_average = false;
 };
 
 // The memory the graphs of a predict call over `graphs` scenes of `nodes` objects in all and
@@ -243,6 +249,10 @@ class Predictor {
 
  private:
   struct Workspace;
+  // The shared body of the scene-level predict calls (scenes already checked).
+  template <class SceneOf>
+  void run_scenes(std::size_t count, SceneOf scene_of, std::span<const Push> pushes,
+                  std::span<const PusherSize> pushers, std::vector<Scene>& out);
   Model model_;
   std::unique_ptr<Workspace> ws_;
 };

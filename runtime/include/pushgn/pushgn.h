@@ -82,8 +82,9 @@ typedef enum pushgn_precision {
 typedef struct pushgn_predictor_options {
   int threads; /* 0: the process-wide pool of all cores, shared; 1: the calling thread only; N: the shared pool of N */
   int isa;     /* a pushgn_isa value (kernel family); one this CPU lacks is an error */
-  int precision;   /* a pushgn_precision value; another is an error */
-  int max_objects; /* most objects per scene, 1..256; 0: the default, 64 (more is an error naming it) */
+  int precision;      /* a pushgn_precision value; another is an error */
+  int max_objects;    /* most objects per scene, 1..256; 0: the default, 64 (more is an error naming it) */
+  int mirror_average; /* 1: also predict each push's mirror image and average (more accurate, twice the cost); 0: off */
 } pushgn_predictor_options;
 
 typedef struct pushgn_model pushgn_model;         /* immutable loaded weights */

@@ -65,8 +65,14 @@ pushgn_status pushgn_predictor_create_with_options(const pushgn_model* model, co
     return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
                 "pushgn_predictor_create_with_options: unknown precision " + std::to_string(options->precision));
   }
+  if (options->mirror_average != 0 && options->mirror_average != 1) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
+                "pushgn_predictor_create_with_options: mirror_average must be 0 or 1, got " +
+                    std::to_string(options->mirror_average));
+  }
   pushgn::PredictorOptions o;
   o.threads = options->threads;
+  o.mirror_average = options->mirror_average == 1;
   o.isa = static_cast<pushgn::Isa>(options->isa);
   o.precision = static_cast<pushgn::Precision>(options->precision);
   if (options->max_objects != 0) o.max_objects = options->max_objects;  // out of range: the C++ error

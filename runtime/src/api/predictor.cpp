@@ -27,6 +27,7 @@ struct Predictor::Workspace {
   std::optional<detail::Executor> executor;  // empty when options.reference
   GraphBatch batch;
   GraphPrediction prediction;
+  Scene mirrored, mirrored_out;  // mirror_average: one push's mirrored scene and its outcome
 };
 
 Predictor::Predictor(Model model) : Predictor(std::move(model), PredictorOptions{}) {}
@@ -119,6 +120,19 @@ void check_scene(const Scene& scene) {
   }
 }
 
+// `scene` mirrored across the push line (mirrored_across_push), into `out` (its memory reused).
+void mirror_scene(const Frame& push_frame, const Scene& scene, Scene& out) {
+  out.objects.resize(scene.objects.size());
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Object m = mirrored_across_push(push_frame, scene.objects[i]);
+    Object& r = out.objects[i];
+    r.name = scene.objects[i].name;
+    r.position = m.position;
+    r.rotation = m.rotation;
+    r.size = m.size;
+  }
+}
+
 }  // namespace
 
 void Predictor::predict_graphs(const GraphBatch& batch, GraphPrediction& out) {
@@ -127,16 +141,8 @@ void Predictor::predict_graphs(const GraphBatch& batch, GraphPrediction& out) {
 
 void Predictor::predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) {
   check_scene(scene);
-  check_batch_size(ws_->options, pushes.size(), [&](std::size_t) -> const Scene& { return scene; });
-  ws_->batch.clear();
-  for (const Push& p : pushes) {
-    append_push_graph(ws_->batch, scene, p, model_.architecture().box_frames, ws_->options.pusher);
-  }
-  out.resize(pushes.size());
-  if (pushes.empty()) return;
-  forward(ws_->executor, model_.params(), ws_->batch, ws_->prediction, false);
-  for (std::size_t i = 0; i < pushes.size(); ++i)
-    decode(ws_->prediction, ws_->batch, static_cast<int>(i), scene, pushes[i], out[i]);
+  run_scenes(
+      pushes.size(), [&](std::size_t) -> const Scene& { return scene; }, pushes, {}, out);
 }
 
 void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out) {
@@ -157,18 +163,46 @@ void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pus
   if (!pushers.empty() && pushers.size() != pushes.size())
     throw Error("predict: " + std::to_string(pushers.size()) + " pushers for " + std::to_string(pushes.size()) +
                 " pushes");
-  check_batch_size(ws_->options, scenes.size(), [&](std::size_t i) -> const Scene& { return scenes[i]; });
-  ws_->batch.clear();
-  for (std::size_t i = 0; i < scenes.size(); ++i) {
-    check_scene(scenes[i]);
-    append_push_graph(ws_->batch, scenes[i], pushes[i], model_.architecture().box_frames,
-                      pushers.empty() ? ws_->options.pusher : pushers[i]);
+  for (const Scene& s : scenes) check_scene(s);
+  run_scenes(
+      scenes.size(), [&](std::size_t i) -> const Scene& { return scenes[i]; }, pushes, pushers, out);
+}
+
+template <class SceneOf>
+void Predictor::run_scenes(std::size_t count, SceneOf scene_of, std::span<const Push> pushes,
+                           std::span<const PusherSize> pushers, std::vector<Scene>& out) {
+  Workspace& w = *ws_;
+  const bool mirror = w.options.mirror_average;
+  const std::size_t copies = mirror ? 2 : 1;  // graph copies * i + c: the push, then its mirror image
+  check_batch_size(w.options, count * copies, [&](std::size_t j) -> const Scene& { return scene_of(j / copies); });
+  w.batch.clear();
+  for (std::size_t i = 0; i < count; ++i) {
+    const PusherSize& pusher = pushers.empty() ? w.options.pusher : pushers[i];
+    append_push_graph(w.batch, scene_of(i), pushes[i], model_.architecture().box_frames, pusher);
+    if (mirror) {
+      mirror_scene(push_frame(pushes[i]), scene_of(i), w.mirrored);
+      append_push_graph(w.batch, w.mirrored, pushes[i], model_.architecture().box_frames, pusher);
+    }
   }
-  out.resize(pushes.size());
-  if (pushes.empty()) return;
-  forward(ws_->executor, model_.params(), ws_->batch, ws_->prediction, false);
-  for (std::size_t i = 0; i < pushes.size(); ++i)
-    decode(ws_->prediction, ws_->batch, static_cast<int>(i), scenes[i], pushes[i], out[i]);
+  out.resize(count);
+  if (count == 0) return;
+  forward(w.executor, model_.params(), w.batch, w.prediction, false);
+  for (std::size_t i = 0; i < count; ++i) {
+    const Scene& scene = scene_of(i);
+    decode(w.prediction, w.batch, static_cast<int>(copies * i), scene, pushes[i], out[i]);
+    if (!mirror) continue;
+    const Frame frame = push_frame(pushes[i]);
+    mirror_scene(frame, scene, w.mirrored);
+    decode(w.prediction, w.batch, static_cast<int>(copies * i + 1), w.mirrored, pushes[i], w.mirrored_out);
+    for (std::size_t k = 0; k < scene.objects.size(); ++k) {
+      const Object back = mirrored_across_push(frame, w.mirrored_out.objects[k]);
+      Object& o = out[i].objects[k];
+      Mat3 mean;
+      for (int j = 0; j < 3; ++j) o.position[j] = 0.5 * (o.position[j] + back.position[j]);
+      for (int j = 0; j < 9; ++j) mean[j] = 0.5 * (o.rotation[j] + back.rotation[j]);
+      o.rotation = nearest_rotation(mean);
+    }
+  }
 }
 
 }  // namespace pushgn

@@ -40,6 +40,14 @@ Object from_frame(const Frame& frame, const Object& local) {
   return world;
 }
 
+Object mirrored_across_push(const Frame& push_frame, const Object& world) {
+  Object local = to_frame(push_frame, world);
+  local.position[1] = -local.position[1];
+  // (M R M)_ij = m_i m_j R_ij: the entries with exactly one index 1 change sign.
+  for (int i : {1, 3, 5, 7}) local.rotation[i] = -local.rotation[i];
+  return from_frame(push_frame, local);
+}
+
 Object moved_on_table(const Object& o, double dx, double dy, double yaw) {
   Object out = o;
   out.position[0] += dx;
