@@ -108,27 +108,39 @@ struct Entrant {
   }
 };
 
-// Runs the entrants in rounds, one run each per round, so that load changes on a shared machine
+// One run of an entrant, timed (the first is its warm-up).
+void run_once(Entrant& e, const Settings& s) {
+  const auto t0 = Clock::now();
+  const double c0 = s.cpu_clock ? thread_cpu_seconds() : 0.0;
+  e.run();
+  const double t = s.cpu_clock ? thread_cpu_seconds() - c0 : std::chrono::duration<double>(Clock::now() - t0).count();
+  if (e.timed < 0) {
+    e.warmup = t;
+  } else {
+    e.best = std::min(e.best, t);
+    e.total += t;
+    e.times.push_back(t);
+  }
+  ++e.timed;
+}
+
+// Each entrant's turn in a round lasts at least this long (one run of an entrant slower than it):
+// the thread pool an entrant leaves spinning (oneDNN's OpenMP team polls for a while after each
+// call) then slows only the first runs of the next entrant's turn, not every run of it; at batch 1
+// one run per turn measured pushgn 28 % slower beside oneDNN than alone.
+constexpr double kTurnSeconds = 0.02;
+
+// Runs the entrants in rounds, one turn each per round, so that load changes on a shared machine
 // hit all of them alike.
 void race(std::vector<Entrant>& entrants, const Settings& s) {
   for (bool more = true; more;) {
     more = false;
     for (Entrant& e : entrants) {
-      if (e.done(s)) continue;
-      const auto t0 = Clock::now();
-      const double c0 = s.cpu_clock ? thread_cpu_seconds() : 0.0;
-      e.run();
-      const double t =
-          s.cpu_clock ? thread_cpu_seconds() - c0 : std::chrono::duration<double>(Clock::now() - t0).count();
-      if (e.timed < 0) {
-        e.warmup = t;
-      } else {
-        e.best = std::min(e.best, t);
-        e.total += t;
-        e.times.push_back(t);
+      const auto turn = Clock::now();
+      while (!e.done(s) && std::chrono::duration<double>(Clock::now() - turn).count() < kTurnSeconds) {
+        run_once(e, s);
+        more = true;
       }
-      ++e.timed;
-      more = true;
     }
   }
   for (Entrant& e : entrants) {

@@ -1,6 +1,7 @@
-// bf16 GEMM with fp32 accumulation, 8 rows x 32 columns per tile, AVX-512 BF16 (vdpbf16ps:
-// each step consumes a pair of k, so the packed weights interleave k pairs per column).
-// A call with mr < 8 rows runs a tile compiled for exactly mr rows (no work on absent rows).
+// bf16 GEMM with fp32 accumulation, 8 rows x 32 columns per tile (up to 6 rows x 64 columns),
+// AVX-512 BF16 (vdpbf16ps: each step consumes a pair of k, so the packed weights interleave k
+// pairs per column). A call with mr < 8 rows runs a tile compiled for exactly mr rows (no work on
+// absent rows).
 #include <immintrin.h>
 
 #include <cstring>
@@ -27,7 +28,82 @@ __m256i as_bits(__m256bh x) {
   return y;
 }
 
-// A tile of MR rows (1..8): every row loop unrolled for exactly the rows there are.
+// MR rows (1..8) by NV x 16 columns (NV = 2: one packed panel of 32; NV = 4: two adjacent panels),
+// every loop unrolled. Each output column is the same chain of vdpbf16ps over k whatever MR and
+// NV are, so every tile gives the same bits per row.
+template <std::size_t MR, std::size_t NV>
+void columns(std::size_t n0, std::size_t nc, std::size_t kc, const bf16* const* ar, const float* const* ir,
+             const float* const* jr, const std::size_t* cr, const bf16* w, void* c, const GemmEpilogue& ep) {
+  const std::size_t left = nc - n0;
+  __mmask16 mask[NV];
+#pragma GCC unroll 4
+  for (std::size_t v = 0; v < NV; ++v) mask[v] = lanes(left > 16 * v ? left - 16 * v : 0);
+  const __m512 zero = _mm512_setzero_ps();
+  __m512 acc[MR][NV];
+  if (ep.init != nullptr) {
+#pragma GCC unroll 8
+    for (std::size_t m = 0; m < MR; ++m) {
+#pragma GCC unroll 4
+      for (std::size_t v = 0; v < NV; ++v) acc[m][v] = _mm512_maskz_loadu_ps(mask[v], ir[m] + n0 + 16 * v);
+    }
+    if (ep.init2 != nullptr) {
+#pragma GCC unroll 8
+      for (std::size_t m = 0; m < MR; ++m) {
+#pragma GCC unroll 4
+        for (std::size_t v = 0; v < NV; ++v)
+          acc[m][v] = _mm512_add_ps(acc[m][v], _mm512_maskz_loadu_ps(mask[v], jr[m] + n0 + 16 * v));
+      }
+    }
+  } else {
+#pragma GCC unroll 8
+    for (std::size_t m = 0; m < MR; ++m) {
+#pragma GCC unroll 4
+      for (std::size_t v = 0; v < NV; ++v) acc[m][v] = zero;
+    }
+  }
+  // Panel p holds columns [32p, 32p + 32), k pairs interleaved: vector v of a k pair is in panel
+  // n0 / 32 + v / 2, at (v % 2) * 32 elements.
+  const bf16* wp = w + (n0 / kNr) * kc * kNr;
+  const std::size_t panel = kc * kNr;
+  for (std::size_t k = 0; k < kc; k += 2) {
+    __m512bh b[NV];
+#pragma GCC unroll 4
+    for (std::size_t v = 0; v < NV; ++v) b[v] = as_bh(_mm512_loadu_si512(wp + (v / 2) * panel + (v % 2) * 32));
+    wp += 2 * kNr;
+#pragma GCC unroll 8
+    for (std::size_t m = 0; m < MR; ++m) {
+      std::int32_t pair;
+      std::memcpy(&pair, ar[m] + k, sizeof pair);
+      const __m512bh x = as_bh(_mm512_set1_epi32(pair));
+#pragma GCC unroll 4
+      for (std::size_t v = 0; v < NV; ++v) acc[m][v] = _mm512_dpbf16_ps(acc[m][v], x, b[v]);
+    }
+  }
+  __m512 scale[NV], shift[NV];
+#pragma GCC unroll 4
+  for (std::size_t v = 0; v < NV; ++v) {
+    scale[v] = ep.scale != nullptr ? _mm512_loadu_ps(ep.scale + n0 + 16 * v) : _mm512_set1_ps(1.0f);
+    shift[v] = ep.shift != nullptr ? _mm512_loadu_ps(ep.shift + n0 + 16 * v) : zero;
+  }
+#pragma GCC unroll 8
+  for (std::size_t m = 0; m < MR; ++m) {
+#pragma GCC unroll 4
+    for (std::size_t v = 0; v < NV; ++v) {
+      __m512 y = _mm512_fmadd_ps(acc[m][v], scale[v], shift[v]);
+      if (ep.relu) y = _mm512_max_ps(y, zero);
+      if (ep.store_bf16) {
+        _mm256_mask_storeu_epi16(static_cast<bf16*>(c) + cr[m] + n0 + 16 * v, mask[v], as_bits(_mm512_cvtneps_pbh(y)));
+      } else {
+        _mm512_mask_storeu_ps(static_cast<float*>(c) + cr[m] + n0 + 16 * v, mask[v], y);
+      }
+    }
+  }
+}
+
+// A tile of MR rows (1..8). Up to 6 rows, two panels at a time where there are two: 2 x 16 lanes
+// per row give too few independent accumulators to hide vdpbf16ps's latency. Measured on one
+// 5-object scene, one push, one thread (its node MLPs are 5-row tiles): 0.089 -> 0.078 ms a
+// prediction. The same in the fp32 kernel changed nothing there (FMA's latency is shorter).
 template <std::size_t MR>
 void tile(std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride, const bf16* w, void* c,
           std::size_t c_stride, const GemmEpilogue& ep) {
@@ -42,65 +118,11 @@ void tile(std::size_t nc, std::size_t kc, const bf16* a, std::size_t a_stride, c
     jr[m] = ep.init2 != nullptr ? ep.init2 + (ep.init2_index != nullptr ? ep.init2_index[m] : m) * ep.init2_stride
                                 : nullptr;
   }
-  const __m512 zero = _mm512_setzero_ps();
-  for (std::size_t n0 = 0; n0 < nc; n0 += kNr) {
-    const std::size_t left = nc - n0;
-    const __mmask16 m0 = lanes(left), m1 = lanes(left > 16 ? left - 16 : 0);
-    __m512 acc[MR][2];
-    if (ep.init != nullptr) {
-#pragma GCC unroll 8
-      for (std::size_t m = 0; m < MR; ++m) {
-        acc[m][0] = _mm512_maskz_loadu_ps(m0, ir[m] + n0);
-        acc[m][1] = _mm512_maskz_loadu_ps(m1, ir[m] + n0 + 16);
-      }
-      if (ep.init2 != nullptr) {
-#pragma GCC unroll 8
-        for (std::size_t m = 0; m < MR; ++m) {
-          acc[m][0] = _mm512_add_ps(acc[m][0], _mm512_maskz_loadu_ps(m0, jr[m] + n0));
-          acc[m][1] = _mm512_add_ps(acc[m][1], _mm512_maskz_loadu_ps(m1, jr[m] + n0 + 16));
-        }
-      }
-    } else {
-#pragma GCC unroll 8
-      for (std::size_t m = 0; m < MR; ++m) acc[m][0] = acc[m][1] = zero;
-    }
-    const bf16* wp = w + (n0 / kNr) * kc * kNr;
-    for (std::size_t k = 0; k < kc; k += 2) {
-      const __m512bh b0 = as_bh(_mm512_loadu_si512(wp));
-      const __m512bh b1 = as_bh(_mm512_loadu_si512(wp + 32));
-      wp += 2 * kNr;
-#pragma GCC unroll 8
-      for (std::size_t m = 0; m < MR; ++m) {
-        std::int32_t pair;
-        std::memcpy(&pair, ar[m] + k, sizeof pair);
-        const __m512bh x = as_bh(_mm512_set1_epi32(pair));
-        acc[m][0] = _mm512_dpbf16_ps(acc[m][0], x, b0);
-        acc[m][1] = _mm512_dpbf16_ps(acc[m][1], x, b1);
-      }
-    }
-    const __m512 s0 = ep.scale != nullptr ? _mm512_loadu_ps(ep.scale + n0) : _mm512_set1_ps(1.0f);
-    const __m512 s1 = ep.scale != nullptr ? _mm512_loadu_ps(ep.scale + n0 + 16) : _mm512_set1_ps(1.0f);
-    const __m512 t0 = ep.shift != nullptr ? _mm512_loadu_ps(ep.shift + n0) : zero;
-    const __m512 t1 = ep.shift != nullptr ? _mm512_loadu_ps(ep.shift + n0 + 16) : zero;
-#pragma GCC unroll 8
-    for (std::size_t m = 0; m < MR; ++m) {
-      __m512 y0 = _mm512_fmadd_ps(acc[m][0], s0, t0);
-      __m512 y1 = _mm512_fmadd_ps(acc[m][1], s1, t1);
-      if (ep.relu) {
-        y0 = _mm512_max_ps(y0, zero);
-        y1 = _mm512_max_ps(y1, zero);
-      }
-      if (ep.store_bf16) {
-        bf16* out = static_cast<bf16*>(c) + cr[m] + n0;
-        _mm256_mask_storeu_epi16(out, m0, as_bits(_mm512_cvtneps_pbh(y0)));
-        _mm256_mask_storeu_epi16(out + 16, m1, as_bits(_mm512_cvtneps_pbh(y1)));
-      } else {
-        float* out = static_cast<float*>(c) + cr[m] + n0;
-        _mm512_mask_storeu_ps(out, m0, y0);
-        _mm512_mask_storeu_ps(out + 16, m1, y1);
-      }
-    }
+  std::size_t n0 = 0;
+  if constexpr (MR <= 6) {
+    for (; n0 + kNr < nc; n0 += 2 * kNr) columns<MR, 4>(n0, nc, kc, ar, ir, jr, cr, w, c, ep);
   }
+  for (; n0 < nc; n0 += kNr) columns<MR, 2>(n0, nc, kc, ar, ir, jr, cr, w, c, ep);
 }
 
 }  // namespace
