@@ -1,5 +1,5 @@
 # libFuzzer targets (clang only): scripts/fuzz.sh builds and runs them.
-foreach(target fuzz_weights fuzz_json)
+foreach(target fuzz_weights fuzz_json fuzz_planning)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE pushgn pushgn_planner)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)
@@ -12,5 +12,6 @@ target_link_libraries(fuzz_checkpoint PRIVATE pushgn_native_trainer)
 target_compile_options(fuzz_checkpoint PRIVATE -fsanitize=fuzzer,address,undefined)
 target_link_options(fuzz_checkpoint PRIVATE -fsanitize=fuzzer,address,undefined)
 target_compile_options(pushgn_native_trainer PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
-# The library itself is instrumented for coverage so the fuzzer sees inside the loader.
+# The libraries themselves are instrumented for coverage so the fuzzer sees inside the readers.
 target_compile_options(pushgn PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+target_compile_options(pushgn_planner PRIVATE -fsanitize=fuzzer-no-link,address,undefined)

@@ -2,10 +2,13 @@
 // world, and each verdict of the filter chain (start pose, first contact, reach, obstacles).
 #include <gtest/gtest.h>
 
+#include <clocale>
+#include <filesystem>
 #include <fstream>
 
 #include "planner/planner_test_support.hpp"
 #include "planner/prefilter.hpp"
+#include "pushgn/io.hpp"
 
 namespace pushgn {
 namespace {
@@ -197,6 +200,61 @@ TEST(ObjFiles, BadRecordsNameTheirLine) {
   EXPECT_NE(error_of("v 0 0 0\n").find("no faces"), std::string::npos);
   EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n").find("out of range"), std::string::npos);
   EXPECT_EQ(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1/1/1 2//1 3/2\n"), "");
+  EXPECT_NE(error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 # the first face\n").find("bad face index '#'"),
+            std::string::npos);
+}
+
+// parse_obj: the same records from memory; CRLF line ends, signs, exponents, a fanned polygon,
+// and numbers read the same whatever the program's locale.
+TEST(ObjFiles, ParsedFromTextAndLocaleIndependent) {
+  const std::string text = "v 0 0 0\r\nv +1.5e-1 0 0\r\nv 0.15 0.15 -0\r\nv 0 1.5E-1 0\r\n\tf 1 2 3 -1\r\n";
+  const TriangleMesh m = parse_obj(text, "quad");
+  ASSERT_EQ(m.vertices.size(), 4u);
+  EXPECT_DOUBLE_EQ(m.vertices[1][0], 0.15);
+  EXPECT_DOUBLE_EQ(m.vertices[3][1], 0.15);
+  ASSERT_EQ(m.triangles.size(), 2u);
+  EXPECT_EQ(m.triangles[1], (std::array<int, 3>{0, 2, 3}));
+  try {
+    parse_obj("v 1 2\n", "mem");
+    ADD_FAILURE();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("mem:1: a vertex needs 3"), std::string::npos) << e.what();
+  }
+  // A decimal-comma locale, where installed, changes nothing (strtod would read "0.15" as 0).
+  const char* locales[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8"};
+  const std::string before = std::setlocale(LC_NUMERIC, nullptr);
+  for (const char* name : locales) {
+    if (std::setlocale(LC_NUMERIC, name) == nullptr) continue;
+    const TriangleMesh again = parse_obj(text, "quad");
+    std::setlocale(LC_NUMERIC, before.c_str());
+    EXPECT_DOUBLE_EQ(again.vertices[1][0], 0.15) << name;
+    break;
+  }
+}
+
+// Text readers refuse what is not a regular file (a device would never end) and files over
+// their limit (a sparse file: nothing is read), naming the file.
+TEST(ObjFiles, ReadersRefuseDevicesDirectoriesAndHugeFiles) {
+  const auto error_of = [](auto&& read) {
+    try {
+      read();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(error_of([] { load_obj("/dev/zero"); }).find("/dev/zero: not a regular file"), std::string::npos);
+  EXPECT_NE(error_of([] { load_scene("/dev/zero"); }).find("not a regular file (scene file expected)"),
+            std::string::npos);
+  const std::string dir = test::temp_path("a_directory");
+  std::filesystem::create_directories(dir);
+  EXPECT_NE(error_of([&] { load_planning_scene(dir); }).find("not a regular file"), std::string::npos);
+  const std::string huge = test::temp_path("huge.obj");
+  std::ofstream(huge) << "v 0 0 0\n";
+  std::filesystem::resize_file(huge, std::uintmax_t{257} << 20);
+  const std::string e = error_of([&] { load_obj(huge); });
+  EXPECT_NE(e.find("huge.obj: OBJ file of 257.0 MiB, more than the limit of 256 MiB"), std::string::npos) << e;
+  std::filesystem::remove(huge);
 }
 
 }  // namespace

@@ -145,8 +145,16 @@ struct TriangleMesh {
   std::vector<std::array<int, 3>> triangles;
 };
 
-// Reads a Wavefront OBJ file (v and f lines; polygons are fanned into triangles); throws Error
-// naming the line of a bad record.
+// The most vertices and triangles one obstacle mesh may have (an error beyond).
+inline constexpr std::size_t kMaxMeshVertices = std::size_t{1} << 24;
+inline constexpr std::size_t kMaxMeshTriangles = std::size_t{1} << 24;
+
+// Parses Wavefront OBJ text (v and f lines; polygons are fanned into triangles; numbers read
+// independently of the locale); `source` names it in errors. Throws Error naming the line of a
+// bad record.
+TriangleMesh parse_obj(std::string_view text, const std::string& source = "<obj>");
+// Reads a Wavefront OBJ file as parse_obj; throws Error for a missing file, one that is not a
+// regular file or one over 256 MiB.
 TriangleMesh load_obj(const std::string& path);
 
 // Static obstacles the planner must not push into (the model does not know them).

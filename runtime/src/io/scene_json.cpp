@@ -4,6 +4,7 @@
 
 #include "io/json_fields.hpp"
 #include "io/json_locator.hpp"
+#include "io/text_file.hpp"
 #include "pushgn/io.hpp"
 
 namespace pushgn {
@@ -24,11 +25,7 @@ Scene parse_scene(std::string_view text, const std::string& source) {
 }
 
 Scene load_scene(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw Error(path + ": cannot open scene file");
-  std::ostringstream text;
-  text << f.rdbuf();
-  return parse_scene(text.str(), path);
+  return parse_scene(detail::read_text_file(path, "scene file", detail::kMaxSceneFileBytes), path);
 }
 
 std::string scene_to_json(const Scene& scene) {
