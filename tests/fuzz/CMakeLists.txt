@@ -6,6 +6,12 @@ foreach(target fuzz_weights fuzz_json fuzz_planning)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+# The dataset reader.
+add_executable(fuzz_dataset fuzz_dataset.cpp)
+target_link_libraries(fuzz_dataset PRIVATE pushgn_dataset)
+target_compile_options(fuzz_dataset PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_dataset PRIVATE -fsanitize=fuzzer,address,undefined)
+target_compile_options(pushgn_dataset PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
 # The native trainer's checkpoint reader.
 add_executable(fuzz_checkpoint fuzz_checkpoint.cpp)
 target_link_libraries(fuzz_checkpoint PRIVATE pushgn_native_trainer)
