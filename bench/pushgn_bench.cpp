@@ -124,7 +124,7 @@ void run_once(Entrant& e, const Settings& s) {
   ++e.timed;
 }
 
-// Each entrant's turn in a round lasts at least this long (one run of an entrant slower than it):
+// Each entrant's turn in a round lasts up to this long (one run of an entrant slower than it):
 // the thread pool an entrant leaves spinning (oneDNN's OpenMP team polls for a while after each
 // call) then slows only the first runs of the next entrant's turn, not every run of it; at batch 1
 // one run per turn measured pushgn 28 % slower beside oneDNN than alone.
@@ -136,8 +136,13 @@ void race(std::vector<Entrant>& entrants, const Settings& s) {
   for (bool more = true; more;) {
     more = false;
     for (Entrant& e : entrants) {
+      // A turn also ends after a fifth of the entrant's runs, so that even fast entrants (batch 1
+      // under the default --max-runs) are spread over several rounds.
+      const int most = std::max(1, s.max_runs / 5);
       const auto turn = Clock::now();
-      while (!e.done(s) && std::chrono::duration<double>(Clock::now() - turn).count() < kTurnSeconds) {
+      for (int runs = 0;
+           runs < most && !e.done(s) && std::chrono::duration<double>(Clock::now() - turn).count() < kTurnSeconds;
+           ++runs) {
         run_once(e, s);
         more = true;
       }

@@ -131,6 +131,17 @@ TEST(Generate, ShardsMergeIntoTheSingleRun) {
   const std::string merged2 = temp_path("merged2.pgnd");
   merge_shards({parts[2], parts[0], other_release}, merged2);
   EXPECT_EQ(file_bytes(merged2), file_bytes(single));
+  // The output's metadata is shard 1's, whatever the order of the inputs.
+  const std::string first_other = temp_path("part0-other-release.pgnd");
+  copy_with_metadata(parts[0], first_other,
+                     with_generator_field(data::Reader(parts[0]).metadata_json(), "version", "0.0.1"));
+  const std::string in_order = temp_path("in_order.pgnd"), reordered = temp_path("reordered.pgnd");
+  merge_shards({first_other, parts[1], parts[2]}, in_order);
+  merge_shards({parts[2], parts[1], first_other}, reordered);
+  EXPECT_EQ(file_bytes(in_order), file_bytes(reordered));
+  nlohmann::json shard1 = nlohmann::json::parse(data::Reader(first_other).metadata_json());
+  shard1.erase("shard");
+  EXPECT_EQ(nlohmann::json::parse(data::Reader(in_order).metadata_json()), shard1);
   const std::string other_revision = temp_path("part1-other-revision.pgnd");
   copy_with_metadata(parts[1], other_revision,
                      with_generator_field(data::Reader(parts[1]).metadata_json(), "revision", 0));

@@ -1,6 +1,6 @@
 // Fuzzes the planner's text readers: planning-scene documents, OBJ meshes and goal text; any
-// input must parse or throw pushgn::Error. Mesh paths resolve against a folder that does not
-// exist, so the fuzzer never reads files of its own making.
+// input must parse or throw pushgn::Error. Relative mesh paths resolve against a folder that does
+// not exist; an absolute one is read like any scene file's (a regular file under the OBJ limit).
 #include <cstdint>
 #include <string_view>
 

@@ -190,13 +190,22 @@ TEST_P(GemmKernels, Bf16RowsIndependentOfTileRows) {
     ep.shift = shift.data();
     ep.store_bf16 = store_bf16;
     const std::size_t bytes = store_bf16 ? sizeof(bf16) : sizeof(float);
-    std::vector<char> all(mr * nc * bytes), one(nc * bytes);
+    std::vector<char> all(mr * nc * bytes), one(nc * bytes), some(mr * nc * bytes);
     kt.bf16_gemm(mr, nc, kc, a16.data(), kc, packed.data(), all.data(), nc, ep);
     for (std::size_t m = 0; m < mr; ++m) {
       for (const Bf16GemmFn kernel : {kt.bf16_gemm, kt.bf16_gemm_one_row}) {
         std::fill(one.begin(), one.end(), 0);
         kernel(1, nc, kc, a16.data() + m * kc, kc, packed.data(), one.data(), nc, ep);
         ASSERT_EQ(std::memcmp(one.data(), all.data() + m * nc * bytes, nc * bytes), 0) << "row " << m;
+      }
+    }
+    // Every tile height (tiles of up to 6 rows take two panels at a time): the same bits per row.
+    for (std::size_t rows = 2; rows < mr; ++rows) {
+      for (std::size_t first = 0; first + rows <= mr; first += rows) {
+        std::fill(some.begin(), some.end(), 0);
+        kt.bf16_gemm(rows, nc, kc, a16.data() + first * kc, kc, packed.data(), some.data(), nc, ep);
+        ASSERT_EQ(std::memcmp(some.data(), all.data() + first * nc * bytes, rows * nc * bytes), 0)
+            << rows << " rows from row " << first;
       }
     }
   }

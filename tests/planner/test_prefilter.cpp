@@ -1,6 +1,7 @@
 // The geometric pre-filters on constructed cases: box-triangle overlap, the Embree collision
 // world, and each verdict of the filter chain (start pose, first contact, reach, obstacles).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <clocale>
 #include <filesystem>
@@ -214,11 +215,15 @@ TEST(ObjFiles, ParsedFromTextAndLocaleIndependent) {
   EXPECT_DOUBLE_EQ(m.vertices[3][1], 0.15);
   ASSERT_EQ(m.triangles.size(), 2u);
   EXPECT_EQ(m.triangles[1], (std::array<int, 3>{0, 2, 3}));
-  try {
-    parse_obj("v 1 2\n", "mem");
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("mem:1: a vertex needs 3"), std::string::npos) << e.what();
+  for (const auto& [bad, message] : {std::pair<const char*, const char*>{"v 1 2\n", "mem:1: a vertex needs 3"},
+                                     {"v 1 2 +-3\n", "mem:1: bad vertex coordinate '+-3'"},
+                                     {"v 1 2 3\nv 0 1 0\nv 1 1 1\nf 1 2 +-3\n", "mem:4: bad face index '+-3'"}}) {
+    try {
+      parse_obj(bad, "mem");
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
   }
   // A decimal-comma locale, where installed, changes nothing (strtod would read "0.15" as 0).
   const char* locales[] = {"de_DE.UTF-8", "de_DE.utf8", "fr_FR.UTF-8", "fr_FR.utf8"};
@@ -249,6 +254,11 @@ TEST(ObjFiles, ReadersRefuseDevicesDirectoriesAndHugeFiles) {
   const std::string dir = test::temp_path("a_directory");
   std::filesystem::create_directories(dir);
   EXPECT_NE(error_of([&] { load_planning_scene(dir); }).find("not a regular file"), std::string::npos);
+  const std::string fifo = test::temp_path("a_fifo.obj");  // opening it must not wait for a writer
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(error_of([&] { load_obj(fifo); }).find("a_fifo.obj: not a regular file"), std::string::npos);
+  std::filesystem::remove(fifo);
   const std::string huge = test::temp_path("huge.obj");
   std::ofstream(huge) << "v 0 0 0\n";
   std::filesystem::resize_file(huge, std::uintmax_t{257} << 20);

@@ -127,18 +127,34 @@ TEST(Predictor, MirrorAverage) {
       const Object& o = got[g].objects[k];
       EXPECT_EQ(o.name, scenes[g].objects[k].name);
       EXPECT_EQ(o.size, scenes[g].objects[k].size);
-      Mat3 mean;
-      for (int i = 0; i < 9; ++i) mean[i] = 0.5 * (a[0].objects[k].rotation[i] + back.objects[k].rotation[i]);
-      const Mat3 want = nearest_rotation(mean);
+      // The mean of the two rotations, the second turned by whichever of the cuboid's half-turn
+      // symmetries (columns negated in pairs) brings it closest to the first.
+      const Mat3 &ra = a[0].objects[k].rotation, &rb = back.objects[k].rotation;
+      Mat3 want{};
+      double closest = -10;
+      for (const std::array<double, 3> sign : {std::array<double, 3>{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}) {
+        Mat3 turned = rb, mean;
+        for (int i = 0; i < 9; ++i) turned[i] *= sign[i % 3];
+        double trace = 0;
+        for (int i = 0; i < 9; ++i) trace += ra[i] * turned[i];
+        for (int i = 0; i < 9; ++i) mean[i] = 0.5 * (ra[i] + turned[i]);
+        if (trace > closest) closest = trace, want = nearest_rotation(mean);
+      }
       for (int i = 0; i < 3; ++i) {
         EXPECT_NEAR(o.position[i], 0.5 * (a[0].objects[k].position[i] + back.objects[k].position[i]), 1e-5);
         EXPECT_NEAR(o.position[i], equivariant.objects[k].position[i], 1e-5);
         largest_change = std::max(largest_change, std::abs(o.position[i] - a[0].objects[k].position[i]));
       }
-      for (int i = 0; i < 9; ++i) {
-        EXPECT_NEAR(o.rotation[i], want[i], 1e-5);
-        EXPECT_NEAR(o.rotation[i], equivariant.objects[k].rotation[i], 1e-5);
+      for (int i = 0; i < 9; ++i) EXPECT_NEAR(o.rotation[i], want[i], 1e-5);
+      // Equivariant up to the box's own half-turn symmetries (which copy the mean is labelled by).
+      double off = 10;
+      for (const std::array<double, 3> sign : {std::array<double, 3>{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}}) {
+        double largest = 0;
+        for (int i = 0; i < 9; ++i)
+          largest = std::max(largest, std::abs(o.rotation[i] - sign[i % 3] * equivariant.objects[k].rotation[i]));
+        off = std::min(off, largest);
       }
+      EXPECT_LT(off, 1e-5);
       EXPECT_NEAR(determinant(o.rotation), 1.0, 1e-9);
     }
   }

@@ -19,6 +19,7 @@ namespace {
 struct ShardFile {
   std::string path;
   std::uint64_t index = 0, count = 1;
+  json metadata;  // without "shard"
 };
 
 std::string first_difference(const json& a, const json& b) {
@@ -75,11 +76,11 @@ void copy_checked(const ShardFile& shard, std::uint64_t scenes, std::uint64_t pu
 MergeReport merge_shards(const std::vector<std::string>& inputs, const std::string& out) {
   if (inputs.empty()) throw Error("merge needs at least one input");
   if (std::filesystem::exists(out)) throw Error(out + ": already exists");
-  json common, common_identity;
+  json common_identity;
   std::vector<ShardFile> shards;
   for (const std::string& path : inputs) {
     json meta = json::parse(data::Reader(path).metadata_json());
-    ShardFile f{path, 0, 1};
+    ShardFile f{path, 0, 1, {}};
     if (meta.contains("shard")) {
       f.index = shard_field(meta, "index", path);
       f.count = shard_field(meta, "count", path);
@@ -87,8 +88,8 @@ MergeReport merge_shards(const std::vector<std::string>& inputs, const std::stri
     }
     json identity = meta;  // shards of one generation written by different pushgn versions merge
     drop_writer_version(identity);
+    f.metadata = meta;
     if (shards.empty()) {
-      common = meta;  // the output says which version wrote its first shard
       common_identity = identity;
     } else if (identity != common_identity) {
       throw Error(path + ": not from the same generation as " + inputs[0] + " (metadata \"" +
@@ -111,8 +112,11 @@ MergeReport merge_shards(const std::vector<std::string>& inputs, const std::stri
   for (std::uint64_t k = 0; k < count; ++k) {
     if (!by_index[k]) throw Error("shard " + std::to_string(k + 1) + "/" + std::to_string(count) + " is missing");
   }
-  const std::uint64_t scenes = unsigned_field(common, "scenes", inputs[0]);
-  const std::uint64_t pushes = unsigned_field(common, "pushes_per_scene", inputs[0]);
+  // The output's metadata is shard 1's (which pushgn version wrote it, if the parts differ), so
+  // the same parts give the same bytes in any order.
+  const json& common = by_index[0]->metadata;
+  const std::uint64_t scenes = unsigned_field(common, "scenes", by_index[0]->path);
+  const std::uint64_t pushes = unsigned_field(common, "pushes_per_scene", by_index[0]->path);
 
   const std::string partial = out + ".partial";
   MergeReport report;

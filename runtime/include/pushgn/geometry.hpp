@@ -27,7 +27,7 @@ Object from_frame(const Frame& frame, const Object& local);
 // The mirror image of a world-frame object across the vertical plane through the push line (push
 // frame y -> -y), with its own y axis negated so that it stays a right-handed box (a box is its
 // own mirror image; the size is unchanged): R -> M R M in the push frame, M = diag(1, -1, 1).
-// Mirroring twice gives the object back exactly. The push itself is its own mirror image.
+// Mirroring twice gives the object back (up to rounding). The push is its own mirror image.
 Object mirrored_across_push(const Frame& push_frame, const Object& world);
 
 // `o` moved by (dx, dy) on the table and turned by `yaw` radians about the vertical through its

@@ -205,7 +205,8 @@ struct PredictorOptions {
   // the push line, which maps the push onto itself) and return the mean of the two outcomes,
   // mirrored back: positions averaged, rotations the nearest rotation to the mean matrix. The
   // physics is mirror-symmetric, the model only approximately: the mean is more accurate
-  // (docs/accuracy.md, "Mirror averaging") at twice the cost of a call.
+  // (docs/accuracy.md, "Mirror averaging") at twice the cost and memory of a call (max_batch_bytes
+  // counts both copies).
   bool mirror_average = false;
 };
 

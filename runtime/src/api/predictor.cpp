@@ -78,9 +78,10 @@ void decode(const GraphPrediction& pred, const GraphBatch& batch, int g, const S
 
 // Refuses a call with a scene of more than options.max_objects objects, or whose graphs would
 // take more than options.max_batch_bytes or more edges than the batch's 32-bit offsets hold,
-// before anything is built. `scene_of(i)` is push i's scene.
+// before anything is built. `scene_of(i)` is push i's scene; each push makes `copies` graphs (2
+// with mirror averaging).
 template <class SceneOf>
-void check_batch_size(const PredictorOptions& options, std::size_t pushes, SceneOf scene_of) {
+void check_batch_size(const PredictorOptions& options, std::size_t pushes, std::size_t copies, SceneOf scene_of) {
   std::size_t nodes = 0, edges = 0;
   for (std::size_t i = 0; i < pushes; ++i) {
     const std::size_t n = scene_of(i).objects.size();
@@ -94,8 +95,8 @@ void check_batch_size(const PredictorOptions& options, std::size_t pushes, Scene
                   "); its complete graph has " + std::to_string(n) + " x " + std::to_string(n - 1) + " edges, " + each +
                   " per push");
     }
-    nodes += n;
-    edges += n * (n - 1);  // n <= max_objects <= 256: no overflow, and the sums stay far below 2^64 for any span
+    nodes += copies * n;
+    edges += copies * n * (n - 1);  // n <= max_objects <= 256, copies <= 2: the sums stay far below 2^64
   }
   const std::size_t bytes = batch_bytes(nodes, edges);
   constexpr std::size_t kMaxRows = 0x7FFFFFFF;  // GraphBatch offsets are int32
@@ -107,6 +108,7 @@ void check_batch_size(const PredictorOptions& options, std::size_t pushes, Scene
     if (bytes > options.max_batch_bytes)
       why += std::string(", over the limit of ") + limit + " (PredictorOptions::max_batch_bytes)";
     if (nodes > kMaxRows || edges > kMaxRows) why += ", more rows than a batch can index (2^31 - 1)";
+    if (copies > 1) why += " (each push twice: mirror_average)";
     throw Error("predict: " + std::to_string(pushes) + " pushes over " + std::to_string(nodes) +
                 " objects in all make " + std::to_string(edges) + " edges, " + need + " of graphs" + why +
                 "; split the pushes into smaller calls");
@@ -118,6 +120,28 @@ void check_scene(const Scene& scene) {
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     if (!is_valid_object(scene.objects[i])) validate_object(scene.objects[i], "predict: object " + std::to_string(i));
   }
+}
+
+// The mean orientation of one box predicted twice, a and b: the nearest rotation to (a + b') / 2
+// where b' = b S is b turned by the half-turn symmetry S of a cuboid (identity or 180 degrees
+// about one of its own axes) that brings it closest to a. A box is the same box under these turns,
+// so two predictions half a turn apart (a box on the push line turned +90 or -90 degrees) are one
+// pose, not opposite ones whose matrix mean would be degenerate.
+Mat3 mean_box_rotation(const Mat3& a, const Mat3& b) {
+  // b S negates two of b's columns; trace(a^T b S) = sum_j s_j (a_j . b_j) over the columns j.
+  double dot[3];
+  for (int j = 0; j < 3; ++j) dot[j] = a[j] * b[j] + a[3 + j] * b[3 + j] + a[6 + j] * b[6 + j];
+  static constexpr int kSigns[4][3] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  int best = 0;
+  double best_trace = dot[0] + dot[1] + dot[2];
+  for (int s = 1; s < 4; ++s) {
+    const double t = kSigns[s][0] * dot[0] + kSigns[s][1] * dot[1] + kSigns[s][2] * dot[2];
+    if (t > best_trace) best = s, best_trace = t;
+  }
+  Mat3 mean;
+  for (int r = 0; r < 3; ++r)
+    for (int j = 0; j < 3; ++j) mean[3 * r + j] = 0.5 * (a[3 * r + j] + kSigns[best][j] * b[3 * r + j]);
+  return nearest_rotation(mean);
 }
 
 // `scene` mirrored across the push line (mirrored_across_push), into `out` (its memory reused).
@@ -174,7 +198,7 @@ void Predictor::run_scenes(std::size_t count, SceneOf scene_of, std::span<const 
   Workspace& w = *ws_;
   const bool mirror = w.options.mirror_average;
   const std::size_t copies = mirror ? 2 : 1;  // graph copies * i + c: the push, then its mirror image
-  check_batch_size(w.options, count * copies, [&](std::size_t j) -> const Scene& { return scene_of(j / copies); });
+  check_batch_size(w.options, count, copies, scene_of);
   w.batch.clear();
   for (std::size_t i = 0; i < count; ++i) {
     const PusherSize& pusher = pushers.empty() ? w.options.pusher : pushers[i];
@@ -197,10 +221,8 @@ void Predictor::run_scenes(std::size_t count, SceneOf scene_of, std::span<const 
     for (std::size_t k = 0; k < scene.objects.size(); ++k) {
       const Object back = mirrored_across_push(frame, w.mirrored_out.objects[k]);
       Object& o = out[i].objects[k];
-      Mat3 mean;
       for (int j = 0; j < 3; ++j) o.position[j] = 0.5 * (o.position[j] + back.position[j]);
-      for (int j = 0; j < 9; ++j) mean[j] = 0.5 * (o.rotation[j] + back.rotation[j]);
-      o.rotation = nearest_rotation(mean);
+      o.rotation = mean_box_rotation(o.rotation, back.rotation);
     }
   }
 }

@@ -26,7 +26,7 @@ std::string_view next_token(std::string_view& line) {
 int face_index(std::string_view token, std::size_t vertex_count, const std::string& where) {
   const std::string_view head = token.substr(0, token.find('/'));
   long long i = 0;
-  const char* first = head.data() + (!head.empty() && head[0] == '+' ? 1 : 0);
+  const char* first = head.data() + (head.size() > 1 && head[0] == '+' && head[1] != '-' ? 1 : 0);
   const auto [end, ec] = std::from_chars(first, head.data() + head.size(), i);
   if (head.empty() || ec != std::errc() || end != head.data() + head.size())
     throw Error(where + ": bad face index '" + std::string(token) + "'");
@@ -57,7 +57,8 @@ TriangleMesh parse_obj(std::string_view text, const std::string& source) {
       for (double& x : v) {
         const std::string_view token = next_token(line);
         if (token.empty()) throw Error(where + ": a vertex needs 3 coordinates");
-        const char* first = token.data() + (token[0] == '+' ? 1 : 0);
+        // from_chars takes no '+'; skipped here, but "+-1" stays an error.
+        const char* first = token.data() + (token.size() > 1 && token[0] == '+' && token[1] != '-' ? 1 : 0);
         const auto [end, ec] = std::from_chars(first, token.data() + token.size(), x);
         if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(x))
           throw Error(where + ": bad vertex coordinate '" + std::string(token) + "'");
