@@ -27,7 +27,7 @@ struct Predictor::Workspace {
   std::optional<detail::Executor> executor;  // empty when options.reference
   GraphBatch batch;
   GraphPrediction prediction;
-  Scene mirrored, mirrored_out;  // mirror_average: one push's mirrored scene and its outcome
+  Scene mirrored, mirrored_out;  // mirror_average: one push's mirrored scene, then its outcome
 };
 
 Predictor::Predictor(Model model) : Predictor(std::move(model), PredictorOptions{}) {}
@@ -215,9 +215,9 @@ void Predictor::run_scenes(std::size_t count, SceneOf scene_of, std::span<const 
     const Scene& scene = scene_of(i);
     decode(w.prediction, w.batch, static_cast<int>(copies * i), scene, pushes[i], out[i]);
     if (!mirror) continue;
+    // decode reads only names and sizes from its input scene: the mirrored scene's are the same.
+    decode(w.prediction, w.batch, static_cast<int>(copies * i + 1), scene, pushes[i], w.mirrored_out);
     const Frame frame = push_frame(pushes[i]);
-    mirror_scene(frame, scene, w.mirrored);
-    decode(w.prediction, w.batch, static_cast<int>(copies * i + 1), w.mirrored, pushes[i], w.mirrored_out);
     for (std::size_t k = 0; k < scene.objects.size(); ++k) {
       const Object back = mirrored_across_push(frame, w.mirrored_out.objects[k]);
       Object& o = out[i].objects[k];

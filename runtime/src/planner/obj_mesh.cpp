@@ -22,12 +22,17 @@ std::string_view next_token(std::string_view& line) {
   return token;
 }
 
+// Where std::from_chars should start reading a number token: past a leading '+', which it does
+// not take (a '+' before a '-' is left in place, so "+-1" stays an error).
+const char* number_start(std::string_view token) {
+  return token.data() + (token.size() > 1 && token[0] == '+' && token[1] != '-' ? 1 : 0);
+}
+
 // Resolves one face token "i", "i/t", "i//n" or "i/t/n" (1-based, negative = from the end).
 int face_index(std::string_view token, std::size_t vertex_count, const std::string& where) {
   const std::string_view head = token.substr(0, token.find('/'));
   long long i = 0;
-  const char* first = head.data() + (head.size() > 1 && head[0] == '+' && head[1] != '-' ? 1 : 0);
-  const auto [end, ec] = std::from_chars(first, head.data() + head.size(), i);
+  const auto [end, ec] = std::from_chars(number_start(head), head.data() + head.size(), i);
   if (head.empty() || ec != std::errc() || end != head.data() + head.size())
     throw Error(where + ": bad face index '" + std::string(token) + "'");
   const long long n = static_cast<long long>(vertex_count);
@@ -57,9 +62,7 @@ TriangleMesh parse_obj(std::string_view text, const std::string& source) {
       for (double& x : v) {
         const std::string_view token = next_token(line);
         if (token.empty()) throw Error(where + ": a vertex needs 3 coordinates");
-        // from_chars takes no '+'; skipped here, but "+-1" stays an error.
-        const char* first = token.data() + (token.size() > 1 && token[0] == '+' && token[1] != '-' ? 1 : 0);
-        const auto [end, ec] = std::from_chars(first, token.data() + token.size(), x);
+        const auto [end, ec] = std::from_chars(number_start(token), token.data() + token.size(), x);
         if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(x))
           throw Error(where + ": bad vertex coordinate '" + std::string(token) + "'");
       }
