@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -258,7 +259,12 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
       // and signed zeros among small values.
       for (std::size_t c = 0; c < cols; ++c) x[4 * ld + c] = c % 3 == 0 ? 1e-44f : (c % 3 == 1 ? 0.0f : 3e-45f);
       for (std::size_t c = 0; c < cols; ++c) x[5 * ld + c] = c % 2 == 0 ? -0.0f : 1e-3f * float(c);
-      const auto edge = [](std::size_t i) { return i == 4 || i == 5; };
+      // Non-finite values (a diverging model): NaN among finite values, and an infinity too.
+      const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+      for (std::size_t c = 0; c < cols; ++c) x[6 * ld + c] = c % 4 == 1 ? nan : 0.5f * float(c % 7);
+      for (std::size_t c = 0; c < cols; ++c)
+        x[7 * ld + c] = c % 5 == 0 ? inf : (c % 5 == 2 ? -inf : (c % 5 == 3 ? nan : 1.0f));
+      const auto edge = [](std::size_t i) { return i >= 4 && i <= 7; };
       std::vector<std::uint8_t> ref;
       std::vector<float> ref_scale;
       for (F32U8QuantFn quant : kernels) {
@@ -271,8 +277,13 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
         const int zero = nonnegative ? 0 : 128;
         for (std::size_t i = 0; i < rows; ++i) {
           float largest = 0.0f;
-          for (std::size_t c = 0; c < cols; ++c) largest = std::max(largest, std::abs(x[i * ld + c]));
-          EXPECT_FLOAT_EQ(scale[i], largest > 0 ? largest / (nonnegative ? 255.0f : 127.0f) : 1.0f);
+          for (std::size_t c = 0; c < cols; ++c) {
+            const float v = std::abs(x[i * ld + c]);
+            largest = v > largest ? v : largest;  // NaN never the largest
+          }
+          if (std::isfinite(largest)) {
+            EXPECT_FLOAT_EQ(scale[i], largest > 0 ? largest / (nonnegative ? 255.0f : 127.0f) : 1.0f);
+          }
           for (std::size_t c = 0; c < lq; ++c) {
             const int got = q[i * lq + c];
             if (c >= padded) {
@@ -288,7 +299,7 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
           ref = q, ref_scale = scale;
         } else {
           EXPECT_EQ(q, ref);
-          EXPECT_EQ(scale, ref_scale);
+          EXPECT_EQ(std::memcmp(scale.data(), ref_scale.data(), scale.size() * sizeof(float)), 0);
         }
       }
     }

@@ -47,7 +47,8 @@ const char* const kEvalplanUsage =
     "                  in x and y, DEG degrees about the vertical; execution uses the true poses\n"
     "  --noise-samples M  tell the model's planner the pose noise: it also predicts every candidate\n"
     "                  from M noisy copies of the observed scene and keeps the worst (default 0)\n"
-    "  --bf16, --int8  run the model's process block in bf16 or int8 (default fp32)\n"
+    "  --bf16, --int8  run the model's process block in bf16, or most of the model in int8\n"
+    "                  (default fp32; docs/performance.md)\n"
     "  --mirror-average  the model predicts every candidate and its mirror image, averaged\n"
     "  --json OUT      write the figures and every task as JSON\n"
     "  --quiet         no line per task\n";

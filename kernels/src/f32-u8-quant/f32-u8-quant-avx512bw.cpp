@@ -15,29 +15,38 @@ constexpr std::size_t kBlock = 8;
 
 __mmask16 lanes(std::size_t n) { return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u); }
 
-// max_c x[c] (nonnegative) or max_c |x[c]|; masked lanes read 0.
-float largest(const float* x, std::size_t cols, bool nonnegative) {
-  __m512 m = _mm512_setzero_ps();
-  for (std::size_t c = 0; c < cols; c += 16) {
-    const __m512 v = _mm512_maskz_loadu_ps(lanes(cols - c), x + c);
-    m = _mm512_max_ps(m, nonnegative ? v : _mm512_abs_ps(v));
+// max_c x[c] (nonnegative) or max_c |x[c]|, NaN skipped (max_ps returns its second operand when
+// either is NaN); whole vectors in two chains, then one masked tail.
+template <bool kNonnegative>
+float largest(const float* x, std::size_t cols) {
+  const auto magnitude = [](__m512 v) { return kNonnegative ? v : _mm512_abs_ps(v); };
+  __m512 m0 = _mm512_setzero_ps(), m1 = _mm512_setzero_ps();
+  std::size_t c = 0;
+  for (; c + 32 <= cols; c += 32) {
+    m0 = _mm512_max_ps(magnitude(_mm512_loadu_ps(x + c)), m0);
+    m1 = _mm512_max_ps(magnitude(_mm512_loadu_ps(x + c + 16)), m1);
   }
-  return _mm512_reduce_max_ps(m);
+  if (c + 16 <= cols) {
+    m0 = _mm512_max_ps(magnitude(_mm512_loadu_ps(x + c)), m0);
+    c += 16;
+  }
+  if (c < cols) m1 = _mm512_max_ps(magnitude(_mm512_maskz_loadu_ps(lanes(cols - c), x + c)), m1);
+  return _mm512_reduce_max_ps(_mm512_max_ps(m0, m1));
 }
 
-// One row's bytes: q = clamp(round(x * inv) + zero, 0, 255) as integers.
+// One row's bytes: q = clamp(round(x * inv) + zero, 0, 255) as integers. Only the top needs a
+// clamp in fp32 (min(top, r) keeps NaN, which converts to INT_MIN): every other value converts to
+// a 32-bit integer exactly, and the saturating packs (or, for the tail, a max with 0 and an
+// unsigned saturating store) clamp the rest; NaN and -inf come out 0, +inf 255, as the scalar
+// kernel's.
 template <bool kNonnegative>
 void quantise_row(const float* in, std::size_t cols, __m512 inv, std::uint8_t* out) {
-  const __m512 low = _mm512_setzero_ps(), top = _mm512_set1_ps(255.0f), zero_point = _mm512_set1_ps(128.0f);
+  const __m512 top = _mm512_set1_ps(kNonnegative ? 255.0f : 127.0f);
+  const __m512i zero_point = _mm512_set1_epi32(kNonnegative ? 0 : 128);
   const auto level = [&](__m512 v) {
-    __m512 r = _mm512_mul_ps(v, inv);
-    if constexpr (kNonnegative) {  // zero point 0: clamping before rounding gives the same integers
-      r = _mm512_min_ps(_mm512_max_ps(r, low), top);
-      return _mm512_cvt_roundps_epi32(r, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-    } else {
-      r = _mm512_add_ps(_mm512_roundscale_ps(r, _MM_FROUND_TO_NEAREST_INT), zero_point);
-      return _mm512_cvtps_epi32(_mm512_min_ps(_mm512_max_ps(r, low), top));  // NaN to 0, at most 255
-    }
+    const __m512i r = _mm512_cvt_roundps_epi32(_mm512_min_ps(top, _mm512_mul_ps(v, inv)),
+                                               _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
+    return kNonnegative ? r : _mm512_add_epi32(r, zero_point);
   };
   // After two saturating packs each dword holds 4 bytes of one source, the sources interleaved by
   // 128-bit lane; one permutation restores column order.
@@ -50,7 +59,8 @@ void quantise_row(const float* in, std::size_t cols, __m512 inv, std::uint8_t* o
   }
   for (; c < cols; c += 16) {
     const __mmask16 k = lanes(cols - c);
-    _mm_mask_storeu_epi8(out + c, k, _mm512_cvtepi32_epi8(level(_mm512_maskz_loadu_ps(k, in + c))));
+    const __m512i r = _mm512_max_epi32(level(_mm512_maskz_loadu_ps(k, in + c)), _mm512_setzero_si512());
+    _mm_mask_storeu_epi8(out + c, k, _mm512_cvtusepi32_epi8(r));
   }
 }
 
@@ -64,7 +74,10 @@ void f32_u8_quant__avx512bw(std::size_t rows, std::size_t cols, std::size_t padd
   for (std::size_t i0 = 0; i0 < rows; i0 += kBlock) {
     const std::size_t count = rows - i0 < kBlock ? rows - i0 : kBlock;
     alignas(32) float m[kBlock] = {}, inv[kBlock];
-    for (std::size_t i = 0; i < count; ++i) m[i] = largest(x + (i0 + i) * x_stride, cols, nonnegative);
+    for (std::size_t i = 0; i < count; ++i) {
+      const float* row = x + (i0 + i) * x_stride;
+      m[i] = nonnegative ? largest<true>(row, cols) : largest<false>(row, cols);
+    }
     // scale = m / levels, or 1 for a row of zeros; inv = 1 / scale: IEEE divisions, as the scalar kernel's.
     const __m256 mv = _mm256_load_ps(m);
     const __m256 scale = _mm256_blendv_ps(_mm256_set1_ps(1.0f), _mm256_div_ps(mv, _mm256_set1_ps(levels)),

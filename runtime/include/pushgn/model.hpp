@@ -160,8 +160,9 @@ struct GraphPrediction {
 // Instruction set of the fast forward pass (PredictorOptions::isa); each level includes the ones before.
 enum class Isa : std::uint32_t { automatic = 0, scalar, avx2, avx512, avx512bf16 };
 // Arithmetic of the process block (PredictorOptions::precision).
-// int8: the process block's products on uint8 activations (a scale per row, computed as each
-// layer reads them) and int8 weights (a scale per output channel), int32 sums (docs/performance.md).
+// int8: the process block's products, and those of the encoders' and decoders' inner layers, on
+// uint8 activations (a scale per row) and int8 weights (a scale per output channel), int32 sums
+// (docs/performance.md).
 enum class Precision : std::uint32_t { fp32 = 0, bf16 = 1, int8 = 2 };
 
 // A thread pool the program already runs (TBB, its own, ...), for a Predictor that should start
@@ -187,7 +188,8 @@ struct PredictorOptions {
   int threads = 0;
   Isa isa = Isa::automatic;               // automatic: $PUSHGN_ISA if set, else the best this CPU has
   Precision precision = Precision::fp32;  // bf16: core layers in bf16 with fp32 sums (fast with AVX512_BF16);
-                                          // int8: core layers in int8 (fast with AVX512_VNNI)
+                                          // int8: core layers and the encoders' and decoders' inner
+                                          // layers in int8 (fast with AVX512_VNNI)
   bool reference = false;                 // run the plain reference forward pass (the test oracle, slow)
   // The most objects a scene may have (1..kMaxObjects = 256): a scene over it is an error naming
   // its count and the memory one push of it would take. The model was trained on 1-10 objects;

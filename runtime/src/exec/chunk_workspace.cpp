@@ -74,8 +74,12 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
   }
   if (m.precision == Precision::int8) {
     const std::size_t most = std::max({n, k, g});
-    quant.reserve(most * m.int8_widest_kc);
-    quant_scale.reserve(most);
+    for (int i = 0; i < 2; ++i) {
+      quant[i].reserve(most * m.int8_widest_kc);
+      quant_scale[i].reserve(most);
+    }
+    // A requantised layer's output is the next int8 layer's input: at most int8_widest_kc wide.
+    quant_block.reserve(static_cast<std::size_t>(m.kernels->u8s8_gemm_mr) * m.int8_widest_kc);
   }
   sender.reserve(k);
   receiver.reserve(k);

@@ -30,8 +30,9 @@ struct ChunkWorkspace {
   AlignedBuffer<float> pair_terms;  // per node: [W_s v | W_r v + W_u u]
   AlignedBuffer<float> u_terms;     // per graph: [W_u u of the edge layer | of the node layer]
   AlignedBuffer<kernels::bf16> e16, node_in16, graph_in16, edge_h16[2], node_h16[2], graph_h16[2];
-  AlignedBuffer<std::uint8_t> quant;  // int8: a layer's quantised input rows (rows x its kc)
-  AlignedBuffer<float> quant_scale;   // int8: their scales
+  AlignedBuffer<std::uint8_t> quant[2];  // int8: a layer's quantised input rows (rows x its kc), and
+  AlignedBuffer<float> quant_scale[2];   // the next one's when both are int8; their scales per row
+  AlignedBuffer<float> quant_block;      // int8: one kernel block of a layer's fp32 output (MR rows)
 
   AlignedBuffer<std::int32_t> sender, receiver, node_graph;  // chunk-local indices
   AlignedBuffer<std::int32_t> receiver_offset;               // [nodes + 1] incoming edges per node

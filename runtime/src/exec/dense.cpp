@@ -39,21 +39,50 @@ void dense_f32(const kernels::KernelTable& kt, const PackedDense& layer, int set
   }
 }
 
-void dense_int8(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, const float* a,
-                std::size_t a_stride, float* c, std::size_t c_stride, QuantRows scratch, const StartRows& start) {
-  kt.f32_u8_quant(rows, static_cast<std::size_t>(layer.in), layer.kc, a, a_stride, layer.nonnegative_input, scratch.q,
-                  layer.kc, scratch.row_scale);
-  kernels::GemmEpilogue ep = epilogue(layer, set, start);
+void quantise_input(const kernels::KernelTable& kt, const PackedDense& layer, std::size_t rows, const float* a,
+                    std::size_t a_stride, QuantRows dst) {
+  kt.f32_u8_quant(rows, static_cast<std::size_t>(layer.in), layer.kc, a, a_stride, layer.nonnegative_input, dst.q,
+                  layer.kc, dst.row_scale);
+}
+
+namespace {
+
+kernels::QuantEpilogue quant_epilogue(const PackedDense& layer) {
   kernels::QuantEpilogue q;
   q.dequant = layer.wscale.data();
   q.zero_sum = layer.nonnegative_input ? nullptr : layer.zero_sum.data();
+  return q;
+}
+
+}  // namespace
+
+void dense_int8(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, QuantRows in,
+                float* c, std::size_t c_stride, const StartRows& start) {
+  kernels::GemmEpilogue ep = epilogue(layer, set, start);
+  kernels::QuantEpilogue q = quant_epilogue(layer);
   const std::size_t mr = static_cast<std::size_t>(kt.u8s8_gemm_mr);
   for (std::size_t m = 0; m < rows; m += mr) {
     start_at(ep, start, m);
-    q.row_scale = scratch.row_scale + m;
+    q.row_scale = in.row_scale + m;
     const std::size_t count = rows - m < mr ? rows - m : mr;
-    kt.u8s8_gemm(count, layer.out, layer.kc, scratch.q + m * layer.kc, layer.kc, layer.w8.data(), c + m * c_stride,
-                 c_stride, ep, q);
+    kt.u8s8_gemm(count, layer.out, layer.kc, in.q + m * layer.kc, layer.kc, layer.w8.data(), c + m * c_stride, c_stride,
+                 ep, q);
+  }
+}
+
+void dense_int8_requantised(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows,
+                            QuantRows in, const PackedDense& next, QuantRows dst, float* block,
+                            const StartRows& start) {
+  kernels::GemmEpilogue ep = epilogue(layer, set, start);
+  kernels::QuantEpilogue q = quant_epilogue(layer);
+  const std::size_t mr = static_cast<std::size_t>(kt.u8s8_gemm_mr);
+  const std::size_t width = static_cast<std::size_t>(layer.out);
+  for (std::size_t m = 0; m < rows; m += mr) {
+    start_at(ep, start, m);
+    q.row_scale = in.row_scale + m;
+    const std::size_t count = rows - m < mr ? rows - m : mr;
+    kt.u8s8_gemm(count, layer.out, layer.kc, in.q + m * layer.kc, layer.kc, layer.w8.data(), block, width, ep, q);
+    quantise_input(kt, next, count, block, width, {dst.q + m * next.kc, dst.row_scale + m});
   }
 }
 

@@ -24,11 +24,18 @@ struct Rows {
 Rows f32(float* p, std::size_t stride) { return {p, stride, false}; }
 Rows b16(kernels::bf16* p, std::size_t stride) { return {p, stride, true}; }
 
+// An int8 layer's scratch: two quantised-row buffers (a layer's input and, when the next layer
+// is int8 too, its output) and the block buffer of dense_int8_requantised.
+struct Int8Scratch {
+  QuantRows rows[2];
+  float* block = nullptr;
+};
+
 void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, Rows in, Rows out,
-           QuantRows scratch, const StartRows& start = {}) {
+           const Int8Scratch& scratch, const StartRows& start = {}) {
   if (layer.int8) {  // fp32 in and out (as the fp32 path), quantised inside
-    dense_int8(kt, layer, set, rows, static_cast<const float*>(in.data), in.stride, static_cast<float*>(out.data),
-               out.stride, scratch, start);
+    quantise_input(kt, layer, rows, static_cast<const float*>(in.data), in.stride, scratch.rows[0]);
+    dense_int8(kt, layer, set, rows, scratch.rows[0], static_cast<float*>(out.data), out.stride, start);
   } else if (layer.bf16) {
     dense_bf16(kt, layer, set, rows, static_cast<const kernels::bf16*>(in.data), in.stride, out.data, out.stride,
                out.bf16, start);
@@ -39,17 +46,41 @@ void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, st
 }
 
 // Runs `first` (if given, from `start`) and then `rest` over `rows`; hidden activations
-// alternate between hidden[0] and hidden[1], the last layer writes `out`.
+// alternate between hidden[0] and hidden[1], the last layer writes `out`. Between two int8
+// layers the activation passes quantised (scratch.rows[0] and [1] in turn), never as fp32.
 void chain(const kernels::KernelTable& kt, int set, std::size_t rows, const PackedDense* first,
            std::span<const PackedDense> rest, Rows in, const StartRows& start, const Rows hidden[2], Rows out,
-           QuantRows scratch) {
+           const Int8Scratch& scratch) {
   const std::size_t count = rest.size() + (first != nullptr ? 1 : 0);
+  const auto layer_at = [&](std::size_t i) -> const PackedDense& {
+    return first != nullptr ? (i == 0 ? *first : rest[i - 1]) : rest[i];
+  };
   Rows cur = in;
+  int quantised = -1;  // which scratch.rows holds this layer's input, if it is quantised already
   for (std::size_t i = 0; i < count; ++i) {
-    const PackedDense& layer = first != nullptr ? (i == 0 ? *first : rest[i - 1]) : rest[i];
-    const Rows dst = i + 1 == count ? out : hidden[i % 2];
-    apply(kt, layer, set, rows, cur, dst, scratch, i == 0 ? start : StartRows{});
-    cur = dst;
+    const PackedDense& layer = layer_at(i);
+    const StartRows& from = i == 0 ? start : StartRows{};
+    const PackedDense* next = i + 1 < count ? &layer_at(i + 1) : nullptr;
+    if (!layer.int8) {
+      const Rows dst = next == nullptr ? out : hidden[i % 2];
+      apply(kt, layer, set, rows, cur, dst, scratch, from);
+      cur = dst;
+      continue;
+    }
+    if (quantised < 0) {
+      quantised = 0;
+      quantise_input(kt, layer, rows, static_cast<const float*>(cur.data), cur.stride, scratch.rows[0]);
+    }
+    const QuantRows& src = scratch.rows[quantised];
+    if (next != nullptr && next->int8) {
+      quantised = 1 - quantised;
+      dense_int8_requantised(kt, layer, set, rows, src, *next, scratch.rows[quantised], scratch.block, from);
+    } else {
+      const Rows dst = next == nullptr ? out : hidden[i % 2];
+      dense_int8(kt, layer, set, rows, src, static_cast<float*>(dst.data), dst.stride, from);
+      quantised = -1;
+      cur = dst;
+    }
   }
 }
 
@@ -225,7 +256,10 @@ class ChunkForward {
     }
   }
 
-  QuantRows quant() { return {ws_.quant.data(), ws_.quant_scale.data()}; }
+  Int8Scratch quant() {
+    return {{{ws_.quant[0].data(), ws_.quant_scale[0].data()}, {ws_.quant[1].data(), ws_.quant_scale[1].data()}},
+            ws_.quant_block.data()};
+  }
 
   // latent += update (residual) or latent = update.
   void update(std::size_t rows, int cols, const float* delta, std::size_t delta_stride, float* latent,

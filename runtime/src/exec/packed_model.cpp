@@ -69,6 +69,22 @@ std::vector<PackedDense> make_layers(const kernels::KernelTable& kt, Precision p
   return out;
 }
 
+// An encoder or decoder under Precision::int8: the layers between the first and the last of the
+// MLP (and the last of an encoder, which writes the latent) run in int8 too, since they are ~10 %
+// of the model's multiply-adds; an encoder's first layer (reads 3-17 raw features, too few for
+// per-row scales) and a decoder's last (writes the prediction) stay fp32. Every other precision
+// keeps them fp32.
+std::vector<PackedDense> make_outer_layers(const kernels::KernelTable& kt, Precision core,
+                                           const std::vector<LayerParams>& mlp, bool activate_final, bool encoder) {
+  std::vector<PackedDense> out;
+  for (std::size_t l = 0; l < mlp.size(); ++l) {
+    const bool int8 = core == Precision::int8 && (encoder ? l > 0 : l + 1 < mlp.size());
+    out.push_back(
+        make_layer(kt, int8 ? Precision::int8 : Precision::fp32, mlp[l], l + 1 < mlp.size() || activate_final, l > 0));
+  }
+  return out;
+}
+
 std::size_t widest_kc(const std::vector<PackedDense>& layers) {
   std::size_t w = 0;
   for (const PackedDense& l : layers) w = std::max(w, l.kc);
@@ -86,7 +102,6 @@ int widest_hidden(const std::vector<PackedDense>& layers) {
 PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, Precision core_precision)
     : kernels(&kt), precision(core_precision) {
   const Precision core = precision;  // how the core layers are packed
-  const Precision outer = Precision::fp32;
   const Architecture& a = p.arch;
   node_latent = a.node_latent;
   edge_latent = a.edge_latent;
@@ -96,10 +111,10 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   delta = a.output == OutputMode::delta;
   const auto final_relu = [&](MlpId id) { return a.mlps[id].activate_final; };
 
-  encoder_node = make_layers(kt, outer, p.mlps[kEncoderNode], final_relu(kEncoderNode), 0);
-  encoder_edge = make_layers(kt, outer, p.mlps[kEncoderEdge], final_relu(kEncoderEdge), 0);
-  decoder_node = make_layers(kt, outer, p.mlps[kDecoderNode], final_relu(kDecoderNode), 0);
-  decoder_edge = make_layers(kt, outer, p.mlps[kDecoderEdge], final_relu(kDecoderEdge), 0);
+  encoder_node = make_outer_layers(kt, core, p.mlps[kEncoderNode], final_relu(kEncoderNode), true);
+  encoder_edge = make_outer_layers(kt, core, p.mlps[kEncoderEdge], final_relu(kEncoderEdge), true);
+  decoder_node = make_outer_layers(kt, core, p.mlps[kDecoderNode], final_relu(kDecoderNode), false);
+  decoder_edge = make_outer_layers(kt, core, p.mlps[kDecoderEdge], final_relu(kDecoderEdge), false);
   core_global = make_layers(kt, core, p.mlps[kCoreGlobal], final_relu(kCoreGlobal), 0);
 
   const int v = node_latent, e = edge_latent, u = global_latent;
@@ -130,7 +145,8 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
 
   if (precision == Precision::int8) {
     int8_widest_kc = std::max({widest_kc(core_global), edge_first.kc, edge_sr.kc, widest_kc(edge_rest), node_first.kc,
-                               widest_kc(node_rest), u_terms.kc});
+                               widest_kc(node_rest), u_terms.kc, widest_kc(encoder_node), widest_kc(encoder_edge),
+                               widest_kc(decoder_node), widest_kc(decoder_edge)});
   }
 
   node_in_mean = p.node_in.mean;

@@ -57,8 +57,9 @@ struct PackedModel {
   std::vector<float> node_in_mean, node_in_std, edge_in_mean, edge_in_std;
   std::vector<float> node_out_mean, node_out_std, edge_out_mean, edge_out_std;
 
-  // Packs `params` for `table`; Precision::bf16 / int8 put the core layers in bf16 / int8 (encoders
-  // and decoders stay fp32: they are a few percent of the work and see the raw inputs and the outputs).
+  // Packs `params` for `table`; Precision::bf16 / int8 put the core layers in bf16 / int8. bf16
+  // keeps the encoders and decoders fp32; int8 also runs their inner layers in int8, all but an
+  // encoder's first layer (raw inputs) and a decoder's last (the outputs): make_outer_layers.
   PackedModel(const ModelParams& params, const kernels::KernelTable& table, Precision precision);
 
   // int8: the widest packed input (kc) of an int8 layer, which sizes the quantised-row buffers.
