@@ -11,3 +11,18 @@ target_link_libraries(pushgn-bench-noise-floor PRIVATE pushgn_planner_tools push
 
 # The model benchmark against LibTorch and the reference (docs/performance.md).
 include(pushgn_bench.cmake)
+
+# Another engine's outcomes for the MuJoCo-trained models (docs/accuracy.md, "Another simulator"):
+# built where Debian's libbullet-dev is installed; a benchmark peer like oneDNN, never linked by
+# the runtime.
+find_package(Bullet QUIET)
+if(BULLET_FOUND AND TARGET pushgn_accuracy)
+  add_library(pushgn_bullet_push STATIC bullet_push.cpp)
+  target_include_directories(pushgn_bullet_push PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(pushgn_bullet_push SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+  target_link_libraries(pushgn_bullet_push PUBLIC pushgn_planner_tools PRIVATE ${BULLET_LIBRARIES})
+  add_executable(pushgn-bench-bullet pushgn_bench_bullet.cpp)
+  target_link_libraries(pushgn-bench-bullet PRIVATE pushgn_bullet_push pushgn_accuracy)
+else()
+  message(STATUS "pushgn-bench-bullet not built (needs Debian's libbullet-dev)")
+endif()

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake git pkgconf clang clang-format-14 libclang-rt-14-dev
   libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libembree-dev libsuitesparse-dev
-  libtorch-dev libopenblas0-openmp libdnnl-dev
+  libtorch-dev libopenblas0-openmp libdnnl-dev libbullet-dev
   # Debian's dnnl CMake package (built with an OpenCL GPU runtime) requires OpenCL's headers and
   # library at configure time even for a CPU-only user.
   ocl-icd-opencl-dev opencl-headers
