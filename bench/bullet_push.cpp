@@ -39,8 +39,10 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  // A body of `shape` (mass 0: static or kinematic) at `pose`, in `group`, meeting `mask`.
-  btRigidBody* add(std::unique_ptr<btCollisionShape> shape, double mass, const btTransform& pose, int group, int mask) {
+  // A body of `shape` (mass 0: static, or kinematic when `kinematic`) at `pose`, in `group`,
+  // meeting `mask`. Flags are set before the body joins the world, as Bullet expects.
+  btRigidBody* add(std::unique_ptr<btCollisionShape> shape, double mass, const btTransform& pose, int group, int mask,
+                   bool kinematic = false) {
     btVector3 inertia(0, 0, 0);
     if (mass > 0) shape->calculateLocalInertia(mass, inertia);
     states_.push_back(std::make_unique<btDefaultMotionState>(pose));
@@ -52,6 +54,7 @@ class World {
     shapes_.push_back(std::move(shape));
     bodies_.push_back(std::make_unique<btRigidBody>(info));
     btRigidBody* body = bodies_.back().get();
+    if (kinematic) body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
     body->setActivationState(DISABLE_DEACTIVATION);
     world_.addRigidBody(body, group, mask);
     return body;
@@ -72,21 +75,37 @@ class World {
   std::vector<std::unique_ptr<btRigidBody>> bodies_;
 };
 
-// Steps until every box has rested for settle.rest_steps consecutive steps or settle.max_time
-// has passed (the generator's rule).
-void settle_boxes(World& world, const std::vector<btRigidBody*>& boxes, const datagen::SettleParams& settle,
-                  double dt) {
-  int rest = 0;
-  for (double t = 0; t < settle.max_time && rest < settle.rest_steps; t += dt) {
-    world.step(dt);
+// Steps the world and keeps the generator's rest count: consecutive steps with every box below
+// the rest speeds, counted through the push and the settling alike (PushSimulator's rest_run_).
+class Stepper {
+ public:
+  Stepper(World& world, const std::vector<btRigidBody*>& boxes, const datagen::SettleParams& settle, double dt)
+      : world_(world), boxes_(boxes), settle_(settle), dt_(dt) {}
+
+  void step() {
+    world_.step(dt_);
     bool all = true;
-    for (const btRigidBody* b : boxes) {
-      all = all && b->getLinearVelocity().length() < settle.rest_linear &&
-            b->getAngularVelocity().length() < settle.rest_angular;
+    for (const btRigidBody* b : boxes_) {
+      all = all && b->getLinearVelocity().length() < settle_.rest_linear &&
+            b->getAngularVelocity().length() < settle_.rest_angular;
     }
-    rest = all ? rest + 1 : 0;
+    rest_ = all ? rest_ + 1 : 0;
   }
-}
+
+  // Steps until the boxes have rested for settle.rest_steps steps in a row (maybe none) or
+  // settle.max_time has passed (PushSimulator::settle).
+  void settle() {
+    const long long most = std::llround(settle_.max_time / dt_);
+    for (long long k = 0; rest_ < settle_.rest_steps && k < most; ++k) step();
+  }
+
+ private:
+  World& world_;
+  const std::vector<btRigidBody*>& boxes_;
+  const datagen::SettleParams& settle_;
+  double dt_;
+  int rest_ = 0;
+};
 
 }  // namespace
 
@@ -101,30 +120,30 @@ Scene bullet_push(const Scene& scene, const Push& push, const datagen::ScenePhys
                               physics.density * s[0] * s[1] * s[2], transform_of(o.position, o.rotation), kBox,
                               kTable | kPusher | kBox));
   }
-  settle_boxes(world, boxes, settle, dt);
+  Stepper stepper(world, boxes, settle, dt);
+  stepper.settle();
 
-  // The pusher's straight path, its x axis along d: where it is after k steps is a function of k.
+  // The pusher's straight path in the plane at the start's height, its x axis along the path, its
+  // position after k steps a function of k alone (PushSimulator::push).
   const Pusher pusher = cli::planner_pusher(physics.pusher);
   const Vec3 start = push_start(scene.objects[cli::push_target(scene, push)], push, pusher);
-  const Vec3& end = push.endpoint;
-  const double length = std::hypot(end[0] - start[0], end[1] - start[1], end[2] - start[2]);
-  const Vec3& d = push.direction;
+  const double dx = push.endpoint[0] - start[0], dy = push.endpoint[1] - start[1];
+  const double length = std::hypot(dx, dy);
+  const Vec3 d = length > 0 ? Vec3{dx / length, dy / length, 0} : Vec3{1, 0, 0};
+  const double step_length = physics.pusher.speed * dt;
+  const auto path_steps = static_cast<long long>(std::ceil(length / step_length));
   const Mat3 yaw{d[0], -d[1], 0, d[1], d[0], 0, 0, 0, 1};
   btRigidBody* tool =
       world.add(std::make_unique<btBoxShape>(btVector3(pusher.length / 2, pusher.width / 2, pusher.height / 2)), 0,
-                transform_of(start, yaw), kPusher, kBox);
-  tool->setCollisionFlags(tool->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-  for (long long k = 1;; ++k) {
-    const double along = std::min(length, physics.pusher.speed * dt * static_cast<double>(k));
-    const double f = length > 0 ? along / length : 1;
-    const Vec3 at{start[0] + f * (end[0] - start[0]), start[1] + f * (end[1] - start[1]),
-                  start[2] + f * (end[2] - start[2])};
-    tool->getMotionState()->setWorldTransform(transform_of(at, yaw));
-    world.step(dt);
-    if (along >= length) break;
+                transform_of(start, yaw), kPusher, kBox, true);
+  for (long long k = 1; k <= path_steps; ++k) {
+    const double along = std::min(static_cast<double>(k) * step_length, length);
+    tool->getMotionState()->setWorldTransform(
+        transform_of({start[0] + d[0] * along, start[1] + d[1] * along, start[2]}, yaw));
+    stepper.step();
   }
   world.remove(tool);
-  settle_boxes(world, boxes, settle, dt);
+  stepper.settle();
 
   Scene out = scene;
   for (std::size_t i = 0; i < boxes.size(); ++i) {

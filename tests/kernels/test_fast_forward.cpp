@@ -21,9 +21,12 @@ constexpr double kFp32Tolerance = 1e-4;
 // model the mean position error does not change measurably).
 constexpr double kBf16Worst = 0.1;
 constexpr double kBf16Rms = 0.02;
-// int8 paths quantise every process-block input per row to 8 bits and the weights per output
-// channel (docs/performance.md): on these random models, every ISA, at most 0.180 (worst element)
-// and 0.039 (RMS), about twice bf16's.
+// int8 paths quantise the input of every process-block layer and of the encoders' and decoders'
+// inner layers per row to 8 bits, and the weights per output channel (docs/performance.md): on
+// these random models, every ISA, at most 0.244 (worst element) and 0.047 (RMS), about three
+// times bf16's (0.180 and 0.030 with the encoders and decoders in fp32). Random weights amplify
+// the quantisation error over the 10 steps; on the trained models int8 costs at most +0.0033 cm
+// (docs/performance.md, "int8 accuracy").
 constexpr double kInt8Worst = 0.25;
 constexpr double kInt8Rms = 0.05;
 

@@ -264,7 +264,11 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
       for (std::size_t c = 0; c < cols; ++c) x[6 * ld + c] = c % 4 == 1 ? nan : 0.5f * float(c % 7);
       for (std::size_t c = 0; c < cols; ++c)
         x[7 * ld + c] = c % 5 == 0 ? inf : (c % 5 == 2 ? -inf : (c % 5 == 3 ? nan : 1.0f));
-      const auto edge = [](std::size_t i) { return i >= 4 && i <= 7; };
+      // Negative values where the kernel is told the input follows a ReLU (they quantise to 0),
+      // among positive ones, and with -inf.
+      for (std::size_t c = 0; c < cols; ++c) x[8 * ld + c] = c % 3 == 0 ? -2.5f : 0.75f * float(c % 4);
+      for (std::size_t c = 0; c < cols; ++c) x[9 * ld + c] = c % 4 == 0 ? -inf : -0.5f + 0.25f * float(c % 5);
+      const auto edge = [](std::size_t i) { return i >= 4 && i <= 9; };
       std::vector<std::uint8_t> ref;
       std::vector<float> ref_scale;
       for (F32U8QuantFn quant : kernels) {
@@ -278,7 +282,7 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
         for (std::size_t i = 0; i < rows; ++i) {
           float largest = 0.0f;
           for (std::size_t c = 0; c < cols; ++c) {
-            const float v = std::abs(x[i * ld + c]);
+            const float v = nonnegative ? x[i * ld + c] : std::abs(x[i * ld + c]);
             largest = v > largest ? v : largest;  // NaN never the largest
           }
           if (std::isfinite(largest)) {

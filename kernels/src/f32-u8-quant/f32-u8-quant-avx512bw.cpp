@@ -37,8 +37,8 @@ float largest(const float* x, std::size_t cols) {
 // One row's bytes: q = clamp(round(x * inv) + zero, 0, 255) as integers. Only the top needs a
 // clamp in fp32 (min(top, r) keeps NaN, which converts to INT_MIN): every other value converts to
 // a 32-bit integer exactly, and the saturating packs (or, for the tail, a max with 0 and an
-// unsigned saturating store) clamp the rest; NaN and -inf come out 0, +inf 255, as the scalar
-// kernel's.
+// unsigned saturating store) clamp the rest; a NaN or -inf product comes out 0 and a +inf one
+// (a scale that underflowed to 0) 255, as in the scalar kernel.
 template <bool kNonnegative>
 void quantise_row(const float* in, std::size_t cols, __m512 inv, std::uint8_t* out) {
   const __m512 top = _mm512_set1_ps(kNonnegative ? 255.0f : 127.0f);

@@ -35,12 +35,13 @@ struct PackedDense {
 
 struct PackedModel {
   const kernels::KernelTable* kernels = nullptr;
-  Precision precision = Precision::fp32;  // bf16 / int8: the core (process block) layers run so
+  Precision precision = Precision::fp32;  // bf16: the core layers run so; int8: those and the
+                                          // encoders' and decoders' inner layers (make_outer_layers)
 
   int node_latent = 0, edge_latent = 0, global_latent = 0, steps = 0;
   bool residual = true, delta = true;
 
-  std::vector<PackedDense> encoder_node, encoder_edge, decoder_node, decoder_edge;  // fp32 always
+  std::vector<PackedDense> encoder_node, encoder_edge, decoder_node, decoder_edge;  // fp32 but under int8
   std::vector<PackedDense> core_global;
   // Core edge MLP: layer 0 split as W_e e + [W_s; W_r] v + W_u u, then layers 1...
   PackedDense edge_first;  // W_e, with layer 0's scale/shift/ReLU
