@@ -1,7 +1,8 @@
 // Rows to uint8 with a scale per row (rows.hpp), AVX-512 (BW and VL for the byte and scale stores): the
-// scalar kernel's results, bit for bit. Rows go in blocks of 8: the maxima of a block first, its
-// scales by one vector division (a scalar division per row, and the reduction before it, are a
-// long dependency chain next to a row of 64-256 columns), then the bytes, 64 columns per store.
+// scalar kernel's results, bit for bit. Rows go in blocks of 8: the maxima of a block first (their
+// reductions as one tree), its scales by one vector division (a scalar division per row, and the
+// reduction before it, are a long dependency chain next to a row of 64-256 columns), then the
+// bytes, 64 columns per store.
 #include <immintrin.h>
 
 #include <cstring>
@@ -15,10 +16,11 @@ constexpr std::size_t kBlock = 8;
 
 __mmask16 lanes(std::size_t n) { return n >= 16 ? __mmask16(0xFFFF) : __mmask16((1u << n) - 1u); }
 
-// max_c x[c] (nonnegative) or max_c |x[c]|, NaN skipped (max_ps returns its second operand when
-// either is NaN); whole vectors in two chains, then one masked tail.
+// The partial maxima of x[c] (nonnegative) or |x[c]| over a row, one per lane, NaN skipped
+// (max_ps returns its second operand when either is NaN, and the running maximum never is NaN);
+// whole vectors in two chains, then one masked tail. Every lane is +0 or more.
 template <bool kNonnegative>
-float largest(const float* x, std::size_t cols) {
+__m512 largest(const float* x, std::size_t cols) {
   const auto magnitude = [](__m512 v) { return kNonnegative ? v : _mm512_abs_ps(v); };
   __m512 m0 = _mm512_setzero_ps(), m1 = _mm512_setzero_ps();
   std::size_t c = 0;
@@ -31,7 +33,30 @@ float largest(const float* x, std::size_t cols) {
     c += 16;
   }
   if (c < cols) m1 = _mm512_max_ps(magnitude(_mm512_maskz_loadu_ps(lanes(cols - c), x + c)), m1);
-  return _mm512_reduce_max_ps(_mm512_max_ps(m0, m1));
+  return _mm512_max_ps(m0, m1);
+}
+
+// Lane i of the result: the largest element of v[i], for 8 vectors at once (a tree of shuffles
+// shared by the rows: 27 operations against 8 separate reductions' ~70). The elements are +0 or
+// more and never NaN, so the order of the maxima does not change the result.
+__m256 block_maxima(const __m512 v[kBlock]) {
+  // [max of a's 256-bit halves | max of b's]: rows a and b, 8 partial maxima each.
+  const auto halves = [](__m512 a, __m512 b) {
+    return _mm512_max_ps(_mm512_shuffle_f32x4(a, b, 0x44), _mm512_shuffle_f32x4(a, b, 0xEE));
+  };
+  // From [a0 a1 b0 b1] and [c0 c1 d0 d1] (128-bit lanes): [max(a0, a1), max(b0, b1), ...].
+  const auto quarters = [](__m512 ab, __m512 cd) {
+    return _mm512_max_ps(_mm512_shuffle_f32x4(ab, cd, 0x88), _mm512_shuffle_f32x4(ab, cd, 0xDD));
+  };
+  // Every element of a 128-bit lane becomes the lane's largest.
+  const auto within = [](__m512 q) {
+    q = _mm512_max_ps(q, _mm512_permute_ps(q, 0xB1));     // swap neighbours
+    return _mm512_max_ps(q, _mm512_permute_ps(q, 0x4E));  // swap the pairs
+  };
+  const __m512 low = within(quarters(halves(v[0], v[1]), halves(v[2], v[3])));
+  const __m512 high = within(quarters(halves(v[4], v[5]), halves(v[6], v[7])));
+  const __m512i first = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 0, 0, 0, 0, 0, 0, 0, 0);
+  return _mm512_castps512_ps256(_mm512_permutex2var_ps(low, first, high));
 }
 
 // One row's bytes: q = clamp(round(x * inv) + zero, 0, 255) as integers. Only the top needs a
@@ -73,13 +98,15 @@ void f32_u8_quant__avx512bw(std::size_t rows, std::size_t cols, std::size_t padd
   const int zero = nonnegative ? 0 : 128;
   for (std::size_t i0 = 0; i0 < rows; i0 += kBlock) {
     const std::size_t count = rows - i0 < kBlock ? rows - i0 : kBlock;
-    alignas(32) float m[kBlock] = {}, inv[kBlock];
-    for (std::size_t i = 0; i < count; ++i) {
+    alignas(32) float inv[kBlock];
+    __m512 partial[kBlock];
+    for (std::size_t i = 0; i < kBlock; ++i) {
       const float* row = x + (i0 + i) * x_stride;
-      m[i] = nonnegative ? largest<true>(row, cols) : largest<false>(row, cols);
+      partial[i] =
+          i >= count ? _mm512_setzero_ps() : (nonnegative ? largest<true>(row, cols) : largest<false>(row, cols));
     }
     // scale = m / levels, or 1 for a row of zeros; inv = 1 / scale: IEEE divisions, as the scalar kernel's.
-    const __m256 mv = _mm256_load_ps(m);
+    const __m256 mv = block_maxima(partial);
     const __m256 scale = _mm256_blendv_ps(_mm256_set1_ps(1.0f), _mm256_div_ps(mv, _mm256_set1_ps(levels)),
                                           _mm256_cmp_ps(mv, _mm256_setzero_ps(), _CMP_GT_OQ));
     _mm256_store_ps(inv, _mm256_div_ps(_mm256_set1_ps(1.0f), scale));
