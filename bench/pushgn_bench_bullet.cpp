@@ -87,22 +87,15 @@ int main(int argc, char** argv) {
     PredictorOptions options;
     options.mirror_average = mirror;
     Predictor predictor(model, options);
-    const std::optional<data::Split> which = eval::parse_split_option(split);
-    long long available = 0;
-    PushRecord record;
-    for (eval::PushSource count(data, which); count.next(record);) ++available;
-    if (available == 0) throw Error("no pushes in split '" + split + "' of " + data);
-    pushes = std::min(pushes, available);
-
-    eval::PushSource source(data, which);
+    eval::SpreadPushes source(data, eval::parse_split_option(split), pushes);
+    pushes = source.size();
     const datagen::GeneratorConfig config = datagen::config_from_metadata(source.metadata_json());
     std::optional<eval::ScenePushers> pushers;  // a model with pusher inputs gets each scene's own
     if (model.architecture().pusher_inputs) pushers.emplace(source.metadata_json(), data);
     eval::AccuracyTable model_vs_bullet, mujoco_vs_bullet, model_vs_mujoco;
-    long long index = 0, done = 0;
+    long long done = 0;
     std::vector<Scene> predicted;
-    while (done < pushes && source.next(record)) {
-      if (index++ * pushes / available != done) continue;  // every (available / N)-th push
+    for (PushRecord record; source.next(record);) {
       ++done;
       if (!json) std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);
       if (record.scene_id < 0) throw Error(data + ": a record without a scene id (its physics is unknown)");

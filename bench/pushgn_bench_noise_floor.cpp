@@ -175,16 +175,12 @@ int main(int argc, char** argv) {
   }
 
   try {
-    // Count the split's pushes first, to spread the N chosen ones evenly over it.
-    const std::optional<data::Split> split = eval::parse_split_option(split_name);
-    long long available = 0;
-    PushRecord record;
-    for (eval::PushSource count(data, split); count.next(record);) ++available;
-    if (available == 0) throw Error("no pushes in split '" + split_name + "' of " + data);
-    pushes = std::min(pushes, available);
+    // N pushes spread evenly over the split.
+    eval::SpreadPushes source(data, eval::parse_split_option(split_name), pushes);
+    pushes = source.size();
 
     // The data's own physics (JSON Lines carry no metadata: the generator's defaults).
-    datagen::GeneratorConfig config = datagen::config_from_metadata(eval::PushSource(data, split).metadata_json());
+    datagen::GeneratorConfig config = datagen::config_from_metadata(source.metadata_json());
     if (elliptic) config.physics.elliptic_cones = *elliptic;
     const char* cone = config.physics.elliptic_cones ? "elliptic" : "pyramidal";
     const datagen::Randomization& ranges = config.randomization;
@@ -198,15 +194,13 @@ int main(int argc, char** argv) {
     // "all", "moved_over_1cm" (objects whose recorded centre travelled more than 1 cm) and one
     // group per object count of the scene.
     std::map<std::string, Group> groups;
-    eval::PushSource source(data, split);
-    long long index = 0, done = 0;
-    while (done < pushes && source.next(record)) {
-      if (index++ * pushes / available != done) continue;  // every (available / N)-th push
+    long long done = 0;
+    for (PushRecord record; source.next(record);) {
       ++done;
       if (!json) std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);
       // Outcomes in the push frame of their own push: the model's view of each. The yaws of a
       // push depend only on (seed, push index): the same on every platform.
-      datagen::Rng rng(static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(index - 1));
+      datagen::Rng rng(static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(source.index()));
       // The scene's own physics, re-derived when randomised per scene (the yaw-0 row checks it).
       const datagen::ScenePhysics physics =
           datagen::scene_physics(config, static_cast<std::uint64_t>(std::max(0LL, record.scene_id)));

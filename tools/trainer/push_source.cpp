@@ -1,6 +1,8 @@
 // Opening .pgnd and .jsonl files behind one interface, with the split by scene.
 #include "push_source.hpp"
 
+#include <algorithm>
+
 #include "pushgn/io.hpp"
 
 namespace pushgn::eval {
@@ -40,6 +42,25 @@ bool PushSource::next(PushRecord& record) {
     }
     if (data::split_of_scene(static_cast<std::uint64_t>(record.scene_id)) == *split_) return true;
   }
+}
+
+SpreadPushes::SpreadPushes(const std::string& path, std::optional<data::Split> split, long long wanted)
+    : source_(path, split) {
+  PushRecord record;
+  for (PushSource count(path, split); count.next(record);) ++available_;
+  if (available_ == 0) {
+    throw Error(std::string("no pushes in split '") + (split ? data::split_name(*split) : "all") + "' of " + path);
+  }
+  size_ = std::min(wanted, available_);
+}
+
+bool SpreadPushes::next(PushRecord& record) {
+  while (done_ < size_ && source_.next(record)) {
+    if (index_++ * size_ / available_ != done_) continue;
+    ++done_;
+    return true;
+  }
+  return false;
 }
 
 std::optional<data::Split> parse_split_option(const std::string& name) {

@@ -39,6 +39,25 @@ class PushSource {
   data::Sample sample_;
 };
 
+// N push records of one split spread evenly over it (every (available / N)-th, file order): the
+// benchmarks' way to re-simulate a fixed number of pushes from anywhere in the split. Counts the
+// split once on construction; throws Error when it holds no push.
+class SpreadPushes {
+ public:
+  SpreadPushes(const std::string& path, std::optional<data::Split> split, long long wanted);
+  // How many records next() returns: min(wanted, pushes in the split).
+  long long size() const { return size_; }
+  // The next chosen record; false after size() of them.
+  bool next(PushRecord& record);
+  // Position in the split of the record next() returned last (0-based).
+  long long index() const { return index_ - 1; }
+  const std::string& metadata_json() const { return source_.metadata_json(); }
+
+ private:
+  PushSource source_;
+  long long available_ = 0, size_ = 0, index_ = 0, done_ = 0;
+};
+
 // Parses a --split value: "train", "validation", "test", or "all" (no filter).
 std::optional<data::Split> parse_split_option(const std::string& name);
 
