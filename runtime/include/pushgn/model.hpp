@@ -78,6 +78,9 @@ struct LayerParams {
   std::vector<float> weight;  // [out x in], row-major
   std::vector<float> scale;   // [sets x out]
   std::vector<float> shift;   // [sets x out]; holds the bias
+  // [sets] int8 calibration (hidden layers of a calibrated model, else empty): the clip of this
+  // layer's ReLU output per set, read by Precision::int8 (docs/weight-format.md, format version 4).
+  std::vector<float> out_clip;
 };
 
 // Per-feature affine normalisation: x_normalised = (x - mean) / std.
@@ -99,8 +102,10 @@ struct ModelParams {
   // benchmarks (untrained: predictions are meaningless).
   static ModelParams random(const Architecture& arch, std::uint64_t seed);
   // Throws Error unless every tensor has the shape the architecture asks for and all values
-  // are finite (std > 0).
+  // are finite (std > 0; int8 clips > 0, on every hidden layer or on none).
   void validate() const;
+  // Whether the hidden layers carry int8 calibration (LayerParams::out_clip).
+  bool int8_calibrated() const;
 };
 
 // An architecture as the descriptor block of a .pgnw file (docs/weight-format.md) and the format
@@ -114,6 +119,13 @@ struct ArchitectureBlock {
 ArchitectureBlock encode_architecture(const Architecture& arch);
 // Decodes and validates a descriptor block of .pgnw format `format_version`; throws Error naming the problem.
 Architecture decode_architecture(std::span<const std::byte> block, std::uint32_t format_version);
+
+// int8 calibration: `params` with the clip of every hidden layer's output (LayerParams::out_clip)
+// set, per set, to the `percentile`-th percentile (0 < p <= 100, zeros counted) of that layer's
+// outputs over `batches`, run through the plain fp32 forward pass; Precision::int8 then quantises
+// those outputs with one static scale (docs/weight-format.md, version 4). Throws Error on an
+// empty sample or a percentile outside (0, 100].
+ModelParams calibrate_int8(const ModelParams& params, std::span<const GraphBatch> batches, double percentile);
 
 // Serialises to the .pgnw format (docs/weight-format.md).
 std::vector<std::byte> serialize_weights(const ModelParams& params);

@@ -1,6 +1,8 @@
 // Row tiling of packed layers over the micro-kernels.
 #include "exec/dense.hpp"
 
+#include <cstring>
+
 namespace pushgn::detail {
 namespace {
 
@@ -77,6 +79,26 @@ void dense_int8_requantised(const kernels::KernelTable& kt, const PackedDense& l
   kernels::QuantEpilogue q = quant_epilogue(layer);
   const std::size_t mr = static_cast<std::size_t>(kt.u8s8_gemm_mr);
   const std::size_t width = static_cast<std::size_t>(layer.out);
+  if (!layer.out_clip.empty() && next.nonnegative_input) {
+    // Calibrated: the kernel writes the next layer's bytes itself, one scale for every row.
+    const float clip = layer.out_clip[static_cast<std::size_t>(set)];
+    const float row_scale = clip / 255.0f;
+    q.store_u8 = true;
+    q.out_inv_scale = 255.0f / clip;
+    q.out_zero = 0;
+    for (std::size_t m = 0; m < rows; m += mr) {
+      start_at(ep, start, m);
+      q.row_scale = in.row_scale + m;
+      const std::size_t count = rows - m < mr ? rows - m : mr;
+      std::uint8_t* out = dst.q + m * next.kc;
+      kt.u8s8_gemm(count, layer.out, layer.kc, in.q + m * layer.kc, layer.kc, layer.w8.data(), out, next.kc, ep, q);
+      for (std::size_t i = 0; i < count; ++i) {
+        dst.row_scale[m + i] = row_scale;
+        if (next.kc > width) std::memset(out + i * next.kc + width, 0, next.kc - width);  // zero point 0
+      }
+    }
+    return;
+  }
   for (std::size_t m = 0; m < rows; m += mr) {
     start_at(ep, start, m);
     q.row_scale = in.row_scale + m;

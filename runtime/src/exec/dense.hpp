@@ -34,7 +34,8 @@ void dense_int8(const kernels::KernelTable& kt, const PackedDense& layer, int se
 // The same, with the output quantised for the int8 layer `next` into `dst`: each block of the
 // kernel's rows goes through `block` (kernel MR x layer.out floats, small enough to stay in L1)
 // and is quantised there, so the fp32 activation never reaches memory. Same bytes and scales
-// as dense_int8 followed by quantise_input for `next`.
+// as dense_int8 followed by quantise_input for `next`. A calibrated layer (out_clip) feeding a
+// ReLU input instead has the kernel write the bytes with the static scale out_clip[set] / 255.
 void dense_int8_requantised(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows,
                             QuantRows in, const PackedDense& next, QuantRows dst, float* block,
                             const StartRows& start = {});

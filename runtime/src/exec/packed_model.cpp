@@ -9,10 +9,11 @@ namespace pushgn::detail {
 namespace {
 
 // Packs an [n x k] weight (row stride w_stride) with optional per-set scale/shift [sets x n] for
-// the kernels of `precision`; `nonnegative_input`: an int8 layer's input follows a ReLU.
+// the kernels of `precision`; `nonnegative_input`: an int8 layer's input follows a ReLU;
+// `out_clip`: the int8 clips of the layer's output per set (calibrated models; kept for int8).
 PackedDense make_dense(const kernels::KernelTable& kt, Precision precision, int n, int k, const float* w,
                        std::size_t w_stride, int sets, const float* scale, const float* shift, bool relu,
-                       bool nonnegative_input = false) {
+                       bool nonnegative_input = false, const std::vector<float>* out_clip = nullptr) {
   PackedDense d;
   d.in = k;
   d.out = n;
@@ -22,6 +23,7 @@ PackedDense make_dense(const kernels::KernelTable& kt, Precision precision, int 
   d.int8 = precision == Precision::int8;
   d.nonnegative_input = d.int8 && nonnegative_input;
   d.affine = scale != nullptr;
+  if (d.int8 && relu && out_clip != nullptr) d.out_clip = *out_clip;
   const std::size_t nr =
       static_cast<std::size_t>(d.int8 ? kt.u8s8_gemm_nr : (d.bf16 ? kt.bf16_gemm_nr : kt.f32_gemm_nr));
   const std::size_t kpack = d.int8 ? 4 : (d.bf16 ? 2 : 1);
@@ -57,7 +59,7 @@ PackedDense make_dense(const kernels::KernelTable& kt, Precision precision, int 
 PackedDense make_layer(const kernels::KernelTable& kt, Precision precision, const LayerParams& p, bool relu,
                        bool nonnegative_input) {
   return make_dense(kt, precision, p.out, p.in, p.weight.data(), p.in, p.sets, p.scale.data(), p.shift.data(), relu,
-                    nonnegative_input);
+                    nonnegative_input, &p.out_clip);
 }
 
 // Layers [first, size) of an MLP (every layer but the first reads its predecessor's ReLU).
@@ -125,7 +127,7 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   const bool node_relu = p.mlps[kCoreNode].size() > 1 || final_relu(kCoreNode);
 
   edge_first = make_dense(kt, core, h, e, edge0.weight.data(), edge0.in, edge0.sets, edge0.scale.data(),
-                          edge0.shift.data(), edge_relu);
+                          edge0.shift.data(), edge_relu, false, &edge0.out_clip);
   std::vector<float> sr(static_cast<std::size_t>(2 * h) * v);
   for (int j = 0; j < h; ++j) {
     std::copy_n(&edge0.weight[j * edge0.in + e], v, &sr[j * v]);
@@ -135,7 +137,7 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   edge_rest = make_layers(kt, core, p.mlps[kCoreEdge], final_relu(kCoreEdge), 1);
 
   node_first = make_dense(kt, core, hn, v + e, node0.weight.data(), node0.in, node0.sets, node0.scale.data(),
-                          node0.shift.data(), node_relu);
+                          node0.shift.data(), node_relu, false, &node0.out_clip);
   node_rest = make_layers(kt, core, p.mlps[kCoreNode], final_relu(kCoreNode), 1);
 
   std::vector<float> wu(static_cast<std::size_t>(h + hn) * u);

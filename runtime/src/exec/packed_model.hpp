@@ -28,6 +28,9 @@ struct PackedDense {
   AlignedBuffer<float> wscale;           // [np] int8: the weight scale per output channel
   AlignedBuffer<std::int32_t> zero_sum;  // [np] int8: -zero point x sum of the channel's weights
   AlignedBuffer<float> scale, shift;     // [sets x np]
+  // int8, calibrated models (ModelParams::int8_calibrated): the clip of this layer's ReLU output
+  // per set; an int8 successor then reads it as uint8 with the one scale clip / 255.
+  std::vector<float> out_clip;
 
   const float* scale_of(int set) const { return affine ? scale.data() + static_cast<std::size_t>(set) * np : nullptr; }
   const float* shift_of(int set) const { return affine ? shift.data() + static_cast<std::size_t>(set) * np : nullptr; }

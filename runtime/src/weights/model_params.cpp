@@ -1,5 +1,6 @@
 // Shape and value checks for ModelParams, shared by the loader and the writer.
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "weights/pgnw_layout.hpp"
@@ -39,6 +40,19 @@ void ModelParams::validate() const {
       in = p.out;
     }
   }
+  const bool calibrated = int8_calibrated();
+  for (int m = 0; m < kMlpCount; ++m) {
+    for (std::size_t l = 0; l < mlps[m].size(); ++l) {
+      const std::size_t clips = mlps[m][l].out_clip.size();
+      const bool hidden = l + 1 < mlps[m].size();
+      const std::size_t want = calibrated && hidden ? static_cast<std::size_t>(mlps[m][l].sets) : 0;
+      if (clips != want) {
+        throw Error(std::string(mlp_name(static_cast<MlpId>(m))) + "." + std::to_string(l) + ": " +
+                    std::to_string(clips) + " int8 clips, expected " + std::to_string(want) +
+                    (hidden ? " (every hidden layer has them, or none)" : " (only hidden layers have them)"));
+      }
+    }
+  }
   for (const pgnw::TensorSlot& slot : pgnw::tensor_slots(self)) {
     std::size_t want = 1;
     for (std::size_t d : slot.shape) want *= d;
@@ -47,14 +61,27 @@ void ModelParams::validate() const {
                   " values, architecture needs " + std::to_string(want));
     }
     const bool is_std = slot.name.size() > 4 && slot.name.ends_with(".std");
+    const bool is_clip = slot.name.ends_with(".out_clip");
     for (std::size_t i = 0; i < want; ++i) {
       const float x = (*slot.data)[i];
       if (!std::isfinite(x))
         throw Error("tensor " + slot.name + " has a non-finite value at index " + std::to_string(i));
       if (is_std && !(x > 0.0f))
         throw Error("tensor " + slot.name + " has a non-positive std at index " + std::to_string(i));
+      if (is_clip && !(x >= std::numeric_limits<float>::min()))
+        throw Error("tensor " + slot.name + " has a clip below the smallest normal float at index " +
+                    std::to_string(i));
     }
   }
+}
+
+bool ModelParams::int8_calibrated() const {
+  for (const auto& mlp : mlps) {
+    for (const LayerParams& l : mlp) {
+      if (!l.out_clip.empty()) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace pushgn

@@ -37,6 +37,7 @@ std::vector<TensorSlot> tensor_slots(ModelParams& params) {
       slots.push_back({base + "weight", {out, in}, &p.weight});
       slots.push_back({base + "scale", {sets, out}, &p.scale});
       slots.push_back({base + "shift", {sets, out}, &p.shift});
+      if (!p.out_clip.empty()) slots.push_back({base + "out_clip", {sets}, &p.out_clip});
       in = out;
     }
   }
@@ -47,7 +48,7 @@ std::vector<TensorSlot> tensor_slots(ModelParams& params) {
   return slots;
 }
 
-void size_for_architecture(ModelParams& params) {
+void size_for_architecture(ModelParams& params, bool int8_clips) {
   const Architecture& a = params.arch;
   for (int m = 0; m < kMlpCount; ++m) {
     const MlpSpec& spec = a.mlps[m];
@@ -58,6 +59,7 @@ void size_for_architecture(ModelParams& params) {
       p.in = in;
       p.out = spec.layers[l];
       p.sets = a.norm_sets(static_cast<MlpId>(m));
+      if (int8_clips && l + 1 < spec.layers.size()) p.out_clip.resize(static_cast<std::size_t>(p.sets));
       in = p.out;
     }
   }
