@@ -47,7 +47,7 @@ struct Settings {
   int max_runs = 50;
   double budget = 20.0;  // skip a measurement whose single run is expected to take longer
   bool torch = true, onednn = true, reference = true, aggregation = true, process = true;
-  bool cpu_clock = false;  // time by the calling thread's CPU time (everything single-threaded)
+  bool cpu_clock = false;     // time by the calling thread's CPU time (everything single-threaded)
   bool int8_dynamic = false;  // time int8 with a scale per row at run time instead of calibrated clips
   std::string json_path, weights;
   std::uint64_t seed = 1;

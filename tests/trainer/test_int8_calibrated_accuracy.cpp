@@ -59,8 +59,8 @@ TEST(Int8Calibration, QuantizeRejectsBadRequests) {
     EXPECT_EQ(r.code, 2) << extra << ": " << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << extra << ": " << r.out;
   }
-  const test::CliResult missing = test::run_cli(std::string("quantize --weights ") + kWeights +
-                                                " --data /nonexistent.pgnd --out " + out);
+  const test::CliResult missing =
+      test::run_cli(std::string("quantize --weights ") + kWeights + " --data /nonexistent.pgnd --out " + out);
   EXPECT_EQ(missing.code, 1) << missing.out;
   EXPECT_EQ(std::count(missing.out.begin(), missing.out.end(), '\n'), 1) << missing.out;
 }

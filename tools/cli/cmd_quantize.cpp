@@ -29,8 +29,9 @@ const char* const kQuantizeUsage =
     "  --out W8         the calibrated weight file\n";
 
 int run_quantize(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  {{"weights", true}, {"data", true}, {"out", true}, {"split", true}, {"pushes", true}, {"percentile", true}});
+  const Args args(
+      argv,
+      {{"weights", true}, {"data", true}, {"out", true}, {"split", true}, {"pushes", true}, {"percentile", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const std::string weights = args.required("weights"), data = args.required("data"), out = args.required("out");
   const std::string split = args.get("split", "train");
@@ -63,7 +64,10 @@ int run_quantize(const std::vector<std::string>& argv) {
                split.c_str(), percentile);
   ModelParams calibrated = calibrate_int8(params, batches, percentile);
   nlohmann::json meta = nlohmann::json::parse(params.metadata_json);
-  meta["int8_calibration"] = {{"data", data}, {"split", split}, {"pushes", source.size()}, {"percentile", percentile},
+  meta["int8_calibration"] = {{"data", data},
+                              {"split", split},
+                              {"pushes", source.size()},
+                              {"percentile", percentile},
                               {"source_weights", weights}};
   calibrated.metadata_json = meta.dump();
   write_weights(out, calibrated);

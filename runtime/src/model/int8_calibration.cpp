@@ -121,7 +121,8 @@ ModelParams calibrate_int8(const ModelParams& params, std::span<const GraphBatch
     for (std::size_t l = 0; l + 1 < layers.size(); ++l) {
       layers[l].out_clip.resize(static_cast<std::size_t>(layers[l].sets));
       for (int s = 0; s < layers[l].sets; ++s)
-        layers[l].out_clip[static_cast<std::size_t>(s)] = table.clip(table.slot(out, static_cast<MlpId>(m), l, s), percentile);
+        layers[l].out_clip[static_cast<std::size_t>(s)] =
+            table.clip(table.slot(out, static_cast<MlpId>(m), l, s), percentile);
     }
   }
   out.validate();

@@ -102,10 +102,8 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
   }
 
   const bool delta = a.output == OutputMode::delta;
-  finish(run_mlp(p, kDecoderNode, 0, v, observe), p.node_out, batch.nodes.data(),
-         delta, out.nodes);
-  finish(run_mlp(p, kDecoderEdge, 0, e, observe), p.edge_out, batch.edges.data(),
-         delta, out.edges);
+  finish(run_mlp(p, kDecoderNode, 0, v, observe), p.node_out, batch.nodes.data(), delta, out.nodes);
+  finish(run_mlp(p, kDecoderEdge, 0, e, observe), p.edge_out, batch.edges.data(), delta, out.edges);
 }
 
 }  // namespace pushgn::detail
