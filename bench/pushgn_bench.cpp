@@ -84,13 +84,11 @@ std::vector<Push> random_pushes(const Scene& s, int count, std::mt19937_64& rng)
 }
 
 // The model pushgn-int8 runs: with int8 clips as given, else (random or uncalibrated weights)
-// calibrated on 64 random scenes of 1-10 objects (pushgn::calibrate_int8, percentile 99.99; the
+// calibrated on 64 random scenes of 1-10 objects (pushgn::calibrate_int8, percentile 99.999; the
 // values do not change the time); --int8-dynamic strips them (a scale per row at run time).
 ModelParams int8_model(ModelParams p, const Settings& s) {
   if (s.int8_dynamic) {
-    for (auto& mlp : p.mlps) {
-      for (LayerParams& l : mlp) l.out_clip.clear();
-    }
+    p.clear_int8_calibration();
     return p;
   }
   if (p.int8_calibrated()) return p;
@@ -101,7 +99,7 @@ ModelParams int8_model(ModelParams p, const Settings& s) {
     const std::vector<Push> push = random_pushes(scene, 1, rng);
     append_push_graph(sample, scene, push[0]);
   }
-  return calibrate_int8(p, std::span(&sample, 1), 99.99);
+  return calibrate_int8(p, std::span(&sample, 1), 99.999);
 }
 
 // One implementation in a race: a warm-up run, then timed runs; best is the fastest timed run.

@@ -21,8 +21,9 @@ int usage(int code) {
       "usage: pushgn-bench-accuracy --weights W.pgnw --data D [--split all|train|validation|test]\n"
       "                             [--precision bf16|int8] [--allow-unfinished]\n"
       "Predicts every push of D (default split: test) with fp32 and with bf16 (or int8) and prints\n"
-      "the mean position and orientation errors of both, their difference, and the largest\n"
-      "position difference between the two predictions of one object.\n",
+      "the mean position and orientation errors of both, their difference, the largest position\n"
+      "difference between the two predictions of one object, and how many objects' two\n"
+      "predictions lie over 1 cm apart.\n",
       code == 0 ? stdout : stderr);
   return code;
 }
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
                             unfinished ? data::OpenMode::allow_unfinished : data::OpenMode::finished_only);
     eval::AccuracyTable table32, table16;
     double largest_cm = 0;
+    long long objects = 0, apart = 0;  // objects, and those whose two predictions lie over 1 cm apart
     std::vector<PushRecord> records;
     std::vector<Scene> scenes, out32, out16;
     std::vector<Push> pushes;
@@ -89,7 +91,10 @@ int main(int argc, char** argv) {
         table16.add(records[i].before, records[i].after, out16[i]);
         for (std::size_t k = 0; k < out32[i].objects.size(); ++k) {
           const Vec3 &a = out32[i].objects[k].position, &b = out16[i].objects[k].position;
-          largest_cm = std::max(largest_cm, 100 * std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]));
+          const double cm = 100 * std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+          largest_cm = std::max(largest_cm, cm);
+          ++objects;
+          apart += cm > 1.0 ? 1 : 0;
         }
       }
       records.clear();
@@ -112,6 +117,8 @@ int main(int argc, char** argv) {
     std::printf("%s - fp32: %+.4f cm, %+.4f deg (budget %s); largest position difference %.4f cm\n", name,
                 b.position_cm.mean() - a.position_cm.mean(), b.orientation_deg.mean() - a.orientation_deg.mean(),
                 other == Precision::int8 ? "+0.03 cm, +0.1 deg" : "+0.05 cm", largest_cm);
+    std::printf("objects whose two predictions lie over 1 cm apart: %lld of %lld (%.4f %%)\n", apart, objects,
+                objects > 0 ? 100.0 * double(apart) / double(objects) : 0.0);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "pushgn-bench-accuracy: %s\n", e.what());
     return 1;

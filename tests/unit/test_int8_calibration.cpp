@@ -99,6 +99,43 @@ TEST(Int8Calibration, ClipIsThePercentileOfTheLayersOutputs) {
   }
 }
 
+// Constant latents: every node's v is (1, 2, ..., 8) and every edge's e is 0.5 x that, through all
+// steps (zero core weights and shifts leave them unchanged), so each latent block's clip is a
+// percentile of known values; the blocks of zeros (the core outputs' sums) get clip 1.
+TEST(Int8Calibration, InputClipsArePerLatentBlock) {
+  ModelParams p = ModelParams::shaped(test::small_architecture(8, 2));
+  for (int j = 0; j < 8; ++j) {
+    p.mlps[kEncoderNode].back().shift[static_cast<std::size_t>(j)] = float(j + 1);
+    p.mlps[kEncoderEdge].back().shift[static_cast<std::size_t>(j)] = 0.5f * float(j + 1);
+  }
+  const GraphBatch b = sample_batch(10, 7);
+  const float bin = 8.0f / 16384.0f * 1.001f;  // the histogram's resolution at the largest value 8
+  for (double percentile : {50.0, 100.0}) {
+    const ModelParams c = calibrate_int8(p, std::span(&b, 1), percentile);
+    const float v = percentile == 100.0 ? 8.0f : 4.0f;  // 4 of the 8 values are <= 4
+    const auto expect_clip = [&](MlpId m, int set, std::size_t block, float want, float tolerance) {
+      const std::size_t blocks = c.arch.input_blocks(m).size();
+      ASSERT_EQ(c.mlps[m][0].in_clip.size(), std::size_t(c.mlps[m][0].sets) * blocks);
+      const float got = c.mlps[m][0].in_clip[std::size_t(set) * blocks + block];
+      EXPECT_GE(got, want) << mlp_name(m) << " set " << set << " block " << block;
+      EXPECT_LE(got, want + tolerance) << mlp_name(m) << " set " << set << " block " << block;
+    };
+    for (int set = 0; set < 2; ++set) {
+      expect_clip(kCoreEdge, set, 0, v / 2, bin);  // e
+      expect_clip(kCoreEdge, set, 1, v, bin);      // v of the sender
+      expect_clip(kCoreEdge, set, 2, v, bin);      // v of the receiver
+      expect_clip(kCoreEdge, set, 3, 1.0f, 0.0f);  // u = 0
+      expect_clip(kCoreNode, set, 0, v, bin);
+      expect_clip(kCoreNode, set, 1, 1.0f, 0.0f);  // sum of incoming e' = 0
+      expect_clip(kCoreGlobal, set, 1, 1.0f, 0.0f);
+    }
+    expect_clip(kDecoderNode, 0, 0, v, bin);
+    expect_clip(kDecoderEdge, 0, 0, v / 2, bin);
+    EXPECT_TRUE(c.mlps[kEncoderNode][0].in_clip.empty());  // raw features: no input clips
+    EXPECT_TRUE(c.mlps[kCoreNode][1].in_clip.empty());     // hidden inputs: the output clips before them
+  }
+}
+
 TEST(Int8Calibration, CoreClipsArePerStep) {
   const ModelParams c = calibrated_small(100.0);
   const std::vector<float>& clips = c.mlps[kCoreEdge][0].out_clip;
@@ -126,14 +163,15 @@ TEST(Int8Calibration, Version4RoundTripAndFp32Unchanged) {
   EXPECT_EQ(version, pgnw::kVersionInt8);
   const ModelParams q = parse_weights(bytes);
   for (int m = 0; m < kMlpCount; ++m) {
-    for (std::size_t l = 0; l < c.mlps[m].size(); ++l) EXPECT_EQ(q.mlps[m][l].out_clip, c.mlps[m][l].out_clip);
+    for (std::size_t l = 0; l < c.mlps[m].size(); ++l) {
+      EXPECT_EQ(q.mlps[m][l].out_clip, c.mlps[m][l].out_clip);
+      EXPECT_EQ(q.mlps[m][l].in_clip, c.mlps[m][l].in_clip);
+    }
   }
   EXPECT_EQ(serialize_weights(q), bytes);
   // Without clips the file is the version-1 file of the same model, byte for byte.
   ModelParams stripped = q;
-  for (auto& mlp : stripped.mlps) {
-    for (LayerParams& l : mlp) l.out_clip.clear();
-  }
+  stripped.clear_int8_calibration();
   EXPECT_EQ(serialize_weights(stripped), serialize_weights(plain));
 
   // fp32 and bf16 ignore the clips: the same bytes.
@@ -158,9 +196,18 @@ TEST(Int8Calibration, ClipsMustBeOnEveryHiddenLayerAndPositive) {
   ModelParams short_clips = c;
   short_clips.mlps[kCoreEdge][0].out_clip.pop_back();
   EXPECT_THROW(serialize_weights(short_clips), Error);
+  ModelParams no_inputs = c;
+  no_inputs.mlps[kDecoderNode][0].in_clip.clear();
+  EXPECT_THROW(serialize_weights(no_inputs), Error);
+  ModelParams encoder_inputs = c;
+  encoder_inputs.mlps[kEncoderEdge][0].in_clip = {1.0f};
+  EXPECT_THROW(serialize_weights(encoder_inputs), Error);
   for (float bad : {0.0f, -1.0f, NAN, INFINITY, 1e-40f}) {
     ModelParams b = c;
     b.mlps[kEncoderEdge][0].out_clip[0] = bad;
+    EXPECT_THROW(serialize_weights(b), Error) << bad;
+    b = c;
+    b.mlps[kCoreGlobal][0].in_clip[4] = bad;
     EXPECT_THROW(serialize_weights(b), Error) << bad;
   }
 }
@@ -172,7 +219,7 @@ TEST(Int8Calibration, LoaderChecksTheClipTensors) {
   put_u32(b, pgnw::kOffVersion, pgnw::kVersionPusher);
   fix_crc(b);
   EXPECT_NE(error_of(b).find("unexpected tensor"), std::string::npos) << error_of(b);
-  EXPECT_NE(error_of(b).find("out_clip"), std::string::npos) << error_of(b);
+  EXPECT_NE(error_of(b).find("_clip"), std::string::npos) << error_of(b);
   // A version 3 file relabelled 4 lacks them.
   Architecture arch = test::small_architecture(8, 3);
   arch.set_pusher_inputs(true);

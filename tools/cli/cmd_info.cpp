@@ -48,7 +48,7 @@ int run_info(const std::vector<std::string>& argv) {
     std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
   std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());
   std::printf("int8:            %s\n", model.params().int8_calibrated()
-                                           ? "calibrated (static clips of every hidden layer, pushgn quantize)"
+                                           ? "calibrated (a static scale per layer input and step, pushgn quantize)"
                                            : "not calibrated (a scale per row at run time)");
   const std::optional<bool> elliptic = trained_on_elliptic_cones(model.metadata_json());
   std::printf("training data:   %s\n", !elliptic   ? "none recorded"

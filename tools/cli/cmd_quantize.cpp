@@ -13,19 +13,21 @@ namespace pushgn::cli {
 
 const char* const kQuantizeUsage =
     "usage: pushgn quantize --weights W.pgnw --data D --out W8.pgnw [--split train] [--pushes 2000]\n"
-    "                       [--percentile 99.99]\n"
+    "                       [--percentile 99.999]\n"
     "\n"
     "Calibrates the model for int8 inference (--int8, Precision::int8): runs N pushes of D, spread\n"
     "evenly over the split, through the plain fp32 forward pass and records, per process step, the\n"
-    "given percentile of every hidden layer's outputs as its clip. W8 holds the same weights plus\n"
-    "these clips (weight format version 4, docs/weight-format.md); with them the int8 path writes\n"
-    "each hidden activation as bytes straight from the multiply's epilogue with one static scale,\n"
-    "instead of finding a scale per row at run time. fp32 and bf16 predictions are unchanged.\n"
+    "given percentile of every hidden layer's outputs and of |x| of every latent block the core and\n"
+    "decoder MLPs read, as their clips. W8 holds the same weights plus these clips (weight format\n"
+    "version 4, docs/weight-format.md); with them the int8 path quantises every layer input with one\n"
+    "static scale (hidden activations as bytes straight from the multiply's epilogue) instead of a\n"
+    "scale per row found at run time: faster, a little less accurate (docs/performance.md,\n"
+    "\"Calibrated int8\"). fp32 and bf16 predictions are unchanged.\n"
     "  --weights W      the model (.pgnw); an existing calibration is replaced\n"
-    "  --data D         .pgnd dataset of the model's training distribution\n"
+    "  --data D         .pgnd dataset of the model's training distribution (its physics and scenes)\n"
     "  --split S        train (default), validation, test or all\n"
     "  --pushes N       calibration pushes (default 2000)\n"
-    "  --percentile P   0 < P <= 100 (default 99.99; docs/performance.md, \"Calibrated int8\")\n"
+    "  --percentile P   0 < P <= 100 (default 99.999; docs/performance.md, \"Calibrated int8\")\n"
     "  --out W8         the calibrated weight file\n";
 
 int run_quantize(const std::vector<std::string>& argv) {
@@ -36,7 +38,7 @@ int run_quantize(const std::vector<std::string>& argv) {
   const std::string weights = args.required("weights"), data = args.required("data"), out = args.required("out");
   const std::string split = args.get("split", "train");
   const long long wanted = args.integer("pushes", 2000);
-  const double percentile = args.number("percentile", 99.99);
+  const double percentile = args.number("percentile", 99.999);
   if (wanted < 1 || wanted > 10'000'000) throw UsageError{"--pushes must be in [1, 10000000]"};
   if (!(percentile > 0 && percentile <= 100)) throw UsageError{"--percentile must be in (0, 100]"};
   std::optional<data::Split> which;
@@ -47,10 +49,7 @@ int run_quantize(const std::vector<std::string>& argv) {
   }
 
   const Model model = Model::load(weights);
-  ModelParams params = model.params();
-  for (auto& mlp : params.mlps) {
-    for (LayerParams& l : mlp) l.out_clip.clear();  // calibrate afresh
-  }
+  ModelParams params = model.params();  // an existing calibration is replaced (calibrate_int8)
   const Architecture& a = params.arch;
   eval::SpreadPushes source(data, which, wanted);
   std::optional<eval::ScenePushers> pushers;  // a model with pusher inputs reads each scene's own
@@ -71,8 +70,8 @@ int run_quantize(const std::vector<std::string>& argv) {
                               {"source_weights", weights}};
   calibrated.metadata_json = meta.dump();
   write_weights(out, calibrated);
-  std::printf("wrote %s: int8 clips of every hidden layer from %lld pushes (percentile %g)\n", out.c_str(),
-              source.size(), percentile);
+  std::printf("wrote %s: int8 clips of every hidden output and latent input from %lld pushes (percentile %g)\n",
+              out.c_str(), source.size(), percentile);
   return 0;
 }
 

@@ -1,9 +1,11 @@
-// int8 calibration: the clip of every hidden layer's output per set, from the plain fp32 forward
-// pass over sample graphs (docs/weight-format.md, version 4; docs/performance.md, "Calibrated int8").
+// int8 calibration: the clips of docs/weight-format.md (version 4) from the plain fp32 forward
+// pass over sample graphs: each hidden layer's ReLU output per set (out_clip), and |x| of each
+// latent block of the core and decoder MLPs' inputs per set (in_clip).
 //
-// Two passes over the sample: the largest output of each (layer, set) first, then a histogram of
-// kBins equal bins over [0, largest], from which the percentile is read; exact at 100 (the
-// largest output), otherwise the upper edge of the bin where the cumulative count reaches it.
+// Two passes over the sample: the largest value of each clip's population first, then a
+// histogram of kBins equal bins over [0, largest], from which the percentile is read; exact at
+// 100 (the largest value), otherwise the upper edge of the bin where the cumulative count
+// reaches it.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -17,70 +19,113 @@ namespace {
 
 constexpr std::size_t kBins = 1 << 14;
 
-// One histogram per hidden layer and set: slot index (mlp, layer, set) -> dense index.
+// One population of values (>= 0) and its histogram.
+struct Population {
+  float largest = 0.0f;
+  std::vector<long long> bins;
+};
+
+// The populations of every clip a calibrated model holds, addressed by layer and set.
 class ClipTable {
  public:
-  explicit ClipTable(const ModelParams& p) {
+  explicit ClipTable(const ModelParams& p) : params_(p) {
     for (int m = 0; m < kMlpCount; ++m) {
-      first_[m] = slots_;
-      sets_[m] = p.arch.norm_sets(static_cast<MlpId>(m));
-      slots_ += (p.mlps[m].size() - 1) * static_cast<std::size_t>(sets_[m]);
-    }
-    largest_.assign(slots_, 0.0f);
-  }
-
-  // The slot of a hidden layer's set, or -1 for an MLP's last layer.
-  long slot(const ModelParams& p, MlpId m, std::size_t layer, int set) const {
-    if (layer + 1 >= p.mlps[m].size()) return -1;
-    return static_cast<long>(first_[m] + layer * static_cast<std::size_t>(sets_[m]) + static_cast<std::size_t>(set));
-  }
-
-  void see_largest(long s, const float* x, std::size_t n) {
-    float& m = largest_[static_cast<std::size_t>(s)];
-    for (std::size_t i = 0; i < n; ++i) m = std::max(m, x[i]);  // ReLU outputs: >= 0, never NaN
-  }
-
-  void start_histograms() { counts_.assign(slots_ * kBins, 0); }
-
-  void count(long s, const float* x, std::size_t n) {
-    const auto k = static_cast<std::size_t>(s);
-    const float top = largest_[k];
-    long long* bins = counts_.data() + k * kBins;
-    const float per = top > 0.0f ? static_cast<float>(kBins) / top : 0.0f;
-    for (std::size_t i = 0; i < n; ++i) {
-      const float v = x[i] * per;  // in [0, kBins] for outputs in [0, top]
-      ++bins[v > 0.0f ? std::min(static_cast<std::size_t>(v), kBins - 1) : 0];
+      const auto id = static_cast<MlpId>(m);
+      sets_[m] = p.arch.norm_sets(id);
+      blocks_[m] = p.arch.input_blocks(id);
+      out_first_[m] = populations_.size();
+      populations_.resize(populations_.size() + (p.mlps[m].size() - 1) * static_cast<std::size_t>(sets_[m]));
+      in_first_[m] = populations_.size();
+      populations_.resize(populations_.size() + blocks_[m].size() * static_cast<std::size_t>(sets_[m]));
     }
   }
 
-  // The clip of slot s at `percentile`; a layer that never fired gets 1 (any positive clip
-  // quantises its zeros exactly).
-  float clip(long s, double percentile) const {
-    const auto k = static_cast<std::size_t>(s);
-    const float top = largest_[k];
-    if (!(top >= std::numeric_limits<float>::min())) return 1.0f;
-    if (percentile >= 100.0) return top;
-    const long long* bins = counts_.data() + k * kBins;
-    long long total = 0;
-    for (std::size_t b = 0; b < kBins; ++b) total += bins[b];
-    const double want = percentile / 100.0 * static_cast<double>(total);
-    long long seen = 0;
-    for (std::size_t b = 0; b < kBins; ++b) {
-      seen += bins[b];
-      if (static_cast<double>(seen) >= want) {
-        const float edge = top * static_cast<float>(b + 1) / static_cast<float>(kBins);
-        return std::max(edge, std::numeric_limits<float>::min());
+  void start_histograms() {
+    histogram_ = true;
+    for (Population& q : populations_) q.bins.assign(kBins, 0);
+  }
+
+  // A layer's output (input = false) or an MLP's input as the reference pass shows it.
+  void see(MlpId m, std::size_t layer, int set, bool input, const float* x, std::size_t rows, std::size_t width) {
+    const auto s = static_cast<std::size_t>(set);
+    if (!input) {
+      if (layer + 1 >= params_.mlps[m].size()) return;  // an MLP's output: no clip
+      add(populations_[out_first_[m] + layer * static_cast<std::size_t>(sets_[m]) + s], x, rows, width, 0, width,
+          false);
+      return;
+    }
+    std::size_t column = 0;
+    for (std::size_t b = 0; b < blocks_[m].size(); ++b) {
+      const auto w = static_cast<std::size_t>(blocks_[m][b]);
+      add(populations_[in_first_[m] + s * blocks_[m].size() + b], x, rows, width, column, w, true);
+      column += w;
+    }
+  }
+
+  // The clips into `out` (sized as the table's model).
+  void write(ModelParams& out, double percentile) const {
+    for (int m = 0; m < kMlpCount; ++m) {
+      auto& layers = out.mlps[m];
+      const auto sets = static_cast<std::size_t>(sets_[m]);
+      for (std::size_t l = 0; l + 1 < layers.size(); ++l) {
+        layers[l].out_clip.resize(sets);
+        for (std::size_t s = 0; s < sets; ++s)
+          layers[l].out_clip[s] = clip(populations_[out_first_[m] + l * sets + s], percentile);
       }
+      const std::size_t blocks = blocks_[m].size();
+      layers[0].in_clip.resize(sets * blocks);
+      for (std::size_t k = 0; k < sets * blocks; ++k)
+        layers[0].in_clip[k] = clip(populations_[in_first_[m] + k], percentile);
     }
-    return top;
   }
 
  private:
-  std::size_t first_[kMlpCount] = {};
+  // Columns [first, first + count) of rows x width values (their magnitudes when `magnitude`).
+  void add(Population& q, const float* x, std::size_t rows, std::size_t width, std::size_t first, std::size_t count,
+           bool magnitude) const {
+    if (!histogram_) {
+      for (std::size_t i = 0; i < rows; ++i) {
+        for (std::size_t c = first; c < first + count; ++c) {
+          const float v = magnitude ? std::abs(x[i * width + c]) : x[i * width + c];
+          q.largest = v > q.largest ? v : q.largest;  // NaN never enters
+        }
+      }
+      return;
+    }
+    const float per = q.largest > 0.0f ? static_cast<float>(kBins) / q.largest : 0.0f;
+    for (std::size_t i = 0; i < rows; ++i) {
+      for (std::size_t c = first; c < first + count; ++c) {
+        const float v = (magnitude ? std::abs(x[i * width + c]) : x[i * width + c]) * per;  // in [0, kBins]
+        ++q.bins[v > 0.0f ? std::min(static_cast<std::size_t>(v), kBins - 1) : 0];
+      }
+    }
+  }
+
+  // The clip of a population at `percentile`; one that is all zeros gets 1 (any positive clip
+  // quantises zeros exactly).
+  static float clip(const Population& q, double percentile) {
+    if (!(q.largest >= std::numeric_limits<float>::min())) return 1.0f;
+    if (percentile >= 100.0) return q.largest;
+    long long total = 0;
+    for (long long n : q.bins) total += n;
+    const double want = percentile / 100.0 * static_cast<double>(total);
+    long long seen = 0;
+    for (std::size_t b = 0; b < kBins; ++b) {
+      seen += q.bins[b];
+      if (static_cast<double>(seen) >= want) {
+        const float edge = q.largest * static_cast<float>(b + 1) / static_cast<float>(kBins);
+        return std::max(edge, std::numeric_limits<float>::min());
+      }
+    }
+    return q.largest;
+  }
+
+  const ModelParams& params_;
   int sets_[kMlpCount] = {};
-  std::size_t slots_ = 0;
-  std::vector<float> largest_;
-  std::vector<long long> counts_;
+  std::vector<int> blocks_[kMlpCount];
+  std::size_t out_first_[kMlpCount] = {}, in_first_[kMlpCount] = {};
+  std::vector<Population> populations_;
+  bool histogram_ = false;
 };
 
 }  // namespace
@@ -94,37 +139,23 @@ ModelParams calibrate_int8(const ModelParams& params, std::span<const GraphBatch
   for (const GraphBatch& b : batches) graphs += b.graphs();
   if (graphs == 0) throw Error("int8 calibration: no sample graphs");
 
-  ClipTable table(params);
+  ModelParams out = params;
+  out.clear_int8_calibration();
+  ClipTable table(out);
   GraphPrediction scratch;
-  const auto pass = [&](bool histogram) {
-    const detail::LayerObserver observe = [&](MlpId m, std::size_t layer, int set, const float* values,
-                                              std::size_t rows, std::size_t width) {
-      const long s = table.slot(params, m, layer, set);
-      if (s < 0) return;
-      if (histogram) {
-        table.count(s, values, rows * width);
-      } else {
-        table.see_largest(s, values, rows * width);
-      }
-    };
-    for (const GraphBatch& b : batches) detail::reference_forward(params, b, scratch, observe);
+  const detail::LayerObserver observe = [&](MlpId m, std::size_t layer, int set, bool input, const float* values,
+                                            std::size_t rows, std::size_t width) {
+    table.see(m, layer, set, input, values, rows, width);
   };
-  pass(false);
+  const auto pass = [&] {
+    for (const GraphBatch& b : batches) detail::reference_forward(out, b, scratch, observe);
+  };
+  pass();
   if (percentile < 100.0) {
     table.start_histograms();
-    pass(true);
+    pass();
   }
-
-  ModelParams out = params;
-  for (int m = 0; m < kMlpCount; ++m) {
-    auto& layers = out.mlps[m];
-    for (std::size_t l = 0; l + 1 < layers.size(); ++l) {
-      layers[l].out_clip.resize(static_cast<std::size_t>(layers[l].sets));
-      for (int s = 0; s < layers[l].sets; ++s)
-        layers[l].out_clip[static_cast<std::size_t>(s)] =
-            table.clip(table.slot(out, static_cast<MlpId>(m), l, s), percentile);
-    }
-  }
+  table.write(out, percentile);
   out.validate();
   return out;
 }

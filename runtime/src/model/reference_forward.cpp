@@ -13,6 +13,8 @@ using ConstRowVec = Eigen::Map<const Eigen::RowVectorXf>;
 Matrix run_mlp(const ModelParams& p, MlpId id, int set, Matrix x, const LayerObserver& observe) {
   const std::vector<LayerParams>& layers = p.mlps[id];
   const bool activate_final = p.arch.mlps[id].activate_final;
+  if (observe)
+    observe(id, 0, set, true, x.data(), static_cast<std::size_t>(x.rows()), static_cast<std::size_t>(x.cols()));
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const LayerParams& p = layers[l];
     const Eigen::Map<const Matrix> w(p.weight.data(), p.out, p.in);
@@ -21,7 +23,8 @@ Matrix run_mlp(const ModelParams& p, MlpId id, int set, Matrix x, const LayerObs
     Matrix y = x * w.transpose();
     y = (y.array().rowwise() * scale.array()).rowwise() + shift.array();
     if (l + 1 < layers.size() || activate_final) y = y.cwiseMax(0.0f);
-    if (observe) observe(id, l, set, y.data(), static_cast<std::size_t>(y.rows()), static_cast<std::size_t>(y.cols()));
+    if (observe)
+      observe(id, l, set, false, y.data(), static_cast<std::size_t>(y.rows()), static_cast<std::size_t>(y.cols()));
     x = std::move(y);
   }
   return x;

@@ -8,10 +8,11 @@
 
 namespace pushgn::detail {
 
-// Sees every layer's output (after its activation) as the reference pass computes it: the MLP,
-// the layer, the normalisation set, and rows x width values, row-major.
-using LayerObserver = std::function<void(MlpId mlp, std::size_t layer, int set, const float* values, std::size_t rows,
-                                         std::size_t width)>;
+// Sees every layer's output (after its activation; input = false) and every MLP's input (layer 0,
+// input = true) as the reference pass computes them: the MLP, the layer, the normalisation set,
+// and rows x width values, row-major.
+using LayerObserver = std::function<void(MlpId mlp, std::size_t layer, int set, bool input, const float* values,
+                                         std::size_t rows, std::size_t width)>;
 
 // Runs encode-process-decode on `batch` exactly as docs/model.md states, one readable step at
 // a time; writes denormalised absolute features into `out`, showing each layer to `observe`.

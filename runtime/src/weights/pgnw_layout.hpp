@@ -40,11 +40,11 @@ struct TensorSlot {
 };
 
 // Every tensor of `params` in file order, with the shape `params.arch` requires (the vectors
-// themselves are not touched); the int8 clips of the layers whose out_clip is non-empty.
+// themselves are not touched); the int8 clips of the layers whose out_clip / in_clip is non-empty.
 std::vector<TensorSlot> tensor_slots(ModelParams& params);
 
 // Sizes every layer and normalisation vector of `params` as `params.arch` requires, and with
-// `int8_clips` the out_clip of every hidden layer.
+// `int8_clips` the int8 clips of every layer that takes them (docs/weight-format.md, version 4).
 void size_for_architecture(ModelParams& params, bool int8_clips = false);
 
 inline std::size_t align_up(std::size_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
