@@ -47,8 +47,7 @@ struct Settings {
   int max_runs = 50;
   double budget = 20.0;  // skip a measurement whose single run is expected to take longer
   bool torch = true, onednn = true, reference = true, aggregation = true, process = true;
-  bool cpu_clock = false;     // time by the calling thread's CPU time (everything single-threaded)
-  bool int8_dynamic = false;  // time int8 with a scale per row at run time instead of calibrated clips
+  bool cpu_clock = false;  // time by the calling thread's CPU time (everything single-threaded)
   std::string json_path, weights;
   std::uint64_t seed = 1;
 };
@@ -81,25 +80,6 @@ std::vector<Push> random_pushes(const Scene& s, int count, std::mt19937_64& rng)
                    {o.position[0] + 0.1 * (unit(rng) - 0.5), o.position[1] + 0.1 * (unit(rng) - 0.5), 0.065}});
   }
   return out;
-}
-
-// The model pushgn-int8 runs: with int8 clips as given, else (random or uncalibrated weights)
-// calibrated on 64 random scenes of 1-10 objects (pushgn::calibrate_int8, percentile 99.999; the
-// values do not change the time); --int8-dynamic strips them (a scale per row at run time).
-ModelParams int8_model(ModelParams p, const Settings& s) {
-  if (s.int8_dynamic) {
-    p.clear_int8_calibration();
-    return p;
-  }
-  if (p.int8_calibrated()) return p;
-  std::mt19937_64 rng(s.seed + 1000);
-  GraphBatch sample;
-  for (int g = 0; g < 64; ++g) {
-    const Scene scene = random_scene(1 + g % 10, rng);
-    const std::vector<Push> push = random_pushes(scene, 1, rng);
-    append_push_graph(sample, scene, push[0]);
-  }
-  return calibrate_int8(p, std::span(&sample, 1), 99.999);
 }
 
 // One implementation in a race: a warm-up run, then timed runs; best is the fastest timed run.
@@ -240,7 +220,7 @@ int usage(int code) {
       "usage: pushgn-bench [--json FILE] [--objects 1,2,5] [--batches 1,200] [--threads T]\n"
       "                    [--torch-threads 1,2] [--min-time S] [--max-runs R] [--budget S]\n"
       "                    [--weights W.pgnw] [--seed N] [--no-torch] [--no-onednn] [--no-reference]\n"
-      "                    [--no-aggregation] [--no-process] [--cpu-clock] [--int8-dynamic]\n"
+      "                    [--no-aggregation] [--no-process] [--cpu-clock]\n"
       "Times the paper model (random weights unless --weights) on one scene of N objects with B\n"
       "candidate pushes: pushgn fp32/bf16 on T threads (default all cores), LibTorch and oneDNN\n"
       "(where built; oneDNN in fp32, and in bf16 beside pushgn bf16) with each thread count (best\n"
@@ -250,10 +230,7 @@ int usage(int code) {
       "by the FMA peak (bf16 rows: the bf16 peak): the best of the microbenchmark, which runs in\n"
       "every race, interleaved with the implementations. --cpu-clock runs everything on one\n"
       "thread and times it by that thread's CPU time, which leaves out the time slices other\n"
-      "processes take on a shared machine (peak: one core).\n"
-      "pushgn-int8 runs the model with its int8 clips (pushgn quantize); weights without them\n"
-      "(and the random ones) are calibrated on 64 random scenes first, which sets the values but\n"
-      "not the work. --int8-dynamic times the path without clips (a scale per row at run time).\n",
+      "processes take on a shared machine (peak: one core).\n",
       code == 0 ? stdout : stderr);
   return code;
 }
@@ -297,8 +274,6 @@ bool parse(int argc, char** argv, Settings& s) {
       s.process = false;
     else if (a == "--cpu-clock")
       s.cpu_clock = true;
-    else if (a == "--int8-dynamic")
-      s.int8_dynamic = true;
     else if (a == "--help" || a == "-h")
       std::exit(usage(0));
     else
@@ -333,7 +308,7 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
   std::optional<Predictor> half;
   if (bf16) half.emplace(Model(params), PredictorOptions{threads, Isa::automatic, Precision::bf16});
   std::optional<Predictor> quarter;  // int8, where the kernels have VNNI (the same level as bf16's)
-  if (bf16) quarter.emplace(Model(int8_model(params, s)), PredictorOptions{threads, Isa::automatic, Precision::int8});
+  if (bf16) quarter.emplace(Model(params), PredictorOptions{threads, Isa::automatic, Precision::int8});
   Predictor reference(Model(params), PredictorOptions{1, Isa::automatic, Precision::fp32, true});
 #if PUSHGN_BENCH_TORCH
   TorchPeer torch(params);
@@ -517,9 +492,8 @@ std::vector<Row> process_rows(int cores, int threads, const Settings& s) {
                          detail::forward_flops(one, batch.total_nodes(), batch.total_edges(), batch.graphs(), true);
     for (Precision precision : {Precision::fp32, Precision::bf16, Precision::int8}) {
       if (precision != Precision::fp32 && !bf16) continue;  // bf16 and int8 kernels need the avx512bf16 level
-      const bool int8 = precision == Precision::int8;
-      Predictor a(Model(int8 ? int8_model(p10, s) : p10), PredictorOptions{threads, Isa::automatic, precision});
-      Predictor c(Model(int8 ? int8_model(p1, s) : p1), PredictorOptions{threads, Isa::automatic, precision});
+      Predictor a(Model(p10), PredictorOptions{threads, Isa::automatic, precision});
+      Predictor c(Model(p1), PredictorOptions{threads, Isa::automatic, precision});
       GraphPrediction out;
       std::vector<Entrant> pair{{"10 steps", threads, [&] { a.predict_graphs(batch, out); }},
                                 {"1 step", threads, [&] { c.predict_graphs(batch, out); }}};
@@ -654,7 +628,6 @@ int main(int argc, char** argv) {
                 {"cpu_features", cpu_feature_names()},
                 {"peak_fp32_gflops", best.fp32},
                 {"peak_bf16_gflops", best.bf16},
-                {"int8_scales", s.int8_dynamic ? "dynamic (per row)" : "calibrated clips"},
                 {"rows", json::array()},
                 {"process_block", json::array()}};
     for (const Row& r : rows) doc["rows"].push_back(r.to_json(best));

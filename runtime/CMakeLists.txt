@@ -24,7 +24,6 @@ add_library(pushgn
   src/io/text_file.cpp
   src/io/validate.cpp
   src/model/architecture.cpp
-  src/model/int8_calibration.cpp
   src/model/reference_forward.cpp
   src/weights/crc32.cpp
   src/weights/model_params.cpp

@@ -20,7 +20,6 @@ pushgn_add_test(runtime_tests
     unit/test_graph.cpp
     unit/test_box_axes.cpp
     unit/test_weights.cpp
-    unit/test_int8_calibration.cpp
     unit/test_reference_forward.cpp
     unit/test_predictor.cpp
     unit/test_json.cpp
@@ -54,7 +53,6 @@ pushgn_add_test(accuracy_tests
     trainer/test_accuracy.cpp
     trainer/test_regression_accuracy.cpp
     trainer/test_scene_pushers.cpp
-    trainer/test_int8_calibrated_accuracy.cpp
   LIBS pushgn_accuracy nlohmann_json::nlohmann_json)
 add_dependencies(accuracy_tests pushgn_cli)
 

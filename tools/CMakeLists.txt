@@ -10,7 +10,6 @@ add_executable(pushgn_cli
   cli/cmd_info.cpp
   cli/cmd_merge.cpp
   cli/cmd_predict.cpp
-  cli/cmd_quantize.cpp
   cli/physics_text.cpp
   cli/cmd_random_weights.cpp
   cli/commands.cpp

@@ -90,21 +90,6 @@ TEST_P(FastForward, PaperModelMixedObjectCounts) {
   expect_close(fast(p, b, options()), reference(p, b), precision());
 }
 
-// A calibrated model (pushgn::calibrate_int8 on other graphs): every int8 input quantised with one
-// static scale per layer and step, within the same bounds (measured on this model: worst 0.205,
-// RMS 0.048); fp32 and bf16 are unaffected (the clips are ignored: same bytes), and int8 really
-// takes the static path (different bytes).
-TEST_P(FastForward, CalibratedModel) {
-  std::mt19937_64 rng(22);
-  const ModelParams p = ModelParams::random(Architecture::paper(), 31);
-  const GraphBatch sample = test::random_batch(test::random_counts(40, 1, 10, rng), rng);
-  const ModelParams c = calibrate_int8(p, std::span(&sample, 1), 99.999);  // pushgn quantize's default
-  const GraphBatch b = test::random_batch(test::random_counts(24, 1, 10, rng), rng);
-  const GraphPrediction got = fast(c, b, options()), plain = fast(p, b, options());
-  expect_close(got, reference(p, b), precision());
-  EXPECT_EQ(same_bytes(got.nodes, plain.nodes), precision() != Precision::int8);
-}
-
 TEST_P(FastForward, OtherArchitectures) {
   std::mt19937_64 rng(21);
   // Odd widths (partial tiles, odd bf16 K), one- and three-layer core MLPs, no residual,

@@ -310,54 +310,5 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
   }
 }
 
-// One given scale for every row (calibrated models): values within the clip dequantise to within
-// half a step, values past it saturate at the clip, the padding holds the zero point, and every
-// ISA writes the scalar kernel's bytes, NaN and infinities included.
-TEST(F32U8Quant, GivenScaleSaturatesAndIsTheSameOnEveryIsa) {
-  std::mt19937_64 rng(6);
-  std::vector<F32U8QuantScaledFn> kernels{f32_u8_quant_scaled__scalar};
-#if PUSHGN_KERNELS_X86
-  if (cpu_has(kCpuAvx512f | kCpuAvx512bw | kCpuAvx512vl)) kernels.push_back(f32_u8_quant_scaled__avx512bw);
-#endif
-  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
-  for (std::size_t cols : {std::size_t{1}, std::size_t{17}, std::size_t{64}, std::size_t{97}, std::size_t{256}}) {
-    for (bool nonnegative : {false, true}) {
-      const std::size_t rows = 5, padded = packed_k(cols, 4), ld = cols + 1, lq = padded + 4;
-      const float clip = 2.0f, scale = clip / (nonnegative ? 255.0f : 127.0f);
-      std::vector<float> x = uniform(rows * ld, nonnegative ? 0.0f : -3.0f, 3.0f, rng);  // a third past the clip
-      for (std::size_t c = 0; c < cols; ++c) x[4 * ld + c] = c % 3 == 0 ? nan : (c % 3 == 1 ? inf : -inf);
-      std::vector<std::uint8_t> ref;
-      for (F32U8QuantScaledFn quant : kernels) {
-        SCOPED_TRACE(::testing::Message() << "cols " << cols << " nonnegative " << nonnegative);
-        std::vector<std::uint8_t> q(rows * lq, 7);
-        std::vector<float> row_scale(rows + 1, -1.0f);
-        quant(rows, cols, padded, x.data(), ld, nonnegative, scale, q.data(), lq, row_scale.data());
-        ASSERT_EQ(row_scale[rows], -1.0f) << "wrote a scale past the last row";
-        const int zero = nonnegative ? 0 : 128;
-        for (std::size_t i = 0; i < rows; ++i) {
-          EXPECT_EQ(row_scale[i], scale);
-          for (std::size_t c = 0; c < lq; ++c) {
-            const int got = q[i * lq + c];
-            if (c >= padded) {
-              ASSERT_EQ(got, 7) << "wrote past the padded row";
-            } else if (c >= cols) {
-              ASSERT_EQ(got, zero) << "padding holds the zero point";
-            } else if (i < 4) {
-              const double v = x[i * ld + c], lo = nonnegative ? 0.0 : -128.0 * scale,
-                           hi = (255 - zero) * double(scale);
-              ASSERT_NEAR((got - zero) * double(scale), std::clamp(v, lo, hi), 0.5001 * scale) << i << "," << c;
-            }
-          }
-        }
-        if (ref.empty()) {
-          ref = q;
-        } else {
-          EXPECT_EQ(q, ref);
-        }
-      }
-    }
-  }
-}
-
 }  // namespace
 }  // namespace pushgn::kernels

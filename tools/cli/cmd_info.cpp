@@ -47,9 +47,6 @@ int run_info(const std::vector<std::string>& argv) {
   for (int m = 0; m < kMlpCount; ++m)
     std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
   std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());
-  std::printf("int8:            %s\n", model.params().int8_calibrated()
-                                           ? "calibrated (a static scale per layer input and step, pushgn quantize)"
-                                           : "not calibrated (a scale per row at run time)");
   const std::optional<bool> elliptic = trained_on_elliptic_cones(model.metadata_json());
   std::printf("training data:   %s\n", !elliptic   ? "none recorded"
                                        : *elliptic ? "elliptic friction cones (evalplan simulates with them)"

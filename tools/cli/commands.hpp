@@ -28,7 +28,6 @@ int run_datagen(const std::vector<std::string>& args);
 int run_merge(const std::vector<std::string>& args);
 int run_convert(const std::vector<std::string>& args);
 int run_datastats(const std::vector<std::string>& args);
-int run_quantize(const std::vector<std::string>& args);
 
 extern const char* const kPredictUsage;
 extern const char* const kEvalUsage;
@@ -41,6 +40,5 @@ extern const char* const kDatagenUsage;
 extern const char* const kMergeUsage;
 extern const char* const kConvertUsage;
 extern const char* const kDatastatsUsage;
-extern const char* const kQuantizeUsage;
 
 }  // namespace pushgn::cli

@@ -1,7 +1,8 @@
-// Rows to uint8 with a scale per row, or one given scale (rows.hpp), AVX-512 (BW and VL for the byte
-// and scale stores): the scalar kernel's results, bit for bit. Rows go in blocks of 8: the maxima of a block first
-// (their reductions as one tree), its scales by one vector division (a scalar division per row, and the reduction
-// before it, are a long dependency chain next to a row of 64-256 columns), then the bytes, 64 columns per store.
+// Rows to uint8 with a scale per row (rows.hpp), AVX-512 (BW and VL for the byte and scale stores): the
+// scalar kernel's results, bit for bit. Rows go in blocks of 8: the maxima of a block first (their
+// reductions as one tree), its scales by one vector division (a scalar division per row, and the
+// reduction before it, are a long dependency chain next to a row of 64-256 columns), then the
+// bytes, 64 columns per store.
 #include <immintrin.h>
 
 #include <cstring>
@@ -120,24 +121,6 @@ void f32_u8_quant__avx512bw(std::size_t rows, std::size_t cols, std::size_t padd
       }
       if (padded_cols > cols) std::memset(out + cols, zero, padded_cols - cols);
     }
-  }
-}
-
-void f32_u8_quant_scaled__avx512bw(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
-                                   std::size_t x_stride, bool nonnegative, float scale, std::uint8_t* q,
-                                   std::size_t q_stride, float* row_scale) {
-  const int zero = nonnegative ? 0 : 128;
-  const __m512 inv = _mm512_set1_ps(1.0f / scale);  // an IEEE division, as the scalar kernel's
-  for (std::size_t i = 0; i < rows; ++i) {
-    const float* in = x + i * x_stride;
-    std::uint8_t* out = q + i * q_stride;
-    row_scale[i] = scale;
-    if (nonnegative) {
-      quantise_row<true>(in, cols, inv, out);
-    } else {
-      quantise_row<false>(in, cols, inv, out);
-    }
-    if (padded_cols > cols) std::memset(out + cols, zero, padded_cols - cols);
   }
 }
 

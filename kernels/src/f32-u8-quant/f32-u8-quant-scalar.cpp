@@ -1,5 +1,4 @@
-// Rows to uint8 with a scale per row, or one given scale (rows.hpp), portable C++: the reference of
-// the SIMD kernels.
+// Rows to uint8 with a scale per row (rows.hpp), portable C++: the reference of the SIMD kernels.
 #include <cmath>
 #include <cstring>
 
@@ -10,27 +9,16 @@ namespace pushgn::kernels {
 void f32_u8_quant__scalar(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
                           std::size_t x_stride, bool nonnegative, std::uint8_t* q, std::size_t q_stride,
                           float* row_scale) {
-  const float levels = nonnegative ? 255.0f : 127.0f;
+  const float levels = nonnegative ? 255.0f : 127.0f, zero = nonnegative ? 0.0f : 128.0f;
   for (std::size_t i = 0; i < rows; ++i) {
     const float* in = x + i * x_stride;
+    std::uint8_t* out = q + i * q_stride;
     float largest = 0.0f;
     for (std::size_t c = 0; c < cols; ++c) {
       const float v = nonnegative ? in[c] : std::abs(in[c]);
       largest = v > largest ? v : largest;
     }
-    const float scale = largest > 0.0f ? largest / levels : 1.0f;
-    f32_u8_quant_scaled__scalar(1, cols, padded_cols, in, x_stride, nonnegative, scale, q + i * q_stride, q_stride,
-                                row_scale + i);
-  }
-}
-
-void f32_u8_quant_scaled__scalar(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
-                                 std::size_t x_stride, bool nonnegative, float scale, std::uint8_t* q,
-                                 std::size_t q_stride, float* row_scale) {
-  const float zero = nonnegative ? 0.0f : 128.0f, inv = 1.0f / scale;
-  for (std::size_t i = 0; i < rows; ++i) {
-    const float* in = x + i * x_stride;
-    std::uint8_t* out = q + i * q_stride;
+    const float scale = largest > 0.0f ? largest / levels : 1.0f, inv = 1.0f / scale;
     row_scale[i] = scale;
     for (std::size_t c = 0; c < cols; ++c) {
       float r = std::nearbyint(in[c] * inv) + zero;

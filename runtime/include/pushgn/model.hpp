@@ -68,9 +68,6 @@ struct Architecture {
   void validate() const;
   // Normalisation sets (scale/shift rows) a layer of this MLP stores: steps for core MLPs, else 1.
   int norm_sets(MlpId id) const;
-  // Widths of the latent blocks MLP id's input concatenates (core.edge: e, v, v, u; core.node:
-  // v, e, u; core.global: u, v, e; decoders: their latent); empty for the encoders (raw features).
-  std::vector<int> input_blocks(MlpId id) const;
   // Learnable linear parameters (weights + biases), counting shared core weights once.
   long long parameter_count() const;
 };
@@ -81,11 +78,6 @@ struct LayerParams {
   std::vector<float> weight;  // [out x in], row-major
   std::vector<float> scale;   // [sets x out]
   std::vector<float> shift;   // [sets x out]; holds the bias
-  // int8 calibration (docs/weight-format.md, format version 4), empty in an uncalibrated model:
-  // [sets] on hidden layers, the clip of this layer's ReLU output per set; [sets x blocks] on the
-  // first layer of core and decoder MLPs, the clip of |x| per latent block of its input.
-  std::vector<float> out_clip;
-  std::vector<float> in_clip;
 };
 
 // Per-feature affine normalisation: x_normalised = (x - mean) / std.
@@ -107,12 +99,8 @@ struct ModelParams {
   // benchmarks (untrained: predictions are meaningless).
   static ModelParams random(const Architecture& arch, std::uint64_t seed);
   // Throws Error unless every tensor has the shape the architecture asks for and all values
-  // are finite (std > 0; int8 clips normal and > 0, on every layer that takes them or on none).
+  // are finite (std > 0).
   void validate() const;
-  // Whether the model carries int8 calibration (LayerParams::out_clip and in_clip).
-  bool int8_calibrated() const;
-  // Removes the int8 calibration: int8 then finds a scale per row at run time.
-  void clear_int8_calibration();
 };
 
 // An architecture as the descriptor block of a .pgnw file (docs/weight-format.md) and the format
@@ -126,14 +114,6 @@ struct ArchitectureBlock {
 ArchitectureBlock encode_architecture(const Architecture& arch);
 // Decodes and validates a descriptor block of .pgnw format `format_version`; throws Error naming the problem.
 Architecture decode_architecture(std::span<const std::byte> block, std::uint32_t format_version);
-
-// int8 calibration: `params` with its int8 clips (LayerParams::out_clip, in_clip) set per set to
-// the `percentile`-th percentile (0 < p <= 100) of every hidden layer's outputs (zeros counted)
-// and of |x| of every latent block the core and decoder MLPs read, over `batches` run through the
-// plain fp32 forward pass; Precision::int8 then quantises with these static scales instead of a
-// scale per row (docs/weight-format.md, version 4). Throws Error on an empty sample or a
-// percentile outside (0, 100].
-ModelParams calibrate_int8(const ModelParams& params, std::span<const GraphBatch> batches, double percentile);
 
 // Serialises to the .pgnw format (docs/weight-format.md).
 std::vector<std::byte> serialize_weights(const ModelParams& params);
@@ -181,8 +161,8 @@ struct GraphPrediction {
 enum class Isa : std::uint32_t { automatic = 0, scalar, avx2, avx512, avx512bf16 };
 // Arithmetic of the process block (PredictorOptions::precision).
 // int8: the process block's products, and those of the encoders' and decoders' inner layers, on
-// uint8 activations (a scale per row, or the static scales of a calibrated model:
-// calibrate_int8) and int8 weights (a scale per output channel), int32 sums (docs/performance.md).
+// uint8 activations (a scale per row) and int8 weights (a scale per output channel), int32 sums
+// (docs/performance.md).
 enum class Precision : std::uint32_t { fp32 = 0, bf16 = 1, int8 = 2 };
 
 // A thread pool the program already runs (TBB, its own, ...), for a Predictor that should start

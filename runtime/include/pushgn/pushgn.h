@@ -76,8 +76,7 @@ typedef enum pushgn_isa {
 typedef enum pushgn_precision {
   PUSHGN_PRECISION_FP32 = 0,
   PUSHGN_PRECISION_BF16 = 1, /* bf16 products with fp32 sums: fast with AVX512_BF16 */
-  PUSHGN_PRECISION_INT8 = 2  /* uint8 x int8 products with int32 sums: fast with AVX512_VNNI; a
-                                calibrated model (pushgn quantize) uses its static scales */
+  PUSHGN_PRECISION_INT8 = 2  /* uint8 x int8 products with int32 sums: fast with AVX512_VNNI */
 } pushgn_precision;
 
 typedef struct pushgn_predictor_options {

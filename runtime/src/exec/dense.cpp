@@ -1,8 +1,6 @@
 // Row tiling of packed layers over the micro-kernels.
 #include "exec/dense.hpp"
 
-#include <cstring>
-
 namespace pushgn::detail {
 namespace {
 
@@ -41,15 +39,10 @@ void dense_f32(const kernels::KernelTable& kt, const PackedDense& layer, int set
   }
 }
 
-void quantise_input(const kernels::KernelTable& kt, const PackedDense& layer, int step, std::size_t rows,
-                    const float* a, std::size_t a_stride, QuantRows dst) {
-  const auto cols = static_cast<std::size_t>(layer.in);
-  if (layer.in_clip.empty()) {
-    kt.f32_u8_quant(rows, cols, layer.kc, a, a_stride, layer.nonnegative_input, dst.q, layer.kc, dst.row_scale);
-  } else {
-    kt.f32_u8_quant_scaled(rows, cols, layer.kc, a, a_stride, layer.nonnegative_input,
-                           layer.input_scale(static_cast<std::size_t>(step)), dst.q, layer.kc, dst.row_scale);
-  }
+void quantise_input(const kernels::KernelTable& kt, const PackedDense& layer, std::size_t rows, const float* a,
+                    std::size_t a_stride, QuantRows dst) {
+  kt.f32_u8_quant(rows, static_cast<std::size_t>(layer.in), layer.kc, a, a_stride, layer.nonnegative_input, dst.q,
+                  layer.kc, dst.row_scale);
 }
 
 namespace {
@@ -84,31 +77,12 @@ void dense_int8_requantised(const kernels::KernelTable& kt, const PackedDense& l
   kernels::QuantEpilogue q = quant_epilogue(layer);
   const std::size_t mr = static_cast<std::size_t>(kt.u8s8_gemm_mr);
   const std::size_t width = static_cast<std::size_t>(layer.out);
-  if (!next.in_clip.empty() && next.nonnegative_input) {
-    // Calibrated: the kernel writes the next layer's bytes itself, one scale for every row.
-    const float row_scale = next.input_scale(static_cast<std::size_t>(set));
-    q.store_u8 = true;
-    q.out_inv_scale = 1.0f / row_scale;
-    q.out_zero = 0;
-    for (std::size_t m = 0; m < rows; m += mr) {
-      start_at(ep, start, m);
-      q.row_scale = in.row_scale + m;
-      const std::size_t count = rows - m < mr ? rows - m : mr;
-      std::uint8_t* out = dst.q + m * next.kc;
-      kt.u8s8_gemm(count, layer.out, layer.kc, in.q + m * layer.kc, layer.kc, layer.w8.data(), out, next.kc, ep, q);
-      for (std::size_t i = 0; i < count; ++i) {
-        dst.row_scale[m + i] = row_scale;
-        if (next.kc > width) std::memset(out + i * next.kc + width, 0, next.kc - width);  // zero point 0
-      }
-    }
-    return;
-  }
   for (std::size_t m = 0; m < rows; m += mr) {
     start_at(ep, start, m);
     q.row_scale = in.row_scale + m;
     const std::size_t count = rows - m < mr ? rows - m : mr;
     kt.u8s8_gemm(count, layer.out, layer.kc, in.q + m * layer.kc, layer.kc, layer.w8.data(), block, width, ep, q);
-    quantise_input(kt, next, set, count, block, width, {dst.q + m * next.kc, dst.row_scale + m});
+    quantise_input(kt, next, count, block, width, {dst.q + m * next.kc, dst.row_scale + m});
   }
 }
 

@@ -24,10 +24,9 @@ struct QuantRows {
   float* row_scale = nullptr;
 };
 
-// Quantises fp32 rows (rows x layer.in) for int8 layer `layer` into `dst`: with the layer's
-// calibrated scale of process step `step` (in_clip), else each row with its own.
-void quantise_input(const kernels::KernelTable& kt, const PackedDense& layer, int step, std::size_t rows,
-                    const float* a, std::size_t a_stride, QuantRows dst);
+// Quantises fp32 rows (rows x layer.in) per row for int8 layer `layer` into `dst`.
+void quantise_input(const kernels::KernelTable& kt, const PackedDense& layer, std::size_t rows, const float* a,
+                    std::size_t a_stride, QuantRows dst);
 // The same as dense_f32 for an int8 layer whose input `in` is quantised already: int32 sums,
 // fp32 output.
 void dense_int8(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, QuantRows in,
@@ -35,8 +34,7 @@ void dense_int8(const kernels::KernelTable& kt, const PackedDense& layer, int se
 // The same, with the output quantised for the int8 layer `next` into `dst`: each block of the
 // kernel's rows goes through `block` (kernel MR x layer.out floats, small enough to stay in L1)
 // and is quantised there, so the fp32 activation never reaches memory. Same bytes and scales
-// as dense_int8 followed by quantise_input for `next`. When `next` is calibrated (in_clip) the
-// kernel writes the bytes itself with next's static scale of `set`: no fp32 block at all.
+// as dense_int8 followed by quantise_input for `next`.
 void dense_int8_requantised(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows,
                             QuantRows in, const PackedDense& next, QuantRows dst, float* block,
                             const StartRows& start = {});

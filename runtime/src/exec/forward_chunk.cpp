@@ -31,12 +31,10 @@ struct Int8Scratch {
   float* block = nullptr;
 };
 
-// `step`: the process step whose calibrated input scale an int8 layer uses (set, for the layers
-// with per-step sets; the per-node and per-graph products of the first core layers have one set).
-void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, int step, std::size_t rows, Rows in,
-           Rows out, const Int8Scratch& scratch, const StartRows& start = {}) {
+void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, std::size_t rows, Rows in, Rows out,
+           const Int8Scratch& scratch, const StartRows& start = {}) {
   if (layer.int8) {  // fp32 in and out (as the fp32 path), quantised inside
-    quantise_input(kt, layer, step, rows, static_cast<const float*>(in.data), in.stride, scratch.rows[0]);
+    quantise_input(kt, layer, rows, static_cast<const float*>(in.data), in.stride, scratch.rows[0]);
     dense_int8(kt, layer, set, rows, scratch.rows[0], static_cast<float*>(out.data), out.stride, start);
   } else if (layer.bf16) {
     dense_bf16(kt, layer, set, rows, static_cast<const kernels::bf16*>(in.data), in.stride, out.data, out.stride,
@@ -65,13 +63,13 @@ void chain(const kernels::KernelTable& kt, int set, std::size_t rows, const Pack
     const PackedDense* next = i + 1 < count ? &layer_at(i + 1) : nullptr;
     if (!layer.int8) {
       const Rows dst = next == nullptr ? out : hidden[i % 2];
-      apply(kt, layer, set, set, rows, cur, dst, scratch, from);
+      apply(kt, layer, set, rows, cur, dst, scratch, from);
       cur = dst;
       continue;
     }
     if (quantised < 0) {
       quantised = 0;
-      quantise_input(kt, layer, set, rows, static_cast<const float*>(cur.data), cur.stride, scratch.rows[0]);
+      quantise_input(kt, layer, rows, static_cast<const float*>(cur.data), cur.stride, scratch.rows[0]);
     }
     const QuantRows& src = scratch.rows[quantised];
     if (next != nullptr && next->int8) {
@@ -204,9 +202,9 @@ class ChunkForward {
     // Per-node and per-graph terms of the first edge and node layers; the receiver's and the
     // graph's edge terms combined per node: pair = [W_s v | W_r v + (W_u u)[graph]].
     const Rows v_rows = bf16 ? b16(ws_.node_in16.data(), s_.node_in16) : f32(node_in, s_.node_in);
-    apply(kt_, m_.edge_sr, 0, step, nodes_, v_rows, f32(pair, s_.pair_terms), quant());
+    apply(kt_, m_.edge_sr, 0, nodes_, v_rows, f32(pair, s_.pair_terms), quant());
     const Rows u_rows = bf16 ? b16(ws_.graph_in16.data(), s_.graph_in16) : f32(graph_in, s_.graph_in);
-    apply(kt_, m_.u_terms, 0, step, graphs_, u_rows, f32(u_terms, s_.u_terms), quant());
+    apply(kt_, m_.u_terms, 0, graphs_, u_rows, f32(u_terms, s_.u_terms), quant());
     kt_.f32_gather_add(nodes_, h, pair + h, s_.pair_terms, nullptr, u_terms, s_.u_terms, ws_.node_graph.data(),
                        pair + h, s_.pair_terms);
 

@@ -9,11 +9,10 @@ namespace pushgn::detail {
 namespace {
 
 // Packs an [n x k] weight (row stride w_stride) with optional per-set scale/shift [sets x n] for
-// the kernels of `precision`; `nonnegative_input`: an int8 layer's input follows a ReLU;
-// `in_clip`: the calibrated clips of the input per step (kept for int8; empty: none).
+// the kernels of `precision`; `nonnegative_input`: an int8 layer's input follows a ReLU.
 PackedDense make_dense(const kernels::KernelTable& kt, Precision precision, int n, int k, const float* w,
                        std::size_t w_stride, int sets, const float* scale, const float* shift, bool relu,
-                       bool nonnegative_input = false, const std::vector<float>& in_clip = {}) {
+                       bool nonnegative_input = false) {
   PackedDense d;
   d.in = k;
   d.out = n;
@@ -23,7 +22,6 @@ PackedDense make_dense(const kernels::KernelTable& kt, Precision precision, int 
   d.int8 = precision == Precision::int8;
   d.nonnegative_input = d.int8 && nonnegative_input;
   d.affine = scale != nullptr;
-  if (d.int8) d.in_clip = in_clip;
   const std::size_t nr =
       static_cast<std::size_t>(d.int8 ? kt.u8s8_gemm_nr : (d.bf16 ? kt.bf16_gemm_nr : kt.f32_gemm_nr));
   const std::size_t kpack = d.int8 ? 4 : (d.bf16 ? 2 : 1);
@@ -55,35 +53,19 @@ PackedDense make_dense(const kernels::KernelTable& kt, Precision precision, int 
   return d;
 }
 
-// The calibrated clip of each step's input for a layer reading blocks `read` of the first layer
-// of an MLP (LayerParams::in_clip, [sets x blocks]): the largest of them; empty when uncalibrated.
-std::vector<float> block_clips(const LayerParams& p, std::size_t blocks, std::initializer_list<std::size_t> read) {
-  std::vector<float> out;
-  if (p.in_clip.empty()) return out;
-  for (int s = 0; s < p.sets; ++s) {
-    float c = 0.0f;
-    for (std::size_t b : read) c = std::max(c, p.in_clip[static_cast<std::size_t>(s) * blocks + b]);
-    out.push_back(c);
-  }
-  return out;
-}
-
-// Layer l of an MLP: y = act(scale[s] * (W x) + shift[s]); its input clips are the output clips
-// of layer l - 1, or `first_clips` for layer 0.
-PackedDense make_layer(const kernels::KernelTable& kt, Precision precision, const std::vector<LayerParams>& mlp,
-                       std::size_t l, bool relu, const std::vector<float>& first_clips) {
-  const LayerParams& p = mlp[l];
+// A whole layer: y = act(scale[s] * (W x) + shift[s]).
+PackedDense make_layer(const kernels::KernelTable& kt, Precision precision, const LayerParams& p, bool relu,
+                       bool nonnegative_input) {
   return make_dense(kt, precision, p.out, p.in, p.weight.data(), p.in, p.sets, p.scale.data(), p.shift.data(), relu,
-                    l > 0, l > 0 ? mlp[l - 1].out_clip : first_clips);
+                    nonnegative_input);
 }
 
 // Layers [first, size) of an MLP (every layer but the first reads its predecessor's ReLU).
 std::vector<PackedDense> make_layers(const kernels::KernelTable& kt, Precision precision,
-                                     const std::vector<LayerParams>& mlp, bool activate_final, std::size_t first,
-                                     const std::vector<float>& first_clips = {}) {
+                                     const std::vector<LayerParams>& mlp, bool activate_final, std::size_t first) {
   std::vector<PackedDense> out;
   for (std::size_t l = first; l < mlp.size(); ++l)
-    out.push_back(make_layer(kt, precision, mlp, l, l + 1 < mlp.size() || activate_final, first_clips));
+    out.push_back(make_layer(kt, precision, mlp[l], l + 1 < mlp.size() || activate_final, l > 0));
   return out;
 }
 
@@ -95,11 +77,10 @@ std::vector<PackedDense> make_layers(const kernels::KernelTable& kt, Precision p
 std::vector<PackedDense> make_outer_layers(const kernels::KernelTable& kt, Precision core,
                                            const std::vector<LayerParams>& mlp, bool activate_final, bool encoder) {
   std::vector<PackedDense> out;
-  const std::vector<float> latent_clips = encoder ? std::vector<float>{} : block_clips(mlp[0], 1, {0});
   for (std::size_t l = 0; l < mlp.size(); ++l) {
     const bool int8 = core == Precision::int8 && (encoder ? l > 0 : l + 1 < mlp.size());
-    out.push_back(make_layer(kt, int8 ? Precision::int8 : Precision::fp32, mlp, l, l + 1 < mlp.size() || activate_final,
-                             latent_clips));
+    out.push_back(
+        make_layer(kt, int8 ? Precision::int8 : Precision::fp32, mlp[l], l + 1 < mlp.size() || activate_final, l > 0));
   }
   return out;
 }
@@ -134,8 +115,7 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   encoder_edge = make_outer_layers(kt, core, p.mlps[kEncoderEdge], final_relu(kEncoderEdge), true);
   decoder_node = make_outer_layers(kt, core, p.mlps[kDecoderNode], final_relu(kDecoderNode), false);
   decoder_edge = make_outer_layers(kt, core, p.mlps[kDecoderEdge], final_relu(kDecoderEdge), false);
-  core_global = make_layers(kt, core, p.mlps[kCoreGlobal], final_relu(kCoreGlobal), 0,
-                            block_clips(p.mlps[kCoreGlobal][0], 3, {0, 1, 2}));
+  core_global = make_layers(kt, core, p.mlps[kCoreGlobal], final_relu(kCoreGlobal), 0);
 
   const int v = node_latent, e = edge_latent, u = global_latent;
   const LayerParams& edge0 = p.mlps[kCoreEdge][0];  // inputs [e, v_sender, v_receiver, u]
@@ -145,27 +125,23 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   const bool node_relu = p.mlps[kCoreNode].size() > 1 || final_relu(kCoreNode);
 
   edge_first = make_dense(kt, core, h, e, edge0.weight.data(), edge0.in, edge0.sets, edge0.scale.data(),
-                          edge0.shift.data(), edge_relu, false, block_clips(edge0, 4, {0}));
+                          edge0.shift.data(), edge_relu);
   std::vector<float> sr(static_cast<std::size_t>(2 * h) * v);
   for (int j = 0; j < h; ++j) {
     std::copy_n(&edge0.weight[j * edge0.in + e], v, &sr[j * v]);
     std::copy_n(&edge0.weight[j * edge0.in + e + v], v, &sr[(h + j) * v]);
   }
-  edge_sr =
-      make_dense(kt, core, 2 * h, v, sr.data(), v, 1, nullptr, nullptr, false, false, block_clips(edge0, 4, {1, 2}));
+  edge_sr = make_dense(kt, core, 2 * h, v, sr.data(), v, 1, nullptr, nullptr, false);
   edge_rest = make_layers(kt, core, p.mlps[kCoreEdge], final_relu(kCoreEdge), 1);
 
   node_first = make_dense(kt, core, hn, v + e, node0.weight.data(), node0.in, node0.sets, node0.scale.data(),
-                          node0.shift.data(), node_relu, false, block_clips(node0, 3, {0, 1}));
+                          node0.shift.data(), node_relu);
   node_rest = make_layers(kt, core, p.mlps[kCoreNode], final_relu(kCoreNode), 1);
 
   std::vector<float> wu(static_cast<std::size_t>(h + hn) * u);
   for (int j = 0; j < h; ++j) std::copy_n(&edge0.weight[j * edge0.in + e + 2 * v], u, &wu[j * u]);
   for (int j = 0; j < hn; ++j) std::copy_n(&node0.weight[j * node0.in + v + e], u, &wu[(h + j) * u]);
-  std::vector<float> u_clips = block_clips(edge0, 4, {3});  // the same u read by both first layers
-  const std::vector<float> node_u = block_clips(node0, 3, {2});
-  for (std::size_t s = 0; s < u_clips.size() && s < node_u.size(); ++s) u_clips[s] = std::max(u_clips[s], node_u[s]);
-  u_terms = make_dense(kt, core, h + hn, u, wu.data(), u, 1, nullptr, nullptr, false, false, u_clips);
+  u_terms = make_dense(kt, core, h + hn, u, wu.data(), u, 1, nullptr, nullptr, false);
 
   if (precision == Precision::int8) {
     int8_widest_kc = std::max({widest_kc(core_global), edge_first.kc, edge_sr.kc, widest_kc(edge_rest), node_first.kc,

@@ -28,13 +28,6 @@ struct PackedDense {
   AlignedBuffer<float> wscale;           // [np] int8: the weight scale per output channel
   AlignedBuffer<std::int32_t> zero_sum;  // [np] int8: -zero point x sum of the channel's weights
   AlignedBuffer<float> scale, shift;     // [sets x np]
-  // int8, calibrated models (ModelParams::int8_calibrated): the clip of this layer's input per
-  // process step (or set), from the calibration of its source (the ReLU output before it, or the
-  // latent blocks it reads): the input is quantised with the one scale clip / 255 (ReLU input) or
-  // clip / 127 (latents) instead of a scale per row. Empty: a scale per row.
-  std::vector<float> in_clip;
-  // The static scale of input set `s` (in_clip non-empty).
-  float input_scale(std::size_t s) const { return in_clip[s] / (nonnegative_input ? 255.0f : 127.0f); }
 
   const float* scale_of(int set) const { return affine ? scale.data() + static_cast<std::size_t>(set) * np : nullptr; }
   const float* shift_of(int set) const { return affine ? shift.data() + static_cast<std::size_t>(set) * np : nullptr; }

@@ -84,23 +84,6 @@ int Architecture::norm_sets(MlpId id) const {
   return (id == kCoreEdge || id == kCoreNode || id == kCoreGlobal) ? steps : 1;
 }
 
-std::vector<int> Architecture::input_blocks(MlpId id) const {
-  switch (id) {
-    case kCoreEdge:
-      return {edge_latent, node_latent, node_latent, global_latent};
-    case kCoreNode:
-      return {node_latent, edge_latent, global_latent};
-    case kCoreGlobal:
-      return {global_latent, node_latent, edge_latent};
-    case kDecoderNode:
-      return {node_latent};
-    case kDecoderEdge:
-      return {edge_latent};
-    default:
-      return {};
-  }
-}
-
 long long Architecture::parameter_count() const {
   long long n = 0;
   for (const MlpSpec& s : mlps) {

@@ -9,12 +9,8 @@ namespace {
 using Matrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using ConstRowVec = Eigen::Map<const Eigen::RowVectorXf>;
 
-// y = act(scale[set] * (x W^T) + shift[set]) for every layer of MLP `id`.
-Matrix run_mlp(const ModelParams& p, MlpId id, int set, Matrix x, const LayerObserver& observe) {
-  const std::vector<LayerParams>& layers = p.mlps[id];
-  const bool activate_final = p.arch.mlps[id].activate_final;
-  if (observe)
-    observe(id, 0, set, true, x.data(), static_cast<std::size_t>(x.rows()), static_cast<std::size_t>(x.cols()));
+// y = act(scale[set] * (x W^T) + shift[set]) for every layer.
+Matrix run_mlp(const std::vector<LayerParams>& layers, bool activate_final, int set, Matrix x) {
   for (std::size_t l = 0; l < layers.size(); ++l) {
     const LayerParams& p = layers[l];
     const Eigen::Map<const Matrix> w(p.weight.data(), p.out, p.in);
@@ -23,8 +19,6 @@ Matrix run_mlp(const ModelParams& p, MlpId id, int set, Matrix x, const LayerObs
     Matrix y = x * w.transpose();
     y = (y.array().rowwise() * scale.array()).rowwise() + shift.array();
     if (l + 1 < layers.size() || activate_final) y = y.cwiseMax(0.0f);
-    if (observe)
-      observe(id, l, set, false, y.data(), static_cast<std::size_t>(y.rows()), static_cast<std::size_t>(y.cols()));
     x = std::move(y);
   }
   return x;
@@ -48,8 +42,7 @@ void finish(const Matrix& y, const FeatureNorm& norm, const float* raw_in, bool 
 
 }  // namespace
 
-void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPrediction& out,
-                       const LayerObserver& observe) {
+void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPrediction& out) {
   const Architecture& a = p.arch;
   const int graphs = batch.graphs(), nodes = batch.total_nodes(), edges = batch.total_edges();
 
@@ -66,8 +59,10 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
     for (int c = 0; c < kPusherFeatures; ++c)
       node_x(i, kNodeFeatures + c) = batch.pushers[node_graph[i] * kPusherFeatures + c];
   }
-  Matrix v = run_mlp(p, kEncoderNode, 0, normalised(node_x.data(), nodes, p.node_in), observe);
-  Matrix e = run_mlp(p, kEncoderEdge, 0, normalised(batch.edges.data(), edges, p.edge_in), observe);
+  Matrix v = run_mlp(p.mlps[kEncoderNode], a.mlps[kEncoderNode].activate_final, 0,
+                     normalised(node_x.data(), nodes, p.node_in));
+  Matrix e = run_mlp(p.mlps[kEncoderEdge], a.mlps[kEncoderEdge].activate_final, 0,
+                     normalised(batch.edges.data(), edges, p.edge_in));
   Matrix u = Matrix::Zero(graphs, a.global_latent);
 
   for (int step = 0; step < a.steps; ++step) {
@@ -76,14 +71,14 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
     for (int k = 0; k < edges; ++k) {
       edge_in.row(k) << e.row(k), v.row(batch.senders[k]), v.row(batch.receivers[k]), u.row(edge_graph[k]);
     }
-    const Matrix e_new = run_mlp(p, kCoreEdge, step, std::move(edge_in), observe);
+    const Matrix e_new = run_mlp(p.mlps[kCoreEdge], a.mlps[kCoreEdge].activate_final, step, std::move(edge_in));
 
     // Node update on [v, sum of incoming e', u].
     Matrix incoming = Matrix::Zero(nodes, a.edge_latent);
     for (int k = 0; k < edges; ++k) incoming.row(batch.receivers[k]) += e_new.row(k);
     Matrix node_in(nodes, a.node_latent + a.edge_latent + a.global_latent);
     for (int i = 0; i < nodes; ++i) node_in.row(i) << v.row(i), incoming.row(i), u.row(node_graph[i]);
-    const Matrix v_new = run_mlp(p, kCoreNode, step, std::move(node_in), observe);
+    const Matrix v_new = run_mlp(p.mlps[kCoreNode], a.mlps[kCoreNode].activate_final, step, std::move(node_in));
 
     // Global update on [u, sum v', sum e'].
     Matrix v_sum = Matrix::Zero(graphs, a.node_latent), e_sum = Matrix::Zero(graphs, a.edge_latent);
@@ -91,7 +86,7 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
     for (int k = 0; k < edges; ++k) e_sum.row(edge_graph[k]) += e_new.row(k);
     Matrix global_in(graphs, a.global_latent + a.node_latent + a.edge_latent);
     global_in << u, v_sum, e_sum;
-    const Matrix u_new = run_mlp(p, kCoreGlobal, step, std::move(global_in), observe);
+    const Matrix u_new = run_mlp(p.mlps[kCoreGlobal], a.mlps[kCoreGlobal].activate_final, step, std::move(global_in));
 
     if (a.residual) {
       e += e_new;
@@ -105,8 +100,10 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
   }
 
   const bool delta = a.output == OutputMode::delta;
-  finish(run_mlp(p, kDecoderNode, 0, v, observe), p.node_out, batch.nodes.data(), delta, out.nodes);
-  finish(run_mlp(p, kDecoderEdge, 0, e, observe), p.edge_out, batch.edges.data(), delta, out.edges);
+  finish(run_mlp(p.mlps[kDecoderNode], a.mlps[kDecoderNode].activate_final, 0, v), p.node_out, batch.nodes.data(),
+         delta, out.nodes);
+  finish(run_mlp(p.mlps[kDecoderEdge], a.mlps[kDecoderEdge].activate_final, 0, e), p.edge_out, batch.edges.data(),
+         delta, out.edges);
 }
 
 }  // namespace pushgn::detail

@@ -30,7 +30,7 @@ std::uint32_t format_version(const Architecture& a) {
   return a.box_frames == BoxFrames::given ? kVersionGiven : kVersionCanonical;
 }
 
-std::vector<std::byte> encode_descriptor(const Architecture& a, std::uint32_t version) {
+std::vector<std::byte> encode_descriptor(const Architecture& a) {
   ByteWriter w;
   for (int v : {a.node_in, a.edge_in, a.node_out, a.edge_out, a.node_latent, a.edge_latent, a.global_latent, a.steps}) {
     w.u32(static_cast<std::uint32_t>(v));
@@ -48,7 +48,7 @@ std::vector<std::byte> encode_descriptor(const Architecture& a, std::uint32_t ve
     w.u32(static_cast<std::uint32_t>(m.layers.size()));
     for (int width : m.layers) w.u32(static_cast<std::uint32_t>(width));
   }
-  if (version == 0) version = format_version(a);
+  const std::uint32_t version = format_version(a);
   if (version >= kVersionCanonical) w.u32(static_cast<std::uint32_t>(a.box_frames));
   if (version >= kVersionPusher) w.u32(a.pusher_inputs);
   return std::move(w.bytes());

@@ -12,8 +12,7 @@ namespace pushgn::pgnw {
 // The lowest format version that can hold `arch`.
 std::uint32_t format_version(const Architecture& arch);
 // Encodes `arch` as the descriptor block of format_version(arch).
-// The descriptor of format `version` (default: format_version(arch)); version 4 encodes as 3.
-std::vector<std::byte> encode_descriptor(const Architecture& arch, std::uint32_t version = 0);
+std::vector<std::byte> encode_descriptor(const Architecture& arch);
 // Decodes and validates a descriptor block of format `version`; throws Error naming the problem.
 Architecture decode_descriptor(std::span<const std::byte> block, std::uint32_t version);
 

@@ -37,11 +37,6 @@ std::vector<TensorSlot> tensor_slots(ModelParams& params) {
       slots.push_back({base + "weight", {out, in}, &p.weight});
       slots.push_back({base + "scale", {sets, out}, &p.scale});
       slots.push_back({base + "shift", {sets, out}, &p.shift});
-      if (!p.out_clip.empty()) slots.push_back({base + "out_clip", {sets}, &p.out_clip});
-      if (!p.in_clip.empty()) {
-        const auto blocks = static_cast<std::size_t>(a.input_blocks(static_cast<MlpId>(m)).size());
-        slots.push_back({base + "in_clip", {sets, blocks}, &p.in_clip});
-      }
       in = out;
     }
   }
@@ -52,7 +47,7 @@ std::vector<TensorSlot> tensor_slots(ModelParams& params) {
   return slots;
 }
 
-void size_for_architecture(ModelParams& params, bool int8_clips) {
+void size_for_architecture(ModelParams& params) {
   const Architecture& a = params.arch;
   for (int m = 0; m < kMlpCount; ++m) {
     const MlpSpec& spec = a.mlps[m];
@@ -63,9 +58,6 @@ void size_for_architecture(ModelParams& params, bool int8_clips) {
       p.in = in;
       p.out = spec.layers[l];
       p.sets = a.norm_sets(static_cast<MlpId>(m));
-      if (int8_clips && l + 1 < spec.layers.size()) p.out_clip.resize(static_cast<std::size_t>(p.sets));
-      const std::size_t blocks = a.input_blocks(static_cast<MlpId>(m)).size();
-      if (int8_clips && l == 0 && blocks > 0) p.in_clip.resize(static_cast<std::size_t>(p.sets) * blocks);
       in = p.out;
     }
   }

@@ -17,9 +17,7 @@ inline constexpr char kMagic[4] = {'P', 'G', 'N', 'W'};
 inline constexpr std::uint32_t kVersionGiven = 1;
 inline constexpr std::uint32_t kVersionCanonical = 2;
 inline constexpr std::uint32_t kVersionPusher = 3;
-// Version 4: the version 3 descriptor plus the hidden layers' int8 clips (`m.l.out_clip`).
-inline constexpr std::uint32_t kVersionInt8 = 4;
-inline constexpr std::uint32_t kVersionLatest = kVersionInt8;
+inline constexpr std::uint32_t kVersionLatest = kVersionPusher;
 inline constexpr std::size_t kHeaderSize = 64;
 inline constexpr std::size_t kTableEntrySize = 128;
 inline constexpr std::size_t kNameSize = 64;
@@ -40,12 +38,11 @@ struct TensorSlot {
 };
 
 // Every tensor of `params` in file order, with the shape `params.arch` requires (the vectors
-// themselves are not touched); the int8 clips of the layers whose out_clip / in_clip is non-empty.
+// themselves are not touched).
 std::vector<TensorSlot> tensor_slots(ModelParams& params);
 
-// Sizes every layer and normalisation vector of `params` as `params.arch` requires, and with
-// `int8_clips` the int8 clips of every layer that takes them (docs/weight-format.md, version 4).
-void size_for_architecture(ModelParams& params, bool int8_clips = false);
+// Sizes every layer and normalisation vector of `params` as `params.arch` requires.
+void size_for_architecture(ModelParams& params);
 
 inline std::size_t align_up(std::size_t x) { return (x + kAlignment - 1) / kAlignment * kAlignment; }
 

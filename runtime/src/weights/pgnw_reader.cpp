@@ -132,7 +132,7 @@ ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& s
     if (ranges[i - 1].first + ranges[i - 1].second > ranges[i].first) fail(source, "tensors overlap");
   }
 
-  pgnw::size_for_architecture(params, version >= pgnw::kVersionInt8);
+  pgnw::size_for_architecture(params);
   const std::vector<pgnw::TensorSlot> slots = pgnw::tensor_slots(params);
   for (const pgnw::TensorSlot& slot : slots) {
     const auto it = entries.find(slot.name);

@@ -35,18 +35,10 @@ using F32Bf16CvtFn = void (*)(std::size_t rows, std::size_t cols, const float* x
 using F32U8QuantFn = void (*)(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
                               std::size_t x_stride, bool nonnegative, std::uint8_t* q, std::size_t q_stride,
                               float* row_scale);
-// The same with one given scale (> 0, calibrated) for every row: q = clamp(round(x * (1 /
-// scale)) + zero point, 0, 255) and row_scale[i] = scale; values past the clip saturate.
-using F32U8QuantScaledFn = void (*)(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
-                                    std::size_t x_stride, bool nonnegative, float scale, std::uint8_t* q,
-                                    std::size_t q_stride, float* row_scale);
 
 void f32_u8_quant__scalar(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
                           std::size_t x_stride, bool nonnegative, std::uint8_t* q, std::size_t q_stride,
                           float* row_scale);
-void f32_u8_quant_scaled__scalar(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
-                                 std::size_t x_stride, bool nonnegative, float scale, std::uint8_t* q,
-                                 std::size_t q_stride, float* row_scale);
 void f32_segsum__scalar(std::size_t segments, std::size_t cols, const float* src, std::size_t src_stride,
                         const std::int32_t* offsets, const std::int32_t* index, float* out, std::size_t out_stride);
 void f32_gather_add__scalar(std::size_t rows, std::size_t cols, const float* a, std::size_t a_stride,
@@ -74,9 +66,6 @@ void f32_vadd__avx512f(std::size_t rows, std::size_t cols, const float* x, std::
 void f32_u8_quant__avx512bw(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
                             std::size_t x_stride, bool nonnegative, std::uint8_t* q, std::size_t q_stride,
                             float* row_scale);
-void f32_u8_quant_scaled__avx512bw(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
-                                   std::size_t x_stride, bool nonnegative, float scale, std::uint8_t* q,
-                                   std::size_t q_stride, float* row_scale);
 void f32_bf16_cvt__avx512bf16(std::size_t rows, std::size_t cols, const float* x, std::size_t x_stride, bf16* out,
                               std::size_t out_stride);
 #endif
