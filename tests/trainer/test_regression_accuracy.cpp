@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "cli_runner.hpp"
 
@@ -15,9 +16,10 @@ namespace fs = std::filesystem;
 
 constexpr double kTolerance = 0.05;
 
-nlohmann::json eval_json(const std::string& weights, const std::string& data, const std::string& boxes) {
-  const pushgn::test::CliResult r =
-      pushgn::test::run_cli("eval --json --weights " + weights + " --data " + data + " --boxes " + boxes, false);
+nlohmann::json eval_json(const std::string& weights, const std::string& data, const std::string& boxes,
+                         const std::string& extra = "") {
+  const pushgn::test::CliResult r = pushgn::test::run_cli(
+      "eval --json --weights " + weights + " --data " + data + " --boxes " + boxes + extra, false);
   EXPECT_EQ(r.code, 0) << r.out;
   return nlohmann::json::parse(r.out);
 }
@@ -72,6 +74,28 @@ TEST(RegressionAccuracy, CanonicalModelPredictsBoxesOnAnyFace) {
   EXPECT_LE(side, 1.3 * base) << "off-base " << side << " vs ordinary " << base;
   EXPECT_LE(on_side["relative_to_mean_change"]["orientation"].get<double>(),
             1.3 * upright["relative_to_mean_change"]["orientation"].get<double>());
+}
+
+// The shipped default model in bf16 and int8 (`pushgn eval --bf16 / --int8`) on the committed
+// general regression set stays within the budgets of docs/performance.md against its own fp32
+// errors: +0.05 cm for bf16, +0.03 cm and +0.1 deg for int8 (mean over all objects).
+TEST(RegressionAccuracy, ReducedPrecisionStaysWithinItsBudget) {
+  const std::string weights = "weights/pushgn-general-v2.pgnw", data = "tests/data/regression-general-v2.pgnd";
+  for (const std::string& f : {weights, data}) {
+    if (!fs::exists(f)) GTEST_SKIP() << "needs " << f;
+  }
+  const nlohmann::json fp32 = eval_json(weights, data, "all");
+  EXPECT_EQ(fp32["precision"], "fp32");
+  const auto mean = [](const nlohmann::json& j, const char* group) { return j[group]["mean"].get<double>(); };
+  for (const auto& [flag, name, cm, deg] :
+       {std::tuple{" --bf16", "bf16", 0.05, 0.1}, std::tuple{" --int8", "int8", 0.03, 0.1}}) {
+    const nlohmann::json got = eval_json(weights, data, "all", flag);
+    EXPECT_EQ(got["precision"], name);
+    EXPECT_EQ(got["pushes"], fp32["pushes"]);
+    EXPECT_LE(mean(got, "position_error_cm") - mean(fp32, "position_error_cm"), cm) << name;
+    EXPECT_LE(mean(got, "orientation_error_deg") - mean(fp32, "orientation_error_deg"), deg) << name;
+    EXPECT_NE(mean(got, "position_error_cm"), mean(fp32, "position_error_cm")) << name << " ran as fp32";
+  }
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ namespace pushgn::cli {
 
 const char* const kEvalUsage =
     "usage: pushgn eval --weights W.pgnw --data D [--split all|train|validation|test] [--json]\n"
-    "                   [--boxes all|off-base|base] [--mirror-average] [--allow-unfinished]\n"
+    "                   [--boxes all|off-base|base] [--mirror-average] [--bf16 | --int8] [--allow-unfinished]\n"
     "\n"
     "Predicts every recorded push of D with the runtime and compares with what really happened\n"
     "(docs/accuracy.md): mean and std of the position error (cm, box centres) and orientation error\n"
@@ -25,6 +25,8 @@ const char* const kEvalUsage =
     "                z axis over 5 degrees from up); base: only the others; default all\n"
     "  --mirror-average  predict each push and its mirror image and average the two (twice the\n"
     "                cost; PredictorOptions::mirror_average)\n"
+    "  --bf16, --int8  predict with the process block in bf16, or most of the model in int8, as\n"
+    "                plan and evalplan can (default fp32; docs/performance.md)\n"
     "  --json        print one JSON object instead of the table\n"
     "  --allow-unfinished  read a dataset still being generated up to its last complete record\n";
 
@@ -35,6 +37,8 @@ int run_eval(const std::vector<std::string>& argv) {
                          {"boxes", true},
                          {"json", false},
                          {"mirror-average", false},
+                         {"bf16", false},
+                         {"int8", false},
                          {"allow-unfinished", false}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const std::string weights = args.required("weights");
@@ -48,8 +52,11 @@ int run_eval(const std::vector<std::string>& argv) {
   } catch (const Error& e) {
     throw UsageError{std::string("--") + e.what()};
   }
+  if (args.has("bf16") && args.has("int8")) throw UsageError{"--bf16 and --int8: choose one"};
   PredictorOptions options;
   options.mirror_average = args.has("mirror-average");
+  if (args.has("bf16")) options.precision = Precision::bf16;
+  if (args.has("int8")) options.precision = Precision::int8;
   Predictor predictor(Model::load(weights), options);
   const eval::EvalResult result = eval::evaluate(predictor, request);
 
@@ -58,8 +65,12 @@ int run_eval(const std::vector<std::string>& argv) {
     j["weights"] = weights;
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("weights: %s%s\ndata: %s (split %s%s%s)\n%s", weights.c_str(),
-                options.mirror_average ? " (mirror-averaged)" : "", request.data.c_str(), request.split.c_str(),
+    std::printf("weights: %s%s%s\ndata: %s (split %s%s%s)\n%s", weights.c_str(),
+                options.mirror_average ? " (mirror-averaged)" : "",
+                options.precision == Precision::bf16   ? " (bf16)"
+                : options.precision == Precision::int8 ? " (int8)"
+                                                       : "",
+                request.data.c_str(), request.split.c_str(),
                 request.boxes == "all" ? "" : (", boxes " + request.boxes).c_str(),
                 result.data_finished ? "" : ", unfinished file", result.table.to_text().c_str());
   }

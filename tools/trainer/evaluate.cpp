@@ -63,6 +63,7 @@ EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
   }
   result.data_finished = source.finished();
   result.mirror_average = predictor.options().mirror_average;
+  result.precision = predictor.options().precision;
   return result;
 }
 
@@ -73,6 +74,7 @@ nlohmann::json result_json(const EvalResult& result, const EvalRequest& request)
   j["boxes"] = request.boxes;
   j["data_finished"] = result.data_finished;
   j["mirror_average"] = result.mirror_average;
+  j["precision"] = result.precision == Precision::bf16 ? "bf16" : result.precision == Precision::int8 ? "int8" : "fp32";
   return j;
 }
 

@@ -21,7 +21,8 @@ struct EvalRequest {
 struct EvalResult {
   AccuracyTable table;
   bool data_finished = true;
-  bool mirror_average = false;  // the predictor's PredictorOptions::mirror_average
+  bool mirror_average = false;            // the predictor's PredictorOptions::mirror_average
+  Precision precision = Precision::fp32;  // the predictor's PredictorOptions::precision
 };
 
 // Throws Error naming the option unless `request`'s split and boxes are known values.
