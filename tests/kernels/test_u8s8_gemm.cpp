@@ -249,8 +249,8 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
 #if PUSHGN_KERNELS_X86
   if (cpu_has(kCpuAvx512f | kCpuAvx512bw | kCpuAvx512vl)) kernels.push_back(f32_u8_quant__avx512bw);
 #endif
-  for (std::size_t cols : {std::size_t{1}, std::size_t{15}, std::size_t{16}, std::size_t{64}, std::size_t{97},
-                           std::size_t{192}, std::size_t{230}}) {
+  for (std::size_t cols : {std::size_t{1}, std::size_t{15}, std::size_t{16}, std::size_t{32}, std::size_t{64},
+                           std::size_t{96}, std::size_t{97}, std::size_t{120}, std::size_t{192}, std::size_t{230}}) {
     for (bool nonnegative : {false, true}) {
       const std::size_t rows = 11, padded = packed_k(cols, 4), ld = cols + 3, lq = padded + 4;  // 11: two blocks of 8
       std::vector<float> x = uniform(rows * ld, nonnegative ? 0.0f : -3.0f, 3.0f, rng);
