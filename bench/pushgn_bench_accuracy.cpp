@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
     const Model model = Model::load(weights);
     Predictor fp32(model, PredictorOptions{0, Isa::automatic, Precision::fp32});
     Predictor bf16(model, PredictorOptions{0, Isa::automatic, other});
-    const char* name = other == Precision::int8 ? "int8" : "bf16";
+    const char* name = precision_name(other);
     eval::PushSource source(data, eval::parse_split_option(split),
                             unfinished ? data::OpenMode::allow_unfinished : data::OpenMode::finished_only);
     eval::AccuracyTable table32, table16;

@@ -65,13 +65,11 @@ int run_eval(const std::vector<std::string>& argv) {
     j["weights"] = weights;
     std::printf("%s\n", j.dump().c_str());
   } else {
+    const std::string precision =
+        options.precision == Precision::fp32 ? "" : std::string(" (") + precision_name(options.precision) + ")";
     std::printf("weights: %s%s%s\ndata: %s (split %s%s%s)\n%s", weights.c_str(),
-                options.mirror_average ? " (mirror-averaged)" : "",
-                options.precision == Precision::bf16   ? " (bf16)"
-                : options.precision == Precision::int8 ? " (int8)"
-                                                       : "",
-                request.data.c_str(), request.split.c_str(),
-                request.boxes == "all" ? "" : (", boxes " + request.boxes).c_str(),
+                options.mirror_average ? " (mirror-averaged)" : "", precision.c_str(), request.data.c_str(),
+                request.split.c_str(), request.boxes == "all" ? "" : (", boxes " + request.boxes).c_str(),
                 result.data_finished ? "" : ", unfinished file", result.table.to_text().c_str());
   }
   return 0;

@@ -301,9 +301,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
   if (args.has("bf16")) run.precision = Precision::bf16;
   if (args.has("int8")) run.precision = Precision::int8;
   run.mirror_average = args.has("mirror-average");
-  const char* precision = run.precision == Precision::bf16   ? "bf16"
-                          : run.precision == Precision::int8 ? "int8"
-                                                             : "fp32";
+  const char* precision = precision_name(run.precision);
   PredictorOutcomeModel outcomes(std::move(learned), run);
   Planner model_planner(outcomes, setup);
 

@@ -74,7 +74,7 @@ nlohmann::json result_json(const EvalResult& result, const EvalRequest& request)
   j["boxes"] = request.boxes;
   j["data_finished"] = result.data_finished;
   j["mirror_average"] = result.mirror_average;
-  j["precision"] = result.precision == Precision::bf16 ? "bf16" : result.precision == Precision::int8 ? "int8" : "fp32";
+  j["precision"] = precision_name(result.precision);
   return j;
 }
 

@@ -220,6 +220,8 @@ std::size_t batch_bytes(std::size_t nodes, std::size_t edges);
 Isa best_isa();
 // "automatic", "scalar", "avx2", "avx512" or "avx512bf16".
 const char* isa_name(Isa isa);
+// "fp32", "bf16" or "int8".
+const char* precision_name(Precision precision);
 // The CPU features the kernels can use on this machine, read once ("fma avx2 avx512f ...").
 std::string cpu_feature_names();
 

@@ -44,6 +44,10 @@ Isa best_isa() { return from_kernels(kernels::best_isa()); }
 
 const char* isa_name(Isa isa) { return isa == Isa::automatic ? "automatic" : kernels::isa_name(to_kernels(isa)); }
 
+const char* precision_name(Precision precision) {
+  return precision == Precision::bf16 ? "bf16" : precision == Precision::int8 ? "int8" : "fp32";
+}
+
 std::string cpu_feature_names() { return kernels::cpu_feature_names(kernels::cpu_features()); }
 
 namespace detail {
