@@ -5,6 +5,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "evaluate.hpp"
+#include "precision_option.hpp"
 #include "pushgn/pushgn.hpp"
 
 namespace pushgn::cli {
@@ -52,11 +53,9 @@ int run_eval(const std::vector<std::string>& argv) {
   } catch (const Error& e) {
     throw UsageError{std::string("--") + e.what()};
   }
-  if (args.has("bf16") && args.has("int8")) throw UsageError{"--bf16 and --int8: choose one"};
   PredictorOptions options;
   options.mirror_average = args.has("mirror-average");
-  if (args.has("bf16")) options.precision = Precision::bf16;
-  if (args.has("int8")) options.precision = Precision::int8;
+  options.precision = parse_precision_flags(args);
   Predictor predictor(Model::load(weights), options);
   const eval::EvalResult result = eval::evaluate(predictor, request);
 

@@ -13,6 +13,7 @@
 #include "planner/eval_tasks.hpp"
 #include "planner/mujoco_outcome.hpp"
 #include "planner/training_physics.hpp"
+#include "precision_option.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.hpp"
 
@@ -297,9 +298,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
   setup.pusher = planner_pusher(config.pusher);
   setup.reachable = {{-2.0, -2.0}, {2.0, 2.0}};  // the evaluation has no robot: everything is in reach
   PredictorOptions run;
-  if (args.has("bf16") && args.has("int8")) throw UsageError{"--bf16 and --int8: choose one"};
-  if (args.has("bf16")) run.precision = Precision::bf16;
-  if (args.has("int8")) run.precision = Precision::int8;
+  run.precision = parse_precision_flags(args);
   run.mirror_average = args.has("mirror-average");
   const char* precision = precision_name(run.precision);
   PredictorOutcomeModel outcomes(std::move(learned), run);

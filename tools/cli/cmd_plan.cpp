@@ -11,6 +11,7 @@
 #include "planner/mujoco_outcome.hpp"
 #include "planner/plan_picture.hpp"
 #include "planner/training_physics.hpp"
+#include "precision_option.hpp"
 #include "pushgn/graph.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.hpp"
@@ -159,12 +160,10 @@ int run_plan(const std::vector<std::string>& argv_in) {
       (args.has("bf16") || args.has("int8") || args.has("threads") || args.has("mirror-average")))
     throw UsageError{
         "--bf16, --int8, --mirror-average and --threads choose how the model runs; --physics has no model"};
-  if (args.has("bf16") && args.has("int8")) throw UsageError{"--bf16 and --int8: choose one"};
   PredictorOptions run;
   run.threads = bounded(args, "threads", 0, 0, 1024);
   run.max_objects = bounded(args, "max-objects", run.max_objects, 1, kMaxObjects);
-  if (args.has("bf16")) run.precision = Precision::bf16;
-  if (args.has("int8")) run.precision = Precision::int8;
+  run.precision = parse_precision_flags(args);
   run.mirror_average = args.has("mirror-average");
 
   const PlanningScene ps = load_planning_scene(args.required("scene"));
