@@ -497,6 +497,42 @@ TEST(Planner, UnderNoiseAPushMustSucceedFromEveryCopy) {
   EXPECT_TRUE(small.satisfied);
   EXPECT_TRUE(small.robust);
 }
+
+// Under pose noise a goal that holds on the scene as seen, but by 5 mm, holds already only if it
+// holds from every noisy copy too: with 1 cm of noise the planner pushes the subject closer (a
+// plan that holds from every copy); with 20 cm no push holds from all copies and the plan is to
+// stay (satisfied as seen, not robust); without noise there is nothing to do.
+TEST(Planner, UnderNoiseAGoalHoldingByAHairIsPlannedOn) {
+  const Scene scene = {{box("a", 0.195, 0, 0.1, 0.1, 0.1), box("b", 0, 0, 0.1, 0.1, 0.1)}};  // gap 0.095
+  const Goal goal = parse_goal("near(a, b)", scene);
+  ASSERT_TRUE(evaluate_goal(scene, scene, goal).satisfied);
+  PlanOptions opt;
+  opt.max_pushes = 1;
+  SlideModel model;
+  Planner planner(model);
+  const Plan plain = planner.plan(scene, goal, opt);
+  EXPECT_TRUE(plain.satisfied);
+  EXPECT_TRUE(plain.pushes.empty());
+  EXPECT_EQ(plain.expansions, 0);
+
+  opt.noise_samples = 8;
+  opt.pose_noise_m = 0.01;
+  const Plan pushed = planner.plan(scene, goal, opt);
+  ASSERT_TRUE(pushed.satisfied);
+  ASSERT_EQ(pushed.pushes.size(), 1u);
+  EXPECT_EQ(pushed.pushes[0].target, 0);
+  expect_replay_satisfies(pushed, scene, goal);
+  const double gap = pushed.pushes[0].predicted.objects[0].position[0] - 0.1;
+  EXPECT_LT(gap, 0.095 - 0.02) << "the push must buy a margin of the order of the noise";
+
+  opt.pose_noise_m = 0.2;
+  const Plan stay = planner.plan(scene, goal, opt);
+  EXPECT_TRUE(stay.satisfied);
+  EXPECT_FALSE(stay.robust);
+  EXPECT_TRUE(stay.pushes.empty());
+  EXPECT_GT(stay.expansions, 0);
+}
+
 // Planners on one shared Model (the learned model's packing shared, the default process-wide
 // pool), used at once from four threads: each plan is the one a lone planner makes. Run under
 // ThreadSanitizer in CI (scripts/test.sh --tsan).

@@ -115,7 +115,8 @@ double mean(const std::vector<double>& v) {
 // the pushes left) or open loop (execute the whole first plan). Plans that do not predict success
 // are not executed: a robot would not act on them.
 // With pose noise the planner sees each scene through observe() (its stay-put origin is its first
-// observation); MuJoCo executes on, and the result is judged on, the true poses.
+// observation), and decides from it whether the goal holds; MuJoCo executes on, and the result is
+// judged on, the true poses.
 Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::GeneratorConfig& config,
                     const PlanOptions& options, bool closed_loop, const PoseNoise& noise, std::uint64_t seed,
                     std::uint64_t index) {
@@ -154,7 +155,8 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
       o.failed = "simulation";
       return o;
     }
-    if (evaluate_goal(initial, now, task.goal, origin.pushed).satisfied) break;
+    // Whether to go on is the planner's call on the next observation (a plan without pushes when
+    // the goal holds as seen), as on a robot: the true poses only judge the end.
   }
   o.pushes = static_cast<int>(pushes.size());
   const GoalResult result = evaluate_goal(initial, now, task.goal, origin.pushed);
@@ -165,7 +167,7 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
 }
 
 // The floor: up to K straight pushes, each towards the goal from where the subject actually is.
-// Under pose noise it pushes from what it observes, as the planners do.
+// Under pose noise it pushes from, and stops on, what it observes, as the planners do.
 Outcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, int max_pushes, const PoseNoise& noise,
                   std::uint64_t seed, std::uint64_t index) {
   Outcome o;
@@ -174,10 +176,12 @@ Outcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, 
   std::vector<int> targets;
   std::vector<char> movable(task.scene.objects.size(), 0);
   Scene now = task.scene;
-  for (int k = 0; k < max_pushes && !evaluate_goal(task.scene, now, task.goal, movable).satisfied; ++k) {
+  const Scene first_seen = observe(task.scene, noise, seed, index, 0);
+  for (int k = 0; k < max_pushes; ++k) {
+    const Scene seen = k == 0 ? first_seen : observe(now, noise, seed, index, static_cast<std::uint64_t>(k));
+    if (evaluate_goal(first_seen, seen, task.goal, movable).satisfied) break;  // as seen, like the planners
     int target = 0;
-    pushes.push_back(
-        heuristic_push(observe(now, noise, seed, index, static_cast<std::uint64_t>(k)), task.goal, pusher, target));
+    pushes.push_back(heuristic_push(seen, task.goal, pusher, target));
     targets.push_back(target);
     movable[target] = 1;
     try {

@@ -282,16 +282,31 @@ struct Planner::Impl {
           o.satisfied = o.robust = false;
           o.violation = std::max(o.violation, 1.0);
         }
-        worst.satisfied = worst.satisfied && o.satisfied;
-        worst.robust = worst.robust && o.robust;
-        worst.margin = std::min(worst.margin, o.margin);
-        worst.violation = std::max(worst.violation, o.violation);
-        worst.disturbance = std::max(worst.disturbance, o.disturbance);
-        worst.utility = std::min(worst.utility, o.utility);
+        keep_worst(worst, o);
       }
       if (!worst.satisfied && worst.violation == 0) worst.violation = 1e-3;  // failing in some copy
     }
     timing->scoring += ms_between(t1, Clock::now());
+  }
+
+  static void keep_worst(Outcome& worst, const Outcome& o) {
+    worst.satisfied = worst.satisfied && o.satisfied;
+    worst.robust = worst.robust && o.robust;
+    worst.margin = std::min(worst.margin, o.margin);
+    worst.violation = std::max(worst.violation, o.violation);
+    worst.disturbance = std::max(worst.disturbance, o.disturbance);
+    worst.utility = std::min(worst.utility, o.utility);
+  }
+
+  // Whether the goal, holding on the scene as given, also holds from every noisy copy of it
+  // (each scored against the start scene shifted alike, as candidates are): a goal that holds
+  // only if the boxes are exactly where they seem may not hold at all. True without copies.
+  bool holds_in_every_copy(const Node& root, const Goal& goal, const PlanOptions& opt) const {
+    for (std::size_t k = 0; k < shifts.size(); ++k) {
+      if (!detail::score_outcome(initial_copies[k], shifted(root.scene, k), goal, root.movable, 0.0, opt).satisfied)
+        return false;
+    }
+    return true;
   }
 
   // One expansion: the groups' uniform samples, then cross-entropy rounds around the elites.
@@ -498,10 +513,16 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     plan.time_ms = timing;
     return plan;
   };
-  {
-    const Outcome now = detail::score_outcome(*im.initial, scene, goal, root.movable, 0.0, opt);
-    if (now.satisfied) return done(im.finish(root, now, goal));
-  }
+  // Under pose noise a goal that holds on the scene as seen but not from all of its noisy copies
+  // is searched on: a push that makes it hold from every copy is taken, else the plan is to stay.
+  const Outcome now = detail::score_outcome(*im.initial, scene, goal, root.movable, 0.0, opt);
+  if (now.satisfied && im.holds_in_every_copy(root, goal, opt)) return done(im.finish(root, now, goal));
+  const auto unsatisfying = [&](Plan attempt) {
+    if (!now.satisfied) return attempt;
+    Outcome stay = now;
+    stay.robust = false;  // Plan::robust is the worst copy's, and some copy fails
+    return im.finish(root, stay, goal);
+  };
 
   std::vector<Node> beam = {root};
   // The best unsatisfying plan seen, returned (marked unsatisfied) when nothing reaches the goal.
@@ -608,8 +629,8 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     if (beam.empty()) break;
   }
 
-  if (!have_attempt) return done(im.finish(root, Outcome{}, goal));
-  return done(im.finish(best_end, best_attempt.outcome, goal));
+  if (!have_attempt) return done(unsatisfying(im.finish(root, Outcome{}, goal)));
+  return done(unsatisfying(im.finish(best_end, best_attempt.outcome, goal)));
 }
 
 }  // namespace pushgn
