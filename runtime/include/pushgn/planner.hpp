@@ -318,7 +318,9 @@ struct PlanOptions {
   // is also predicted from noise_samples copies of its scene with every box moved by a draw of
   // that error (the same draws for all candidates of a call, from seed), and the search ranks it
   // by its worst copy: a success only if it succeeds (and stays clear of obstacles) from each,
-  // by its smallest utility. Plan::satisfied stays the goal test on the chosen plan's nominal
+  // by its smallest utility; a goal holding on the given scene ends the plan only if it holds
+  // from every copy too (else a push that makes it hold from all is searched for; none: no
+  // pushes). Plan::satisfied stays the goal test on the chosen plan's nominal
   // prediction; Plan::robust is the worst copy's. A plan of several pushes shifts each node's
   // nominal scene (the noise is not carried through the plan). Costs (1 + noise_samples) times
   // the network work. 0: plan on the scene as given.
