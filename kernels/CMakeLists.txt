@@ -15,6 +15,7 @@ add_library(pushgn_kernels STATIC
   src/f32-segsum/f32-segsum-scalar.cpp
   src/f32-gather-add/f32-gather-add-scalar.cpp
   src/f32-vadd/f32-vadd-scalar.cpp
+  src/f32-vadd-u8-quant/f32-vadd-u8-quant-scalar.cpp
   src/f32-bf16-cvt/f32-bf16-cvt-scalar.cpp
 )
 add_library(pushgn::kernels ALIAS pushgn_kernels)
@@ -57,7 +58,8 @@ if(PUSHGN_KERNELS_X86)
     src/bf16-gemm/bf16-gemm-8x32-avx512bf16.cpp
     src/f32-bf16-cvt/f32-bf16-cvt-avx512bf16.cpp)
   pushgn_kernel_sources("-mavx512f;-mavx512bw;-mavx512vl;-mfma"
-    src/f32-u8-quant/f32-u8-quant-avx512bw.cpp)
+    src/f32-u8-quant/f32-u8-quant-avx512bw.cpp
+    src/f32-vadd-u8-quant/f32-vadd-u8-quant-avx512bw.cpp)
   pushgn_kernel_sources("-mavx512f;-mavx512bw;-mavx512vl;-mavx512vnni;-mfma"
     src/u8s8-gemm/u8s8-gemm-8x32-avx512vnni.cpp)
 else()

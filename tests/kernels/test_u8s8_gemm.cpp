@@ -310,5 +310,45 @@ TEST(F32U8Quant, RowScalesZeroPointsAndTheSameBitsOnEveryIsa) {
   }
 }
 
+// The fused residual update: y += x, and y's rows quantised as f32_u8_quant (signed) would, in
+// the same bits, on every ISA; the sums land in y, and nothing past a row's padding is written.
+TEST(F32VaddU8Quant, IsTheAddThenTheQuantisationOnEveryIsa) {
+  std::mt19937_64 rng(6);
+  std::vector<F32VaddU8QuantFn> kernels{f32_vadd_u8_quant__scalar};
+#if PUSHGN_KERNELS_X86
+  if (cpu_has(kCpuAvx512f | kCpuAvx512bw | kCpuAvx512vl)) kernels.push_back(f32_vadd_u8_quant__avx512bw);
+#endif
+  for (std::size_t cols : {std::size_t{1}, std::size_t{15}, std::size_t{16}, std::size_t{17}, std::size_t{32},
+                           std::size_t{96}, std::size_t{120}, std::size_t{128}, std::size_t{230}}) {
+    for (std::size_t rows : {std::size_t{1}, std::size_t{8}, std::size_t{19}}) {
+      const std::size_t padded = packed_k(cols, 4), lx = cols + 5, ly = cols + 3, lq = padded + 4;
+      const std::vector<float> x = uniform(rows * lx, -2.0f, 2.0f, rng);
+      std::vector<float> y0 = uniform(rows * ly, -3.0f, 3.0f, rng);
+      for (std::size_t c = 0; c < cols; ++c) y0[c] = -x[c];  // a row that sums to zeros
+      if (rows > 1) {  // NaN and infinity in a sum (a diverging model), compared across ISAs
+        y0[ly] = std::numeric_limits<float>::quiet_NaN();
+        if (cols > 2) y0[ly + 2] = std::numeric_limits<float>::infinity();
+      }
+      // The reference: the two kernels the fused one replaces, one after the other.
+      std::vector<float> y_ref = y0;
+      f32_vadd__scalar(rows, cols, x.data(), lx, y_ref.data(), ly);
+      std::vector<std::uint8_t> q_ref(rows * lq, 7);
+      std::vector<float> s_ref(rows + 1, -1.0f);
+      f32_u8_quant__scalar(rows, cols, padded, y_ref.data(), ly, false, q_ref.data(), lq, s_ref.data());
+      for (F32VaddU8QuantFn fused : kernels) {
+        SCOPED_TRACE(::testing::Message() << "cols " << cols << " rows " << rows);
+        std::vector<float> y = y0;
+        std::vector<std::uint8_t> q(rows * lq, 7);
+        std::vector<float> scale(rows + 1, -1.0f);
+        fused(rows, cols, padded, x.data(), lx, y.data(), ly, q.data(), lq, scale.data());
+        EXPECT_EQ(std::memcmp(y.data(), y_ref.data(), y.size() * sizeof(float)), 0) << "the sums";
+        EXPECT_EQ(q, q_ref) << "the bytes (padding, and 7 past it)";
+        EXPECT_EQ(std::memcmp(scale.data(), s_ref.data(), scale.size() * sizeof(float)), 0) << "the scales";
+        EXPECT_EQ(scale[0], 1.0f) << "a row of zeros";
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace pushgn::kernels

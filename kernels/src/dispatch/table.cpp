@@ -32,7 +32,8 @@ constexpr KernelTable kScalar{.isa = Isa::scalar,
                               .f32_gather_add = f32_gather_add__scalar,
                               .f32_vadd = f32_vadd__scalar,
                               .f32_bf16_cvt = f32_bf16_cvt__scalar,
-                              .f32_u8_quant = f32_u8_quant__scalar};
+                              .f32_u8_quant = f32_u8_quant__scalar,
+                              .f32_vadd_u8_quant = f32_vadd_u8_quant__scalar};
 #if PUSHGN_KERNELS_X86
 constexpr KernelTable kAvx2{.isa = Isa::avx2,
                             .needs = kAvx2Kernels,
@@ -54,7 +55,8 @@ constexpr KernelTable kAvx2{.isa = Isa::avx2,
                             .f32_gather_add = f32_gather_add__avx2,
                             .f32_vadd = f32_vadd__avx2,
                             .f32_bf16_cvt = f32_bf16_cvt__scalar,
-                            .f32_u8_quant = f32_u8_quant__scalar};
+                            .f32_u8_quant = f32_u8_quant__scalar,
+                            .f32_vadd_u8_quant = f32_vadd_u8_quant__scalar};
 constexpr KernelTable kAvx512{.isa = Isa::avx512,
                               .needs = kAvx512fKernels,
                               .f32_gemm = f32_gemm_8x32__avx512f,
@@ -75,7 +77,8 @@ constexpr KernelTable kAvx512{.isa = Isa::avx512,
                               .f32_gather_add = f32_gather_add__avx512f,
                               .f32_vadd = f32_vadd__avx512f,
                               .f32_bf16_cvt = f32_bf16_cvt__scalar,
-                              .f32_u8_quant = f32_u8_quant__scalar};
+                              .f32_u8_quant = f32_u8_quant__scalar,
+                              .f32_vadd_u8_quant = f32_vadd_u8_quant__scalar};
 constexpr KernelTable kAvx512Bf16{.isa = Isa::avx512bf16,
                                   .needs = kAvx512fKernels | kAvx512Bf16Kernels | kAvx512BwKernels | kAvx512VnniKernels,
                                   .f32_gemm = f32_gemm_8x32__avx512f,
@@ -96,7 +99,8 @@ constexpr KernelTable kAvx512Bf16{.isa = Isa::avx512bf16,
                                   .f32_gather_add = f32_gather_add__avx512f,
                                   .f32_vadd = f32_vadd__avx512f,
                                   .f32_bf16_cvt = f32_bf16_cvt__avx512bf16,
-                                  .f32_u8_quant = f32_u8_quant__avx512bw};
+                                  .f32_u8_quant = f32_u8_quant__avx512bw,
+                                  .f32_vadd_u8_quant = f32_vadd_u8_quant__avx512bw};
 #endif
 
 // A table may only use kernels its level's features cover.

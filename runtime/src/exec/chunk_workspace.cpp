@@ -80,6 +80,10 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
     }
     // A requantised layer's output is the next int8 layer's input: at most int8_widest_kc wide.
     quant_block.reserve(static_cast<std::size_t>(m.kernels->u8s8_gemm_mr) * m.int8_widest_kc);
+    if (m.edge_first.int8) {
+      e8.reserve(k * m.edge_first.kc);
+      e8_scale.reserve(k);
+    }
   }
   sender.reserve(k);
   receiver.reserve(k);

@@ -33,6 +33,8 @@ struct ChunkWorkspace {
   AlignedBuffer<std::uint8_t> quant[2];  // int8: a layer's quantised input rows (rows x its kc), and
   AlignedBuffer<float> quant_scale[2];   // the next one's when both are int8; their scales per row
   AlignedBuffer<float> quant_block;      // int8: one kernel block of a layer's fp32 output (MR rows)
+  AlignedBuffer<std::uint8_t> e8;        // int8: the edge latents quantised for the first core edge
+  AlignedBuffer<float> e8_scale;         // layer (edges x its kc), written with each residual update
 
   AlignedBuffer<std::int32_t> sender, receiver, node_graph;  // chunk-local indices
   AlignedBuffer<std::int32_t> receiver_offset;               // [nodes + 1] incoming edges per node

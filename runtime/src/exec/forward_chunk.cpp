@@ -48,15 +48,17 @@ void apply(const kernels::KernelTable& kt, const PackedDense& layer, int set, st
 // Runs `first` (if given, from `start`) and then `rest` over `rows`; hidden activations
 // alternate between hidden[0] and hidden[1], the last layer writes `out`. Between two int8
 // layers the activation passes quantised (scratch.rows[0] and [1] in turn), never as fp32.
+// `in_quantised`, when given, is `in` quantised for the first layer already (an int8 layer).
 void chain(const kernels::KernelTable& kt, int set, std::size_t rows, const PackedDense* first,
            std::span<const PackedDense> rest, Rows in, const StartRows& start, const Rows hidden[2], Rows out,
-           const Int8Scratch& scratch) {
+           const Int8Scratch& scratch, const QuantRows* in_quantised = nullptr) {
   const std::size_t count = rest.size() + (first != nullptr ? 1 : 0);
   const auto layer_at = [&](std::size_t i) -> const PackedDense& {
     return first != nullptr ? (i == 0 ? *first : rest[i - 1]) : rest[i];
   };
   Rows cur = in;
-  int quantised = -1;  // which scratch.rows holds this layer's input, if it is quantised already
+  const QuantRows* quantised = in_quantised;  // this layer's input, if it is quantised already
+  int written = 1;                            // the scratch.rows a requantised layer wrote last
   for (std::size_t i = 0; i < count; ++i) {
     const PackedDense& layer = layer_at(i);
     const StartRows& from = i == 0 ? start : StartRows{};
@@ -67,18 +69,19 @@ void chain(const kernels::KernelTable& kt, int set, std::size_t rows, const Pack
       cur = dst;
       continue;
     }
-    if (quantised < 0) {
-      quantised = 0;
+    if (quantised == nullptr) {
+      written = 0;
       quantise_input(kt, layer, rows, static_cast<const float*>(cur.data), cur.stride, scratch.rows[0]);
+      quantised = &scratch.rows[0];
     }
-    const QuantRows& src = scratch.rows[quantised];
     if (next != nullptr && next->int8) {
-      quantised = 1 - quantised;
-      dense_int8_requantised(kt, layer, set, rows, src, *next, scratch.rows[quantised], scratch.block, from);
+      written = 1 - written;
+      dense_int8_requantised(kt, layer, set, rows, *quantised, *next, scratch.rows[written], scratch.block, from);
+      quantised = &scratch.rows[written];
     } else {
       const Rows dst = next == nullptr ? out : hidden[i % 2];
-      dense_int8(kt, layer, set, rows, src, static_cast<float*>(dst.data), dst.stride, from);
-      quantised = -1;
+      dense_int8(kt, layer, set, rows, *quantised, static_cast<float*>(dst.data), dst.stride, from);
+      quantised = nullptr;
       cur = dst;
     }
   }
@@ -131,6 +134,10 @@ class ChunkForward {
     k0_ = b.edge_offset[c.first];
     nodes_ = static_cast<std::size_t>(b.node_offset[c.last] - n0_);
     edges_ = static_cast<std::size_t>(b.edge_offset[c.last] - k0_);
+    // int8: the edge latents are quantised for the first core edge layer where they are written
+    // (the encoder's output, then each residual update), not re-read for it at every step.
+    e8_ = m.precision == Precision::int8 && m.edge_first.int8 && !m.edge_first.nonnegative_input && m.residual &&
+          m.edge_first.in == m.edge_latent;
   }
 
   void run(GraphPrediction& out, bool edges) {
@@ -182,6 +189,7 @@ class ChunkForward {
           f32(ws_.node_in.data(), s_.node_in), quant());
     chain(kt_, 0, edges_, nullptr, m_.encoder_edge, f32(ws_.edge_x.data(), kEdgeFeatures), {}, edge_hidden,
           f32(ws_.e.data(), s_.e), quant());
+    if (e8_) quantise_input(kt_, m_.edge_first, edges_, ws_.e.data(), s_.e, edge_quantised());
     ws_.graph_in.zero(graphs_ * s_.graph_in);  // u = 0
     if (m_.precision == Precision::bf16) {
       ws_.graph_in16.zero(graphs_ * s_.graph_in16);
@@ -215,11 +223,19 @@ class ChunkForward {
         bf16 ? b16(ws_.edge_h16[0].data(), s_.edge_h16) : f32(ws_.edge_h[0].data(), s_.edge_h),
         bf16 ? b16(ws_.edge_h16[1].data(), s_.edge_h16) : f32(ws_.edge_h[1].data(), s_.edge_h)};
     float* e_new = ws_.e_new.data();
-    chain(kt_, step, edges_, &m_.edge_first, m_.edge_rest, e_rows, edge_start, edge_hidden, f32(e_new, s_.e), quant());
+    const QuantRows e8 = edge_quantised();
+    chain(kt_, step, edges_, &m_.edge_first, m_.edge_rest, e_rows, edge_start, edge_hidden, f32(e_new, s_.e), quant(),
+          e8_ ? &e8 : nullptr);
 
-    // Incoming sums per node, next to v in node_in; then the edge residual.
+    // Incoming sums per node, next to v in node_in; then the edge residual (quantised for the
+    // next step's first edge layer as it is written, but after the last step).
     kt_.f32_segsum(nodes_, e, e_new, s_.e, ws_.receiver_offset.data(), receiver_edges_, node_in + v, s_.node_in);
-    update(edges_, e, e_new, s_.e, ws_.e.data(), s_.e);
+    if (e8_ && step + 1 < m_.steps) {
+      kt_.f32_vadd_u8_quant(edges_, e, m_.edge_first.kc, e_new, s_.e, ws_.e.data(), s_.e, e8.q, m_.edge_first.kc,
+                            e8.row_scale);
+    } else {
+      update(edges_, e, e_new, s_.e, ws_.e.data(), s_.e);
+    }
     if (bf16) {
       kt_.f32_bf16_cvt(edges_, e, ws_.e.data(), s_.e, ws_.e16.data(), s_.e16);
       kt_.f32_bf16_cvt(nodes_, e, node_in + v, s_.node_in, ws_.node_in16.data() + v, s_.node_in16);
@@ -255,6 +271,8 @@ class ChunkForward {
       kt_.f32_bf16_cvt(graphs_, u, graph_in, s_.graph_in, ws_.graph_in16.data(), s_.graph_in16);
     }
   }
+
+  QuantRows edge_quantised() { return {ws_.e8.data(), ws_.e8_scale.data()}; }
 
   Int8Scratch quant() {
     return {{{ws_.quant[0].data(), ws_.quant_scale[0].data()}, {ws_.quant[1].data(), ws_.quant_scale[1].data()}},
@@ -294,6 +312,7 @@ class ChunkForward {
   std::int32_t n0_ = 0, k0_ = 0;
   std::size_t graphs_ = 0, nodes_ = 0, edges_ = 0;
   const std::int32_t* receiver_edges_ = nullptr;
+  bool e8_ = false;  // the edge latents' quantised copy in ws_.e8 is kept current
 };
 
 }  // namespace

@@ -35,6 +35,11 @@ using F32Bf16CvtFn = void (*)(std::size_t rows, std::size_t cols, const float* x
 using F32U8QuantFn = void (*)(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
                               std::size_t x_stride, bool nonnegative, std::uint8_t* q, std::size_t q_stride,
                               float* row_scale);
+// y[i][c] += x[i][c], then the rows of y quantised as F32U8QuantFn with nonnegative = false
+// (q, row_scale): the residual update of a latent the next int8 layer reads. y's sums finite.
+using F32VaddU8QuantFn = void (*)(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
+                                  std::size_t x_stride, float* y, std::size_t y_stride, std::uint8_t* q,
+                                  std::size_t q_stride, float* row_scale);
 
 void f32_u8_quant__scalar(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
                           std::size_t x_stride, bool nonnegative, std::uint8_t* q, std::size_t q_stride,
@@ -46,6 +51,9 @@ void f32_gather_add__scalar(std::size_t rows, std::size_t cols, const float* a, 
                             const std::int32_t* b_index, float* out, std::size_t out_stride);
 void f32_vadd__scalar(std::size_t rows, std::size_t cols, const float* x, std::size_t x_stride, float* y,
                       std::size_t y_stride);
+void f32_vadd_u8_quant__scalar(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
+                               std::size_t x_stride, float* y, std::size_t y_stride, std::uint8_t* q,
+                               std::size_t q_stride, float* row_scale);
 void f32_bf16_cvt__scalar(std::size_t rows, std::size_t cols, const float* x, std::size_t x_stride, bf16* out,
                           std::size_t out_stride);
 #if PUSHGN_KERNELS_X86
@@ -66,6 +74,9 @@ void f32_vadd__avx512f(std::size_t rows, std::size_t cols, const float* x, std::
 void f32_u8_quant__avx512bw(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
                             std::size_t x_stride, bool nonnegative, std::uint8_t* q, std::size_t q_stride,
                             float* row_scale);
+void f32_vadd_u8_quant__avx512bw(std::size_t rows, std::size_t cols, std::size_t padded_cols, const float* x,
+                                 std::size_t x_stride, float* y, std::size_t y_stride, std::uint8_t* q,
+                                 std::size_t q_stride, float* row_scale);
 void f32_bf16_cvt__avx512bf16(std::size_t rows, std::size_t cols, const float* x, std::size_t x_stride, bf16* out,
                               std::size_t out_stride);
 #endif

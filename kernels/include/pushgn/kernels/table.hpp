@@ -25,6 +25,7 @@ struct KernelTable {
   F32VaddFn f32_vadd;
   F32Bf16CvtFn f32_bf16_cvt;
   F32U8QuantFn f32_u8_quant;
+  F32VaddU8QuantFn f32_vadd_u8_quant;
 };
 
 // The kernels of level `isa`; isa must be supported (isa_supported), or the program may fault.
