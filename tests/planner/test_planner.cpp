@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "planner/planner_test_support.hpp"
+#include "planner/scoring.hpp"
 #include "unit/test_support.hpp"
 
 namespace pushgn {
@@ -491,11 +492,37 @@ TEST(Planner, UnderNoiseAPushMustSucceedFromEveryCopy) {
   ASSERT_TRUE(plain.robust);
   opt.noise_samples = 8;
   opt.pose_noise_m = 0.1;
-  EXPECT_FALSE(planner.plan(scene, goal, opt).robust);
+  // No push succeeds from every copy; the plan is still the best bet, a nominal success (the
+  // robot acts on it), not a push that fails as seen.
+  const Plan wide = planner.plan(scene, goal, opt);
+  EXPECT_FALSE(wide.robust);
+  EXPECT_TRUE(wide.satisfied);
+  ASSERT_EQ(wide.pushes.size(), 1u);
+  expect_replay_satisfies(wide, scene, goal);
   opt.pose_noise_m = 0.001;
   const Plan small = planner.plan(scene, goal, opt);
   EXPECT_TRUE(small.satisfied);
   EXPECT_TRUE(small.robust);
+}
+
+// Among outcomes that fail under pose noise, a nominal success ranks first, then the one failing
+// in fewer of the noisy copies, then the smaller violation; without copies (nominal failures
+// failing once) the order is violation's alone.
+TEST(Planner, UnderNoiseFailuresRankByNominalThenFailingCopies) {
+  const auto failed = [](bool nominal, int failing, double violation) {
+    detail::Outcome o;
+    o.nominal = nominal;
+    o.failing = failing;
+    o.violation = violation;
+    return o;
+  };
+  EXPECT_TRUE(detail::better(failed(true, 3, 2.0), failed(false, 1, 0.1)));
+  EXPECT_FALSE(detail::better(failed(false, 1, 0.1), failed(true, 3, 2.0)));
+  EXPECT_TRUE(detail::better(failed(true, 1, 2.0), failed(true, 3, 0.1)));
+  EXPECT_TRUE(detail::better(failed(false, 1, 0.1), failed(false, 1, 0.2)));
+  detail::Outcome success;
+  success.satisfied = success.nominal = true;
+  EXPECT_TRUE(detail::better(success, failed(true, 1, 0.0)));
 }
 
 // Under pose noise a goal that holds on the scene as seen, but by 5 mm, holds already only if it

@@ -289,7 +289,10 @@ struct Planner::Impl {
     timing->scoring += ms_between(t1, Clock::now());
   }
 
+  // Folds the outcome from one noisy copy into a candidate's (the nominal outcome and the copies
+  // before it); `nominal` stays the nominal prediction's.
   static void keep_worst(Outcome& worst, const Outcome& o) {
+    worst.failing += o.satisfied ? 0 : 1;
     worst.satisfied = worst.satisfied && o.satisfied;
     worst.robust = worst.robust && o.robust;
     worst.margin = std::min(worst.margin, o.margin);
@@ -298,15 +301,14 @@ struct Planner::Impl {
     worst.utility = std::min(worst.utility, o.utility);
   }
 
-  // Whether the goal, holding on the scene as given, also holds from every noisy copy of it
-  // (each scored against the start scene shifted alike, as candidates are): a goal that holds
-  // only if the boxes are exactly where they seem may not hold at all. True without copies.
-  bool holds_in_every_copy(const Node& root, const Goal& goal, const PlanOptions& opt) const {
-    for (std::size_t k = 0; k < shifts.size(); ++k) {
-      if (!detail::score_outcome(initial_copies[k], shifted(root.scene, k), goal, root.movable, 0.0, opt).satisfied)
-        return false;
-    }
-    return true;
+  // The scene as given, scored as a candidate is: the worst of it and of its noisy copies (each
+  // against the start scene shifted alike). A goal that holds only if the boxes are exactly
+  // where they seem may not hold at all.
+  Outcome start_outcome(const Node& root, const Goal& goal, const PlanOptions& opt) const {
+    Outcome worst = detail::score_outcome(*initial, root.scene, goal, root.movable, 0.0, opt);
+    for (std::size_t k = 0; k < shifts.size(); ++k)
+      keep_worst(worst, detail::score_outcome(initial_copies[k], shifted(root.scene, k), goal, root.movable, 0.0, opt));
+    return worst;
   }
 
   // One expansion: the groups' uniform samples, then cross-entropy rounds around the elites.
@@ -514,14 +516,13 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     return plan;
   };
   // Under pose noise a goal that holds on the scene as seen but not from all of its noisy copies
-  // is searched on: a push that makes it hold from every copy is taken, else the plan is to stay.
-  const Outcome now = detail::score_outcome(*im.initial, scene, goal, root.movable, 0.0, opt);
-  if (now.satisfied && im.holds_in_every_copy(root, goal, opt)) return done(im.finish(root, now, goal));
-  const auto unsatisfying = [&](Plan attempt) {
-    if (!now.satisfied) return attempt;
-    Outcome stay = now;
-    stay.robust = false;  // Plan::robust is the worst copy's, and some copy fails
-    return im.finish(root, stay, goal);
+  // is searched on: a push that makes it hold from every copy is taken, else the plan is to stay
+  // unless the best push found fails in fewer of the copies.
+  const Outcome now = im.start_outcome(root, goal, opt);
+  if (now.satisfied) return done(im.finish(root, now, goal));
+  const auto unsatisfying = [&](const Node& end, const Outcome& attempt) {
+    const bool stay = now.nominal && !(attempt.nominal && attempt.failing < now.failing);
+    return stay ? im.finish(root, now, goal) : im.finish(end, attempt, goal);
   };
 
   std::vector<Node> beam = {root};
@@ -629,8 +630,8 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     if (beam.empty()) break;
   }
 
-  if (!have_attempt) return done(unsatisfying(im.finish(root, Outcome{}, goal)));
-  return done(unsatisfying(im.finish(best_end, best_attempt.outcome, goal)));
+  if (!have_attempt) return done(unsatisfying(root, Outcome{}));
+  return done(unsatisfying(best_end, best_attempt.outcome));
 }
 
 }  // namespace pushgn

@@ -36,6 +36,8 @@ Outcome score_outcome(const Scene& initial, const Scene& after, const Goal& goal
     }
   }
   o.satisfied = holds && still;
+  o.nominal = o.satisfied;
+  o.failing = o.satisfied ? 0 : 1;
   // Boxes cannot interpenetrate: a prediction where two footprints overlap by more than the
   // margin is a model error, not an outcome to rely on.
   for (std::size_t i = 0; robust && o.satisfied && i < after.objects.size(); ++i) {
@@ -54,7 +56,13 @@ Outcome score_outcome(const Scene& initial, const Scene& after, const Goal& goal
 bool better(const Outcome& a, const Outcome& b) {
   if (a.satisfied != b.satisfied) return a.satisfied;
   if (a.robust != b.robust) return a.robust;
-  if (!a.satisfied && a.violation != b.violation) return a.violation < b.violation;
+  if (!a.satisfied) {
+    // Under pose noise: a push that succeeds as seen, and from more of the copies, is the better
+    // bet (the robot acts on the nominal prediction; without copies these are all equal).
+    if (a.nominal != b.nominal) return a.nominal;
+    if (a.failing != b.failing) return a.failing < b.failing;
+    if (a.violation != b.violation) return a.violation < b.violation;
+  }
   return a.utility > b.utility;
 }
 
