@@ -117,13 +117,24 @@ PlannerSetup setup_from(const std::optional<Obstacles>& obstacles,
   return setup;
 }
 
-PythonPlan plan_with(Planner& planner, const Scene& scene, const Goal& goal, int max_pushes, std::uint64_t seed,
-                     int candidates) {
+// The keyword arguments of Planner.plan that become PlanOptions.
+struct PlanArgs {
+  int max_pushes = 3;
+  std::uint64_t seed = 1;
+  int candidates = 200;
+  double pose_noise_m = 0, pose_noise_deg = 0;
+  int noise_samples = 4;
+};
+
+PythonPlan plan_with(Planner& planner, const Scene& scene, const Goal& goal, const PlanArgs& a) {
   PythonPlan out{{}, scene, goal, planner.setup()};
   PlanOptions o;
-  o.max_pushes = max_pushes;
-  o.seed = seed;
-  o.candidates = candidates;
+  o.max_pushes = a.max_pushes;
+  o.seed = a.seed;
+  o.candidates = a.candidates;
+  o.pose_noise_m = a.pose_noise_m;
+  o.pose_noise_deg = a.pose_noise_deg;
+  o.noise_samples = a.noise_samples;
   {
     py::gil_scoped_release release;
     out.plan = planner.plan(out.scene, out.goal, o);
@@ -267,18 +278,22 @@ void bind_planner(py::module_& m) {
       .def(
           "plan",
           [](Planner& planner, const Scene& scene, const std::string& goal, int max_pushes, std::uint64_t seed,
-             int candidates, bool stay_put) {
+             int candidates, bool stay_put, double pose_noise_m, double pose_noise_deg, int noise_samples) {
             Goal g = parse_goal(goal, scene);
             g.stay_put = stay_put;
-            return plan_with(planner, scene, g, max_pushes, seed, candidates);
+            return plan_with(planner, scene, g,
+                             {max_pushes, seed, candidates, pose_noise_m, pose_noise_deg, noise_samples});
           },
           py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = 3, py::arg("seed") = 1,
-          py::arg("candidates") = 200, py::arg("stay_put") = true,
-          "Pushes that reach `goal` (\"right_of(a, b) and near(a, c)\"; objects by name or index).")
+          py::arg("candidates") = 200, py::arg("stay_put") = true, py::arg("pose_noise_m") = 0.0,
+          py::arg("pose_noise_deg") = 0.0, py::arg("noise_samples") = 4,
+          "Pushes that reach `goal` (\"right_of(a, b) and near(a, c)\"; objects by name or index). With a "
+          "pose noise (metres on x and y, degrees about the vertical, one standard deviation per box), "
+          "pushes must also succeed from `noise_samples` noisy copies of the scene.")
       .def(
           "plan",
           [](Planner& planner, const PlanningScene& ps, const std::string& goal, int max_pushes, std::uint64_t seed,
-             int candidates, bool stay_put) {
+             int candidates, bool stay_put, double pose_noise_m, double pose_noise_deg, int noise_samples) {
             Goal g = parse_goal(goal, ps.scene);   // before the setup changes: a bad goal changes nothing
             PlannerSetup setup = planner.setup();  // the file's obstacles and region, as `pushgn plan`
             setup.obstacles = ps.obstacles;
@@ -286,10 +301,12 @@ void bind_planner(py::module_& m) {
             planner.set_setup(std::move(setup));
             g.frame = ps.frame;
             g.stay_put = stay_put;
-            return plan_with(planner, ps.scene, g, max_pushes, seed, candidates);
+            return plan_with(planner, ps.scene, g,
+                             {max_pushes, seed, candidates, pose_noise_m, pose_noise_deg, noise_samples});
           },
           py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = 3, py::arg("seed") = 1,
-          py::arg("candidates") = 200, py::arg("stay_put") = true,
+          py::arg("candidates") = 200, py::arg("stay_put") = true, py::arg("pose_noise_m") = 0.0,
+          py::arg("pose_noise_deg") = 0.0, py::arg("noise_samples") = 4,
           "The same on a PlanningScene, whose obstacles and region become the planner's (and its frame the goal's).");
 
   m.def(

@@ -159,6 +159,25 @@ def test_plan_round_trips_through_json(model):
         planner.plan(scene, "right_of(no_such_box, orange_box)")
 
 
+def test_plan_under_pose_noise(model):
+    # A pose noise makes every candidate predicted from noisy copies too: twice the model batches
+    # with the default 4 copies (one more batch per expansion); the same call, the same plan.
+    scene = pushgn.load_scene("examples/five_boxes.json")
+    planner = pushgn.Planner(model)
+    goal = "right_of(brown_box, orange_box)"
+    plain = planner.plan(scene, goal, max_pushes=1, seed=1)
+    noisy = planner.plan(scene, goal, max_pushes=1, seed=1, pose_noise_m=0.005, pose_noise_deg=2)
+    assert noisy.expansions == 2 * plain.expansions
+    again = planner.plan(scene, goal, max_pushes=1, seed=1, pose_noise_m=0.005, pose_noise_deg=2)
+    assert json.loads(noisy.to_json())["pushes"] == json.loads(again.to_json())["pushes"]
+    quiet = planner.plan(scene, goal, max_pushes=1, seed=1, pose_noise_m=0.005, pose_noise_deg=2, noise_samples=0)
+    assert quiet.expansions == plain.expansions
+    with pytest.raises(ValueError, match="pose_noise"):
+        planner.plan(scene, goal, pose_noise_m=-1.0)
+    with pytest.raises(ValueError, match="noise_samples"):
+        planner.plan(scene, goal, pose_noise_m=0.005, noise_samples=65)
+
+
 def test_predict_releases_the_gil(model):
     # A Python thread keeps running while another is inside predict (one library thread, so a
     # core stays free for it). With the GIL held it could not run at all during the call.

@@ -92,6 +92,19 @@ TEST(PlannerCApi, PlansAndReportsJson) {
   EXPECT_EQ(pushgn_planner_add_mesh_obstacle(planner, "/nonexistent.obj"), PUSHGN_ERROR_IO);
   ASSERT_EQ(pushgn_plan_goal(planner, kObjects, nullptr, 2, "near(0, 1)", &options, &plan), PUSHGN_OK)
       << pushgn_planner_last_error();
+  const std::string exact = pushgn_plan_json(plan);
+  pushgn_plan_free(plan);
+  // A pose noise: every candidate also predicted from 4 noisy copies (one more model batch per
+  // expansion); bad values are refused and change nothing.
+  EXPECT_EQ(pushgn_planner_set_pose_noise(planner, -0.1, 2, 4), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_planner_last_error()).find("pose_noise"), std::string::npos);
+  EXPECT_EQ(pushgn_planner_set_pose_noise(planner, 0.005, 2, 65), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(pushgn_planner_set_pose_noise(nullptr, 0.005, 2, 4), PUSHGN_ERROR_INVALID_ARGUMENT);
+  ASSERT_EQ(pushgn_planner_set_pose_noise(planner, 0.005, 2, 4), PUSHGN_OK);
+  ASSERT_EQ(pushgn_plan_goal(planner, kObjects, nullptr, 2, "near(0, 1)", &options, &plan), PUSHGN_OK)
+      << pushgn_planner_last_error();
+  const auto expansions = [](const std::string& json) { return nlohmann::json::parse(json)["expansions"].get<int>(); };
+  EXPECT_EQ(expansions(pushgn_plan_json(plan)), 2 * expansions(exact));
   pushgn_plan_free(plan);
   pushgn_planner_free(planner);
 }

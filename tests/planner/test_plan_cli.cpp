@@ -98,6 +98,33 @@ TEST_F(PlanCli, SameSeedSameBytesBesidesTiming) {
   EXPECT_EQ(run("plan --physics --scene x.json --goal 'near(a, b)' --bf16").code, 2);
 }
 
+// --pose-noise tells the planner the perception error: every candidate is also predicted from
+// noisy copies of the scene (4 by default: twice the model batches of a plan without), the same
+// bytes for the same seed; bad values are usage errors.
+TEST_F(PlanCli, PoseNoiseIsPlannedForAndChecked) {
+  const auto plan = [&](const std::string& extra) {
+    const Result r = run(base() + "--goal 'right_of(a, b)' --max-pushes 1 --refine-rounds 0 --extra-rounds 0 " + extra +
+                         " --json -");
+    EXPECT_EQ(r.code, 0) << r.out;
+    nlohmann::json doc = nlohmann::json::parse(r.out);
+    doc.erase("time_ms");
+    doc.erase("time_breakdown_ms");
+    return doc;
+  };
+  const nlohmann::json plain = plan(""), noisy = plan("--pose-noise 0.005,2");
+  EXPECT_EQ(noisy["expansions"].get<int>(), 2 * plain["expansions"].get<int>());
+  EXPECT_EQ(noisy.dump(), plan("--pose-noise 0.005,2 --noise-samples 4").dump());
+  EXPECT_EQ(plan("--pose-noise 0.005,2 --noise-samples 0").dump(), plain.dump());
+  for (const std::string bad : {"--pose-noise 0.5,2", "--pose-noise 0.005", "--pose-noise x,1",
+                                "--pose-noise 0.005,2 --noise-samples 65", "--noise-samples 2"}) {
+    const Result r = run(base() + "--goal 'right_of(a, b)' " + bad);
+    EXPECT_EQ(r.code, 2) << bad;
+    EXPECT_NE(r.out.find(bad.find("samples") != std::string::npos ? "--noise-samples" : "--pose-noise"),
+              std::string::npos)
+        << r.out;
+  }
+}
+
 TEST_F(PlanCli, BadGoalsAndScenesAreOneLineErrors) {
   Result r = run(base() + "--goal 'right_of(a, zzz)'");
   EXPECT_EQ(r.code, 1);

@@ -13,6 +13,7 @@
 #include "planner/eval_tasks.hpp"
 #include "planner/mujoco_outcome.hpp"
 #include "planner/training_physics.hpp"
+#include "pose_noise_option.hpp"
 #include "precision_option.hpp"
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn.hpp"
@@ -264,16 +265,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
   PoseNoise noise;
   if (family == TaskFamily::noisy) noise = {0.005, 2.0};
   if (args.has("pose-noise")) {
-    const std::string text = args.get("pose-noise", "");
-    char* end = nullptr;
-    noise.position_m = std::strtod(text.c_str(), &end);
-    const bool comma = end != text.c_str() && *end == ',';
-    const char* yaw = comma ? end + 1 : "";
-    noise.yaw_deg = comma ? std::strtod(yaw, &end) : -1;
-    if (!comma || end == yaw || *end != '\0' || !std::isfinite(noise.position_m) || !std::isfinite(noise.yaw_deg) ||
-        noise.position_m < 0 || noise.position_m > 0.1 || noise.yaw_deg < 0 || noise.yaw_deg > 45) {
-      throw UsageError{"--pose-noise expects M,DEG with 0 <= M <= 0.1 (metres) and 0 <= DEG <= 45, got '" + text + "'"};
-    }
+    const PoseNoiseOption given = parse_pose_noise(args.get("pose-noise", ""));
+    noise = {given.position_m, given.yaw_deg};
   }
 
   PlanOptions options;
@@ -282,12 +275,11 @@ int run_evalplan(const std::vector<std::string>& argv) {
   options.refine_candidates = std::max(1, options.candidates / 2);
   PlanOptions oracle_options = options;
   oracle_options.refine_rounds = 0;
-  const long long noise_samples = args.integer("noise-samples", 0);
-  if (noise_samples < 0 || noise_samples > 64) throw UsageError{"--noise-samples must be in 0..64"};
+  const int noise_samples = parse_noise_samples(args, 0);
   if (noise_samples > 0 && !noise.any())
     throw UsageError{"--noise-samples needs pose noise (--pose-noise or --family noisy)"};
   PlanOptions model_options = options;  // the model's planner only is told the noise
-  model_options.noise_samples = static_cast<int>(noise_samples);
+  model_options.noise_samples = noise_samples;
   model_options.pose_noise_m = noise.position_m;
   model_options.pose_noise_deg = noise.yaw_deg;
   Model learned = Model::load(args.required("weights"));

@@ -11,6 +11,7 @@
 #include "planner/mujoco_outcome.hpp"
 #include "planner/plan_picture.hpp"
 #include "planner/training_physics.hpp"
+#include "pose_noise_option.hpp"
 #include "precision_option.hpp"
 #include "pushgn/graph.hpp"
 #include "pushgn/planner.hpp"
@@ -21,7 +22,7 @@ namespace pushgn::cli {
 const char* const kPlanUsage =
     "usage: pushgn plan (--weights W.pgnw | --physics) --scene S.json --goal \"right_of(a, b)\" [--goal ...]\n"
     "                   [--candidates 200] [--max-pushes 3] [--refine-rounds 2] [--extra-rounds 4] [--seed 1]\n"
-    "                   [--no-stay-put]\n"
+    "                   [--no-stay-put] [--pose-noise M,DEG [--noise-samples 4]]\n"
     "                   [--bf16 | --int8] [--mirror-average] [--threads T] [--max-objects 64]\n"
     "                   [--json OUT.json] [--svg OUT.svg]\n"
     "\n"
@@ -38,6 +39,11 @@ const char* const kPlanUsage =
     "  --extra-rounds X   up to X more rounds while no candidate robustly reaches the goal (default 4)\n"
     "  --seed S           random seed (default 1); same inputs and seed give the same plan\n"
     "  --no-stay-put      let objects that are no subject move\n"
+    "  --pose-noise M,DEG the scene's poses are observed with this error, one standard deviation per\n"
+    "                     box (M metres on x and on y, DEG degrees about the vertical): pushes must\n"
+    "                     succeed from --noise-samples noisy copies of the scene too (default 4;\n"
+    "                     1 + N times the model work; docs/planner.md, \"Pose noise\")\n"
+    "  --noise-samples N  noisy copies per candidate, 0..64 (0: plan on the scene as given)\n"
     "  --bf16             run the model's process block in bf16 (fast with AVX512_BF16; docs/performance.md)\n"
     "  --int8             run it in int8 (fast with AVX512_VNNI)\n"
     "  --mirror-average   predict every candidate and its mirror image, averaged (more accurate\n"
@@ -143,7 +149,9 @@ int run_plan(const std::vector<std::string>& argv_in) {
                          {"max-objects", true},
                          {"json", true},
                          {"svg", true},
-                         {"repeat", true}});
+                         {"repeat", true},
+                         {"pose-noise", true},
+                         {"noise-samples", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   if (goals.empty()) throw UsageError{"missing required option --goal"};
   PlanOptions options;
@@ -154,6 +162,13 @@ int run_plan(const std::vector<std::string>& argv_in) {
   const long long seed = args.integer("seed", 1);
   if (seed < 0) throw UsageError{"--seed must be >= 0"};
   options.seed = static_cast<std::uint64_t>(seed);
+  if (args.has("noise-samples") && !args.has("pose-noise")) throw UsageError{"--noise-samples needs --pose-noise"};
+  if (args.has("pose-noise")) {
+    const PoseNoiseOption noise = parse_pose_noise(args.get("pose-noise", ""));
+    options.pose_noise_m = noise.position_m;
+    options.pose_noise_deg = noise.yaw_deg;
+    options.noise_samples = parse_noise_samples(args, 4);
+  }
   if (args.has("physics") == args.has("weights")) throw UsageError{"give either --weights or --physics"};
   if (args.has("cone") && !args.has("physics")) throw UsageError{"--cone sets the physics of --physics"};
   if (args.has("physics") &&

@@ -64,6 +64,11 @@ pushgn_status pushgn_planner_add_mesh_obstacle(pushgn_planner* planner, const ch
 /* Sets the axis-aligned region (world x, y) where pushes must start and end. */
 pushgn_status pushgn_planner_set_reachable(pushgn_planner* planner, double min_x, double min_y, double max_x,
                                            double max_y);
+/* Sets the perception error of the scenes given to later plans, one standard deviation per box
+   (metres on x and y, degrees about the vertical; 0, 0: exact): each candidate must then succeed
+   from `samples` (0..64; 4 is a good start) noisy copies of the scene too, at 1 + samples times
+   the model work (docs/planner.md, "Pose noise"). */
+pushgn_status pushgn_planner_set_pose_noise(pushgn_planner* planner, double metres, double degrees, size_t samples);
 /* Plans pushes for `goal` ("right_of(a, b) and near(a, c)"); names may be NULL (objects by index). */
 pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* objects, const char* const* names,
                                size_t n_objects, const char* goal, const pushgn_plan_options* options,

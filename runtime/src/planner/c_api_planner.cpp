@@ -15,8 +15,10 @@
 struct pushgn_planner {
   pushgn::Model model;
   pushgn::PlannerSetup setup;
-  std::unique_ptr<pushgn::Planner> planner;  // made at the first plan; keeps its predictor after
-  bool setup_changed = false;                // setup differs from planner's: applied at the next plan
+  std::unique_ptr<pushgn::Planner> planner;     // made at the first plan; keeps its predictor after
+  bool setup_changed = false;                   // setup differs from planner's: applied at the next plan
+  double pose_noise_m = 0, pose_noise_deg = 0;  // pushgn_planner_set_pose_noise, for every plan
+  int noise_samples = 0;
 };
 
 struct pushgn_plan {
@@ -112,6 +114,18 @@ pushgn_status pushgn_planner_set_reachable(pushgn_planner* planner, double min_x
   return succeed();
 }
 
+pushgn_status pushgn_planner_set_pose_noise(pushgn_planner* planner, double metres, double degrees, size_t samples) {
+  if (planner == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_planner_set_pose_noise: planner is NULL");
+  if (!(metres >= 0 && metres <= 1) || !(degrees >= 0 && degrees <= 180) || samples > 64) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT,
+                "pushgn_planner_set_pose_noise: metres must be in [0, 1], degrees in [0, 180], samples <= 64");
+  }
+  planner->pose_noise_m = metres;
+  planner->pose_noise_deg = degrees;
+  planner->noise_samples = static_cast<int>(samples);
+  return succeed();
+}
+
 pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* objects, const char* const* names,
                                size_t n_objects, const char* goal, const pushgn_plan_options* options,
                                pushgn_plan** out) {
@@ -141,6 +155,9 @@ pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* obj
     po.refine_rounds = narrow(o.refine_rounds);
     po.extra_rounds = narrow(o.extra_rounds);
     po.seed = o.seed;
+    po.pose_noise_m = planner->pose_noise_m;
+    po.pose_noise_deg = planner->pose_noise_deg;
+    po.noise_samples = planner->noise_samples;
     if (!planner->planner) {
       planner->planner = std::make_unique<pushgn::Planner>(planner->model, planner->setup);
     } else if (planner->setup_changed) {
