@@ -228,7 +228,7 @@ class ChunkForward {
           e8_ ? &e8 : nullptr);
 
     // Incoming sums per node, next to v in node_in; then the edge residual (quantised for the
-    // next step's first edge layer as it is written, but after the last step).
+    // next step's first edge layer as it is written, except after the last: the decoder reads fp32).
     kt_.f32_segsum(nodes_, e, e_new, s_.e, ws_.receiver_offset.data(), receiver_edges_, node_in + v, s_.node_in);
     if (e8_ && step + 1 < m_.steps) {
       kt_.f32_vadd_u8_quant(edges_, e, m_.edge_first.kc, e_new, s_.e, ws_.e.data(), s_.e, e8.q, m_.edge_first.kc,
