@@ -264,10 +264,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
   }
   PoseNoise noise;
   if (family == TaskFamily::noisy) noise = {0.005, 2.0};
-  if (args.has("pose-noise")) {
-    const PoseNoiseOption given = parse_pose_noise(args.get("pose-noise", ""));
-    noise = {given.position_m, given.yaw_deg};
-  }
+  if (args.has("pose-noise")) noise = parse_pose_noise(args.get("pose-noise", ""));
 
   PlanOptions options;
   options.max_pushes = static_cast<int>(max_pushes);

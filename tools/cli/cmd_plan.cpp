@@ -164,7 +164,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
   options.seed = static_cast<std::uint64_t>(seed);
   if (args.has("noise-samples") && !args.has("pose-noise")) throw UsageError{"--noise-samples needs --pose-noise"};
   if (args.has("pose-noise")) {
-    const PoseNoiseOption noise = parse_pose_noise(args.get("pose-noise", ""));
+    const PoseNoise noise = parse_pose_noise(args.get("pose-noise", ""));
     options.pose_noise_m = noise.position_m;
     options.pose_noise_deg = noise.yaw_deg;
     options.noise_samples = parse_noise_samples(args, 4);

@@ -6,17 +6,14 @@
 #include <string>
 
 #include "args.hpp"
+#include "planner/eval_tasks.hpp"
 
 namespace pushgn::cli {
 
-// One standard deviation per box: metres on x and on y, degrees about the vertical.
-struct PoseNoiseOption {
-  double position_m = 0, yaw_deg = 0;
-};
-
-// Parses "M,DEG" with 0 <= M <= 0.1 and 0 <= DEG <= 45; throws UsageError naming the text.
-inline PoseNoiseOption parse_pose_noise(const std::string& text) {
-  PoseNoiseOption noise;
+// Parses "M,DEG" (one standard deviation per box: metres on x and on y, degrees about the
+// vertical) with 0 <= M <= 0.1 and 0 <= DEG <= 45; throws UsageError naming the text.
+inline PoseNoise parse_pose_noise(const std::string& text) {
+  PoseNoise noise;
   char* end = nullptr;
   noise.position_m = std::strtod(text.c_str(), &end);
   const bool comma = end != text.c_str() && *end == ',';

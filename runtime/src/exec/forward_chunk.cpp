@@ -136,8 +136,7 @@ class ChunkForward {
     edges_ = static_cast<std::size_t>(b.edge_offset[c.last] - k0_);
     // int8: the edge latents are quantised for the first core edge layer where they are written
     // (the encoder's output, then each residual update), not re-read for it at every step.
-    e8_ = m.precision == Precision::int8 && m.edge_first.int8 && !m.edge_first.nonnegative_input && m.residual &&
-          m.edge_first.in == m.edge_latent;
+    e8_ = m.edge_first.int8 && !m.edge_first.nonnegative_input && m.residual && m.edge_first.in == m.edge_latent;
   }
 
   void run(GraphPrediction& out, bool edges) {
