@@ -60,6 +60,7 @@ add_library(pushgn_planner
   src/planner/footprint.cpp
   src/planner/goal_parser.cpp
   src/planner/obj_mesh.cpp
+  src/planner/observation_filter.cpp
   src/planner/oriented_box.cpp
   src/planner/outcome_model.cpp
   src/planner/plan_json.cpp

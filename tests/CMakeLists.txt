@@ -90,6 +90,7 @@ pushgn_add_test(planner_tests
     planner/test_prefilter.cpp
     planner/test_planning_scene.cpp
     planner/test_planner.cpp
+    planner/test_observation_filter.cpp
     planner/test_c_api_planner.cpp
   LIBS nlohmann_json::nlohmann_json)
 pushgn_add_test(planner_cli_tests SOURCES planner/test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json)

@@ -2,10 +2,10 @@
 
 See docs/python.md. Everything is the C++ library's (module pushgn._pushgn); arrays are float64 NumPy.
 """
-from ._pushgn import (DatasetIterator, Model, Obstacles, Plan, Planner, PlanningScene, Predictor,  # noqa: F401
-                      Scene, TriangleMesh, __version__, eval, evaluate_goal, load_obj, load_planning_scene,
-                      load_scene, read_dataset)
+from ._pushgn import (DatasetIterator, Model, ObservationFilter, Obstacles, Plan, Planner,  # noqa: F401
+                      PlanningScene, Predictor, Scene, TriangleMesh, __version__, eval, evaluate_goal, load_obj,
+                      load_planning_scene, load_scene, read_dataset)
 
-__all__ = ["DatasetIterator", "Model", "Obstacles", "Plan", "Planner", "PlanningScene", "Predictor", "Scene",
-           "TriangleMesh", "eval", "evaluate_goal", "load_obj", "load_planning_scene", "load_scene", "read_dataset",
-           "__version__"]
+__all__ = ["DatasetIterator", "Model", "ObservationFilter", "Obstacles", "Plan", "Planner", "PlanningScene",
+           "Predictor", "Scene", "TriangleMesh", "eval", "evaluate_goal", "load_obj", "load_planning_scene",
+           "load_scene", "read_dataset", "__version__"]

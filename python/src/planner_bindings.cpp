@@ -124,7 +124,24 @@ struct PlanArgs {
   int candidates = 200;
   double pose_noise_m = 0, pose_noise_deg = 0;
   int noise_samples = 4;
+  std::optional<Scene> origin;     // the scene the task started from (stay-put); None: `scene`
+  std::vector<py::object> pushed;  // objects earlier pushes moved on purpose, by index or name
 };
+
+// An object given by index or by name; ValueError if `scene` has no such object.
+int object_index(const py::object& o, const Scene& scene) {
+  const int n = static_cast<int>(scene.objects.size());
+  if (py::isinstance<py::str>(o)) {
+    const std::string name = o.cast<std::string>();
+    for (int i = 0; i < n; ++i)
+      if (scene.objects[static_cast<std::size_t>(i)].name == name) return i;
+    throw py::value_error("pushed: no object named '" + name + "' in the scene");
+  }
+  const long long i = o.cast<long long>();
+  if (i < 0 || i >= n)
+    throw py::value_error("pushed: object " + std::to_string(i) + " is not in 0.." + std::to_string(n - 1));
+  return static_cast<int>(i);
+}
 
 PythonPlan plan_with(Planner& planner, const Scene& scene, const Goal& goal, const PlanArgs& a) {
   PythonPlan out{{}, scene, goal, planner.setup()};
@@ -135,9 +152,14 @@ PythonPlan plan_with(Planner& planner, const Scene& scene, const Goal& goal, con
   o.pose_noise_m = a.pose_noise_m;
   o.pose_noise_deg = a.pose_noise_deg;
   o.noise_samples = a.noise_samples;
+  PlanOrigin origin{a.origin ? &*a.origin : nullptr, {}};
+  if (!a.pushed.empty()) {
+    origin.pushed.assign(scene.objects.size(), 0);
+    for (const py::object& x : a.pushed) origin.pushed[static_cast<std::size_t>(object_index(x, scene))] = 1;
+  }
   {
     py::gil_scoped_release release;
-    out.plan = planner.plan(out.scene, out.goal, o);
+    out.plan = planner.plan(out.scene, out.goal, o, origin);
   }
   return out;
 }
@@ -278,22 +300,28 @@ void bind_planner(py::module_& m) {
       .def(
           "plan",
           [](Planner& planner, const Scene& scene, const std::string& goal, int max_pushes, std::uint64_t seed,
-             int candidates, bool stay_put, double pose_noise_m, double pose_noise_deg, int noise_samples) {
+             int candidates, bool stay_put, double pose_noise_m, double pose_noise_deg, int noise_samples,
+             const std::optional<Scene>& origin, const std::vector<py::object>& pushed) {
             Goal g = parse_goal(goal, scene);
             g.stay_put = stay_put;
-            return plan_with(planner, scene, g,
-                             {max_pushes, seed, candidates, pose_noise_m, pose_noise_deg, noise_samples});
+            return plan_with(
+                planner, scene, g,
+                {max_pushes, seed, candidates, pose_noise_m, pose_noise_deg, noise_samples, origin, pushed});
           },
           py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = 3, py::arg("seed") = 1,
           py::arg("candidates") = 200, py::arg("stay_put") = true, py::arg("pose_noise_m") = 0.0,
-          py::arg("pose_noise_deg") = 0.0, py::arg("noise_samples") = 4,
+          py::arg("pose_noise_deg") = 0.0, py::arg("noise_samples") = 4, py::arg("origin") = py::none(),
+          py::arg("pushed") = std::vector<py::object>{},
           "Pushes that reach `goal` (\"right_of(a, b) and near(a, c)\"; objects by name or index). With a "
           "pose noise (metres on x and y, degrees about the vertical, one standard deviation per box), "
-          "pushes must also succeed from `noise_samples` noisy copies of the scene.")
+          "pushes must also succeed from `noise_samples` noisy copies of the scene. When replanning after "
+          "pushes: `origin` the scene the task started from (stay-put compares with it), `pushed` the "
+          "objects earlier pushes were aimed at (exempt from stay-put).")
       .def(
           "plan",
           [](Planner& planner, const PlanningScene& ps, const std::string& goal, int max_pushes, std::uint64_t seed,
-             int candidates, bool stay_put, double pose_noise_m, double pose_noise_deg, int noise_samples) {
+             int candidates, bool stay_put, double pose_noise_m, double pose_noise_deg, int noise_samples,
+             const std::optional<Scene>& origin, const std::vector<py::object>& pushed) {
             Goal g = parse_goal(goal, ps.scene);   // before the setup changes: a bad goal changes nothing
             PlannerSetup setup = planner.setup();  // the file's obstacles and region, as `pushgn plan`
             setup.obstacles = ps.obstacles;
@@ -301,13 +329,29 @@ void bind_planner(py::module_& m) {
             planner.set_setup(std::move(setup));
             g.frame = ps.frame;
             g.stay_put = stay_put;
-            return plan_with(planner, ps.scene, g,
-                             {max_pushes, seed, candidates, pose_noise_m, pose_noise_deg, noise_samples});
+            return plan_with(
+                planner, ps.scene, g,
+                {max_pushes, seed, candidates, pose_noise_m, pose_noise_deg, noise_samples, origin, pushed});
           },
           py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = 3, py::arg("seed") = 1,
           py::arg("candidates") = 200, py::arg("stay_put") = true, py::arg("pose_noise_m") = 0.0,
-          py::arg("pose_noise_deg") = 0.0, py::arg("noise_samples") = 4,
+          py::arg("pose_noise_deg") = 0.0, py::arg("noise_samples") = 4, py::arg("origin") = py::none(),
+          py::arg("pushed") = std::vector<py::object>{},
           "The same on a PlanningScene, whose obstacles and region become the planner's (and its frame the goal's).");
+
+  py::class_<ObservationFilter>(
+      m, "ObservationFilter",
+      "Fuses noisy observations of one task's scene between pushes: the scene to plan on and the origin "
+      "stay-put compares with (an untouched box averaged over its observations).")
+      .def(py::init<double, double>(), py::arg("pose_noise_m"), py::arg("pose_noise_deg"),
+           "The observations' standard error: metres on x and y, degrees about the vertical.")
+      .def("observe", &ObservationFilter::observe, py::arg("scene"),
+           "Adds an observation (the first fixes the object count).")
+      .def("expect", &ObservationFilter::expect, py::arg("predicted"),
+           "The scene the push about to be executed is predicted to end in (a plan's pushes[k]['predicted']).")
+      .def_property_readonly("scene", &ObservationFilter::scene, "The fused estimate to plan on.")
+      .def_property_readonly("origin", &ObservationFilter::origin,
+                             "The first observation, fused for the boxes that have not moved since.");
 
   m.def(
       "evaluate_goal",

@@ -178,6 +178,50 @@ def test_plan_under_pose_noise(model):
         planner.plan(scene, goal, pose_noise_m=0.005, noise_samples=65)
 
 
+def test_replanning_compares_stay_put_with_the_origin(model):
+    # After earlier pushes a plan judges stay-put against the scene the task began from: a box 5 cm
+    # from where it began breaks the goal that holds as seen, unless an earlier push was aimed at it.
+    scene = pushgn.load_scene("examples/five_boxes.json")
+    planner = pushgn.Planner(model)
+    goal = "left_of(green_box, orange_box)"
+    assert planner.plan(scene, goal).satisfied and planner.plan(scene, goal).pushes == []
+    positions = scene.positions
+    positions[3, 0] += 0.05  # blue_box
+    now = pushgn.Scene(positions, scene.rotations, scene.sizes, scene.names)
+    assert planner.plan(now, goal).pushes == []  # no origin: the scene as given is the start
+    assert not pushgn.evaluate_goal(scene, now, goal)["satisfied"]
+    replan = planner.plan(now, goal, origin=scene)
+    assert replan.pushes != [] or not replan.satisfied
+    for pushed in (["blue_box"], [3]):
+        again = planner.plan(now, goal, origin=scene, pushed=pushed)
+        assert again.satisfied and again.pushes == []
+    with pytest.raises(ValueError, match="no object named 'purple_box'"):
+        planner.plan(now, goal, origin=scene, pushed=["purple_box"])
+    with pytest.raises(ValueError, match="pushed: object 5"):
+        planner.plan(now, goal, origin=scene, pushed=[5])
+
+
+def test_observation_filter_averages_agreeing_observations():
+    scene = pushgn.load_scene("examples/five_boxes.json")
+    f = pushgn.ObservationFilter(0.005, 2.0)
+    f.observe(scene)
+    positions = scene.positions
+    positions[:, 0] += 0.002  # every box seen 2 mm further right: within the noise
+    f.observe(pushgn.Scene(positions, scene.rotations, scene.sizes, scene.names))
+    assert np.allclose(f.scene.positions, scene.positions + [0.001, 0, 0], atol=1e-12)
+    assert np.array_equal(f.origin.positions, f.scene.positions)
+    predicted = f.scene.positions
+    predicted[1, 1] += 0.03  # a push is predicted to move orange_box 3 cm
+    f.expect(pushgn.Scene(predicted, scene.rotations, scene.sizes, scene.names))
+    f.observe(scene)
+    assert np.array_equal(f.scene.positions[1], scene.positions[1])  # started over
+    assert np.allclose(f.origin.positions[1], scene.positions[1] + [0.001, 0, 0], atol=1e-12)  # kept
+    with pytest.raises(ValueError, match="the first had 5"):
+        f.observe(pushgn.load_scene("examples/two_boxes.json"))
+    with pytest.raises(ValueError, match="pose_noise_m"):
+        pushgn.ObservationFilter(-1.0, 2.0)
+
+
 def test_predict_releases_the_gil(model):
     # A Python thread keeps running while another is inside predict (one library thread, so a
     # core stays free for it). With the GIL held it could not run at all during the call.

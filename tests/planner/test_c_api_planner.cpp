@@ -3,6 +3,7 @@
 // codes with a message).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -107,6 +108,77 @@ TEST(PlannerCApi, PlansAndReportsJson) {
   EXPECT_EQ(expansions(pushgn_plan_json(plan)), 2 * expansions(exact));
   pushgn_plan_free(plan);
   pushgn_planner_free(planner);
+}
+
+TEST(PlannerCApi, ReplanningJudgesStayPutAgainstTheOrigin) {
+  // right_of(a, b) holds as seen; c is 5 cm from where the task began. Stay-put against the
+  // origin breaks the goal unless an earlier push was aimed at c; without an origin it holds.
+  const pushgn_object origin[3] = {{{0.20, 0.02, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
+                                   {{0, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
+                                   {{-0.2, 0.3, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}}};
+  pushgn_object now[3] = {origin[0], origin[1], origin[2]};
+  now[2].position[0] += 0.05;
+  const char* const names[3] = {"a", "b", "c"};
+  pushgn_planner* planner = nullptr;
+  ASSERT_EQ(pushgn_planner_create(weights().c_str(), &planner), PUSHGN_OK) << pushgn_last_error();
+  pushgn_plan_options options;
+  pushgn_plan_options_default(&options);
+  options.candidates = 20;
+  options.max_pushes = 1;
+  options.extra_rounds = 0;
+  const auto holds_as_is = [&](const pushgn_object* from, const int* pushed) {
+    pushgn_plan* plan = nullptr;
+    EXPECT_EQ(pushgn_replan_goal(planner, now, names, 3, "right_of(a, b)", &options, from, pushed, &plan), PUSHGN_OK)
+        << pushgn_last_error();
+    const bool held = pushgn_plan_satisfied(plan) == 1 && pushgn_plan_push_count(plan) == 0;
+    pushgn_plan_free(plan);
+    return held;
+  };
+  EXPECT_TRUE(holds_as_is(nullptr, nullptr));
+  EXPECT_FALSE(holds_as_is(origin, nullptr));
+  const int c_pushed[3] = {0, 0, 1}, a_pushed[3] = {1, 0, 0};
+  EXPECT_TRUE(holds_as_is(origin, c_pushed));
+  EXPECT_FALSE(holds_as_is(origin, a_pushed));
+  pushgn_plan* plan = nullptr;
+  EXPECT_EQ(pushgn_replan_goal(planner, now, names, 3, "right_of(a, b)", &options, origin, nullptr, nullptr),
+            PUSHGN_ERROR_INVALID_ARGUMENT);
+  pushgn_object bad[3] = {origin[0], origin[1], origin[2]};
+  bad[1].position[0] = std::nan("");
+  EXPECT_EQ(pushgn_replan_goal(planner, now, names, 3, "right_of(a, b)", &options, bad, nullptr, &plan),
+            PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(plan, nullptr);
+  pushgn_planner_free(planner);
+}
+
+TEST(PlannerCApi, ObservationFilterAveragesAndStartsOver) {
+  pushgn_observation_filter* filter = nullptr;
+  EXPECT_EQ(pushgn_observation_filter_create(-1, 2, &filter), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("pose_noise_m"), std::string::npos);
+  ASSERT_EQ(pushgn_observation_filter_create(0.005, 2, &filter), PUSHGN_OK);
+  pushgn_object out[2], origin[2];
+  EXPECT_EQ(pushgn_observation_filter_get(filter, out, origin, 2), PUSHGN_ERROR_INVALID_ARGUMENT);
+  ASSERT_EQ(pushgn_observation_filter_observe(filter, kObjects, 2), PUSHGN_OK);
+  pushgn_object seen[2] = {kObjects[0], kObjects[1]};
+  seen[0].position[0] += 0.004;  // within the noise: averaged
+  seen[1].position[0] += 0.004;
+  ASSERT_EQ(pushgn_observation_filter_observe(filter, seen, 2), PUSHGN_OK);
+  ASSERT_EQ(pushgn_observation_filter_get(filter, out, origin, 2), PUSHGN_OK);
+  EXPECT_NEAR(out[0].position[0], kObjects[0].position[0] + 0.002, 1e-12);
+  EXPECT_EQ(origin[0].position[0], out[0].position[0]);
+  pushgn_object predicted[2] = {out[0], out[1]};
+  predicted[1].position[1] += 0.03;  // b predicted to move
+  ASSERT_EQ(pushgn_observation_filter_expect(filter, predicted, 2), PUSHGN_OK);
+  ASSERT_EQ(pushgn_observation_filter_observe(filter, kObjects, 2), PUSHGN_OK);
+  ASSERT_EQ(pushgn_observation_filter_get(filter, out, origin, 2), PUSHGN_OK);
+  EXPECT_EQ(out[1].position[0], kObjects[1].position[0]);                      // started over
+  EXPECT_NEAR(origin[1].position[0], kObjects[1].position[0] + 0.002, 1e-12);  // kept
+  EXPECT_NEAR(out[0].position[0], kObjects[0].position[0] + 0.004 / 3, 1e-12);
+  EXPECT_EQ(pushgn_observation_filter_observe(filter, kObjects, 1), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("the first had 2"), std::string::npos);
+  EXPECT_EQ(pushgn_observation_filter_get(filter, out, nullptr, 3), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_EQ(pushgn_observation_filter_observe(nullptr, kObjects, 2), PUSHGN_ERROR_INVALID_ARGUMENT);
+  pushgn_observation_filter_free(filter);
+  pushgn_observation_filter_free(nullptr);
 }
 
 TEST(PlannerCApi, ErrorsAreStatusCodesWithMessages) {

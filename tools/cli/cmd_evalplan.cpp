@@ -23,7 +23,7 @@ namespace pushgn::cli {
 const char* const kEvalplanUsage =
     "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
     "                       [--physics] [--heuristic] [--open-loop] [--first T] [--cone C] [--json OUT.json]\n"
-    "                       [--family F] [--pose-noise M,DEG] [--noise-samples M] [--bf16 | --int8]\n"
+    "                       [--family F] [--pose-noise M,DEG] [--noise-samples M] [--no-fusion] [--bf16 | --int8]\n"
     "                       [--mirror-average] [--quiet]\n"
     "\n"
     "Random scenes of the generator's distribution and random relation goals that do not hold\n"
@@ -49,6 +49,9 @@ const char* const kEvalplanUsage =
     "                  in x and y, DEG degrees about the vertical; execution uses the true poses\n"
     "  --noise-samples M  tell the model's planner the pose noise: it also predicts every candidate\n"
     "                  from M noisy copies of the observed scene and keeps the worst (default 0)\n"
+    "  --no-fusion     plan on each noisy observation as it is (default: the planners' loop fuses a\n"
+    "                  box's observations while they agree and no push was predicted to move it,\n"
+    "                  pushgn::ObservationFilter; the heuristic never does)\n"
     "  --bf16, --int8  run the model's process block in bf16, or most of the model in int8\n"
     "                  (default fp32; docs/performance.md)\n"
     "  --mirror-average  the model predicts every candidate and its mirror image, averaged\n"
@@ -115,27 +118,30 @@ double mean(const std::vector<double>& v) {
 // Plans, executes in MuJoCo and judges: closed loop (execute the first push, observe, replan with
 // the pushes left) or open loop (execute the whole first plan). Plans that do not predict success
 // are not executed: a robot would not act on them.
-// With pose noise the planner sees each scene through observe() (its stay-put origin is its first
-// observation), and decides from it whether the goal holds; MuJoCo executes on, and the result is
-// judged on, the true poses.
+// With pose noise the planner sees each scene through observe(), fused with the earlier
+// observations by an ObservationFilter unless `fuse` is off (the stay-put origin is the first
+// observation, fused likewise), and decides from it whether the goal holds; MuJoCo executes on,
+// and the result is judged on, the true poses.
 Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::GeneratorConfig& config,
-                    const PlanOptions& options, bool closed_loop, const PoseNoise& noise, std::uint64_t seed,
+                    const PlanOptions& options, bool closed_loop, const PoseNoise& noise, bool fuse, std::uint64_t seed,
                     std::uint64_t index) {
   Outcome o;
   const Scene& initial = task.scene;
   Scene now = initial;
   std::uint64_t observations = 0;
-  const Scene first_seen = observe(initial, noise, seed, index, observations++);
-  PlanOrigin origin{&first_seen, std::vector<char>(initial.objects.size(), 0)};
+  // Without fusion the filter is told of no noise: it passes every observation through.
+  ObservationFilter filter(fuse ? noise.position_m : 0.0, fuse ? noise.yaw_deg : 0.0);
+  filter.observe(observe(initial, noise, seed, index, observations++));
+  PlanOrigin origin{&filter.origin(), std::vector<char>(initial.objects.size(), 0)};
   std::vector<Push> pushes;
   std::vector<int> targets;
   for (int left = options.max_pushes; left > 0;) {
     PlanOptions opt = options;
     opt.max_pushes = left;
     const auto t0 = Clock::now();
-    const Scene seen = observations == 1 ? first_seen : observe(now, noise, seed, index, observations);
+    if (observations > 1) filter.observe(observe(now, noise, seed, index, observations));
     ++observations;
-    const Plan plan = planner.plan(seen, task.goal, opt, origin);
+    const Plan plan = planner.plan(filter.scene(), task.goal, opt, origin);
     o.plan_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     if (pushes.empty()) {  // the claim made before acting
       o.predicted = plan.satisfied;
@@ -148,6 +154,7 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
       targets.push_back(plan.pushes[k].target);
       origin.pushed[plan.pushes[k].target] = 1;
     }
+    filter.expect(plan.pushes[take - 1].predicted);
     left -= static_cast<int>(take);
     try {
       now = execute_pushes(task, config, pushes, targets, &o.fixture_hits);
@@ -243,6 +250,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                          {"family", true},
                          {"pose-noise", true},
                          {"noise-samples", true},
+                         {"no-fusion", false},
                          {"bf16", false},
                          {"int8", false},
                          {"mirror-average", false},
@@ -273,6 +281,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
   PlanOptions oracle_options = options;
   oracle_options.refine_rounds = 0;
   const int noise_samples = parse_noise_samples(args, 0);
+  const bool fuse = !args.has("no-fusion");
   if (noise_samples > 0 && !noise.any())
     throw UsageError{"--noise-samples needs pose noise (--pose-noise or --family noisy)"};
   PlanOptions model_options = options;  // the model's planner only is told the noise
@@ -318,7 +327,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
 
     PlanOptions mo = model_options;
     mo.seed = o.seed;
-    const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop, noise,
+    const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop, noise, fuse,
                                    static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
     add(model, mr, feasible);
     nlohmann::json row = {{"task", t},
@@ -343,7 +352,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
     if (args.has("physics")) {
       PlanOptions po = options;
       po.seed = o.seed;
-      const Outcome pr = run_planner(physics_planner, task, config, po, closed_loop, noise,
+      const Outcome pr = run_planner(physics_planner, task, config, po, closed_loop, noise, fuse,
                                      static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
       add(physics, pr, feasible);
       row["physics"] = {{"predicted", pr.predicted},
@@ -369,14 +378,17 @@ int run_evalplan(const std::vector<std::string>& argv) {
   }
 
   std::printf(
-      "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg%s, "
+      "\n%lld %s tasks (seed %lld, max %lld push%s, %lld candidates, %s, %s cones, pose noise %g m / %g deg%s%s, "
       "model in %s%s), %d feasible (confirmed in MuJoCo); %lld pushes simulated for feasibility and the physics "
       "planner "
       "(%lld given up by MuJoCo, counted as moving nothing)\n",
       tasks, task_family_name(family), seed, max_pushes, max_pushes == 1 ? "" : "es", candidates,
       closed_loop ? "closed loop" : "open loop", cone, noise.position_m, noise.yaw_deg,
-      noise_samples > 0 ? (" (model told: " + std::to_string(noise_samples) + " noisy copies)").c_str() : "", precision,
-      run.mirror_average ? ", mirror-averaged" : "", feasible_tasks, simulated, simulation_failures);
+      noise_samples > 0 ? (" (model told: " + std::to_string(noise_samples) + " noisy copies)").c_str() : "",
+      !noise.any() ? ""
+      : fuse       ? ", observations fused"
+                   : ", observations not fused",
+      precision, run.mirror_average ? ", mirror-averaged" : "", feasible_tasks, simulated, simulation_failures);
   std::printf("%-10s %22s %14s %14s %26s %18s\n", "method", "success among feasible", "95 % interval", "success (all)",
               "predicted success, failed", "plan ms mean/med");
   for (const MethodStats* m : {&model, &physics, &floor}) {
@@ -406,6 +418,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
                           {"mirror_average", run.mirror_average},
                           {"pose_noise", {{"position_m", noise.position_m}, {"yaw_deg", noise.yaw_deg}}},
                           {"noise_samples", noise_samples},
+                          {"fused_observations", fuse && noise.any()},
                           {"candidates", candidates},
                           {"feasible", feasible_tasks},
                           {"simulated", simulated},

@@ -375,6 +375,43 @@ struct PlanOrigin {
   std::vector<char> pushed;        // per object; empty: none
 };
 
+// Fuses a robot's noisy observations of one task's scene, taken between pushes, into the scene to
+// plan on and the origin stay-put compares with. A box whose observations agree (within the noise)
+// and which no executed push was predicted to move is estimated by the mean of its observations
+// since it last moved, and, while it has not moved since the first observation, so is its origin:
+// an untouched box then shows no displacement, where two noise draws would show one of about
+// 1.4 times the noise. With no noise, observations pass through unchanged.
+class ObservationFilter {
+ public:
+  // `pose_noise_m` (per axis) and `pose_noise_deg` (about the vertical): one standard deviation
+  // of an observation, as PlanOptions'. Throws Error on a negative or non-finite value.
+  ObservationFilter(double pose_noise_m, double pose_noise_deg);
+  // Adds an observation (the first fixes the object count; later ones must match it). Throws
+  // Error on a mismatch or an invalid object.
+  void observe(const Scene& seen);
+  // Tells the filter the scene a push about to be executed is predicted to end in (predicted
+  // from scene()): objects predicted to move by more than half the noise start a new estimate at
+  // the next observation. Throws Error before the first observation or on a count mismatch.
+  void expect(const Scene& predicted);
+  // The estimate to plan on (the last observation, fused); empty before the first observation.
+  const Scene& scene() const { return estimate_; }
+  // The first observation, fused for the boxes that have not moved since.
+  const Scene& origin() const { return origin_; }
+
+ private:
+  struct Track {
+    Object anchor;            // first observation of the current segment
+    double sum[4] = {};       // summed offsets from the anchor: x, y, z, yaw (radians)
+    int count = 0;            // observations in the segment
+    bool since_first = true;  // the segment began with the first observation
+    bool reset = false;       // expect() predicted a move: start over at the next observation
+  };
+  bool agrees(const Track& t, const Object& seen, double offsets[4]) const;
+  double noise_m_, noise_rad_;
+  std::vector<Track> tracks_;
+  Scene estimate_, origin_;
+};
+
 // Plans pushes with an outcome model. Not thread-safe (owns scratch state); one per thread.
 class Planner {
  public:

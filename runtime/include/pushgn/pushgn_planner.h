@@ -35,8 +35,9 @@
 extern "C" {
 #endif
 
-typedef struct pushgn_planner pushgn_planner; /* model, pusher, obstacles, arms; one per thread */
-typedef struct pushgn_plan pushgn_plan;       /* the result of one planning call */
+typedef struct pushgn_planner pushgn_planner;                       /* model, pusher, obstacles, arms; one per thread */
+typedef struct pushgn_plan pushgn_plan;                             /* the result of one planning call */
+typedef struct pushgn_observation_filter pushgn_observation_filter; /* fuses noisy observations */
 
 typedef struct pushgn_plan_options {
   size_t candidates;       /* candidates per model batch (default 200) */
@@ -73,6 +74,12 @@ pushgn_status pushgn_planner_set_pose_noise(pushgn_planner* planner, double metr
 pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* objects, const char* const* names,
                                size_t n_objects, const char* goal, const pushgn_plan_options* options,
                                pushgn_plan** out);
+/* Replans after earlier pushes: as pushgn_plan_goal, with stay-put judged against `origin` (the
+   n_objects of the scene the task started from; NULL: `objects`), and `pushed` (n_objects flags,
+   nonzero: an earlier push was aimed at the object, exempting it; NULL: none). */
+pushgn_status pushgn_replan_goal(pushgn_planner* planner, const pushgn_object* objects, const char* const* names,
+                                 size_t n_objects, const char* goal, const pushgn_plan_options* options,
+                                 const pushgn_object* origin, const int* pushed, pushgn_plan** out);
 /* 1 if the plan's predicted final scene satisfies the goal, else 0. */
 int pushgn_plan_satisfied(const pushgn_plan* plan);
 /* Number of pushes in the plan. */
@@ -83,6 +90,22 @@ pushgn_status pushgn_plan_push(const pushgn_plan* plan, size_t index, pushgn_pus
 const char* pushgn_plan_json(const pushgn_plan* plan);
 /* Frees a plan (NULL is allowed). */
 void pushgn_plan_free(pushgn_plan* plan);
+/* Creates a filter of noisy observations of one task's scene (standard error: metres on x and y,
+   degrees about the vertical): it averages a box's observations while they agree and no push was
+   predicted to move it, for the scene to plan on and the stay-put origin (docs/planner.md,
+   "Observation filter"). */
+pushgn_status pushgn_observation_filter_create(double metres, double degrees, pushgn_observation_filter** out);
+/* Frees a filter (NULL is allowed). */
+void pushgn_observation_filter_free(pushgn_observation_filter* filter);
+/* Adds an observation of n_objects (the first fixes the count). */
+pushgn_status pushgn_observation_filter_observe(pushgn_observation_filter* filter, const pushgn_object* objects,
+                                                size_t n_objects);
+/* The scene a push about to be executed is predicted to end in (from pushgn_plan_push). */
+pushgn_status pushgn_observation_filter_expect(pushgn_observation_filter* filter, const pushgn_object* predicted,
+                                               size_t n_objects);
+/* Copies the fused scene to plan on and, if `origin` is not NULL, the fused origin (n_objects each). */
+pushgn_status pushgn_observation_filter_get(const pushgn_observation_filter* filter, pushgn_object* scene,
+                                            pushgn_object* origin, size_t n_objects);
 /* The same as pushgn_last_error() (kept for callers written against the planner's own channel). */
 const char* pushgn_planner_last_error(void);
 

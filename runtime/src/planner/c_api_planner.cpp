@@ -26,6 +26,10 @@ struct pushgn_plan {
   std::string json;
 };
 
+struct pushgn_observation_filter {
+  pushgn::ObservationFilter filter;
+};
+
 namespace {
 
 using pushgn::detail::fail;
@@ -38,6 +42,74 @@ pushgn::Object to_object(const pushgn_object& o) {
   std::memcpy(out.rotation.data(), o.rotation, sizeof o.rotation);
   std::memcpy(out.size.data(), o.size, sizeof o.size);
   return out;
+}
+
+void from_object(const pushgn::Object& o, pushgn_object& out) {
+  std::memcpy(out.position, o.position.data(), sizeof out.position);
+  std::memcpy(out.rotation, o.rotation.data(), sizeof out.rotation);
+  std::memcpy(out.size, o.size.data(), sizeof out.size);
+}
+
+pushgn::Scene to_scene(const pushgn_object* objects, size_t n) {
+  pushgn::Scene s;
+  for (size_t i = 0; i < n; ++i) s.objects.push_back(to_object(objects[i]));
+  return s;
+}
+
+// pushgn_plan_goal and pushgn_replan_goal (origin and pushed NULL: a plan from the scene given).
+pushgn_status plan_goal(const std::string& fn, pushgn_planner* planner, const pushgn_object* objects,
+                        const char* const* names, size_t n_objects, const char* goal,
+                        const pushgn_plan_options* options, const pushgn_object* origin, const int* pushed,
+                        pushgn_plan** out) {
+  if (out == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, fn + ": out is NULL");
+  *out = nullptr;
+  if (planner == nullptr || objects == nullptr || goal == nullptr) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, fn + ": NULL argument");
+  }
+  if (n_objects == 0) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, fn + ": no objects");
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
+    pushgn_plan_options o;
+    pushgn_plan_options_default(&o);
+    if (options != nullptr) o = *options;
+    pushgn::Scene scene;
+    for (size_t i = 0; i < n_objects; ++i) {
+      scene.objects.push_back(to_object(objects[i]));
+      if (names != nullptr && names[i] != nullptr) scene.objects.back().name = names[i];
+    }
+    pushgn::Goal g = pushgn::parse_goal(goal, scene);
+    g.stay_put = o.stay_put != 0;
+    std::memcpy(g.frame.right.data(), o.right, sizeof o.right);
+    std::memcpy(g.frame.forward.data(), o.forward, sizeof o.forward);
+    const auto narrow = [](size_t v) { return v > 1000000 ? 1000000 : static_cast<int>(v); };
+    pushgn::PlanOptions po;
+    po.candidates = narrow(o.candidates);
+    po.max_pushes = narrow(o.max_pushes);
+    po.refine_rounds = narrow(o.refine_rounds);
+    po.extra_rounds = narrow(o.extra_rounds);
+    po.seed = o.seed;
+    po.pose_noise_m = planner->pose_noise_m;
+    po.pose_noise_deg = planner->pose_noise_deg;
+    po.noise_samples = planner->noise_samples;
+    if (!planner->planner) {
+      planner->planner = std::make_unique<pushgn::Planner>(planner->model, planner->setup);
+    } else if (planner->setup_changed) {
+      planner->planner->set_setup(planner->setup);  // a new collision scene; the predictor stays
+    }
+    planner->setup_changed = false;
+    auto plan = std::make_unique<pushgn_plan>();
+    pushgn::Scene initial;
+    pushgn::PlanOrigin from;
+    if (origin != nullptr) {
+      initial = to_scene(origin, n_objects);
+      from.initial = &initial;
+    }
+    if (pushed != nullptr) {
+      for (size_t i = 0; i < n_objects; ++i) from.pushed.push_back(pushed[i] != 0 ? 1 : 0);
+    }
+    plan->plan = planner->planner->plan(scene, g, po, from);
+    plan->json = pushgn::plan_to_json(plan->plan, scene, g, planner->setup);
+    *out = plan.release();
+  });
 }
 
 }  // namespace
@@ -129,46 +201,13 @@ pushgn_status pushgn_planner_set_pose_noise(pushgn_planner* planner, double metr
 pushgn_status pushgn_plan_goal(pushgn_planner* planner, const pushgn_object* objects, const char* const* names,
                                size_t n_objects, const char* goal, const pushgn_plan_options* options,
                                pushgn_plan** out) {
-  if (out == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_plan_goal: out is NULL");
-  *out = nullptr;
-  if (planner == nullptr || objects == nullptr || goal == nullptr) {
-    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_plan_goal: NULL argument");
-  }
-  if (n_objects == 0) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_plan_goal: no objects");
-  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
-    pushgn_plan_options o;
-    pushgn_plan_options_default(&o);
-    if (options != nullptr) o = *options;
-    pushgn::Scene scene;
-    for (size_t i = 0; i < n_objects; ++i) {
-      scene.objects.push_back(to_object(objects[i]));
-      if (names != nullptr && names[i] != nullptr) scene.objects.back().name = names[i];
-    }
-    pushgn::Goal g = pushgn::parse_goal(goal, scene);
-    g.stay_put = o.stay_put != 0;
-    std::memcpy(g.frame.right.data(), o.right, sizeof o.right);
-    std::memcpy(g.frame.forward.data(), o.forward, sizeof o.forward);
-    const auto narrow = [](size_t v) { return v > 1000000 ? 1000000 : static_cast<int>(v); };
-    pushgn::PlanOptions po;
-    po.candidates = narrow(o.candidates);
-    po.max_pushes = narrow(o.max_pushes);
-    po.refine_rounds = narrow(o.refine_rounds);
-    po.extra_rounds = narrow(o.extra_rounds);
-    po.seed = o.seed;
-    po.pose_noise_m = planner->pose_noise_m;
-    po.pose_noise_deg = planner->pose_noise_deg;
-    po.noise_samples = planner->noise_samples;
-    if (!planner->planner) {
-      planner->planner = std::make_unique<pushgn::Planner>(planner->model, planner->setup);
-    } else if (planner->setup_changed) {
-      planner->planner->set_setup(planner->setup);  // a new collision scene; the predictor stays
-    }
-    planner->setup_changed = false;
-    auto plan = std::make_unique<pushgn_plan>();
-    plan->plan = planner->planner->plan(scene, g, po);
-    plan->json = pushgn::plan_to_json(plan->plan, scene, g, planner->setup);
-    *out = plan.release();
-  });
+  return plan_goal("pushgn_plan_goal", planner, objects, names, n_objects, goal, options, nullptr, nullptr, out);
+}
+
+pushgn_status pushgn_replan_goal(pushgn_planner* planner, const pushgn_object* objects, const char* const* names,
+                                 size_t n_objects, const char* goal, const pushgn_plan_options* options,
+                                 const pushgn_object* origin, const int* pushed, pushgn_plan** out) {
+  return plan_goal("pushgn_replan_goal", planner, objects, names, n_objects, goal, options, origin, pushed, out);
 }
 
 int pushgn_plan_satisfied(const pushgn_plan* plan) { return plan != nullptr && plan->plan.satisfied ? 1 : 0; }
@@ -186,12 +225,7 @@ pushgn_status pushgn_plan_push(const pushgn_plan* plan, size_t index, pushgn_pus
   std::memcpy(push->direction, p.push.direction.data(), sizeof push->direction);
   std::memcpy(push->endpoint, p.push.endpoint.data(), sizeof push->endpoint);
   if (predicted != nullptr) {
-    for (size_t i = 0; i < p.predicted.objects.size(); ++i) {
-      const pushgn::Object& o = p.predicted.objects[i];
-      std::memcpy(predicted[i].position, o.position.data(), sizeof predicted[i].position);
-      std::memcpy(predicted[i].rotation, o.rotation.data(), sizeof predicted[i].rotation);
-      std::memcpy(predicted[i].size, o.size.data(), sizeof predicted[i].size);
-    }
+    for (size_t i = 0; i < p.predicted.objects.size(); ++i) from_object(p.predicted.objects[i], predicted[i]);
   }
   return succeed();
 }
@@ -201,5 +235,47 @@ const char* pushgn_plan_json(const pushgn_plan* plan) { return plan == nullptr ?
 void pushgn_plan_free(pushgn_plan* plan) { delete plan; }
 
 const char* pushgn_planner_last_error(void) { return pushgn::detail::c_last_error().c_str(); }
+
+pushgn_status pushgn_observation_filter_create(double metres, double degrees, pushgn_observation_filter** out) {
+  if (out == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_observation_filter_create: out is NULL");
+  *out = nullptr;
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT,
+                 [&] { *out = new pushgn_observation_filter{pushgn::ObservationFilter(metres, degrees)}; });
+}
+
+void pushgn_observation_filter_free(pushgn_observation_filter* filter) { delete filter; }
+
+pushgn_status pushgn_observation_filter_observe(pushgn_observation_filter* filter, const pushgn_object* objects,
+                                                size_t n_objects) {
+  if (filter == nullptr || objects == nullptr) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_observation_filter_observe: NULL argument");
+  }
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] { filter->filter.observe(to_scene(objects, n_objects)); });
+}
+
+pushgn_status pushgn_observation_filter_expect(pushgn_observation_filter* filter, const pushgn_object* predicted,
+                                               size_t n_objects) {
+  if (filter == nullptr || predicted == nullptr) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_observation_filter_expect: NULL argument");
+  }
+  return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] { filter->filter.expect(to_scene(predicted, n_objects)); });
+}
+
+pushgn_status pushgn_observation_filter_get(const pushgn_observation_filter* filter, pushgn_object* scene,
+                                            pushgn_object* origin, size_t n_objects) {
+  if (filter == nullptr) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_observation_filter_get: filter is NULL");
+  const size_t have = filter->filter.scene().objects.size();
+  if (have == 0) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_observation_filter_get: no observation yet");
+  if (n_objects != have) {
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_observation_filter_get: n_objects is " +
+                                                   std::to_string(n_objects) + ", the observations have " +
+                                                   std::to_string(have));
+  }
+  for (size_t i = 0; i < have; ++i) {
+    if (scene != nullptr) from_object(filter->filter.scene().objects[i], scene[i]);
+    if (origin != nullptr) from_object(filter->filter.origin().objects[i], origin[i]);
+  }
+  return succeed();
+}
 
 }  // extern "C"

@@ -473,6 +473,10 @@ Plan Planner::plan(const Scene& scene, const Goal& goal_in, const PlanOptions& o
     throw Error("plan: the origin scene has " + std::to_string(origin.initial->objects.size()) +
                 " objects, the scene " + std::to_string(scene.objects.size()));
   }
+  if (origin.initial) {
+    for (std::size_t i = 0; i < origin.initial->objects.size(); ++i)
+      validate_object(origin.initial->objects[i], "plan: origin object " + std::to_string(i));
+  }
   if (!origin.pushed.empty() && origin.pushed.size() != scene.objects.size()) {
     throw Error("plan: origin.pushed must have one entry per object");
   }
