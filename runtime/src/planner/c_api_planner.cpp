@@ -71,10 +71,9 @@ pushgn_status plan_goal(const std::string& fn, pushgn_planner* planner, const pu
     pushgn_plan_options o;
     pushgn_plan_options_default(&o);
     if (options != nullptr) o = *options;
-    pushgn::Scene scene;
-    for (size_t i = 0; i < n_objects; ++i) {
-      scene.objects.push_back(to_object(objects[i]));
-      if (names != nullptr && names[i] != nullptr) scene.objects.back().name = names[i];
+    pushgn::Scene scene = to_scene(objects, n_objects);
+    for (size_t i = 0; names != nullptr && i < n_objects; ++i) {
+      if (names[i] != nullptr) scene.objects[i].name = names[i];
     }
     pushgn::Goal g = pushgn::parse_goal(goal, scene);
     g.stay_put = o.stay_put != 0;

@@ -71,7 +71,7 @@ bool ObservationFilter::agrees(const Track& t, const Object& seen, double offset
 void ObservationFilter::observe(const Scene& seen) {
   for (std::size_t i = 0; i < seen.objects.size(); ++i)
     validate_object(seen.objects[i], "ObservationFilter::observe: object " + std::to_string(i));
-  if (tracks_.empty() && estimate_.objects.empty()) {
+  if (tracks_.empty()) {
     if (seen.objects.empty()) throw Error("ObservationFilter::observe: scene has no objects");
     tracks_.resize(seen.objects.size());
     for (std::size_t i = 0; i < seen.objects.size(); ++i) {
