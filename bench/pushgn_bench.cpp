@@ -314,9 +314,14 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
   TorchPeer torch(params);
 #endif
 #if PUSHGN_BENCH_ONEDNN
-  OnednnPeer onednn(params);
+  // The peer writes the paper's 15 input columns only: a model with pusher inputs is raced without it.
+  const bool use_onednn = s.onednn && !params.arch.pusher_inputs;
+  if (s.onednn && !use_onednn)
+    std::fprintf(stderr, "pushgn-bench: no oneDNN rows: its peer does not read pusher inputs\n");
+  std::optional<OnednnPeer> onednn;
+  if (use_onednn) onednn.emplace(params);
   std::optional<OnednnPeer> onednn16;  // beside pushgn-bf16, where oneDNN has a bf16 matmul
-  if (bf16) onednn16.emplace(params, true);
+  if (use_onednn && bf16) onednn16.emplace(params, true);
   double onednn_rate = 0, onednn16_rate = 0;
 #endif
   std::vector<int> torch_threads = s.torch_threads;
@@ -349,17 +354,17 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
       }
 #endif
 #if PUSHGN_BENCH_ONEDNN
-      const bool with_onednn = s.onednn && !over_budget(flops, onednn_rate, s);
+      const bool with_onednn = onednn && !over_budget(flops, onednn_rate, s);
       if (with_onednn) {
-        onednn.prepare(batch);
+        onednn->prepare(batch);
         for (int t : torch_threads) {
           race_of.push_back({"onednn-fp32", t, [&onednn, t] {
                                OnednnPeer::set_threads(t);
-                               onednn.run();
+                               onednn->run();
                              }});
         }
       }
-      bool with_onednn16 = onednn16 && s.onednn && !over_budget(flops, onednn16_rate, s);
+      bool with_onednn16 = onednn16 && !over_budget(flops, onednn16_rate, s);
       if (with_onednn16) {
         try {
           onednn16->prepare(batch);
@@ -423,7 +428,7 @@ std::vector<Row> model_rows(const ModelParams& params, int cores, int threads, c
 #endif
 #if PUSHGN_BENCH_ONEDNN
       if (with_onednn) {  // every row: the peer's node outputs must match pushgn's
-        const double worst = largest_difference(onednn.last_nodes(), out.nodes);
+        const double worst = largest_difference(onednn->last_nodes(), out.nodes);
         if (worst > 1e-3) {
           std::fprintf(stderr, "error: oneDNN and pushgn differ by %g at %d objects, batch %d\n", worst, n, b);
           std::exit(1);

@@ -9,7 +9,7 @@ import sys
 
 import pushgn
 
-model = pushgn.Model.load("weights/pushgn-general-v2.pgnw")
+model = pushgn.Model.load("weights/pushgn-general-v3.pgnw")
 scene = pushgn.load_scene("examples/five_boxes.json")
 plan = pushgn.Planner(model).plan(scene, "right_of(brown_box, orange_box)", max_pushes=3, seed=1)
 print("goal reached (predicted):", plan.satisfied, f"in {plan.time_ms['total']:.1f} ms")

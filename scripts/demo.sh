@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-weights=weights/pushgn-general-v2.pgnw
+weights=weights/pushgn-general-v3.pgnw
 if [ ! -f "$weights" ]; then
   # Before trained weights ship, run the same pipeline on an untrained model and say so.
   weights=build/untrained-demo.pgnw

@@ -6,12 +6,13 @@ validation position (cm) and orientation (deg) errors against samples seen, one 
         "general-v2=/work/ckpt/general-v2/train.log" "paper-v2 (interim)=/work/ckpt/paper-v2/seg1.log"
 
 Each log contributes its "validation at step N: loss L, position P cm, orientation O deg" lines
-(the trainer's progress output); a step counted twice (a resumed run) keeps its last figure.
+(the trainer's progress output; the loss may be left out); a step counted twice (a resumed run)
+keeps its last figure.
 """
 import argparse
 import re
 
-LINE = re.compile(r"validation at step (\d+): loss [-0-9.e+]+, position ([0-9.]+) cm, orientation ([0-9.]+) deg")
+LINE = re.compile(r"validation at step (\d+):(?: loss [-0-9.e+]+,)? position ([0-9.]+) cm, orientation ([0-9.]+) deg")
 COLOURS = ["#2166ac", "#b2182b", "#1b7837", "#762a83"]
 
 

@@ -3,11 +3,13 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 
 #include "arrays.hpp"
 #include "evaluate.hpp"
 #include "options.hpp"
 #include "push_source.hpp"
+#include "scene_pushers.hpp"
 
 namespace pushgn::python {
 
@@ -24,18 +26,25 @@ class DatasetIterator {
     source_ = std::make_unique<eval::PushSource>(
         path, eval::parse_split_option(split),
         allow_unfinished ? data::OpenMode::allow_unfinished : data::OpenMode::finished_only);
+    // Each push's pusher, where the generator settings record it (not in JSON Lines records): a
+    // model with pusher inputs must be told the pusher each scene was simulated with.
+    try {
+      pushers_.emplace(source_->metadata_json(), path);
+    } catch (const Error&) {
+      pushers_.reset();
+    }
   }
 
   py::object next() {
     if (batch_ == 0) {
       PushRecord r;
       if (!read(r)) throw py::stop_iteration();
-      return push_dict(r);
+      return push_dict(r, pushers_);
     }
     std::vector<PushRecord> records;
     for (PushRecord r; static_cast<int>(records.size()) < batch_ && read(r);) records.push_back(std::move(r));
     if (records.empty()) throw py::stop_iteration();
-    return batch_dict(records);
+    return batch_dict(records, pushers_);
   }
 
   const std::string& metadata() const { return source_->metadata_json(); }
@@ -47,8 +56,12 @@ class DatasetIterator {
     return source_->next(r);
   }
 
-  static py::dict push_dict(const PushRecord& r) {
+  static py::dict push_dict(const PushRecord& r, std::optional<eval::ScenePushers>& pushers) {
     py::dict d;
+    if (pushers) {
+      const PusherSize p = pushers->of(r);
+      d["pusher"] = py::make_tuple(p.width, p.depth);
+    }
     d["scene"] = r.scene_id;
     d["positions"] = positions_of(r.before);
     d["rotations"] = rotations_of(r.before);
@@ -62,7 +75,7 @@ class DatasetIterator {
     return d;
   }
 
-  static py::dict batch_dict(const std::vector<PushRecord>& records) {
+  static py::dict batch_dict(const std::vector<PushRecord>& records, std::optional<eval::ScenePushers>& pushers) {
     const py::ssize_t b = static_cast<py::ssize_t>(records.size());
     Array directions({b, py::ssize_t{3}}), endpoints({b, py::ssize_t{3}});
     auto dir = directions.mutable_unchecked<2>();
@@ -77,6 +90,15 @@ class DatasetIterator {
       after.push_back(r.after);
     }
     py::dict d;
+    if (pushers) {
+      Array sizes({b, py::ssize_t{2}});
+      auto w = sizes.mutable_unchecked<2>();
+      for (py::ssize_t i = 0; i < b; ++i) {
+        const PusherSize p = pushers->of(records[static_cast<std::size_t>(i)]);
+        w(i, 0) = p.width, w(i, 1) = p.depth;
+      }
+      d["pushers"] = sizes;
+    }
     d["scenes"] = ids;
     d["before"] = before;
     d["directions"] = directions;
@@ -87,6 +109,7 @@ class DatasetIterator {
 
   int batch_;
   std::unique_ptr<eval::PushSource> source_;
+  std::optional<eval::ScenePushers> pushers_;  // empty where the data does not record its pushers
 };
 
 // `pushgn eval --json`'s object as a Python dict (parsed from the same JSON text).

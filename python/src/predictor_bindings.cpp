@@ -1,7 +1,9 @@
 // pushgn.Model and pushgn.Predictor: batch prediction on arrays, the GIL released inside.
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <utility>
+#include <vector>
 
 #include "arrays.hpp"
 #include "options.hpp"
@@ -82,21 +84,30 @@ void bind_predictor(py::module_& m) {
           "Each of B pushes applied to one scene of N boxes: (positions (B,N,3), rotations (B,N,3,3)).")
       .def(
           "predict_scenes",
-          [](Predictor& p, const std::vector<Scene>& scenes, const Array& directions, const Array& endpoints) {
+          [](Predictor& p, const std::vector<Scene>& scenes, const Array& directions, const Array& endpoints,
+             const std::optional<Array>& pushers) {
             const std::vector<Push> pushes = pushes_from_arrays(directions, endpoints);
             if (pushes.size() != scenes.size()) {
               throw py::value_error("predict_scenes: " + std::to_string(scenes.size()) + " scenes but " +
                                     std::to_string(pushes.size()) + " pushes");
             }
+            std::vector<PusherSize> sizes;
+            if (pushers) {
+              expect_shape(*pushers, {directions.shape(0), 2}, "pushers");
+              for (py::ssize_t i = 0; i < pushers->shape(0); ++i)
+                sizes.push_back({pushers->at(i, 0), pushers->at(i, 1)});
+            }
             std::vector<Scene> out;
             {
               py::gil_scoped_release release;
-              p.predict(scenes, pushes, out);
+              p.predict(scenes, pushes, sizes, out);
             }
             return out;
           },
-          py::arg("scenes"), py::arg("directions"), py::arg("endpoints"),
-          "Push i applied to scenes[i] (any object counts): the list of scenes after.")
+          py::arg("scenes"), py::arg("directions"), py::arg("endpoints"), py::arg("pushers") = py::none(),
+          "Push i applied to scenes[i] (any object counts): the list of scenes after. pushers: (B,2) "
+          "width and depth of push i's pusher (read_dataset's batch['pushers']), read by models with pusher "
+          "inputs; None: the predictor's pusher for all.")
       .def_property_readonly(
           "threads", [](const Predictor& p) { return p.options().threads; }, "Threads in use.")
       .def_property_readonly(

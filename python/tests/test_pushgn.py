@@ -10,7 +10,7 @@ import pytest
 
 import pushgn
 
-WEIGHTS = "weights/pushgn-general-v2.pgnw"
+WEIGHTS = "weights/pushgn-general-v3.pgnw"
 SCENE = "examples/two_boxes.json"
 
 
@@ -24,21 +24,27 @@ def scene_arrays(scene):
 
 
 def test_model_properties(model):
-    assert model.parameter_count == 255826
+    assert model.parameter_count == 255954
     assert model.architecture["steps"] == 10
     assert model.architecture["box_frames"] == "canonical"
-    assert model.architecture["pusher_inputs"] is False
+    assert model.architecture["pusher_inputs"] is True
     assert json.loads(model.metadata)["backend"] == "native-fp32"
 
 
 def test_pusher_option(model):
-    # The shipped model does not read the pusher: any valid pusher gives the same bytes; a bad one
-    # is an error naming it.
+    # The shipped model reads the pusher: the default is 0.08 x 0.03 m, another pusher moves the
+    # boxes differently; a model without pusher inputs gives the same bytes for any pusher; a bad
+    # one is an error naming it.
     scene = pushgn.load_scene(SCENE)
     args = (*scene_arrays(scene), [[1, 0.2, 0]], [[0.47, 0.01, 0.065]])
     a = pushgn.Predictor(model, threads=1).predict(*args)
+    assert np.array_equal(a[0], pushgn.Predictor(model, threads=1, pusher=(0.08, 0.03)).predict(*args)[0])
     b = pushgn.Predictor(model, threads=1, pusher=(0.06, 0.045)).predict(*args)
-    assert np.array_equal(a[0], b[0])
+    assert not np.array_equal(a[0], b[0])
+    blind = pushgn.Model.load("weights/pushgn-general-v2.pgnw")
+    assert blind.architecture["pusher_inputs"] is False
+    c = pushgn.Predictor(blind, threads=1).predict(*args)
+    assert np.array_equal(c[0], pushgn.Predictor(blind, threads=1, pusher=(0.06, 0.045)).predict(*args)[0])
     with pytest.raises(ValueError, match="pusher width"):
         pushgn.Predictor(model, pusher=(float("nan"), 0.03))
 
@@ -281,23 +287,35 @@ def test_eval_equals_the_cli_and_an_independent_computation(model):
     assert mirrored["mirror_average"] is True and cli["mirror_average"] is False
     assert pushgn.eval(WEIGHTS, DATA, split="test", mirror_average=True) == mirrored
 
-    # The position error recomputed here from read_dataset and predict_scenes.
+    # The position error recomputed here from read_dataset and predict_scenes, each push told the
+    # pusher its scene was simulated with (the data randomises it per scene).
     predictor = pushgn.Predictor(model)
-    errors, pushes = [], 0
+    errors, pushes, default_pusher = [], 0, []
     for batch in pushgn.read_dataset(DATA, split="test", batch=64):
         pushes += len(batch["before"])
         assert batch["directions"].shape == (len(batch["before"]), 3)
-        predicted = predictor.predict_scenes(batch["before"], batch["directions"], batch["endpoints"])
+        assert batch["pushers"].shape == (len(batch["before"]), 2)
+        assert ((batch["pushers"][:, 0] >= 0.06) & (batch["pushers"][:, 0] <= 0.10)).all()
+        predicted = predictor.predict_scenes(batch["before"], batch["directions"], batch["endpoints"],
+                                             pushers=batch["pushers"])
+        untold = predictor.predict_scenes(batch["before"], batch["directions"], batch["endpoints"])
+        for p, t in zip(untold, batch["after"]):
+            default_pusher.extend(np.linalg.norm(p.positions - t.positions, axis=1) * 100)
         for p, t in zip(predicted, batch["after"]):
             errors.extend(np.linalg.norm(p.positions - t.positions, axis=1) * 100)
     assert pushes == cli["pushes"] and len(errors) == cli["objects"]
     assert np.mean(errors) == pytest.approx(cli["position_error_cm"]["mean"], rel=1e-9)
+    assert np.mean(default_pusher) > 1.2 * np.mean(errors)  # the wrong pusher costs accuracy
+    with pytest.raises(ValueError, match="pushers"):
+        predictor.predict_scenes(batch["before"], batch["directions"], batch["endpoints"],
+                                 pushers=np.zeros((len(batch["before"]) + 1, 2)))
 
     first = next(iter(pushgn.read_dataset(DATA, split="test")))
     n = len(first["before"])
     assert first["positions"].shape == (n, 3) and first["rotations"].shape == (n, 3, 3)
     assert first["positions_after"].shape == (n, 3) and first["direction"].shape == (3,)
     assert np.array_equal(first["positions"], first["before"].positions)
+    assert len(first["pusher"]) == 2 and 0.02 <= first["pusher"][1] <= 0.05  # (width, depth) of its scene
     pos, _ = predictor.predict(first["positions"], first["rotations"], first["sizes"], [first["direction"]],
                                [first["endpoint"]])
     assert np.array_equal(pos[0], predicted_first(predictor, first))

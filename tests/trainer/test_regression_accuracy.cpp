@@ -80,7 +80,7 @@ TEST(RegressionAccuracy, CanonicalModelPredictsBoxesOnAnyFace) {
 // general regression set stays within the budgets of docs/performance.md against its own fp32
 // errors: +0.05 cm for bf16, +0.03 cm and +0.1 deg for int8 (mean over all objects).
 TEST(RegressionAccuracy, ReducedPrecisionStaysWithinItsBudget) {
-  const std::string weights = "weights/pushgn-general-v2.pgnw", data = "tests/data/regression-general-v2.pgnd";
+  const std::string weights = "weights/pushgn-general-v3.pgnw", data = "tests/data/regression-general-v2.pgnd";
   for (const std::string& f : {weights, data}) {
     if (!fs::exists(f)) GTEST_SKIP() << "needs " << f;
   }

@@ -2,7 +2,7 @@
 // pre-filters, the sampling planner with cross-entropy refinement and multi-push beam search,
 // and the hand trajectory of each chosen push (docs/planner.md).
 //
-//   pushgn::Planner planner(pushgn::Model::load("weights/pushgn-general-v2.pgnw"));
+//   pushgn::Planner planner(pushgn::Model::load("weights/pushgn-general-v3.pgnw"));
 //   pushgn::PlanningScene ps = pushgn::load_planning_scene("examples/five_boxes.json");
 //   pushgn::Goal goal = pushgn::parse_goal("right_of(brown_box, orange_box)", ps.scene);
 //   goal.frame = ps.frame;

@@ -3,7 +3,7 @@
  * Worked example (error handling shortened):
  *
  *     pushgn_model* model = NULL;
- *     if (pushgn_model_load("weights/pushgn-general-v2.pgnw", &model) != PUSHGN_OK) {
+ *     if (pushgn_model_load("weights/pushgn-general-v3.pgnw", &model) != PUSHGN_OK) {
  *       fprintf(stderr, "%s\n", pushgn_last_error());
  *       return 1;
  *     }

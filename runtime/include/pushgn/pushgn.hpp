@@ -1,7 +1,7 @@
 // pushgn C++ API: everything a robot program needs to predict pushes, in one include (the
 // planner is pushgn/planner.hpp, library pushgn::planner).
 //
-//   pushgn::Predictor predictor(pushgn::Model::load("weights/pushgn-general-v2.pgnw"));
+//   pushgn::Predictor predictor(pushgn::Model::load("weights/pushgn-general-v3.pgnw"));
 //   pushgn::Scene scene = pushgn::load_scene("examples/two_boxes.json");
 //   std::vector<pushgn::Push> pushes = {{{1, 0, 0}, {0.45, 0.0, 0.065}}};
 //   std::vector<pushgn::Scene> after;

@@ -5,7 +5,7 @@
  * Worked example (error handling shortened):
  *
  *     pushgn_model* model = NULL;
- *     if (pushgn_model_load("weights/pushgn-general-v2.pgnw", &model) != PUSHGN_OK) return 1;
+ *     if (pushgn_model_load("weights/pushgn-general-v3.pgnw", &model) != PUSHGN_OK) return 1;
  *     pushgn_planner* planner = NULL;
  *     pushgn_planner_create_from_model(model, &planner);  // or pushgn_planner_create(path, ...)
  *     pushgn_object boxes[2] = {{{0.45, 0.10, 0.05}, {1,0,0, 0,1,0, 0,0,1}, {0.1, 0.1, 0.1}},
