@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "cli_runner.hpp"
 
@@ -210,6 +211,52 @@ TEST_F(PlanCli, PhysicsPlanningAndEvaluationInMujoco) {
     r = run("evalplan --weights " + weights + " --tasks 1 --seed 1 --pose-noise " + bad);
     EXPECT_EQ(r.code, 2) << bad;
     EXPECT_NE(r.out.find("--pose-noise expects"), std::string::npos) << r.out;
+  }
+}
+
+// --trace: every replanning step of the loop, the goal as seen and as it is; without pose noise
+// the two agree, and the last line judges the end as the task's row does.
+TEST_F(PlanCli, EvalplanTraceShowsEachStepAsSeenAndAsItIs) {
+  const std::string json = temp("trace.json");
+  for (const std::string noise : {"--pose-noise 0,0", "--pose-noise 0.01,3"}) {
+    const Result r = run("evalplan --weights " + weights + " --tasks 2 --seed 3 --candidates 8 --max-pushes 2 " +
+                         "--family noisy --quiet --trace " + noise + " --json " + json);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const nlohmann::json doc = nlohmann::json::parse(slurp(json));
+    std::istringstream lines(r.out);
+    std::string line, seen, truly;
+    int steps = 0, ends = 0, agree = 0, disagree = 0;
+    while (std::getline(lines, line)) {
+      if (line.rfind("trace task ", 0) == 0) {
+        if (line.find("the end after") != std::string::npos)
+          ++ends;
+        else
+          ++steps;
+      }
+      if (line.rfind("  as seen: ", 0) == 0) seen = line.substr(11);
+      if (line.rfind("  truly:   ", 0) == 0) truly = line.substr(11);
+      if (line.rfind("  plan: ", 0) == 0) (seen == truly ? agree : disagree) += 1;
+    }
+    EXPECT_EQ(ends, 2) << r.out;
+    EXPECT_GE(steps, 2) << r.out;
+    if (noise == "--pose-noise 0,0")
+      EXPECT_EQ(disagree, 0) << r.out;
+    else
+      EXPECT_GT(disagree, 0) << r.out;
+    // The end lines are the last "truly" of each task; a task failed exactly where one says "(fails)".
+    ASSERT_EQ(doc["rows"].size(), 2u);
+    std::vector<std::string> end_lines;
+    std::istringstream again(r.out);
+    bool after_end = false;
+    while (std::getline(again, line)) {
+      if (after_end && line.rfind("  truly:   ", 0) == 0) end_lines.push_back(line);
+      after_end = line.find("the end after") != std::string::npos;
+    }
+    ASSERT_EQ(end_lines.size(), 2u) << r.out;
+    for (std::size_t t = 0; t < 2; ++t) {
+      const bool failed = end_lines[t].find("(fails)") != std::string::npos;
+      EXPECT_EQ(failed, !doc["rows"][t]["model"]["success"].get<bool>()) << end_lines[t];
+    }
   }
 }
 

@@ -24,7 +24,7 @@ const char* const kEvalplanUsage =
     "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
     "                       [--physics] [--heuristic] [--open-loop] [--first T] [--cone C] [--json OUT.json]\n"
     "                       [--family F] [--pose-noise M,DEG] [--noise-samples M] [--no-fusion] [--bf16 | --int8]\n"
-    "                       [--mirror-average] [--quiet]\n"
+    "                       [--mirror-average] [--quiet] [--trace]\n"
     "\n"
     "Random scenes of the generator's distribution and random relation goals that do not hold\n"
     "yet (docs/planner.md, \"Evaluation\"). A task is feasible when the planner driven by MuJoCo, sampling without\n"
@@ -56,7 +56,9 @@ const char* const kEvalplanUsage =
     "                  (default fp32; docs/performance.md)\n"
     "  --mirror-average  the model predicts every candidate and its mirror image, averaged\n"
     "  --json OUT      write the figures and every task as JSON\n"
-    "  --quiet         no line per task\n";
+    "  --quiet         no line per task\n"
+    "  --trace         write every (re)planning step of the planners' loops to stderr: the goal as\n"
+    "                  the planner sees it and as it truly is, and what the plan decided\n";
 
 namespace {
 
@@ -95,6 +97,33 @@ double smallest_margin(const GoalResult& r) {
   return r.relations.empty() ? 0.0 : m;
 }
 
+// One line of a goal's state for --trace: each relation's normalised margin, and the stay-put
+// object that moved most (by the larger fraction of its budget), e.g.
+// "behind(box7, box1) +0.31; stay-put worst box3 0.4 cm 1.2 deg".
+std::string goal_summary(const GoalResult& r, const Goal& goal, const Scene& scene) {
+  std::string s;
+  char buf[96];
+  for (std::size_t i = 0; i < r.relations.size() && i < goal.relations.size(); ++i) {
+    std::snprintf(buf, sizeof buf, " %+.3f%s", r.relations[i].normalized_margin,
+                  r.relations[i].holds ? "" : " (fails)");
+    s += (i ? ", " : "") + relation_to_string(goal.relations[i], scene) + buf;
+  }
+  const StayPutResult* worst = nullptr;
+  const auto used = [&](const StayPutResult& x) {
+    return std::max(x.moved / goal.thresholds.stay_move, x.turned_deg / goal.thresholds.stay_turn_deg);
+  };
+  for (const StayPutResult& x : r.stay_put) {
+    if (!worst || used(x) > used(*worst)) worst = &x;
+  }
+  if (worst) {
+    const Object& o = scene.objects[static_cast<std::size_t>(worst->object)];
+    std::snprintf(buf, sizeof buf, " %.2f cm %.1f deg%s", worst->moved * 100, worst->turned_deg,
+                  worst->ok ? "" : " (fails)");
+    s += "; stay-put worst " + (o.name.empty() ? std::to_string(worst->object) : o.name) + buf;
+  }
+  return s;
+}
+
 // Wilson score interval of k successes in n trials at 95 %.
 std::pair<double, double> wilson95(int k, int n) {
   if (n == 0) return {0.0, 1.0};
@@ -124,7 +153,7 @@ double mean(const std::vector<double>& v) {
 // and the result is judged on, the true poses.
 Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::GeneratorConfig& config,
                     const PlanOptions& options, bool closed_loop, const PoseNoise& noise, bool fuse, std::uint64_t seed,
-                    std::uint64_t index) {
+                    std::uint64_t index, std::FILE* trace) {
   Outcome o;
   const Scene& initial = task.scene;
   Scene now = initial;
@@ -143,6 +172,17 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
     ++observations;
     const Plan plan = planner.plan(filter.scene(), task.goal, opt, origin);
     o.plan_ms += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    if (trace) {
+      std::fprintf(
+          trace,
+          "trace task %llu, %d push%s left\n  as seen: %s\n  truly:   %s\n  plan: %s, %s, %zu push%s, predicted %s\n",
+          static_cast<unsigned long long>(index), left, left == 1 ? "" : "es",
+          goal_summary(evaluate_goal(filter.origin(), filter.scene(), task.goal, origin.pushed), task.goal, initial)
+              .c_str(),
+          goal_summary(evaluate_goal(initial, now, task.goal, origin.pushed), task.goal, initial).c_str(),
+          plan.satisfied ? "satisfied" : "not satisfied", plan.robust ? "robust" : "not robust", plan.pushes.size(),
+          plan.pushes.size() == 1 ? "" : "es", goal_summary(plan.result, task.goal, initial).c_str());
+    }
     if (pushes.empty()) {  // the claim made before acting
       o.predicted = plan.satisfied;
       o.predicted_margin = smallest_margin(plan.result);
@@ -168,6 +208,11 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
   }
   o.pushes = static_cast<int>(pushes.size());
   const GoalResult result = evaluate_goal(initial, now, task.goal, origin.pushed);
+  if (trace) {
+    std::fprintf(trace, "trace task %llu, the end after %d push%s\n  truly:   %s\n",
+                 static_cast<unsigned long long>(index), o.pushes, o.pushes == 1 ? "" : "es",
+                 goal_summary(result, task.goal, initial).c_str());
+  }
   // A push that met a fixture fails the task, whatever became of the goal.
   o.success = result.satisfied && o.fixture_hits == 0;
   o.failed = o.fixture_hits > 0 ? "fixture" : broken(result);
@@ -236,25 +281,11 @@ nlohmann::json stats_json(const MethodStats& m) {
 }  // namespace
 
 int run_evalplan(const std::vector<std::string>& argv) {
-  const Args args(argv, {{"weights", true},
-                         {"tasks", true},
-                         {"seed", true},
-                         {"first", true},
-                         {"max-pushes", true},
-                         {"candidates", true},
-                         {"physics", false},
-                         {"heuristic", false},
-                         {"json", true},
-                         {"quiet", false},
-                         {"open-loop", false},
-                         {"family", true},
-                         {"pose-noise", true},
-                         {"noise-samples", true},
-                         {"no-fusion", false},
-                         {"bf16", false},
-                         {"int8", false},
-                         {"mirror-average", false},
-                         {"cone", true}});
+  const Args args(argv, {{"weights", true},    {"tasks", true},           {"seed", true},       {"first", true},
+                         {"max-pushes", true}, {"candidates", true},      {"physics", false},   {"heuristic", false},
+                         {"json", true},       {"quiet", false},          {"open-loop", false}, {"family", true},
+                         {"pose-noise", true}, {"noise-samples", true},   {"no-fusion", false}, {"bf16", false},
+                         {"int8", false},      {"mirror-average", false}, {"trace", false},     {"cone", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const long long tasks = args.integer("tasks", -1), seed = args.integer("seed", -1), first = args.integer("first", 0);
   if (tasks < 1) throw UsageError{"--tasks must be >= 1"};
@@ -264,6 +295,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
   if (max_pushes < 1 || max_pushes > 5) throw UsageError{"--max-pushes must be in 1..5"};
   if (candidates < 1 || candidates > 100000) throw UsageError{"--candidates must be in 1..100000"};
   const bool quiet = args.has("quiet"), closed_loop = !args.has("open-loop");
+  std::FILE* const trace = args.has("trace") ? stderr : nullptr;
   TaskFamily family = TaskFamily::basic;
   try {
     family = parse_task_family(args.get("family", "basic"));
@@ -328,7 +360,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
     PlanOptions mo = model_options;
     mo.seed = o.seed;
     const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop, noise, fuse,
-                                   static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
+                                   static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t), trace);
     add(model, mr, feasible);
     nlohmann::json row = {{"task", t},
                           {"objects", task.scene.objects.size()},
@@ -353,7 +385,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
       PlanOptions po = options;
       po.seed = o.seed;
       const Outcome pr = run_planner(physics_planner, task, config, po, closed_loop, noise, fuse,
-                                     static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t));
+                                     static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t), trace);
       add(physics, pr, feasible);
       row["physics"] = {{"predicted", pr.predicted},
                         {"success", pr.success},
