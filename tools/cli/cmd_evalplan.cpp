@@ -182,6 +182,14 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
           goal_summary(evaluate_goal(initial, now, task.goal, origin.pushed), task.goal, initial).c_str(),
           plan.satisfied ? "satisfied" : "not satisfied", plan.robust ? "robust" : "not robust", plan.pushes.size(),
           plan.pushes.size() == 1 ? "" : "es", goal_summary(plan.result, task.goal, initial).c_str());
+      if (plan.pushes.size() > 1) {  // what the next look will be compared with
+        std::vector<char> moved = origin.pushed;
+        moved[plan.pushes[0].target] = 1;
+        std::fprintf(
+            trace, "  its first push predicted: %s\n",
+            goal_summary(evaluate_goal(filter.origin(), plan.pushes[0].predicted, task.goal, moved), task.goal, initial)
+                .c_str());
+      }
     }
     if (pushes.empty()) {  // the claim made before acting
       o.predicted = plan.satisfied;
