@@ -225,33 +225,24 @@ TEST_F(PlanCli, EvalplanTraceShowsEachStepAsSeenAndAsItIs) {
     const nlohmann::json doc = nlohmann::json::parse(slurp(json));
     std::istringstream lines(r.out);
     std::string line, seen, truly;
-    int steps = 0, ends = 0, agree = 0, disagree = 0;
+    std::vector<std::string> end_lines;  // the "truly" line after each "the end after"
+    int steps = 0, agree = 0, disagree = 0;
+    bool after_end = false;
     while (std::getline(lines, line)) {
-      if (line.rfind("trace task ", 0) == 0) {
-        if (line.find("the end after") != std::string::npos)
-          ++ends;
-        else
-          ++steps;
-      }
+      if (after_end && line.rfind("  truly:   ", 0) == 0) end_lines.push_back(line);
+      after_end = line.rfind("trace task ", 0) == 0 && line.find("the end after") != std::string::npos;
+      if (line.rfind("trace task ", 0) == 0 && !after_end) ++steps;
       if (line.rfind("  as seen: ", 0) == 0) seen = line.substr(11);
       if (line.rfind("  truly:   ", 0) == 0) truly = line.substr(11);
       if (line.rfind("  plan: ", 0) == 0) (seen == truly ? agree : disagree) += 1;
     }
-    EXPECT_EQ(ends, 2) << r.out;
     EXPECT_GE(steps, 2) << r.out;
     if (noise == "--pose-noise 0,0")
       EXPECT_EQ(disagree, 0) << r.out;
     else
       EXPECT_GT(disagree, 0) << r.out;
-    // The end lines are the last "truly" of each task; a task failed exactly where one says "(fails)".
+    // One end per task; a task failed exactly where its end line says "(fails)".
     ASSERT_EQ(doc["rows"].size(), 2u);
-    std::vector<std::string> end_lines;
-    std::istringstream again(r.out);
-    bool after_end = false;
-    while (std::getline(again, line)) {
-      if (after_end && line.rfind("  truly:   ", 0) == 0) end_lines.push_back(line);
-      after_end = line.find("the end after") != std::string::npos;
-    }
     ASSERT_EQ(end_lines.size(), 2u) << r.out;
     for (std::size_t t = 0; t < 2; ++t) {
       const bool failed = end_lines[t].find("(fails)") != std::string::npos;

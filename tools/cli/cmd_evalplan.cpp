@@ -153,7 +153,7 @@ double mean(const std::vector<double>& v) {
 // and the result is judged on, the true poses.
 Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::GeneratorConfig& config,
                     const PlanOptions& options, bool closed_loop, const PoseNoise& noise, bool fuse, std::uint64_t seed,
-                    std::uint64_t index, std::FILE* trace) {
+                    std::uint64_t index, std::FILE* trace, const char* method) {
   Outcome o;
   const Scene& initial = task.scene;
   Scene now = initial;
@@ -175,8 +175,9 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
     if (trace) {
       std::fprintf(
           trace,
-          "trace task %llu, %d push%s left\n  as seen: %s\n  truly:   %s\n  plan: %s, %s, %zu push%s, predicted %s\n",
-          static_cast<unsigned long long>(index), left, left == 1 ? "" : "es",
+          "trace task %llu (%s), %d push%s left\n  as seen: %s\n  truly:   %s\n  plan: %s, %s, %zu push%s, predicted "
+          "%s\n",
+          static_cast<unsigned long long>(index), method, left, left == 1 ? "" : "es",
           goal_summary(evaluate_goal(filter.origin(), filter.scene(), task.goal, origin.pushed), task.goal, initial)
               .c_str(),
           goal_summary(evaluate_goal(initial, now, task.goal, origin.pushed), task.goal, initial).c_str(),
@@ -217,8 +218,8 @@ Outcome run_planner(Planner& planner, const EvalTask& task, const datagen::Gener
   o.pushes = static_cast<int>(pushes.size());
   const GoalResult result = evaluate_goal(initial, now, task.goal, origin.pushed);
   if (trace) {
-    std::fprintf(trace, "trace task %llu, the end after %d push%s\n  truly:   %s\n",
-                 static_cast<unsigned long long>(index), o.pushes, o.pushes == 1 ? "" : "es",
+    std::fprintf(trace, "trace task %llu (%s), the end after %d push%s\n  truly:   %s\n",
+                 static_cast<unsigned long long>(index), method, o.pushes, o.pushes == 1 ? "" : "es",
                  goal_summary(result, task.goal, initial).c_str());
   }
   // A push that met a fixture fails the task, whatever became of the goal.
@@ -368,7 +369,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
     PlanOptions mo = model_options;
     mo.seed = o.seed;
     const Outcome mr = run_planner(model_planner, task, config, mo, closed_loop, noise, fuse,
-                                   static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t), trace);
+                                   static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t), trace, "model");
     add(model, mr, feasible);
     nlohmann::json row = {{"task", t},
                           {"objects", task.scene.objects.size()},
@@ -393,7 +394,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
       PlanOptions po = options;
       po.seed = o.seed;
       const Outcome pr = run_planner(physics_planner, task, config, po, closed_loop, noise, fuse,
-                                     static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t), trace);
+                                     static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(t), trace, "physics");
       add(physics, pr, feasible);
       row["physics"] = {{"predicted", pr.predicted},
                         {"success", pr.success},
