@@ -28,6 +28,7 @@ def test_model_properties(model):
     assert model.architecture["steps"] == 10
     assert model.architecture["box_frames"] == "canonical"
     assert model.architecture["pusher_inputs"] is True
+    assert model.architecture["aggregation"] == "sum"
     assert json.loads(model.metadata)["backend"] == "native-fp32"
 
 

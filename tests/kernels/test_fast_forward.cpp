@@ -178,6 +178,54 @@ TEST_P(FastForward, ArbitraryEdgeLists) {
   expect_close(fast(p, b, options()), reference(p, b), precision());
 }
 
+// Mean aggregation (docs/model.md) against the reference, on complete graphs of mixed counts and
+// on incomplete, shuffled edge lists (nodes without incoming edges, receivers out of order). It
+// changes every graph with edges and none without (a one-node graph pools its node alone).
+TEST_P(FastForward, MeanAggregation) {
+  std::mt19937_64 rng(28);
+  Architecture a = Architecture::paper();
+  a.aggregation = Aggregation::mean;
+  ModelParams mean = ModelParams::random(a, 39);
+  std::vector<int> counts = test::random_counts(20, 1, 10, rng);
+  counts[0] = counts[7] = 1;
+  const GraphBatch full = test::random_batch(counts, rng);
+  const GraphPrediction got = fast(mean, full, options());
+  expect_close(got, reference(mean, full), precision());
+
+  ModelParams sum = mean;
+  sum.arch.aggregation = Aggregation::sum;
+  const GraphPrediction summed = fast(sum, full, options());
+  int with_edges = 0;
+  for (int g = 0; g < full.graphs(); ++g) {
+    const auto first = got.nodes.begin() + full.node_offset[g] * kNodeFeatures;
+    const auto last = got.nodes.begin() + full.node_offset[g + 1] * kNodeFeatures;
+    const bool same = std::equal(first, last, summed.nodes.begin() + full.node_offset[g] * kNodeFeatures);
+    const bool edges = full.edge_offset[g + 1] > full.edge_offset[g];
+    EXPECT_EQ(same, !edges) << "graph " << g;
+    with_edges += edges;
+  }
+  EXPECT_GT(with_edges, 10);
+
+  GraphBatch sparse;
+  sparse.nodes = full.nodes;
+  sparse.node_offset = full.node_offset;
+  sparse.pushers = full.pushers;
+  for (int g = 0; g < full.graphs(); ++g) {
+    std::vector<int> kept;
+    for (int k = full.edge_offset[g]; k < full.edge_offset[g + 1]; ++k) {
+      if (full.receivers[k] % 3 != 0 && rng() % 2 == 0) kept.push_back(k);
+    }
+    std::shuffle(kept.begin(), kept.end(), rng);
+    for (int k : kept) {
+      sparse.edges.insert(sparse.edges.end(), &full.edges[k * kEdgeFeatures], &full.edges[(k + 1) * kEdgeFeatures]);
+      sparse.senders.push_back(full.senders[k]);
+      sparse.receivers.push_back(full.receivers[k]);
+    }
+    sparse.edge_offset.push_back(static_cast<std::int32_t>(sparse.senders.size()));
+  }
+  expect_close(fast(mean, sparse, options()), reference(mean, sparse), precision());
+}
+
 // Same bytes for any thread count, and a graph's result does not depend on its batch.
 TEST_P(FastForward, DeterministicAcrossThreadsAndBatches) {
   std::mt19937_64 rng(24);

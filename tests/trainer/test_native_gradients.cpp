@@ -60,6 +60,7 @@ struct Case {
   std::vector<int> objects;
   bool fp64;
   bool pushers = false;  // a model with pusher inputs, each push its own pusher
+  bool mean = false;     // mean aggregation
 };
 
 // fp64: the reference path (EigenDense<double>); fp32: the fast path (KernelDense).
@@ -72,6 +73,7 @@ TEST_P(NativeAgainstTorch, LossGradientsAndRunningStatistics) {
   const PushBatch batch = native_batch(c.objects, 22, &norm, c.pushers);
   Architecture arch = canonical_paper();
   arch.set_pusher_inputs(c.pushers);
+  if (c.mean) arch.aggregation = Aggregation::mean;
   GraphNetwork torch_net(arch, norm);
   torch_net->train();
   std::unique_ptr<Network<double>> net64;
@@ -145,10 +147,17 @@ INSTANTIATE_TEST_SUITE_P(Batches, NativeAgainstTorch,
                                            Case{{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, false},
                                            Case{{1, 1, 1, 1}, true},  // N = 1: no edges at all
                                            Case{{5, 1, 3, 2, 4, 3}, false}, Case{{5, 1, 3, 2, 4, 3, 10}, true, true},
-                                           Case{{5, 1, 3, 2, 4, 3, 10}, false, true}),
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, false, true},
+                                           // Mean aggregation. Not fp32 on the 1-10 batch: with these
+                                           // jittered weights one batch-norm offset of the edge MLP is
+                                           // ill-conditioned there (4e-3 in fp32, mean or sum alike:
+                                           // torch seed 23 shows it for sum), exact in fp64 (1e-14).
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, true, false, true},
+                                           Case{{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, true, false, true},
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, false, false, true}),
                          [](const ::testing::TestParamInfo<Case>& i) {
                            return std::string(i.param.fp64 ? "fp64" : "fp32") + (i.param.pushers ? "_pusher" : "") +
-                                  "_" + std::to_string(i.index);
+                                  (i.param.mean ? "_mean" : "") + "_" + std::to_string(i.index);
                          });
 
 }  // namespace

@@ -64,10 +64,14 @@ void expect_same_gradients(const Network<A>& a, const Network<B>& b, double tole
   }
 }
 
-TEST(NativeNetwork, GradientsMatchFiniteDifferencesInDouble) {
+class NativeNetworkAggregation : public ::testing::TestWithParam<Aggregation> {};
+
+TEST_P(NativeNetworkAggregation, GradientsMatchFiniteDifferencesInDouble) {
   Normalisation norm;
   const PushBatch batch = native_batch({1, 3, 2, 4, 1, 2}, 11, &norm);
-  Network<double> net(test::tiny_architecture(), norm, std::make_unique<EigenDense<double>>());
+  Architecture arch = test::tiny_architecture();
+  arch.aggregation = GetParam();
+  Network<double> net(arch, norm, std::make_unique<EigenDense<double>>());
   net.initialise(5);
   // Move gamma and beta away from 1 and 0 so that their gradients are generic.
   std::mt19937_64 rng(3);
@@ -91,6 +95,12 @@ TEST(NativeNetwork, GradientsMatchFiniteDifferencesInDouble) {
   }
   EXPECT_GT(checked, 500u);
 }
+
+INSTANTIATE_TEST_SUITE_P(NativeNetwork, NativeNetworkAggregation,
+                         ::testing::Values(Aggregation::sum, Aggregation::mean),
+                         [](const ::testing::TestParamInfo<Aggregation>& i) {
+                           return std::string(i.param == Aggregation::mean ? "mean" : "sum");
+                         });
 
 // The three products of KernelDense, on every ISA, against EigenDense in double: widths that are
 // and are not multiples of the tiles, bias or none, overwrite or accumulate, long k.

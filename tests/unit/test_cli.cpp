@@ -5,6 +5,7 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "pushgn/model.hpp"
 
 namespace {
 
@@ -60,6 +61,21 @@ TEST(Cli, PredictAndInfo) {
   r = run("info " + w);
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("parameters:      255826"), std::string::npos) << r.out;
+}
+
+// info names the aggregation the file holds (docs/model.md, "Aggregation").
+TEST(Cli, InfoNamesTheAggregation) {
+  const std::string sum = temp("cli_sum.pgnw"), mean = temp("cli_mean.pgnw");
+  ASSERT_EQ(run("random-weights --out " + sum).code, 0);
+  pushgn::Architecture a = pushgn::Architecture::paper();
+  a.aggregation = pushgn::Aggregation::mean;
+  pushgn::write_weights(mean, pushgn::ModelParams::random(a, 3));
+  Result r = run("info " + sum);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("aggregation:     sum;"), std::string::npos) << r.out;
+  r = run("info " + mean);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("aggregation:     mean"), std::string::npos) << r.out;
 }
 
 TEST(Cli, ErrorsAreOneLineAndNonZero) {

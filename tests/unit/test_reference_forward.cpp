@@ -63,6 +63,33 @@ TEST(ReferenceForward, HandComputedModel) {
   EXPECT_LT(test::max_abs_diff(out.edges, b.edges), 1e-6);
 }
 
+// Mean aggregation: the node update sees the mean of its incoming edges, E_r / 2 with two senders.
+TEST(ReferenceForward, MeanAggregationDividesByTheIncomingCount) {
+  ModelParams p = hand_model();
+  p.arch.aggregation = Aggregation::mean;
+  Scene s;
+  for (double x : {0.1, 0.3, 0.6}) {
+    Object o;
+    o.position = {x, 0.05 * x, 0.065};
+    o.size = {0.1, 0.1, 0.1};
+    s.objects.push_back(o);
+  }
+  const Push push{{1, 0, 0}, {0, 0, 0.065}};
+  const GraphBatch b = build_push_graphs(s, std::span(&push, 1));
+  GraphPrediction out;
+  detail::reference_forward(p, b, out);
+  for (int r = 0; r < 3; ++r) {
+    const double xr = s.objects[r].position[0];
+    double incoming = 0;
+    for (int snd = 0; snd < 3; ++snd) {
+      if (snd != r) incoming += std::max(0.0, xr - s.objects[snd].position[0]);
+    }
+    // As the sum model with E_r / 2 for E_r: v2 = x_r + 2 (E_r / 2).
+    const double v2 = xr + incoming;
+    EXPECT_NEAR(out.nodes[r * kNodeFeatures + 0], xr + 2.0 * v2 + 0.1, 1e-6) << "node " << r;
+  }
+}
+
 TEST(ReferenceForward, AbsoluteModeDoesNotAddInput) {
   ModelParams p = hand_model();
   p.arch.output = OutputMode::absolute;

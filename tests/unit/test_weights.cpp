@@ -185,6 +185,34 @@ TEST(Weights, PusherInputsAreVersion3AndTheirFieldIsChecked) {
   EXPECT_NE(error_of(b).find("descriptor"), std::string::npos) << error_of(b);
 }
 
+// Mean aggregation is version 4 (the version 3 layout); the field is checked against the version.
+TEST(Weights, MeanAggregationIsVersion4AndItsFieldIsChecked) {
+  Architecture arch = test::small_architecture(8, 3);
+  arch.aggregation = Aggregation::mean;
+  const ModelParams p = ModelParams::random(arch, 5);
+  std::vector<std::byte> b = serialize_weights(p);
+  EXPECT_EQ(get_u32(b, pgnw::kOffVersion), pgnw::kVersionMean);
+  const ModelParams q = parse_weights(b);
+  EXPECT_EQ(q.arch.aggregation, Aggregation::mean);
+  EXPECT_FALSE(q.arch.pusher_inputs);
+  EXPECT_EQ(q.arch.box_frames, BoxFrames::given);
+  EXPECT_EQ(serialize_weights(q), b);
+
+  const std::uint64_t desc = get_u64(b, pgnw::kOffDescOffset);
+  ASSERT_EQ(get_u32(b, desc + 8 * 4), 1u);  // aggregation, after the eight widths
+  put_u32(b, desc + 8 * 4, 2);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("aggregation 2"), std::string::npos) << error_of(b);
+  // Relabelled version 3 (same layout): a version 3 file cannot name mean aggregation.
+  b = serialize_weights(p);
+  put_u32(b, pgnw::kOffVersion, 3);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("aggregation 1 is not defined in format version 3"), std::string::npos) << error_of(b);
+  // A sum model keeps its older version, byte for byte.
+  arch.aggregation = Aggregation::sum;
+  EXPECT_EQ(get_u32(serialize_weights(ModelParams::random(arch, 5)), pgnw::kOffVersion), 1u);
+}
+
 TEST(Weights, NonFiniteValuesAndBadStdAreRejected) {
   ModelParams p = ModelParams::random(test::small_architecture(8, 3), 5);
   p.mlps[kCoreNode][0].weight[3] = NAN;

@@ -35,7 +35,8 @@ int run_info(const std::vector<std::string>& argv) {
   std::printf("latent sizes:    node %d, edge %d, global %d\n", a.node_latent, a.edge_latent, a.global_latent);
   std::printf("process steps:   %d (core weights shared, %s)\n", a.steps,
               a.residual ? "residual updates" : "latents replaced");
-  std::printf("aggregation:     sum; activation: ReLU\n");
+  std::printf("aggregation:     %s; activation: ReLU\n",
+              a.aggregation == Aggregation::mean ? "mean (pooled sums divided by their counts)" : "sum");
   std::printf("normalisation:   %s\n", a.batch_norm ? "batch norm per step, folded into per-step scale/shift" : "none");
   std::printf("output:          %s\n",
               a.output == OutputMode::delta ? "delta (after - before, push frame)" : "absolute (push frame)");

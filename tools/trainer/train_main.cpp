@@ -61,6 +61,8 @@ const char* const kUsage =
     "  --keep-tipped           also train on pushes with a tipped box, one off its base face before or\n"
     "                          after the push (default: left out)\n"
     "  --process-steps N       core applications (default 10)\n"
+    "  --aggregation A         sum (default, the paper's) | mean (each pooled sum divided by its\n"
+    "                          count; docs/model.md, \"Aggregation\")\n"
     "  --output MODE           delta (default) | absolute\n"
     "  --box-frames F          canonical (default: each box in its canonical frame, docs/model.md)\n"
     "                          | given (rotations and sizes as recorded, the v1 models)\n"
@@ -99,7 +101,7 @@ Options parse(const std::vector<std::string>& argv) {
                                    {"process-steps", true},  {"output", true},
                                    {"box-frames", true},     {"progress-every", true},
                                    {"backend", true},        {"max-steps", true},
-                                   {"pusher-inputs", false}});
+                                   {"pusher-inputs", false}, {"aggregation", true}});
   if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
   Options o;
   o.backend = a.get("backend", o.backend);
@@ -156,6 +158,11 @@ Options parse(const std::vector<std::string>& argv) {
   }
   s.arch.box_frames = frames == "canonical" ? pushgn::BoxFrames::canonical : pushgn::BoxFrames::given;
   s.arch.set_pusher_inputs(a.has("pusher-inputs"));
+  const std::string aggregation = a.get("aggregation", "sum");
+  if (aggregation != "sum" && aggregation != "mean") {
+    throw UsageError{"--aggregation expects sum or mean, got '" + aggregation + "'"};
+  }
+  s.arch.aggregation = aggregation == "mean" ? pushgn::Aggregation::mean : pushgn::Aggregation::sum;
   return o;
 }
 

@@ -204,6 +204,7 @@ nlohmann::json settings_json(const TrainSettings& s, const std::string& backend)
           {"output", s.arch.output == OutputMode::delta ? "delta" : "absolute"},
           {"box_frames", s.arch.box_frames == BoxFrames::canonical ? "canonical" : "given"},
           {"pusher_inputs", s.arch.pusher_inputs},
+          {"aggregation", s.arch.aggregation == Aggregation::mean ? "mean" : "sum"},
           {"loss", "MSE(node features without size) + MSE(edge features), normalised targets"},
           {"optimizer", "Adam"}};
 }

@@ -17,7 +17,10 @@
 
 namespace pushgn {
 
-enum class Aggregation : std::uint32_t { sum = 0 };
+// How messages are pooled (docs/model.md, "Aggregation"): sum adds a node's incoming edges and
+// a graph's nodes and edges (the paper's); mean divides each of those sums by its count, so the
+// pooled latents keep their scale whatever the number of boxes.
+enum class Aggregation : std::uint32_t { sum = 0, mean = 1 };
 enum class Activation : std::uint32_t { relu = 0 };
 // absolute: the decoder predicts the after-push node features; delta: it predicts
 // after - before, added to the input features.

@@ -41,6 +41,8 @@ struct ChunkWorkspace {
   AlignedBuffer<std::int32_t> receiver_edges;                // edges sorted by receiver (unsorted input)
   AlignedBuffer<std::int32_t> graph_offset;                  // [graphs + 1] nodes per graph
   AlignedBuffer<std::int32_t> fill;                          // counting-sort cursor per node
+  AlignedBuffer<float> in_degree;                            // mean aggregation: [nodes] incoming edges,
+  AlignedBuffer<float> graph_nodes, graph_edges;             // [graphs] nodes and edges per graph
 
   // Grows the buffers to hold `size` for `model` (no-op when they already do).
   void reserve(const PackedModel& model, const ChunkSize& size);

@@ -4,7 +4,8 @@
 // with W_s v, W_r v once per node and W_u u once per graph; the per-edge and per-node sums enter
 // the micro-kernel as its initial accumulator. Receiver sums are segmented sums over the
 // receiver-major edge order (or over a receiver index for other orders), and the per-graph edge
-// sum is the sum of the receiver sums.
+// sum is the sum of the receiver sums. Mean aggregation divides each sum by its count once it
+// is formed (the graph's edge sum is taken from the receiver sums before they are divided).
 #include "exec/forward_chunk.hpp"
 
 #include <span>
@@ -175,6 +176,25 @@ class ChunkForward {
       for (std::size_t k = 0; k < edges_; ++k) order[fill[receiver[k]]++] = static_cast<std::int32_t>(k);
       receiver_edges_ = order;
     }
+    if (m_.mean) {
+      float* in_degree = ws_.in_degree.data();
+      float* graph_nodes = ws_.graph_nodes.data();
+      float* graph_edges = ws_.graph_edges.data();
+      for (std::size_t i = 0; i < nodes_; ++i) in_degree[i] = static_cast<float>(offset[i + 1] - offset[i]);
+      for (std::size_t g = 0; g < graphs_; ++g) {
+        graph_nodes[g] = static_cast<float>(graph_offset[g + 1] - graph_offset[g]);
+        graph_edges[g] = static_cast<float>(b_.edge_offset[g0_ + g + 1] - b_.edge_offset[g0_ + g]);
+      }
+    }
+  }
+
+  // Mean aggregation: rows[r][0..cols) /= count[r] where count[r] > 0 (a zero count pooled nothing).
+  static void divide_rows(std::size_t rows, int cols, const float* count, float* x, std::size_t stride) {
+    for (std::size_t r = 0; r < rows; ++r) {
+      if (count[r] <= 0) continue;
+      float* row = x + r * stride;
+      for (int c = 0; c < cols; ++c) row[c] /= count[r];
+    }
   }
 
   void encode() {
@@ -226,9 +246,16 @@ class ChunkForward {
     chain(kt_, step, edges_, &m_.edge_first, m_.edge_rest, e_rows, edge_start, edge_hidden, f32(e_new, s_.e), quant(),
           e8_ ? &e8 : nullptr);
 
-    // Incoming sums per node, next to v in node_in; then the edge residual (quantised for the
+    // Incoming sums per node, next to v in node_in, and the graph's edge sum from them (sum e'
+    // over the graph = sum of its nodes' incoming sums); then the edge residual (quantised for the
     // next step's first edge layer as it is written, except after the last: the decoder reads fp32).
+    const std::int32_t* graph_offset = ws_.graph_offset.data();
     kt_.f32_segsum(nodes_, e, e_new, s_.e, ws_.receiver_offset.data(), receiver_edges_, node_in + v, s_.node_in);
+    kt_.f32_segsum(graphs_, e, node_in + v, s_.node_in, graph_offset, nullptr, graph_in + u + v, s_.graph_in);
+    if (m_.mean) {
+      divide_rows(nodes_, e, ws_.in_degree.data(), node_in + v, s_.node_in);
+      divide_rows(graphs_, e, ws_.graph_edges.data(), graph_in + u + v, s_.graph_in);
+    }
     if (e8_ && step + 1 < m_.steps) {
       kt_.f32_vadd_u8_quant(edges_, e, m_.edge_first.kc, e_new, s_.e, ws_.e.data(), s_.e, e8.q, m_.edge_first.kc,
                             e8.row_scale);
@@ -250,10 +277,9 @@ class ChunkForward {
     chain(kt_, step, nodes_, &m_.node_first, m_.node_rest, node_rows, node_start, node_hidden, f32(v_new, s_.v_new),
           quant());
 
-    // Global MLP on [u, sum v', sum e'] (sum e' over the graph = sum of its nodes' incoming sums).
-    const std::int32_t* graph_offset = ws_.graph_offset.data();
+    // Global MLP on [u, sum v', sum e'] (or the means; the edge part was formed above).
     kt_.f32_segsum(graphs_, v, v_new, s_.v_new, graph_offset, nullptr, graph_in + u, s_.graph_in);
-    kt_.f32_segsum(graphs_, e, node_in + v, s_.node_in, graph_offset, nullptr, graph_in + u + v, s_.graph_in);
+    if (m_.mean) divide_rows(graphs_, v, ws_.graph_nodes.data(), graph_in + u, s_.graph_in);
     if (bf16) {
       kt_.f32_bf16_cvt(graphs_, v + e, graph_in + u, s_.graph_in, ws_.graph_in16.data() + u, s_.graph_in16);
     }

@@ -108,6 +108,7 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   global_latent = a.global_latent;
   steps = a.steps;
   residual = a.residual;
+  mean = a.aggregation == Aggregation::mean;
   delta = a.output == OutputMode::delta;
   const auto final_relu = [&](MlpId id) { return a.mlps[id].activate_final; };
 

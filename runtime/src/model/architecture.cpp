@@ -56,7 +56,8 @@ void Architecture::validate() const {
     require(w >= 1 && w <= kMaxWidth, "latent width " + std::to_string(w) + " outside [1, 4096]");
   }
   require(steps >= 1 && steps <= kMaxSteps, "process steps " + std::to_string(steps) + " outside [1, 100]");
-  require(aggregation == Aggregation::sum, "unknown aggregation " + std::to_string(static_cast<unsigned>(aggregation)));
+  require(aggregation == Aggregation::sum || aggregation == Aggregation::mean,
+          "unknown aggregation " + std::to_string(static_cast<unsigned>(aggregation)));
   require(activation == Activation::relu, "unknown activation " + std::to_string(static_cast<unsigned>(activation)));
   require(!batch_norm || batch_norm_folded, "batch norm must be folded into per-step scale/shift");
   require(output == OutputMode::absolute || output == OutputMode::delta,

@@ -2,6 +2,7 @@
 #include "model/reference_forward.hpp"
 
 #include <Eigen/Core>
+#include <vector>
 
 namespace pushgn::detail {
 namespace {
@@ -65,6 +66,17 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
                      normalised(batch.edges.data(), edges, p.edge_in));
   Matrix u = Matrix::Zero(graphs, a.global_latent);
 
+  // Mean aggregation divides each pooled sum by its count (a count of 0 leaves the zero sum).
+  const bool mean = a.aggregation == Aggregation::mean;
+  std::vector<float> in_degree(nodes, 0.0f);
+  for (int k = 0; k < edges; ++k) in_degree[batch.receivers[k]] += 1.0f;
+  const auto divide_rows = [](Matrix& m, const auto& count_of) {
+    for (int r = 0; r < m.rows(); ++r) {
+      const float count = count_of(r);
+      if (count > 0) m.row(r) /= count;
+    }
+  };
+
   for (int step = 0; step < a.steps; ++step) {
     // Edge update on [e, v_sender, v_receiver, u].
     Matrix edge_in(edges, a.edge_latent + 2 * a.node_latent + a.global_latent);
@@ -73,17 +85,22 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
     }
     const Matrix e_new = run_mlp(p.mlps[kCoreEdge], a.mlps[kCoreEdge].activate_final, step, std::move(edge_in));
 
-    // Node update on [v, sum of incoming e', u].
+    // Node update on [v, sum (or mean) of incoming e', u].
     Matrix incoming = Matrix::Zero(nodes, a.edge_latent);
     for (int k = 0; k < edges; ++k) incoming.row(batch.receivers[k]) += e_new.row(k);
+    if (mean) divide_rows(incoming, [&](int i) { return in_degree[i]; });
     Matrix node_in(nodes, a.node_latent + a.edge_latent + a.global_latent);
     for (int i = 0; i < nodes; ++i) node_in.row(i) << v.row(i), incoming.row(i), u.row(node_graph[i]);
     const Matrix v_new = run_mlp(p.mlps[kCoreNode], a.mlps[kCoreNode].activate_final, step, std::move(node_in));
 
-    // Global update on [u, sum v', sum e'].
+    // Global update on [u, sum v', sum e'] (or the means).
     Matrix v_sum = Matrix::Zero(graphs, a.node_latent), e_sum = Matrix::Zero(graphs, a.edge_latent);
     for (int i = 0; i < nodes; ++i) v_sum.row(node_graph[i]) += v_new.row(i);
     for (int k = 0; k < edges; ++k) e_sum.row(edge_graph[k]) += e_new.row(k);
+    if (mean) {
+      divide_rows(v_sum, [&](int g) { return float(batch.node_offset[g + 1] - batch.node_offset[g]); });
+      divide_rows(e_sum, [&](int g) { return float(batch.edge_offset[g + 1] - batch.edge_offset[g]); });
+    }
     Matrix global_in(graphs, a.global_latent + a.node_latent + a.edge_latent);
     global_in << u, v_sum, e_sum;
     const Matrix u_new = run_mlp(p.mlps[kCoreGlobal], a.mlps[kCoreGlobal].activate_final, step, std::move(global_in));

@@ -26,6 +26,7 @@ bool as_bool(std::uint32_t v, const char* field) {
 }  // namespace
 
 std::uint32_t format_version(const Architecture& a) {
+  if (a.aggregation == Aggregation::mean) return kVersionMean;
   if (a.pusher_inputs) return kVersionPusher;
   return a.box_frames == BoxFrames::given ? kVersionGiven : kVersionCanonical;
 }
@@ -65,7 +66,13 @@ Architecture decode_descriptor(std::span<const std::byte> block, std::uint32_t v
   a.edge_latent = as_int(r.u32(), "edge_latent");
   a.global_latent = as_int(r.u32(), "global_latent");
   a.steps = as_int(r.u32(), "steps");
-  a.aggregation = static_cast<Aggregation>(r.u32());
+  const std::uint32_t aggregation = r.u32();
+  // Mean aggregation came with version 4: an older file that names it is corrupt, not a mean model.
+  if (aggregation > 1 || (aggregation == 1 && version < kVersionMean)) {
+    throw Error("weights: descriptor aggregation " + std::to_string(aggregation) +
+                " is not defined in format version " + std::to_string(version) + " (0 = sum; 1 = mean from version 4)");
+  }
+  a.aggregation = static_cast<Aggregation>(aggregation);
   a.activation = static_cast<Activation>(r.u32());
   a.batch_norm = as_bool(r.u32(), "batch_norm");
   a.batch_norm_folded = as_bool(r.u32(), "batch_norm_folded");

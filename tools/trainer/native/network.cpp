@@ -95,6 +95,17 @@ void scatter_add(Rows<T>& y, const Rows<T>& x, const std::int32_t* index) {
   }
 }
 
+// Mean aggregation: y[r] /= count[r] where count[r] > 0 (a zero count pooled nothing). The same
+// division as the runtime's, so a trained model sees the pooled values it will be run with.
+template <class T>
+void divide_rows(Rows<T>& y, const std::vector<T>& count) {
+  for (std::size_t r = 0; r < y.rows; ++r) {
+    if (count[r] <= T(0)) continue;
+    T* out = y.row(r);
+    for (std::size_t c = 0; c < y.cols; ++c) out[c] /= count[r];
+  }
+}
+
 // Element-wise passes run over chunks of this many rows (ops.for_each_chunk). The chunking does
 // not depend on the thread count, and column sums are kept per chunk and added in chunk order:
 // the same bytes for any number of threads.
@@ -326,10 +337,11 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 
 template <class T>
 struct Network<T>::Workspace {
-  Rows<T> xn, xe, tn, te;           // normalised inputs and targets
-  std::vector<Rows<T>> v, e, u;     // latent states before each step and after the last
-  std::vector<Rows<T>> incoming;    // per step: sum of each node's incoming new edges
-  std::vector<Rows<T>> vsum, esum;  // per step: per-graph sums of the new nodes and edges
+  Rows<T> xn, xe, tn, te;                              // normalised inputs and targets
+  std::vector<Rows<T>> v, e, u;                        // latent states before each step and after the last
+  std::vector<Rows<T>> incoming;                       // per step: sum (mean) of each node's incoming new edges
+  std::vector<Rows<T>> vsum, esum;                     // per step: per-graph sums (means) of the new nodes and edges
+  std::vector<T> in_degree, graph_nodes, graph_edges;  // mean aggregation: the counts divided by
   MlpTape<T> enc_node, enc_edge, dec_node, dec_edge;
   std::vector<std::array<MlpTape<T>, 3>> core;  // per step: edge, node, global
   Rows<T> dv, de, du, dincoming, dvsum, desum;
@@ -470,6 +482,19 @@ double Network<T>::train_step(const PushBatch& b) {
   const std::int32_t* node_graph = b.node_graph.data();
   const std::int32_t* edge_graph = b.edge_graph.data();
 
+  // Mean aggregation's counts: incoming edges per node, nodes and edges per graph.
+  const bool mean = a.aggregation == Aggregation::mean;
+  if (mean) {
+    w.in_degree.assign(nodes, T(0));
+    w.graph_nodes.assign(graphs, T(0));
+    w.graph_edges.assign(graphs, T(0));
+    for (std::size_t k = 0; k < edges; ++k) {
+      w.in_degree[static_cast<std::size_t>(receivers[k])] += T(1);
+      w.graph_edges[static_cast<std::size_t>(edge_graph[k])] += T(1);
+    }
+    for (std::size_t i = 0; i < nodes; ++i) w.graph_nodes[static_cast<std::size_t>(node_graph[i])] += T(1);
+  }
+
   // ---- forward ----
   w.v.resize(steps + 1);
   w.e.resize(steps + 1);
@@ -504,6 +529,10 @@ double Network<T>::train_step(const PushBatch& b) {
       mlp_forward<T>(ops, layout_.mlps[kCoreEdge], P, R, set, in, edges, tape[0], w.proj, w.partial);
       scatter_add(w.incoming[s], tape[0].output(), receivers);
       scatter_add(w.esum[s], tape[0].output(), edge_graph);
+      if (mean) {
+        divide_rows(w.incoming[s], w.in_degree);
+        divide_rows(w.esum[s], w.graph_edges);
+      }
     }
     {
       const Block in[] = {
@@ -512,6 +541,7 @@ double Network<T>::train_step(const PushBatch& b) {
     }
     w.vsum[s].zero(graphs, vl);
     scatter_add(w.vsum[s], tape[1].output(), node_graph);
+    if (mean) divide_rows(w.vsum[s], w.graph_nodes);
     {
       const Block in[] = {{&w.u[s], nullptr, nullptr}, {&w.vsum[s], nullptr, nullptr}, {&w.esum[s], nullptr, nullptr}};
       mlp_forward<T>(ops, layout_.mlps[kCoreGlobal], P, R, set, in, graphs, tape[2], w.proj, w.partial);
@@ -595,6 +625,10 @@ double Network<T>::train_step(const PushBatch& b) {
       const Block in[] = {{&w.u[s], nullptr, &w.du}, {&w.vsum[s], nullptr, &w.dvsum}, {&w.esum[s], nullptr, &w.desum}};
       mlp_backward<T>(ops, layout_.mlps[kCoreGlobal], P, G, set, in, tape[2], w.scratch, w.partial);
     }
+    if (mean) {  // a mean passes 1/count of its gradient to each term
+      divide_rows(w.dvsum, w.graph_nodes);
+      divide_rows(w.desum, w.graph_edges);
+    }
     // Node update: the new v feeds the next state and the graph sum.
     assign(tape[1].output_grad(), w.dv);
     add_gathered(tape[1].output_grad(), w.dvsum, node_graph);
@@ -605,6 +639,7 @@ double Network<T>::train_step(const PushBatch& b) {
           {&w.v[s], nullptr, &w.dv}, {&w.incoming[s], nullptr, &w.dincoming}, {&w.u[s], node_graph, &w.du}};
       mlp_backward<T>(ops, layout_.mlps[kCoreNode], P, G, set, in, tape[1], w.scratch, w.partial);
     }
+    if (mean) divide_rows(w.dincoming, w.in_degree);
     // Edge update: the new e feeds the next state, the graph sum and the receivers' sums.
     if (edges > 0) {
       Rows<T>& de_new = tape[0].output_grad();
