@@ -13,20 +13,23 @@ using test::count_allocations;
 class NoAllocation : public ::testing::TestWithParam<Precision> {};
 
 TEST_P(NoAllocation, PredictGraphsInSteadyState) {
-  std::mt19937_64 rng(40);
-  Predictor pred(Model(ModelParams::random(Architecture::paper(), 41)),
-                 PredictorOptions{2, Isa::automatic, GetParam()});
-  const GraphBatch b = test::random_batch(test::random_counts(60, 1, 10, rng), rng);
-  GraphPrediction out;
-  pred.predict_graphs(b, out);  // sizes the workspace and the outputs
-  EXPECT_EQ(count_allocations([&] {
-              for (int i = 0; i < 3; ++i) pred.predict_graphs(b, out);
-            }),
-            0);
-  // A smaller batch fits the same workspace.
-  const GraphBatch small = test::random_batch({2, 7, 1}, rng);
-  pred.predict_graphs(small, out);
-  EXPECT_EQ(count_allocations([&] { pred.predict_graphs(small, out); }), 0);
+  for (const Aggregation aggregation : {Aggregation::sum, Aggregation::mean}) {  // mean: its count buffers
+    std::mt19937_64 rng(40);
+    Architecture a = Architecture::paper();
+    a.aggregation = aggregation;
+    Predictor pred(Model(ModelParams::random(a, 41)), PredictorOptions{2, Isa::automatic, GetParam()});
+    const GraphBatch b = test::random_batch(test::random_counts(60, 1, 10, rng), rng);
+    GraphPrediction out;
+    pred.predict_graphs(b, out);  // sizes the workspace and the outputs
+    EXPECT_EQ(count_allocations([&] {
+                for (int i = 0; i < 3; ++i) pred.predict_graphs(b, out);
+              }),
+              0);
+    // A smaller batch fits the same workspace.
+    const GraphBatch small = test::random_batch({2, 7, 1}, rng);
+    pred.predict_graphs(small, out);
+    EXPECT_EQ(count_allocations([&] { pred.predict_graphs(small, out); }), 0);
+  }
 }
 
 // Scene prediction in steady state allocates nothing either: not per push (5 or 400 pushes), and
