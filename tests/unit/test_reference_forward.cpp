@@ -32,6 +32,8 @@ ModelParams hand_model() {
   return p;
 }
 
+// Sum aggregation, and mean: the node update then sees the mean of its incoming edges, E_r / 2
+// with two senders.
 TEST(ReferenceForward, HandComputedModel) {
   // Push along +x ending at the origin: push-frame x equals world x.
   Scene s;
@@ -43,50 +45,28 @@ TEST(ReferenceForward, HandComputedModel) {
   }
   const Push push{{1, 0, 0}, {0, 0, 0.065}};
   const GraphBatch b = build_push_graphs(s, std::span(&push, 1));
-  GraphPrediction out;
-  detail::reference_forward(hand_model(), b, out);
-
-  for (int r = 0; r < 3; ++r) {
-    const double xr = s.objects[r].position[0];
-    double incoming = 0;  // E_r = sum over senders of relu(x_r - x_s)
-    for (int snd = 0; snd < 3; ++snd) {
-      if (snd != r) incoming += std::max(0.0, xr - s.objects[snd].position[0]);
+  for (const Aggregation aggregation : {Aggregation::sum, Aggregation::mean}) {
+    ModelParams p = hand_model();
+    p.arch.aggregation = aggregation;
+    const double senders = aggregation == Aggregation::mean ? 2.0 : 1.0;  // what a pooled sum is divided by
+    GraphPrediction out;
+    detail::reference_forward(p, b, out);
+    for (int r = 0; r < 3; ++r) {
+      const double xr = s.objects[r].position[0];
+      double incoming = 0;  // E_r = sum over senders of relu(x_r - x_s)
+      for (int snd = 0; snd < 3; ++snd) {
+        if (snd != r) incoming += std::max(0.0, xr - s.objects[snd].position[0]);
+      }
+      incoming /= senders;
+      // v0 = x_r; step 0: v1 = x_r + E_r, e1 = 2e; step 1: v2 = v1 + 0.5 * 2 E_r.
+      const double v2 = xr + 2 * incoming;
+      EXPECT_NEAR(out.nodes[r * kNodeFeatures + 0], xr + 2.0 * v2 + 0.1, 1e-6) << "node " << r;
+      // Every other feature: zero change (delta mode).
+      for (int k = 1; k < kNodeFeatures; ++k)
+        EXPECT_NEAR(out.nodes[r * kNodeFeatures + k], b.nodes[r * kNodeFeatures + k], 1e-6);
     }
-    // v0 = x_r; step 0: v1 = x_r + E_r, e1 = 2e; step 1: v2 = v1 + 0.5 * 2 E_r.
-    const double v2 = xr + 2 * incoming;
-    EXPECT_NEAR(out.nodes[r * kNodeFeatures + 0], xr + 2.0 * v2 + 0.1, 1e-6) << "node " << r;
-    // Every other feature: zero change (delta mode).
-    for (int k = 1; k < kNodeFeatures; ++k)
-      EXPECT_NEAR(out.nodes[r * kNodeFeatures + k], b.nodes[r * kNodeFeatures + k], 1e-6);
-  }
-  // Edge outputs: zero change.
-  EXPECT_LT(test::max_abs_diff(out.edges, b.edges), 1e-6);
-}
-
-// Mean aggregation: the node update sees the mean of its incoming edges, E_r / 2 with two senders.
-TEST(ReferenceForward, MeanAggregationDividesByTheIncomingCount) {
-  ModelParams p = hand_model();
-  p.arch.aggregation = Aggregation::mean;
-  Scene s;
-  for (double x : {0.1, 0.3, 0.6}) {
-    Object o;
-    o.position = {x, 0.05 * x, 0.065};
-    o.size = {0.1, 0.1, 0.1};
-    s.objects.push_back(o);
-  }
-  const Push push{{1, 0, 0}, {0, 0, 0.065}};
-  const GraphBatch b = build_push_graphs(s, std::span(&push, 1));
-  GraphPrediction out;
-  detail::reference_forward(p, b, out);
-  for (int r = 0; r < 3; ++r) {
-    const double xr = s.objects[r].position[0];
-    double incoming = 0;
-    for (int snd = 0; snd < 3; ++snd) {
-      if (snd != r) incoming += std::max(0.0, xr - s.objects[snd].position[0]);
-    }
-    // As the sum model with E_r / 2 for E_r: v2 = x_r + 2 (E_r / 2).
-    const double v2 = xr + incoming;
-    EXPECT_NEAR(out.nodes[r * kNodeFeatures + 0], xr + 2.0 * v2 + 0.1, 1e-6) << "node " << r;
+    // Edge outputs: zero change.
+    EXPECT_LT(test::max_abs_diff(out.edges, b.edges), 1e-6);
   }
 }
 
