@@ -151,11 +151,9 @@ TEST_P(FastForward, SingleObjectGraphsAndEmptyBatch) {
   EXPECT_TRUE(none.edges.empty());
 }
 
-// Radius-limited (incomplete) graphs with edges in random order: the receiver-index path.
-TEST_P(FastForward, ArbitraryEdgeLists) {
-  std::mt19937_64 rng(23);
-  const ModelParams p = ModelParams::random(test::small_architecture(24, 3), 34);
-  const GraphBatch full = test::random_batch(test::random_counts(12, 1, 10, rng), rng);
+// `full` with only the edges k that keep(k) accepts, shuffled within each graph.
+template <class Keep>
+GraphBatch some_edges(const GraphBatch& full, Keep keep, std::mt19937_64& rng) {
   GraphBatch b;
   b.nodes = full.nodes;
   b.node_offset = full.node_offset;
@@ -163,8 +161,7 @@ TEST_P(FastForward, ArbitraryEdgeLists) {
   for (int g = 0; g < full.graphs(); ++g) {
     std::vector<int> kept;
     for (int k = full.edge_offset[g]; k < full.edge_offset[g + 1]; ++k) {
-      const float* e = &full.edges[k * kEdgeFeatures];
-      if (std::hypot(e[0], e[1]) < 0.6f) kept.push_back(k);
+      if (keep(k)) kept.push_back(k);
     }
     std::shuffle(kept.begin(), kept.end(), rng);
     for (int k : kept) {
@@ -174,6 +171,17 @@ TEST_P(FastForward, ArbitraryEdgeLists) {
     }
     b.edge_offset.push_back(static_cast<std::int32_t>(b.senders.size()));
   }
+  return b;
+}
+
+// Radius-limited (incomplete) graphs with edges in random order: the receiver-index path.
+TEST_P(FastForward, ArbitraryEdgeLists) {
+  std::mt19937_64 rng(23);
+  const ModelParams p = ModelParams::random(test::small_architecture(24, 3), 34);
+  const GraphBatch full = test::random_batch(test::random_counts(12, 1, 10, rng), rng);
+  const GraphBatch b = some_edges(
+      full, [&](int k) { return std::hypot(full.edges[k * kEdgeFeatures], full.edges[k * kEdgeFeatures + 1]) < 0.6f; },
+      rng);
   ASSERT_LT(b.total_edges(), full.total_edges());
   expect_close(fast(p, b, options()), reference(p, b), precision());
 }
@@ -206,23 +214,8 @@ TEST_P(FastForward, MeanAggregation) {
   }
   EXPECT_GT(with_edges, 10);
 
-  GraphBatch sparse;
-  sparse.nodes = full.nodes;
-  sparse.node_offset = full.node_offset;
-  sparse.pushers = full.pushers;
-  for (int g = 0; g < full.graphs(); ++g) {
-    std::vector<int> kept;
-    for (int k = full.edge_offset[g]; k < full.edge_offset[g + 1]; ++k) {
-      if (full.receivers[k] % 3 != 0 && rng() % 2 == 0) kept.push_back(k);
-    }
-    std::shuffle(kept.begin(), kept.end(), rng);
-    for (int k : kept) {
-      sparse.edges.insert(sparse.edges.end(), &full.edges[k * kEdgeFeatures], &full.edges[(k + 1) * kEdgeFeatures]);
-      sparse.senders.push_back(full.senders[k]);
-      sparse.receivers.push_back(full.receivers[k]);
-    }
-    sparse.edge_offset.push_back(static_cast<std::int32_t>(sparse.senders.size()));
-  }
+  const GraphBatch sparse = some_edges(
+      full, [&](int k) { return full.receivers[k] % 3 != 0 && rng() % 2 == 0; }, rng);
   expect_close(fast(mean, sparse, options()), reference(mean, sparse), precision());
 }
 
