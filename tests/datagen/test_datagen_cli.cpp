@@ -126,5 +126,29 @@ TEST(DatagenCli, ShardsThroughTheCommandLine) {
   EXPECT_EQ(file_bytes(merged), file_bytes(single));
 }
 
+// SIGTERM stops a run promptly and cleanly even when its status lines are hours apart (the main
+// thread once slept a whole --status-every before it looked at the request). The 300 s guard only
+// turns a hang into a failure; a clean stop takes well under a second.
+TEST(DatagenCli, SigtermStopsARunCleanlyWhateverItsStatusInterval) {
+  const char* cli_path = std::getenv("PUSHGN_CLI");
+  ASSERT_NE(cli_path, nullptr);
+  const std::string out = temp_path("stopped.pgnd"), log = temp_path("stopped.log"), sh = temp_path("stop.sh");
+  std::ofstream(sh) << "P='" << cli_path << "'; OUT='" << out << "'; LOG='" << log << "'\n"
+                    << "\"$P\" datagen --out \"$OUT\" --scenes 40 --seed 5 --objects 3-5 --threads 2 "
+                       "--status-every 100000 >\"$LOG\" 2>&1 & pid=$!\n"
+                    << "while kill -0 $pid 2>/dev/null && [ ! -f \"$OUT.partial\" ]; do sleep 0.05; done\n"
+                    << "sleep 0.3; kill -TERM $pid\n"
+                    << "( i=0; while kill -0 $pid 2>/dev/null && [ $i -lt 6000 ]; do sleep 0.05; i=$((i+1)); done; "
+                       "kill -KILL $pid ) >/dev/null 2>&1 &\n"
+                    << "wait $pid; rc=$?; cat \"$LOG\"; echo \"rc=$rc\"\n";
+  const Result r = run_program("sh", sh);
+  EXPECT_NE(r.out.find("rc=130"), std::string::npos) << "not a clean stop (137: hung until the guard): " << r.out;
+  EXPECT_NE(r.out.find("interrupted: "), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "40 scenes of 200 pushes finished before the signal";
+  const Result stats = cli("datastats --json " + out + ".partial");  // a valid dataset of whole scenes
+  ASSERT_EQ(stats.code, 0) << stats.out;
+  EXPECT_EQ(nlohmann::json::parse(stats.out)["all"]["pushes"].get<int>() % 200, 0) << stats.out;
+}
+
 }  // namespace
 }  // namespace pushgn::test

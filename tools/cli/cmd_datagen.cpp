@@ -60,14 +60,27 @@ namespace {
 
 std::atomic<bool> g_interrupted{false};
 
-extern "C" void on_signal(int) { g_interrupted = true; }
+// Restores the default action of both stop signals (sigaction is async-signal-safe).
+extern "C" void default_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = SIG_DFL;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+extern "C" void on_signal(int) {
+  g_interrupted = true;
+  default_stop_signals();  // a second Ctrl-C or SIGTERM, either one, kills at once
+}
 
 // Ctrl-C or SIGTERM asks for a clean stop; a second one kills (the partial file stays resumable).
 void install_stop_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
-  sa.sa_flags = SA_RESETHAND;
   sigemptyset(&sa.sa_mask);
+  sigaddset(&sa.sa_mask, SIGINT);  // one handler at a time: the second signal waits for the reset
+  sigaddset(&sa.sa_mask, SIGTERM);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
 }

@@ -152,11 +152,15 @@ RunResult generate_dataset(const GeneratorConfig& config, const std::string& out
     auto last_report = Clock::now();
     const auto interval =
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_interval));
+    // A stop request (a signal handler setting a flag) cannot notify `ready`, so the wait is sliced:
+    // the run stops within a slice of the request, not within a progress interval (which a log may
+    // set to minutes).
+    const auto slice = std::min<Clock::duration>(interval, std::chrono::milliseconds(50));
     while (next_write < todo) {
       std::vector<data::Sample> scene;
       {
         std::unique_lock lock(mutex);
-        ready.wait_for(lock, interval, [&] { return done.count(next_write) > 0 || should_stop(); });
+        ready.wait_for(lock, slice, [&] { return done.count(next_write) > 0 || should_stop(); });
         if (done.count(next_write)) {
           scene = std::move(done[next_write]);
           done.erase(next_write);
