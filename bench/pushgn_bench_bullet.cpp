@@ -5,6 +5,8 @@
 // outcomes, the model's predictions and MuJoCo's recorded outcomes (MuJoCo used as a predictor of
 // Bullet): issue 11's "robustness to the simulator itself". The model's usual error against
 // MuJoCo on the same pushes is printed beside them.
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -97,7 +99,8 @@ int main(int argc, char** argv) {
     std::vector<Scene> predicted;
     for (PushRecord record; source.next(record);) {
       ++done;
-      if (!json) std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);
+      if (!json && isatty(STDERR_FILENO))
+        std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);  // a bar, not log lines
       if (record.scene_id < 0) throw Error(data + ": a record without a scene id (its physics is unknown)");
       const datagen::ScenePhysics physics =
           datagen::recorded_scene_physics(config, static_cast<std::uint64_t>(record.scene_id), record.before.objects);
@@ -111,7 +114,7 @@ int main(int argc, char** argv) {
       mujoco_vs_bullet.add(record.before, bullet, record.after);
       model_vs_mujoco.add(record.before, record.after, predicted[0]);
     }
-    if (!json) std::fprintf(stderr, "\n");
+    if (!json && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
     if (json) {
       const nlohmann::json out = {{"weights", weights},
                                   {"data", data},

@@ -9,6 +9,8 @@
 // --vary material | pusher | physics asks the same of what a model does not see in randomised
 // data: the same scene and push re-simulated with the scene's friction and density, or the
 // pusher's width and depth, or all four redrawn from the data's randomisation ranges.
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -197,7 +199,8 @@ int main(int argc, char** argv) {
     long long done = 0;
     for (PushRecord record; source.next(record);) {
       ++done;
-      if (!json) std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);
+      if (!json && isatty(STDERR_FILENO))
+        std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);  // a bar, not log lines
       // Outcomes in the push frame of their own push: the model's view of each. The yaws of a
       // push depend only on (seed, push index): the same on every platform.
       datagen::Rng rng(static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(source.index()));
@@ -244,7 +247,7 @@ int main(int argc, char** argv) {
         for (Group* g : of_object) g->add(one);
       }
     }
-    if (!json) std::fprintf(stderr, "\n");
+    if (!json && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
     nlohmann::json out = {
         {"data", data}, {"split", split_name}, {"pushes", done},    {"yaws", yaws},
         {"seed", seed}, {"cones", cone},       {"vary", vary_name}, {"groups", nlohmann::json::object()}};
