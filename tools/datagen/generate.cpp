@@ -154,8 +154,8 @@ RunResult generate_dataset(const GeneratorConfig& config, const std::string& out
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_interval));
     // A stop request (a signal handler setting a flag) cannot notify `ready`, so the wait is sliced:
     // the run stops within a slice of the request, not within a progress interval (which a log may
-    // set to minutes).
-    const auto slice = std::min<Clock::duration>(interval, std::chrono::milliseconds(50));
+    // set to minutes), and an interval of 0 does not spin.
+    const auto slice = std::chrono::milliseconds(50);
     while (next_write < todo) {
       std::vector<data::Sample> scene;
       {
