@@ -97,10 +97,10 @@ int main(int argc, char** argv) {
     eval::AccuracyTable model_vs_bullet, mujoco_vs_bullet, model_vs_mujoco;
     long long done = 0;
     std::vector<Scene> predicted;
+    const bool counter = !json && isatty(STDERR_FILENO);  // a bar on a terminal, not lines in a log
     for (PushRecord record; source.next(record);) {
       ++done;
-      if (!json && isatty(STDERR_FILENO))
-        std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);  // a bar, not log lines
+      if (counter) std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);
       if (record.scene_id < 0) throw Error(data + ": a record without a scene id (its physics is unknown)");
       const datagen::ScenePhysics physics =
           datagen::recorded_scene_physics(config, static_cast<std::uint64_t>(record.scene_id), record.before.objects);
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
       mujoco_vs_bullet.add(record.before, bullet, record.after);
       model_vs_mujoco.add(record.before, record.after, predicted[0]);
     }
-    if (!json && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+    if (counter) std::fprintf(stderr, "\n");
     if (json) {
       const nlohmann::json out = {{"weights", weights},
                                   {"data", data},

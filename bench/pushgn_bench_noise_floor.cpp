@@ -197,10 +197,10 @@ int main(int argc, char** argv) {
     // group per object count of the scene.
     std::map<std::string, Group> groups;
     long long done = 0;
+    const bool counter = !json && isatty(STDERR_FILENO);  // a bar on a terminal, not lines in a log
     for (PushRecord record; source.next(record);) {
       ++done;
-      if (!json && isatty(STDERR_FILENO))
-        std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);  // a bar, not log lines
+      if (counter) std::fprintf(stderr, "\r%lld/%lld pushes", done, pushes);
       // Outcomes in the push frame of their own push: the model's view of each. The yaws of a
       // push depend only on (seed, push index): the same on every platform.
       datagen::Rng rng(static_cast<std::uint64_t>(seed), static_cast<std::uint64_t>(source.index()));
@@ -247,7 +247,7 @@ int main(int argc, char** argv) {
         for (Group* g : of_object) g->add(one);
       }
     }
-    if (!json && isatty(STDERR_FILENO)) std::fprintf(stderr, "\n");
+    if (counter) std::fprintf(stderr, "\n");
     nlohmann::json out = {
         {"data", data}, {"split", split_name}, {"pushes", done},    {"yaws", yaws},
         {"seed", seed}, {"cones", cone},       {"vary", vary_name}, {"groups", nlohmann::json::object()}};
