@@ -42,6 +42,7 @@ pushgn_add_test(datagen_tests
   SOURCES
     datagen/test_generate.cpp
     datagen/test_physics.cpp
+    datagen/test_cylinder_contacts.cpp
     datagen/test_config.cpp
   LIBS pushgn_datagen nlohmann_json::nlohmann_json)
 pushgn_add_test(datagen_cli_tests SOURCES datagen/test_datagen_cli.cpp LIBS pushgn_dataset nlohmann_json::nlohmann_json)

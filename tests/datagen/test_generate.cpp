@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cylinder_contacts.hpp"
 #include "dataset.hpp"
 #include "dataset_test_support.hpp"
 #include "generate.hpp"
@@ -311,6 +312,8 @@ TEST(Generate, CylindersAndPerObjectMaterialAreRecordedInVersion2) {
   EXPECT_EQ(meta["scene"]["cylinders"]["share"], 0.6);
   EXPECT_EQ(meta["randomization"]["object_friction"]["law"], "log-uniform");
   EXPECT_EQ(meta["physics"]["rolling"], 0.005);
+  EXPECT_EQ(meta["physics"]["cylinder_contacts"]["method"], "separating axes");
+  EXPECT_EQ(meta["physics"]["cylinder_contacts"]["sides"], kCylinderContactSides);
   const GeneratorConfig back = config_from_metadata(r.metadata_json());
   EXPECT_EQ(metadata_json(back, {}), metadata_json(c, {}));
   int boxes = 0, standing = 0, lying = 0;

@@ -15,6 +15,7 @@ set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "$
 find_package(Threads REQUIRED)
 add_library(pushgn_datagen STATIC
   config.cpp
+  cylinder_contacts.cpp
   generate.cpp
   merge.cpp
   planar.cpp

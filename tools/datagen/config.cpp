@@ -6,6 +6,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "cylinder_contacts.hpp"
 #include "pushgn/types.hpp"
 #include "pushgn/version.hpp"
 
@@ -149,7 +150,7 @@ std::string metadata_json(const GeneratorConfig& c, const Shard& shard) {
                                {"height", range_json(c.scene.cylinder_height)}};
     j["physics"]["rolling"] = c.physics.rolling;
     j["physics"]["torsional"] = c.physics.torsional;
-    j["physics"]["multiccd"] = true;
+    j["physics"]["cylinder_contacts"] = {{"method", "separating axes"}, {"sides", kCylinderContactSides}};
   }
   if (c.settle.resettle_time > 0) j["settle"]["resettle_time"] = c.settle.resettle_time;
   if (c.randomization.object_friction)

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <mutex>
 
+#include "cylinder_contacts.hpp"
+
 namespace pushgn::datagen {
 namespace {
 
@@ -38,8 +40,6 @@ std::string scene_mjcf(const std::vector<Object>& objects, const ScenePhysics& p
   if (per_object && (p.object_friction.size() != n || p.object_density.size() != n))
     throw Error("MuJoCo scene: per-object material of " + std::to_string(p.object_friction.size()) + " objects for " +
                 std::to_string(n));
-  bool cylinders = false;
-  for (const Object& o : objects) cylinders = cylinders || o.shape == ShapeKind::cylinder;
   // Room for every pair in contact at once: box-table 4, box-box, pusher-box and box-fixture up
   // to 8 each.
   const std::size_t contacts = 4 * n + 8 * (n * (n - 1) / 2) + 8 * n + 8 * n * f + 16;
@@ -51,11 +51,8 @@ std::string scene_mjcf(const std::vector<Object>& objects, const ScenePhysics& p
   // here from three boxes on, as each contact row touches at most two bodies.
   x += "  <option timestep=\"" + num(p.timestep) + "\" jacobian=\"sparse\" cone=\"" +
        (p.elliptic_cones ? "elliptic" : "pyramidal") + "\">\n";
-  x += std::string(
-           "    <flag equality=\"disable\" frictionloss=\"disable\" limit=\"disable\" actuation=\"disable\" "
-           "sensor=\"disable\" passive=\"disable\"") +
-       // Cylinders meet boxes and each other through the convex collider: several contact points, not one.
-       (cylinders ? " multiccd=\"enable\"" : "") + "/>\n";
+  x += "    <flag equality=\"disable\" frictionloss=\"disable\" limit=\"disable\" actuation=\"disable\" "
+       "sensor=\"disable\" passive=\"disable\"/>\n";
   x += "  </option>\n";
   x += "  <size nconmax=\"" + std::to_string(contacts) + "\" njmax=\"" + std::to_string(4 * contacts) + "\"/>\n";
   x += "  <default><geom friction=\"" + num(p.friction) + " 0.005 0.0001\"/></default>\n";
@@ -92,6 +89,7 @@ std::string scene_mjcf(const std::vector<Object>& objects, const ScenePhysics& p
 }
 
 ModelPtr compile_mjcf(const std::string& xml) {
+  install_cylinder_contacts();  // cylinders meet boxes and each other through our contacts, not libccd's
   static constexpr const char* kName = "scene.xml";
   auto vfs = std::make_unique<mjVFS>();  // about 2 MB: too large for a thread's stack
   char error[1024] = "";
