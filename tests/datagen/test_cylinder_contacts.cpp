@@ -14,6 +14,8 @@
 #include "cylinder_contacts.hpp"
 #include "motion.hpp"
 #include "push_simulator.hpp"
+#include "random.hpp"
+#include "sampling.hpp"
 #include "scene_model.hpp"
 
 namespace pushgn::datagen {
@@ -164,6 +166,124 @@ TEST(CylinderContacts, EndOnPushesOfLyingCylindersMoveThemAsFarAsThePusher) {
     }
   }
   EXPECT_GT(worst, 0.03) << "the pusher reached the cylinders";
+}
+
+}  // namespace
+}  // namespace pushgn::datagen
+
+namespace pushgn::datagen {
+namespace {
+
+// Section 8 of docs/data-spec-v4.md: a lone lying cylinder set rolling at v stops after
+// 3 r v^2 / (4 b g) (kinetic energy 3/4 m v^2 against the rolling torque b m g), within 10 %.
+TEST(CylinderPhysics, ALyingCylinderRollsAsFarAsRollingFrictionAllows) {
+  GeneratorConfig c;
+  ScenePhysics physics;
+  physics.timestep = c.physics.timestep;
+  physics.friction = c.physics.friction;
+  physics.density = c.physics.density;
+  physics.elliptic_cones = true;
+  physics.pusher = c.pusher;
+  physics.rolling = physics.torsional = 0.005;
+  physics.object_friction = {0.6};
+  physics.object_density = {400};
+  const double v = 0.2, g = 9.81;
+  for (double r : {0.02, 0.04, 0.06}) {
+    Object o;
+    o.shape = ShapeKind::cylinder;
+    o.size = {2 * r, 2 * r, 0.15};
+    const ModelPtr model = compile_mjcf(scene_mjcf({o}, physics));
+    std::unique_ptr<mjData, DataDeleter> data(mj_makeData(model.get()));
+    // A quarter turn about x: the axis (body z) along world -y. Rolling without slipping along +x
+    // turns about world +y, body -z (a free joint's angular velocity is in the body frame).
+    const double h = std::sqrt(0.5);
+    const double q[7] = {0, 0, r, h, h, 0, 0};
+    std::copy(q, q + 7, data->qpos);
+    mj_forward(model.get(), data.get());
+    for (int i = 0; i < 100; ++i) mj_step(model.get(), data.get());  // settle onto the table
+    const double x0 = data->qpos[0];
+    std::fill(data->qvel, data->qvel + 6, 0.0);
+    data->qvel[0] = v;
+    data->qvel[5] = -v / r;
+    int steps = 0;
+    while (steps < 5000 && (std::abs(data->qvel[0]) > 1e-4 || steps < 10)) {
+      mj_step(model.get(), data.get());
+      ++steps;
+    }
+    const double expected = 3 * r * v * v / (4 * physics.rolling * g);
+    EXPECT_NEAR(data->qpos[0] - x0, expected, 0.1 * expected) << "r " << r;
+    EXPECT_NEAR(data->qpos[1], 0, 0.001) << "rolls straight, r " << r;
+  }
+}
+
+// A standing cylinder pushed through its axis slides without tipping: less than 1 degree of tilt.
+TEST(CylinderPhysics, AStandingCylinderPushedThroughItsAxisStaysUpright) {
+  GeneratorConfig c;
+  ScenePhysics physics;
+  physics.timestep = c.physics.timestep;
+  physics.friction = c.physics.friction;
+  physics.density = c.physics.density;
+  physics.elliptic_cones = true;
+  physics.pusher = c.pusher;
+  physics.rolling = physics.torsional = 0.005;
+  physics.object_friction = {0.6};
+  physics.object_density = {400};
+  const double height = physics.pusher.clearance + physics.pusher.height / 2;
+  for (double yaw : {0.0, 0.4, 1.3, 2.9}) {
+    for (double r : {0.02, 0.06}) {
+      Object o;
+      o.shape = ShapeKind::cylinder;
+      o.size = {2 * r, 2 * r, 0.12};
+      o.position = {0, 0, 0.06};
+      o.rotation = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+      PushSimulator sim({o}, physics, c.settle, {true, true});
+      sim.settle();
+      std::vector<Object> before, after;
+      sim.read_objects(before);
+      const Vec3 d{std::cos(yaw), std::sin(yaw), 0};
+      const double back = r + physics.pusher.depth / 2 + 0.10;
+      sim.push({-d[0] * back, -d[1] * back, height}, {0, 0, height}, 0);
+      sim.read_objects(after);
+      EXPECT_GT(data::position_change(before[0], after[0]), 0.03) << "yaw " << yaw << ", r " << r;
+      EXPECT_LT(data::tilt_change(before[0], after[0]), std::numbers::pi / 180) << "yaw " << yaw << ", r " << r;
+    }
+  }
+}
+
+// The v4 spec's scenes start with no two objects in contact: MuJoCo finds no object-object contact
+// closer than 0.1 mm in sampled scenes (placement keeps the footprints apart; this checks
+// the solids, through the contacts the simulation will use).
+TEST(CylinderPhysics, SampledScenesStartWithoutOverlaps) {
+  GeneratorConfig c;
+  c.scene.min_objects = 1;
+  c.scene.max_objects = 10;
+  c.scene.cylinders = 0.4;
+  c.scene.lying = 0.4;
+  int cylinders = 0;
+  // Section 8 gates on 1,000 scenes (passed 2026-12-25 at a6e0f1f+); CI runs the first 200 (about 40 ms each).
+  for (std::uint64_t scene = 0; scene < 200; ++scene) {
+    Rng rng(41, scene);
+    ScenePhysics physics = draw_physics(c, rng);
+    const std::vector<Object> objects = sample_objects(c.scene, rng);
+    physics.object_friction.assign(objects.size(), physics.friction);
+    physics.object_density.assign(objects.size(), physics.density);
+    const ModelPtr model = compile_mjcf(scene_mjcf(objects, physics));
+    std::unique_ptr<mjData, DataDeleter> data(mj_makeData(model.get()));
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const Object& o = objects[i];
+      cylinders += o.shape == ShapeKind::cylinder;
+      mjtNum* q = data->qpos + 7 * i;
+      std::copy(o.position.begin(), o.position.end(), q);
+      mju_mat2Quat(q + 3, o.rotation.data());
+    }
+    mj_forward(model.get(), data.get());
+    for (int k = 0; k < data->ncon; ++k) {
+      const mjContact& con = data->contact[k];
+      if (con.geom1 == 0 || con.geom2 == 0) continue;  // the table
+      EXPECT_GT(con.dist, -1e-4) << "scene " << scene << ", geoms " << con.geom1 << " and " << con.geom2;
+    }
+  }
+  EXPECT_GT(cylinders, 200) << "the scenes hold cylinders";
 }
 
 }  // namespace
