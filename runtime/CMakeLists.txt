@@ -27,6 +27,7 @@ add_library(pushgn
   src/model/architecture.cpp
   src/model/node_inputs.cpp
   src/model/reference_forward.cpp
+  src/model/wiring.cpp
   src/weights/crc32.cpp
   src/weights/model_params.cpp
   src/weights/pgnw_descriptor.cpp

@@ -7,9 +7,11 @@
 #include <map>
 #include <memory>
 
+#include "loss.hpp"
 #include "native/eigen_dense.hpp"
 #include "native/kernel_dense.hpp"
 #include "native/network.hpp"
+#include "torch_loss.hpp"
 #include "torch_model.hpp"
 #include "trainer.hpp"
 #include "trainer/native_test_support.hpp"
@@ -41,14 +43,30 @@ TrainingBatch as_double(const TrainingBatch& b) {
   return d;
 }
 
-// The torch trainer's loss (trainer.cpp): MSE over node features but size, plus MSE over edges.
+// The torch trainer's loss (torch_loss.hpp) of the network's output on a batch.
 torch::Tensor torch_loss(GraphNetwork& net, const TrainingBatch& b) {
-  const NetworkOutput y = net->forward(b.input);
-  const NetworkOutput t = net->targets(b.input, b.after_nodes, b.after_edges);
-  torch::Tensor loss =
-      torch::mse_loss(y.nodes.narrow(1, 0, kNodeFeatures - 3), t.nodes.narrow(1, 0, kNodeFeatures - 3));
-  if (y.edges.size(0) > 0) loss = loss + torch::mse_loss(y.edges, t.edges);
-  return loss;
+  return loss_of(net->forward(b.input), net->targets(b.input, b.after_nodes, b.after_edges));
+}
+
+// The tensor form of the loss is SquaredErrorLoss: the node features but the size, all edge
+// features, each term's mean; no edge term without edges.
+TEST(Loss, TorchFormIsTheDefinition) {
+  torch::manual_seed(5);
+  for (std::int64_t edges : {0, 7}) {
+    const NetworkOutput y{torch::randn({5, kNodeFeatures}, torch::kFloat64),
+                          torch::randn({edges, kEdgeFeatures}, torch::kFloat64)};
+    const NetworkOutput t{torch::randn({5, kNodeFeatures}, torch::kFloat64),
+                          torch::randn({edges, kEdgeFeatures}, torch::kFloat64)};
+    SquaredErrorLoss loss(5, edges);
+    const torch::Tensor dn = y.nodes - t.nodes, de = y.edges - t.edges;
+    for (std::int64_t r = 0; r < 5; ++r) {
+      for (int c = 0; c < kLossNodeFeatures; ++c) loss.add_node(dn[r][c].item<double>());
+    }
+    for (std::int64_t r = 0; r < edges; ++r) {
+      for (int c = 0; c < kEdgeFeatures; ++c) loss.add_edge(de[r][c].item<double>());
+    }
+    EXPECT_NEAR(loss_of(y, t).item<double>(), loss.value(), 1e-12) << edges << " edges";
+  }
 }
 
 // A parameter's gradient; parameters the batch does not reach (edge MLPs without edges) have none.
@@ -61,6 +79,7 @@ struct Case {
   bool fp64;
   bool pushers = false;  // a model with pusher inputs, each push its own pusher
   bool mean = false;     // mean aggregation
+  bool plain = false;    // no residual connections
 };
 
 // fp64: the reference path (EigenDense<double>); fp32: the fast path (KernelDense).
@@ -74,6 +93,7 @@ TEST_P(NativeAgainstTorch, LossGradientsAndRunningStatistics) {
   Architecture arch = canonical_paper();
   arch.set_pusher_inputs(c.pushers);
   if (c.mean) arch.aggregation = Aggregation::mean;
+  if (c.plain) arch.residual = false;
   GraphNetwork torch_net(arch, norm);
   torch_net->train();
   std::unique_ptr<Network<double>> net64;
@@ -154,10 +174,14 @@ INSTANTIATE_TEST_SUITE_P(Batches, NativeAgainstTorch,
                                            // torch seed 23 shows it for sum), exact in fp64 (1e-14).
                                            Case{{5, 1, 3, 2, 4, 3, 10}, true, false, true},
                                            Case{{1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, true, false, true},
-                                           Case{{5, 1, 3, 2, 4, 3, 10}, false, false, true}),
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, false, false, true},
+                                           // Without residual connections.
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, true, false, false, true},
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, true, false, true, true}),
                          [](const ::testing::TestParamInfo<Case>& i) {
                            return std::string(i.param.fp64 ? "fp64" : "fp32") + (i.param.pushers ? "_pusher" : "") +
-                                  (i.param.mean ? "_mean" : "") + "_" + std::to_string(i.index);
+                                  (i.param.mean ? "_mean" : "") + (i.param.plain ? "_plain" : "") + "_" +
+                                  std::to_string(i.index);
                          });
 
 }  // namespace

@@ -4,6 +4,11 @@
 
 #include <torch/torch.h>
 
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "pushgn/wiring.hpp"
 #include "torch_model.hpp"
 
 namespace pushgn::train::detail {
@@ -20,59 +25,73 @@ inline torch::Tensor denormalised(const torch::Tensor& y, const torch::Tensor& m
   return delta ? x + raw_in : x;
 }
 
-// Runs the network on normalised inputs; run_mlp(MlpId, set, x) applies one MLP. Returns the
-// normalised decoder outputs.
+// Runs the network on normalised inputs, following pushgn/wiring.hpp; run_mlp(MlpId, set, x)
+// applies one MLP. Returns the normalised decoder outputs.
 template <class RunMlp>
 NetworkOutput run_graph_network(const Architecture& a, const GraphTensors& g, const torch::Tensor& node_x,
                                 const torch::Tensor& edge_x, RunMlp&& run_mlp) {
-  const std::int64_t nodes = node_x.size(0);
   const auto opts = node_x.options();
-  torch::Tensor v = run_mlp(kEncoderNode, 0, node_x);
-  torch::Tensor e = run_mlp(kEncoderEdge, 0, edge_x);
-  torch::Tensor u = torch::zeros({g.graphs, a.global_latent}, opts);
+  const auto at = [](LatentSet s) { return static_cast<std::size_t>(s); };
+  std::array<torch::Tensor, 3> latent, updated;  // by LatentSet: the step's input and its updates
+  latent[at(LatentSet::node)] = run_mlp(kEncoderNode, 0, node_x);
+  latent[at(LatentSet::edge)] = run_mlp(kEncoderEdge, 0, edge_x);
+  latent[at(LatentSet::global)] = torch::zeros({g.graphs, a.global_latent}, opts);
+  const std::int64_t rows_of[3] = {edge_x.size(0), node_x.size(0), g.graphs};  // LatentSet order
 
-  // Mean aggregation divides each pooled sum by its count, clamped to 1 (a zero count pooled a zero sum).
-  const bool mean = a.aggregation == Aggregation::mean;
-  const auto counts = [&](std::int64_t rows, const torch::Tensor& index) {
-    return torch::zeros({rows, 1}, opts).index_add(0, index, torch::ones({index.size(0), 1}, opts)).clamp_min(1);
+  // The index of a gathered block (row -> source row) or a pooled one (source row -> row).
+  const auto index_of = [&](BlockRoute route, LatentSet rows, LatentSet source) -> const torch::Tensor& {
+    switch (route) {
+      case BlockRoute::sender:
+        return g.senders;
+      case BlockRoute::receiver:
+      case BlockRoute::to_receiver:
+        return g.receivers;
+      case BlockRoute::graph:
+        return rows == LatentSet::edge ? g.edge_graph : g.node_graph;
+      case BlockRoute::to_graph:
+      case BlockRoute::own:
+        break;
+    }
+    return source == LatentSet::edge ? g.edge_graph : g.node_graph;
   };
-  torch::Tensor in_degree, graph_nodes, graph_edges;
-  if (mean) {
-    in_degree = counts(nodes, g.receivers);
-    graph_nodes = counts(g.graphs, g.node_graph);
-    graph_edges = counts(g.graphs, g.edge_graph);
-  }
+  // Mean aggregation divides each pooled sum by its count, clamped to 1 (a zero count pooled a zero sum).
+  // Counted once per index (receivers, node_graph, edge_graph), not per step.
+  const bool mean = a.aggregation == Aggregation::mean;
+  std::vector<std::pair<const torch::Tensor*, torch::Tensor>> count_cache;
+  count_cache.reserve(3);  // the references handed out stay valid
+  const auto counts = [&](std::int64_t rows, const torch::Tensor& index) -> const torch::Tensor& {
+    for (const auto& [key, count] : count_cache) {
+      if (key == &index) return count;
+    }
+    count_cache.emplace_back(
+        &index, torch::zeros({rows, 1}, opts).index_add(0, index, torch::ones({index.size(0), 1}, opts)).clamp_min(1));
+    return count_cache.back().second;
+  };
 
   for (int step = 0; step < a.steps; ++step) {
-    // Edge update on [e, v_sender, v_receiver, u].
-    const torch::Tensor e_new = run_mlp(
-        kCoreEdge, step,
-        torch::cat({e, v.index_select(0, g.senders), v.index_select(0, g.receivers), u.index_select(0, g.edge_graph)},
-                   1));
-    // Node update on [v, sum (or mean) of incoming e', u].
-    torch::Tensor incoming = torch::zeros({nodes, a.edge_latent}, opts).index_add(0, g.receivers, e_new);
-    if (mean) incoming = incoming / in_degree;
-    const torch::Tensor v_new = run_mlp(kCoreNode, step, torch::cat({v, incoming, u.index_select(0, g.node_graph)}, 1));
-    // Global update on [u, sum v', sum e'] (or the means).
-    torch::Tensor v_sum = torch::zeros({g.graphs, a.node_latent}, opts).index_add(0, g.node_graph, v_new);
-    torch::Tensor e_sum = torch::zeros({g.graphs, a.edge_latent}, opts).index_add(0, g.edge_graph, e_new);
-    if (mean) {
-      v_sum = v_sum / graph_nodes;
-      e_sum = e_sum / graph_edges;
+    for (const CoreUpdate& c : kCoreUpdates) {
+      const std::int64_t rows = rows_of[at(c.output)];
+      std::vector<torch::Tensor> blocks;
+      for (int b = 0; b < c.block_count; ++b) {
+        const InputBlockSpec& spec = c.blocks[b];
+        const torch::Tensor& src = spec.updated ? updated[at(spec.source)] : latent[at(spec.source)];
+        if (spec.route == BlockRoute::own) {
+          blocks.push_back(src);
+          continue;
+        }
+        const torch::Tensor& index = index_of(spec.route, c.output, spec.source);
+        if (spec.route == BlockRoute::to_receiver || spec.route == BlockRoute::to_graph) {
+          torch::Tensor pooled = torch::zeros({rows, src.size(1)}, opts).index_add(0, index, src);
+          blocks.push_back(mean ? pooled / counts(rows, index) : pooled);
+        } else {
+          blocks.push_back(src.index_select(0, index));
+        }
+      }
+      updated[at(c.output)] = run_mlp(c.mlp, step, torch::cat(blocks, 1));
     }
-    const torch::Tensor u_new = run_mlp(kCoreGlobal, step, torch::cat({u, v_sum, e_sum}, 1));
-
-    if (a.residual) {
-      e = e + e_new;
-      v = v + v_new;
-      u = u + u_new;
-    } else {
-      e = e_new;
-      v = v_new;
-      u = u_new;
-    }
+    for (std::size_t s = 0; s < latent.size(); ++s) latent[s] = a.residual ? latent[s] + updated[s] : updated[s];
   }
-  return {run_mlp(kDecoderNode, 0, v), run_mlp(kDecoderEdge, 0, e)};
+  return {run_mlp(kDecoderNode, 0, latent[at(LatentSet::node)]), run_mlp(kDecoderEdge, 0, latent[at(LatentSet::edge)])};
 }
 
 }  // namespace pushgn::train::detail

@@ -5,18 +5,11 @@
 
 #include <filesystem>
 
+#include "torch_loss.hpp"
 #include "torch_model.hpp"
 
 namespace pushgn::train {
 namespace {
-
-// The loss of docs/model.md: MSE over node features without size, plus MSE over edge features.
-torch::Tensor loss_of(const NetworkOutput& y, const NetworkOutput& target) {
-  torch::Tensor loss =
-      torch::mse_loss(y.nodes.narrow(1, 0, kLossNodeFeatures), target.nodes.narrow(1, 0, kLossNodeFeatures));
-  if (y.edges.size(0) > 0) loss = loss + torch::mse_loss(y.edges, target.edges);
-  return loss;
-}
 
 torch::Tensor scalar(double v) { return torch::tensor({v}, torch::kFloat64); }
 

@@ -11,6 +11,7 @@
 #include <optional>
 #include <random>
 
+#include "loss.hpp"
 #include "motion.hpp"
 #include "push_graphs.hpp"
 #include "push_source.hpp"
@@ -131,18 +132,19 @@ Validation validate(const ModelParams& params, const PushGraphs& val, int thread
   Predictor predictor(Model(params), options);
   const std::vector<float>& node_std = params.node_out.std;
   const std::vector<float>& edge_std = params.edge_out.std;
-  double node_sq = 0, edge_sq = 0, pos_sum = 0, rot_sum = 0;
-  std::int64_t nodes = 0, edges = 0;
+  double pos_sum = 0, rot_sum = 0;
+  std::int64_t nodes = 0;
+  SquaredErrorLoss loss;
   GraphPrediction pred;
   for (std::int64_t first = 0; first < val.size(); first += kEvalBatch) {
     const PushBatch b = val.range(first, std::min(kEvalBatch, val.size() - first));
+    loss.add_rows(b.total_nodes(), b.total_edges());
     predictor.predict_graphs(to_graph_batch(b), pred);
     for (std::int32_t i = 0; i < b.total_nodes(); ++i) {
       const float* pi = pred.nodes.data() + std::size_t(i) * kNodeFeatures;
       const float* ti = b.after_nodes.data() + std::size_t(i) * kNodeFeatures;
       for (int c = 0; c < kLossNodeFeatures; ++c) {
-        const double d = (double(pi[c]) - ti[c]) / node_std[c];
-        node_sq += d * d;
+        loss.add_node((double(pi[c]) - ti[c]) / node_std[c]);
       }
       pos_sum += 100 * std::hypot(pi[0] - ti[0], pi[1] - ti[1], pi[2] - ti[2]);
       Mat3 rp, rt;
@@ -155,16 +157,12 @@ Validation validate(const ModelParams& params, const PushGraphs& val, int thread
     for (std::int32_t j = 0; j < b.total_edges(); ++j) {
       for (int c = 0; c < kEdgeFeatures; ++c) {
         const std::size_t at = std::size_t(j) * kEdgeFeatures + c;
-        const double d = (double(pred.edges[at]) - b.after_edges[at]) / edge_std[c];
-        edge_sq += d * d;
+        loss.add_edge((double(pred.edges[at]) - b.after_edges[at]) / edge_std[c]);
       }
     }
     nodes += b.total_nodes();
-    edges += b.total_edges();
   }
-  double loss = node_sq / (double(nodes) * kLossNodeFeatures);
-  if (edges > 0) loss += edge_sq / (double(edges) * kEdgeFeatures);
-  return {loss, pos_sum / double(nodes), rot_sum / double(nodes)};
+  return {loss.value(), pos_sum / double(nodes), rot_sum / double(nodes)};
 }
 
 // The push order of an epoch: a seeded shuffle, the same for the same (seed, epoch).

@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "pushgn/kernels/pack.hpp"
+#include "pushgn/wiring.hpp"
 
 namespace pushgn::detail {
 namespace {
@@ -99,6 +100,30 @@ int widest_hidden(const std::vector<PackedDense>& layers) {
   return w;
 }
 
+// The chunk forward pass (exec/forward_chunk.cpp) implements this wiring and no other: its first
+// core layers are split by these blocks, the receiver sums are segmented sums and the graph's edge
+// sum comes from them. A change to pushgn/wiring.hpp fails here until the fast path follows it.
+constexpr bool same(InputBlockSpec a, LatentSet source, bool updated, BlockRoute route) {
+  return a.source == source && a.updated == updated && a.route == route;
+}
+constexpr bool core_wiring_is_the_fast_paths() {
+  const CoreUpdate &edge = kCoreUpdates[0], &node = kCoreUpdates[1], &global = kCoreUpdates[2];
+  return edge.mlp == kCoreEdge && edge.output == LatentSet::edge && edge.block_count == 4 &&
+         same(edge.blocks[0], LatentSet::edge, false, BlockRoute::own) &&
+         same(edge.blocks[1], LatentSet::node, false, BlockRoute::sender) &&
+         same(edge.blocks[2], LatentSet::node, false, BlockRoute::receiver) &&
+         same(edge.blocks[3], LatentSet::global, false, BlockRoute::graph) && node.mlp == kCoreNode &&
+         node.output == LatentSet::node && node.block_count == 3 &&
+         same(node.blocks[0], LatentSet::node, false, BlockRoute::own) &&
+         same(node.blocks[1], LatentSet::edge, true, BlockRoute::to_receiver) &&
+         same(node.blocks[2], LatentSet::global, false, BlockRoute::graph) && global.mlp == kCoreGlobal &&
+         global.output == LatentSet::global && global.block_count == 3 &&
+         same(global.blocks[0], LatentSet::global, false, BlockRoute::own) &&
+         same(global.blocks[1], LatentSet::node, true, BlockRoute::to_graph) &&
+         same(global.blocks[2], LatentSet::edge, true, BlockRoute::to_graph);
+}
+static_assert(core_wiring_is_the_fast_paths(), "the fast path does not implement pushgn/wiring.hpp's wiring");
+
 PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, Precision core_precision)
     : kernels(&kt), precision(core_precision) {
   const Precision core = precision;  // how the core layers are packed
@@ -119,8 +144,15 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   core_global = make_layers(kt, core, p.mlps[kCoreGlobal], final_relu(kCoreGlobal), 0);
 
   const int v = node_latent, e = edge_latent, u = global_latent;
-  const LayerParams& edge0 = p.mlps[kCoreEdge][0];  // inputs [e, v_sender, v_receiver, u]
-  const LayerParams& node0 = p.mlps[kCoreNode][0];  // inputs [v, aggregated e', u]
+  // The split first layers follow the wiring's column blocks (pushgn/wiring.hpp): edge
+  // [e, v_sender, v_receiver, u], node [v, aggregated e', u]; the kernels below are written for
+  // exactly this wiring, which core_wiring_is_the_fast_paths checks.
+  const LayerParams& edge0 = p.mlps[kCoreEdge][0];
+  const LayerParams& node0 = p.mlps[kCoreNode][0];
+  const CoreUpdate& edge_update = core_update(kCoreEdge);
+  const CoreUpdate& node_update = core_update(kCoreNode);
+  const int sender_col = block_column(a, edge_update, 1), receiver_col = block_column(a, edge_update, 2);
+  const int edge_u_col = block_column(a, edge_update, 3), node_u_col = block_column(a, node_update, 2);
   const int h = edge0.out, hn = node0.out;
   const bool edge_relu = p.mlps[kCoreEdge].size() > 1 || final_relu(kCoreEdge);
   const bool node_relu = p.mlps[kCoreNode].size() > 1 || final_relu(kCoreNode);
@@ -129,8 +161,8 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
                           edge0.shift.data(), edge_relu);
   std::vector<float> sr(static_cast<std::size_t>(2 * h) * v);
   for (int j = 0; j < h; ++j) {
-    std::copy_n(&edge0.weight[j * edge0.in + e], v, &sr[j * v]);
-    std::copy_n(&edge0.weight[j * edge0.in + e + v], v, &sr[(h + j) * v]);
+    std::copy_n(&edge0.weight[j * edge0.in + sender_col], v, &sr[j * v]);
+    std::copy_n(&edge0.weight[j * edge0.in + receiver_col], v, &sr[(h + j) * v]);
   }
   edge_sr = make_dense(kt, core, 2 * h, v, sr.data(), v, 1, nullptr, nullptr, false);
   edge_rest = make_layers(kt, core, p.mlps[kCoreEdge], final_relu(kCoreEdge), 1);
@@ -140,8 +172,8 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   node_rest = make_layers(kt, core, p.mlps[kCoreNode], final_relu(kCoreNode), 1);
 
   std::vector<float> wu(static_cast<std::size_t>(h + hn) * u);
-  for (int j = 0; j < h; ++j) std::copy_n(&edge0.weight[j * edge0.in + e + 2 * v], u, &wu[j * u]);
-  for (int j = 0; j < hn; ++j) std::copy_n(&node0.weight[j * node0.in + v + e], u, &wu[(h + j) * u]);
+  for (int j = 0; j < h; ++j) std::copy_n(&edge0.weight[j * edge0.in + edge_u_col], u, &wu[j * u]);
+  for (int j = 0; j < hn; ++j) std::copy_n(&node0.weight[j * node0.in + node_u_col], u, &wu[(h + j) * u]);
   u_terms = make_dense(kt, core, h + hn, u, wu.data(), u, 1, nullptr, nullptr, false);
 
   if (precision == Precision::int8) {

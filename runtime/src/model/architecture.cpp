@@ -3,6 +3,7 @@
 
 #include "pushgn/model.hpp"
 #include "pushgn/node_inputs.hpp"
+#include "pushgn/wiring.hpp"
 
 namespace pushgn {
 
@@ -17,9 +18,9 @@ Architecture Architecture::paper() {
   const int v = a.node_latent, e = a.edge_latent, u = a.global_latent;
   a.mlps[kEncoderNode] = {a.node_in, {64, 64, v}, true};
   a.mlps[kEncoderEdge] = {a.edge_in, {64, 64, e}, true};
-  a.mlps[kCoreEdge] = {e + 2 * v + u, {128, e}, false};
-  a.mlps[kCoreNode] = {v + e + u, {256, 192, v}, false};
-  a.mlps[kCoreGlobal] = {u + v + e, {64, u}, false};
+  a.mlps[kCoreEdge] = {core_input_width(a, kCoreEdge), {128, e}, false};
+  a.mlps[kCoreNode] = {core_input_width(a, kCoreNode), {256, 192, v}, false};
+  a.mlps[kCoreGlobal] = {core_input_width(a, kCoreGlobal), {64, u}, false};
   a.mlps[kDecoderNode] = {v, {64, 64, a.node_out}, false};
   a.mlps[kDecoderEdge] = {e, {64, 64, a.edge_out}, false};
   return a;
@@ -67,7 +68,13 @@ void Architecture::validate() const {
           "unknown box frames " + std::to_string(static_cast<unsigned>(box_frames)));
 
   const int v = node_latent, e = edge_latent, u = global_latent;
-  const int want_in[kMlpCount] = {node_in, edge_in, e + 2 * v + u, v + e + u, u + v + e, v, e};
+  const int want_in[kMlpCount] = {node_in,
+                                  edge_in,
+                                  core_input_width(*this, kCoreEdge),
+                                  core_input_width(*this, kCoreNode),
+                                  core_input_width(*this, kCoreGlobal),
+                                  v,
+                                  e};
   const int want_out[kMlpCount] = {v, e, e, v, u, node_out, edge_out};
   for (int m = 0; m < kMlpCount; ++m) {
     const MlpSpec& s = mlps[m];

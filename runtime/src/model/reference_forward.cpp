@@ -2,9 +2,11 @@
 #include "model/reference_forward.hpp"
 
 #include <Eigen/Core>
+#include <array>
 #include <vector>
 
 #include "pushgn/node_inputs.hpp"
+#include "pushgn/wiring.hpp"
 
 namespace pushgn::detail {
 namespace {
@@ -59,67 +61,79 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
   Matrix node_x(nodes, a.node_in);
   write_node_inputs(node_input_schema(a), {batch.nodes.data(), batch.pushers.data(), node_graph.data()},
                     static_cast<std::size_t>(nodes), node_x.data());
-  Matrix v = run_mlp(p.mlps[kEncoderNode], a.mlps[kEncoderNode].activate_final, 0,
-                     normalised(node_x.data(), nodes, p.node_in));
-  Matrix e = run_mlp(p.mlps[kEncoderEdge], a.mlps[kEncoderEdge].activate_final, 0,
-                     normalised(batch.edges.data(), edges, p.edge_in));
-  Matrix u = Matrix::Zero(graphs, a.global_latent);
+  // Latents by set (pushgn/wiring.hpp), the step's input and the step's updates.
+  std::array<Matrix, 3> latent, updated;
+  const auto at = [](LatentSet s) { return static_cast<std::size_t>(s); };
+  latent[at(LatentSet::node)] = run_mlp(p.mlps[kEncoderNode], a.mlps[kEncoderNode].activate_final, 0,
+                                        normalised(node_x.data(), nodes, p.node_in));
+  latent[at(LatentSet::edge)] = run_mlp(p.mlps[kEncoderEdge], a.mlps[kEncoderEdge].activate_final, 0,
+                                        normalised(batch.edges.data(), edges, p.edge_in));
+  latent[at(LatentSet::global)] = Matrix::Zero(graphs, a.global_latent);
 
-  // Mean aggregation divides each pooled sum by its count (a count of 0 leaves the zero sum).
-  const bool mean = a.aggregation == Aggregation::mean;
-  std::vector<float> in_degree(nodes, 0.0f);
-  for (int k = 0; k < edges; ++k) in_degree[batch.receivers[k]] += 1.0f;
-  const auto divide_rows = [](Matrix& m, const auto& count_of) {
-    for (int r = 0; r < m.rows(); ++r) {
-      const float count = count_of(r);
-      if (count > 0) m.row(r) /= count;
+  const int rows_of[3] = {edges, nodes, graphs};  // LatentSet order
+  // The row of the source set each row of `rows` reads (gathered routes), or the row of `rows`
+  // each source row adds into (pooled routes).
+  const auto index_of = [&](BlockRoute route, LatentSet rows, LatentSet source) -> const int* {
+    switch (route) {
+      case BlockRoute::sender:
+        return batch.senders.data();
+      case BlockRoute::receiver:
+      case BlockRoute::to_receiver:
+        return batch.receivers.data();
+      case BlockRoute::graph:
+        return rows == LatentSet::edge ? edge_graph.data() : node_graph.data();
+      case BlockRoute::to_graph:
+        return source == LatentSet::edge ? edge_graph.data() : node_graph.data();
+      case BlockRoute::own:
+        break;
     }
+    return nullptr;
   };
+  const bool mean = a.aggregation == Aggregation::mean;
 
   for (int step = 0; step < a.steps; ++step) {
-    // Edge update on [e, v_sender, v_receiver, u].
-    Matrix edge_in(edges, a.edge_latent + 2 * a.node_latent + a.global_latent);
-    for (int k = 0; k < edges; ++k) {
-      edge_in.row(k) << e.row(k), v.row(batch.senders[k]), v.row(batch.receivers[k]), u.row(edge_graph[k]);
+    for (const CoreUpdate& c : kCoreUpdates) {
+      const int rows = rows_of[at(c.output)];
+      Matrix in(rows, core_input_width(a, c.mlp));
+      for (int b = 0; b < c.block_count; ++b) {
+        const InputBlockSpec& spec = c.blocks[b];
+        const Matrix& src = spec.updated ? updated[at(spec.source)] : latent[at(spec.source)];
+        const int col = block_column(a, c, b), width = latent_width(a, spec.source);
+        const int* index = index_of(spec.route, c.output, spec.source);
+        if (spec.route == BlockRoute::own) {
+          in.middleCols(col, width) = src;
+        } else if (spec.route == BlockRoute::to_receiver || spec.route == BlockRoute::to_graph) {
+          // Mean aggregation divides each pooled sum by its count (a count of 0 leaves the zero sum).
+          Matrix pooled = Matrix::Zero(rows, width);
+          std::vector<float> count(static_cast<std::size_t>(rows), 0.0f);
+          for (int k = 0; k < src.rows(); ++k) {
+            pooled.row(index[k]) += src.row(k);
+            count[index[k]] += 1.0f;
+          }
+          for (int r = 0; r < rows && mean; ++r) {
+            if (count[r] > 0) pooled.row(r) /= count[r];
+          }
+          in.middleCols(col, width) = pooled;
+        } else {
+          for (int r = 0; r < rows; ++r) in.block(r, col, 1, width) = src.row(index[r]);
+        }
+      }
+      updated[at(c.output)] = run_mlp(p.mlps[c.mlp], a.mlps[c.mlp].activate_final, step, std::move(in));
     }
-    const Matrix e_new = run_mlp(p.mlps[kCoreEdge], a.mlps[kCoreEdge].activate_final, step, std::move(edge_in));
-
-    // Node update on [v, sum (or mean) of incoming e', u].
-    Matrix incoming = Matrix::Zero(nodes, a.edge_latent);
-    for (int k = 0; k < edges; ++k) incoming.row(batch.receivers[k]) += e_new.row(k);
-    if (mean) divide_rows(incoming, [&](int i) { return in_degree[i]; });
-    Matrix node_in(nodes, a.node_latent + a.edge_latent + a.global_latent);
-    for (int i = 0; i < nodes; ++i) node_in.row(i) << v.row(i), incoming.row(i), u.row(node_graph[i]);
-    const Matrix v_new = run_mlp(p.mlps[kCoreNode], a.mlps[kCoreNode].activate_final, step, std::move(node_in));
-
-    // Global update on [u, sum v', sum e'] (or the means).
-    Matrix v_sum = Matrix::Zero(graphs, a.node_latent), e_sum = Matrix::Zero(graphs, a.edge_latent);
-    for (int i = 0; i < nodes; ++i) v_sum.row(node_graph[i]) += v_new.row(i);
-    for (int k = 0; k < edges; ++k) e_sum.row(edge_graph[k]) += e_new.row(k);
-    if (mean) {
-      divide_rows(v_sum, [&](int g) { return float(batch.node_offset[g + 1] - batch.node_offset[g]); });
-      divide_rows(e_sum, [&](int g) { return float(batch.edge_offset[g + 1] - batch.edge_offset[g]); });
-    }
-    Matrix global_in(graphs, a.global_latent + a.node_latent + a.edge_latent);
-    global_in << u, v_sum, e_sum;
-    const Matrix u_new = run_mlp(p.mlps[kCoreGlobal], a.mlps[kCoreGlobal].activate_final, step, std::move(global_in));
-
-    if (a.residual) {
-      e += e_new;
-      v += v_new;
-      u += u_new;
-    } else {
-      e = e_new;
-      v = v_new;
-      u = u_new;
+    for (std::size_t s = 0; s < latent.size(); ++s) {
+      if (a.residual) {
+        latent[s] += updated[s];
+      } else {
+        latent[s] = updated[s];
+      }
     }
   }
 
   const bool delta = a.output == OutputMode::delta;
-  finish(run_mlp(p.mlps[kDecoderNode], a.mlps[kDecoderNode].activate_final, 0, v), p.node_out, batch.nodes.data(),
-         delta, out.nodes);
-  finish(run_mlp(p.mlps[kDecoderEdge], a.mlps[kDecoderEdge].activate_final, 0, e), p.edge_out, batch.edges.data(),
-         delta, out.edges);
+  finish(run_mlp(p.mlps[kDecoderNode], a.mlps[kDecoderNode].activate_final, 0, latent[at(LatentSet::node)]), p.node_out,
+         batch.nodes.data(), delta, out.nodes);
+  finish(run_mlp(p.mlps[kDecoderEdge], a.mlps[kDecoderEdge].activate_final, 0, latent[at(LatentSet::edge)]), p.edge_out,
+         batch.edges.data(), delta, out.edges);
 }
 
 }  // namespace pushgn::detail

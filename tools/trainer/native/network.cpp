@@ -5,8 +5,10 @@
 #include <cmath>
 #include <random>
 
+#include "loss.hpp"
 #include "pushgn/node_inputs.hpp"
 #include "pushgn/types.hpp"
+#include "pushgn/wiring.hpp"
 
 namespace pushgn::train::native {
 namespace {
@@ -341,12 +343,15 @@ struct Network<T>::Workspace {
   Rows<T> xn, xe, tn, te;                              // normalised inputs and targets
   std::vector<float> node_raw;                         // node input rows before normalisation
   std::vector<Rows<T>> v, e, u;                        // latent states before each step and after the last
-  std::vector<Rows<T>> incoming;                       // per step: sum (mean) of each node's incoming new edges
-  std::vector<Rows<T>> vsum, esum;                     // per step: per-graph sums (means) of the new nodes and edges
   std::vector<T> in_degree, graph_nodes, graph_edges;  // mean aggregation: the counts divided by
   MlpTape<T> enc_node, enc_edge, dec_node, dec_edge;
-  std::vector<std::array<MlpTape<T>, 3>> core;  // per step: edge, node, global
-  Rows<T> dv, de, du, dincoming, dvsum, desum;
+  std::vector<std::array<MlpTape<T>, 3>> core;  // per step, in kCoreUpdates order
+  // Per step and update, the pooled input blocks (sums or means of this step's new latents), and
+  // their gradients during the backward pass; other blocks leave theirs unused.
+  std::vector<std::array<std::array<Rows<T>, 4>, 3>> pooled;
+  std::array<std::array<Rows<T>, 4>, 3> dpooled;
+  Rows<T> empty;  // the update of a set without rows (a batch without edges)
+  Rows<T> dv, de, du;
   Rows<T> proj, scratch;
   std::vector<T> partial;  // per-chunk column sums (column_sums)
 };
@@ -493,9 +498,6 @@ double Network<T>::train_step(const PushBatch& b) {
   w.v.resize(steps + 1);
   w.e.resize(steps + 1);
   w.u.resize(steps + 1);
-  w.incoming.resize(steps);
-  w.vsum.resize(steps);
-  w.esum.resize(steps);
   w.core.resize(steps);
   {
     const Block xn[] = {{&w.xn, nullptr, nullptr}};
@@ -510,49 +512,85 @@ double Network<T>::train_step(const PushBatch& b) {
     }
     w.u[0].zero(graphs, ul);
   }
+  // The wiring (pushgn/wiring.hpp): rows, latents, indices and counts by latent set and route.
+  const auto at = [](LatentSet x) { return static_cast<std::size_t>(x); };
+  const std::size_t rows_of[3] = {edges, nodes, graphs};  // LatentSet order
+  const auto state = [&](LatentSet x, std::size_t step) -> Rows<T>& {
+    return x == LatentSet::edge ? w.e[step] : x == LatentSet::node ? w.v[step] : w.u[step];
+  };
+  const auto dstate = [&](LatentSet x) -> Rows<T>& {
+    return x == LatentSet::edge ? w.de : x == LatentSet::node ? w.dv : w.du;
+  };
+  const auto update_of = [](LatentSet x) {  // the update that writes x
+    std::size_t i = 0;
+    while (kCoreUpdates[i].output != x) ++i;
+    return i;
+  };
+  const auto updated = [&](LatentSet x, std::size_t step) -> const Rows<T>& {
+    return rows_of[at(x)] == 0 ? w.empty : w.core[step][update_of(x)].output();
+  };
+  // Gathered routes: row -> source row; pooled routes: source row -> row.
+  const auto index_of = [&](BlockRoute route, LatentSet rows, LatentSet source) -> const std::int32_t* {
+    switch (route) {
+      case BlockRoute::sender:
+        return senders;
+      case BlockRoute::receiver:
+      case BlockRoute::to_receiver:
+        return receivers;
+      case BlockRoute::graph:
+        return rows == LatentSet::edge ? edge_graph : node_graph;
+      case BlockRoute::to_graph:
+        return source == LatentSet::edge ? edge_graph : node_graph;
+      case BlockRoute::own:
+        break;
+    }
+    return nullptr;
+  };
+  const auto count_of = [&](BlockRoute route, LatentSet source) -> const std::vector<T>& {
+    if (route == BlockRoute::to_receiver) return w.in_degree;
+    return source == LatentSet::edge ? w.graph_edges : w.graph_nodes;
+  };
+  const auto pooled = [](BlockRoute route) {
+    return route == BlockRoute::to_receiver || route == BlockRoute::to_graph;
+  };
+  w.pooled.resize(steps);
+  w.empty.zero(0, el);
+
   for (std::size_t s = 0; s < steps; ++s) {
     const int set = static_cast<int>(s);
-    auto& tape = w.core[s];
-    w.incoming[s].zero(nodes, el);
-    w.esum[s].zero(graphs, el);
-    if (edges > 0) {
-      const Block in[] = {{&w.e[s], nullptr, nullptr},
-                          {&w.v[s], senders, nullptr},
-                          {&w.v[s], receivers, nullptr},
-                          {&w.u[s], edge_graph, nullptr}};
-      mlp_forward<T>(ops, layout_.mlps[kCoreEdge], P, R, set, in, edges, tape[0], w.proj, w.partial);
-      scatter_add(w.incoming[s], tape[0].output(), receivers);
-      scatter_add(w.esum[s], tape[0].output(), edge_graph);
-      if (mean) {
-        divide_rows(w.incoming[s], w.in_degree);
-        divide_rows(w.esum[s], w.graph_edges);
+    for (std::size_t ci = 0; ci < kCoreUpdates.size(); ++ci) {
+      const CoreUpdate& c = kCoreUpdates[ci];
+      const std::size_t rows = rows_of[at(c.output)];
+      std::array<Block, 4> in{};
+      for (int b = 0; b < c.block_count; ++b) {
+        const InputBlockSpec& spec = c.blocks[b];
+        const Rows<T>& src = spec.updated ? updated(spec.source, s) : state(spec.source, s);
+        const std::int32_t* index = index_of(spec.route, c.output, spec.source);
+        if (pooled(spec.route)) {
+          Rows<T>& sum = w.pooled[s][ci][static_cast<std::size_t>(b)];
+          sum.zero(rows, static_cast<std::size_t>(latent_width(a, spec.source)));
+          if (src.rows > 0) {
+            scatter_add(sum, src, index);
+            if (mean) divide_rows(sum, count_of(spec.route, spec.source));
+          }
+          in[static_cast<std::size_t>(b)] = {&sum, nullptr, nullptr};
+        } else {
+          in[static_cast<std::size_t>(b)] = {&src, index, nullptr};
+        }
       }
+      if (rows == 0) continue;
+      mlp_forward<T>(ops, layout_.mlps[c.mlp], P, R, set, std::span<const Block>(in.data(), c.block_count), rows,
+                     w.core[s][ci], w.proj, w.partial);
     }
-    {
-      const Block in[] = {
-          {&w.v[s], nullptr, nullptr}, {&w.incoming[s], nullptr, nullptr}, {&w.u[s], node_graph, nullptr}};
-      mlp_forward<T>(ops, layout_.mlps[kCoreNode], P, R, set, in, nodes, tape[1], w.proj, w.partial);
-    }
-    w.vsum[s].zero(graphs, vl);
-    scatter_add(w.vsum[s], tape[1].output(), node_graph);
-    if (mean) divide_rows(w.vsum[s], w.graph_nodes);
-    {
-      const Block in[] = {{&w.u[s], nullptr, nullptr}, {&w.vsum[s], nullptr, nullptr}, {&w.esum[s], nullptr, nullptr}};
-      mlp_forward<T>(ops, layout_.mlps[kCoreGlobal], P, R, set, in, graphs, tape[2], w.proj, w.partial);
-    }
-    if (edges == 0) {
-      w.e[s + 1].zero(0, el);
-    } else if (residual) {
-      assign_sum(w.e[s + 1], w.e[s], tape[0].output());
-    } else {
-      assign(w.e[s + 1], tape[0].output());
-    }
-    if (residual) {
-      assign_sum(w.v[s + 1], w.v[s], tape[1].output());
-      assign_sum(w.u[s + 1], w.u[s], tape[2].output());
-    } else {
-      assign(w.v[s + 1], tape[1].output());
-      assign(w.u[s + 1], tape[2].output());
+    for (LatentSet x : {LatentSet::edge, LatentSet::node, LatentSet::global}) {
+      const std::size_t width = static_cast<std::size_t>(latent_width(a, x));
+      if (rows_of[at(x)] == 0) {
+        state(x, s + 1).zero(0, width);
+      } else if (residual) {
+        assign_sum(state(x, s + 1), state(x, s), updated(x, s));
+      } else {
+        assign(state(x, s + 1), updated(x, s));
+      }
     }
   }
   {
@@ -564,35 +602,29 @@ double Network<T>::train_step(const PushBatch& b) {
     }
   }
 
-  // ---- loss: MSE over node features without size, plus MSE over edge features ----
-  double loss = 0;
+  // ---- loss (loss.hpp) and its gradient ----
+  SquaredErrorLoss loss(static_cast<std::int64_t>(nodes), static_cast<std::int64_t>(edges));
   {
     const Rows<T>& y = w.dec_node.output();
     Rows<T>& dy = w.dec_node.output_grad();
     dy.zero(nodes, kNodeFeatures);
-    const double count = double(nodes) * kLossNodeFeatures;
-    double sum = 0;
     for (std::size_t r = 0; r < nodes; ++r) {
       for (int c = 0; c < kLossNodeFeatures; ++c) {
         const double d = double(y.row(r)[c]) - double(w.tn.row(r)[c]);
-        sum += d * d;
-        dy.row(r)[c] = T(2 * d / count);
+        loss.add_node(d);
+        dy.row(r)[c] = T(loss.node_gradient(d));
       }
     }
-    loss += sum / count;
   }
   if (edges > 0) {
     const Rows<T>& y = w.dec_edge.output();
     Rows<T>& dy = w.dec_edge.output_grad();
     dy.shape(edges, kEdgeFeatures);
-    const double count = double(edges) * kEdgeFeatures;
-    double sum = 0;
     for (std::size_t i = 0; i < edges * kEdgeFeatures; ++i) {
       const double d = double(y.data[i]) - double(w.te.data[i]);
-      sum += d * d;
-      dy.data[i] = T(2 * d / count);
+      loss.add_edge(d);
+      dy.data[i] = T(loss.edge_gradient(d));
     }
-    loss += sum / count;
   }
 
   // ---- backward ----
@@ -609,43 +641,43 @@ double Network<T>::train_step(const PushBatch& b) {
   }
   for (std::size_t s = steps; s-- > 0;) {
     const int set = static_cast<int>(s);
-    auto& tape = w.core[s];
-    // Global update: its output is the new u (all of du); without residual u[s] starts from zero.
-    assign(tape[2].output_grad(), w.du);
-    if (!residual) w.du.zero(graphs, ul);
-    w.dvsum.zero(graphs, vl);
-    w.desum.zero(graphs, el);
-    {
-      const Block in[] = {{&w.u[s], nullptr, &w.du}, {&w.vsum[s], nullptr, &w.dvsum}, {&w.esum[s], nullptr, &w.desum}};
-      mlp_backward<T>(ops, layout_.mlps[kCoreGlobal], P, G, set, in, tape[2], w.scratch, w.partial);
-    }
-    if (mean) {  // a mean passes 1/count of its gradient to each term
-      divide_rows(w.dvsum, w.graph_nodes);
-      divide_rows(w.desum, w.graph_edges);
-    }
-    // Node update: the new v feeds the next state and the graph sum.
-    assign(tape[1].output_grad(), w.dv);
-    add_gathered(tape[1].output_grad(), w.dvsum, node_graph);
-    if (!residual) w.dv.zero(nodes, vl);
-    w.dincoming.zero(nodes, el);
-    {
-      const Block in[] = {
-          {&w.v[s], nullptr, &w.dv}, {&w.incoming[s], nullptr, &w.dincoming}, {&w.u[s], node_graph, &w.du}};
-      mlp_backward<T>(ops, layout_.mlps[kCoreNode], P, G, set, in, tape[1], w.scratch, w.partial);
-    }
-    if (mean) divide_rows(w.dincoming, w.in_degree);
-    // Edge update: the new e feeds the next state, the graph sum and the receivers' sums.
-    if (edges > 0) {
-      Rows<T>& de_new = tape[0].output_grad();
-      assign(de_new, w.de);
-      add_gathered(de_new, w.desum, edge_graph);
-      add_gathered(de_new, w.dincoming, receivers);
-      if (!residual) w.de.zero(edges, el);
-      const Block in[] = {{&w.e[s], nullptr, &w.de},
-                          {&w.v[s], senders, &w.dv},
-                          {&w.v[s], receivers, &w.dv},
-                          {&w.u[s], edge_graph, &w.du}};
-      mlp_backward<T>(ops, layout_.mlps[kCoreEdge], P, G, set, in, tape[0], w.scratch, w.partial);
+    for (std::size_t ci = kCoreUpdates.size(); ci-- > 0;) {
+      const CoreUpdate& c = kCoreUpdates[ci];
+      const std::size_t rows = rows_of[at(c.output)];
+      if (rows == 0) continue;
+      MlpTape<T>& tape = w.core[s][ci];
+      // The update's output feeds the next state (all of its gradient; without residual the
+      // step's input starts from zero) and the pooled blocks of the later updates.
+      Rows<T>& dy = tape.output_grad();
+      assign(dy, dstate(c.output));
+      for (std::size_t cj = kCoreUpdates.size(); cj-- > ci + 1;) {
+        const CoreUpdate& later = kCoreUpdates[cj];
+        for (int b = 0; b < later.block_count; ++b) {
+          const InputBlockSpec& spec = later.blocks[b];
+          if (!spec.updated || spec.source != c.output) continue;
+          add_gathered(dy, w.dpooled[cj][static_cast<std::size_t>(b)], index_of(spec.route, later.output, spec.source));
+        }
+      }
+      if (!residual) dstate(c.output).zero(rows, static_cast<std::size_t>(latent_width(a, c.output)));
+      std::array<Block, 4> in{};
+      for (int b = 0; b < c.block_count; ++b) {
+        const InputBlockSpec& spec = c.blocks[b];
+        const std::size_t bi = static_cast<std::size_t>(b);
+        if (pooled(spec.route)) {
+          Rows<T>& d = w.dpooled[ci][bi];
+          d.zero(rows, static_cast<std::size_t>(latent_width(a, spec.source)));
+          in[bi] = {&w.pooled[s][ci][bi], nullptr, &d};
+        } else {
+          in[bi] = {&state(spec.source, s), index_of(spec.route, c.output, spec.source), &dstate(spec.source)};
+        }
+      }
+      mlp_backward<T>(ops, layout_.mlps[c.mlp], P, G, set, std::span<const Block>(in.data(), c.block_count), tape,
+                      w.scratch, w.partial);
+      for (int b = 0; b < c.block_count && mean; ++b) {  // a mean passes 1/count of its gradient to each term
+        const InputBlockSpec& spec = c.blocks[b];
+        if (pooled(spec.route))
+          divide_rows(w.dpooled[ci][static_cast<std::size_t>(b)], count_of(spec.route, spec.source));
+      }
     }
   }
   {
@@ -658,7 +690,7 @@ double Network<T>::train_step(const PushBatch& b) {
       mlp_backward<T>(ops, layout_.mlps[kEncoderEdge], P, G, 0, xe, w.enc_edge, w.scratch, w.partial);
     }
   }
-  return loss;
+  return loss.value();
 }
 
 template <class T>
