@@ -16,7 +16,8 @@ target_link_libraries(pushgn_train_loop PUBLIC pushgn_train_data pushgn_accuracy
 
 # The native training backend: the network's forward and backward on pushgn's kernels, Adam, .pgnc
 # checkpoints. No Torch: it builds (and trains) on any machine the runtime builds on.
-add_library(pushgn_native_trainer STATIC native/network.cpp native/eigen_dense.cpp native/kernel_dense.cpp
+add_library(pushgn_native_trainer STATIC native/network.cpp native/core_steps.cpp native/mlp_tape.cpp
+            native/eigen_dense.cpp native/kernel_dense.cpp
             native/adam.cpp native/checkpoint.cpp native/native_backend.cpp)
 target_include_directories(pushgn_native_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushgn_native_trainer PUBLIC pushgn_train_loop pushgn_kernels PRIVATE Eigen3::Eigen)
