@@ -525,3 +525,12 @@ def test_two_predictors_run_in_parallel(model):
     for t in threads:
         t.join()
     assert finished_by_b[0] >= 3, f"thread B finished {finished_by_b[0]} predictions during A's"
+
+
+def test_the_module_needs_no_simulator():
+    """Prediction, planning and evaluation of recorded data load no MuJoCo (nor LibTorch): the
+    module links the runtime, the planner and the MuJoCo-free evaluation library only."""
+    with open("/proc/self/maps") as maps:
+        loaded = maps.read()
+    assert "libmujoco" not in loaded
+    assert "libtorch" not in loaded

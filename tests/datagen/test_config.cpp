@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "config.hpp"
+#include "metadata.hpp"
 #include "motion.hpp"
 #include "planar.hpp"
 #include "random.hpp"

@@ -11,6 +11,7 @@
 #include "dataset_test_support.hpp"
 #include "generate.hpp"
 #include "merge.hpp"
+#include "metadata.hpp"
 #include "scene_generator.hpp"
 #include "stats.hpp"
 

@@ -13,16 +13,26 @@ foreach(_dir IN LISTS _mujoco_includes)
 endforeach()
 set_target_properties(mujoco::mujoco PROPERTIES INTERFACE_INCLUDE_DIRECTORIES "${_mujoco_existing_includes}")
 find_package(Threads REQUIRED)
-add_library(pushgn_datagen STATIC
+# pushgn_datagen_spec: what a generation's settings determine without simulating (validation, the
+# metadata reader, scene and push sampling, the per-scene physics draws), so that readers of
+# recorded data (evaluation, Python) need no MuJoCo.
+add_library(pushgn_datagen_spec STATIC
   config.cpp
+  planar.cpp
+  recorded_physics.cpp
+  sampling.cpp
+)
+target_include_directories(pushgn_datagen_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_datagen_spec PUBLIC pushgn_dataset PRIVATE nlohmann_json::nlohmann_json)
+# pushgn_datagen: the MuJoCo simulation and the generation around it.
+add_library(pushgn_datagen STATIC
   cylinder_contacts.cpp
   generate.cpp
   merge.cpp
-  planar.cpp
+  metadata.cpp
   push_simulator.cpp
-  sampling.cpp
   scene_generator.cpp
   scene_model.cpp
 )
 target_include_directories(pushgn_datagen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pushgn_datagen PUBLIC pushgn_dataset mujoco::mujoco Threads::Threads PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(pushgn_datagen PUBLIC pushgn_datagen_spec pushgn_dataset mujoco::mujoco Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

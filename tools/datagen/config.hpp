@@ -103,10 +103,7 @@ void validate(const GeneratorConfig& config);
 // The .pgnd format version a generation writes: 2 when it draws cylinders, material per object or
 // resettles (what only version 2 records), else 1, so every other generation keeps its bytes.
 std::uint32_t dataset_format_version(const GeneratorConfig& config);
-// The dataset metadata: a canonical JSON object (sorted keys), so equal settings give equal bytes.
-// The "shard" member is present only for a real shard (count > 1).
-std::string metadata_json(const GeneratorConfig& config, const Shard& shard);
-// The settings a dataset's metadata records, the inverse of metadata_json (shard aside). Keys it
+// The settings a dataset's metadata (metadata_json, metadata.hpp) records, its inverse (shard aside). Keys it
 // lacks keep the defaults, except the friction cone: data recorded without one predates elliptic
 // cones and was pyramidal. Throws Error naming a malformed value.
 GeneratorConfig config_from_metadata(const std::string& metadata_json);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "dataset.hpp"
+#include "metadata.hpp"
 #include "scene_generator.hpp"
 
 namespace pushgn::datagen {

@@ -7,7 +7,7 @@
 #include "config.hpp"
 #include "pushgn/types.hpp"
 #include "random.hpp"
-#include "scene_model.hpp"
+#include "scene_physics.hpp"
 
 namespace pushgn::datagen {
 

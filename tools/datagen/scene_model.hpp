@@ -9,23 +9,9 @@
 
 #include "config.hpp"
 #include "pushgn/types.hpp"
+#include "scene_physics.hpp"
 
 namespace pushgn::datagen {
-
-// The physical parameters of one scene after domain randomisation.
-struct ScenePhysics {
-  double timestep = 0;
-  double friction = 0;
-  double density = 0;
-  bool elliptic_cones = false;
-  PusherParams pusher;
-  // Per-object material (docs/datagen.md, "Cylinders, per-object material, rolling and settling"):
-  // friction and density of each object in object order, or both empty when every object has the
-  // scene's. When set, every object geom carries its own friction triple (sliding, torsional,
-  // rolling) and contact priority 1, so that it governs its table and pusher contacts.
-  std::vector<double> object_friction, object_density;
-  double torsional = 0, rolling = 0;  // m, of every object geom when per-object material is set
-};
 
 // Collision bits: the table has 1, the pusher 2, boxes both, so boxes touch everything and the
 // pusher (above the table) never produces pusher-table contacts.

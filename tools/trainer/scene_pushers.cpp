@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "nlohmann/json.hpp"
-#include "scene_generator.hpp"
+#include "recorded_physics.hpp"
 
 namespace pushgn::eval {
 namespace {
