@@ -104,5 +104,19 @@ TEST(OffBaseStart, ScenesSettleAndStayOffBase) {
   EXPECT_TRUE(data::any_off_base(samples[0].record));
 }
 
+// Crowded scenes (issue 42's evaluation sets): 30 objects compile and simulate. The contact bound
+// was quadratic in the objects, and MuJoCo could not allocate its data for 30.
+TEST(CrowdedScenes, ThirtyObjectsSimulate) {
+  GeneratorConfig c;
+  c.seed = 44;
+  c.scenes = 1;
+  c.scene.pushes = 2;
+  c.scene.min_objects = c.scene.max_objects = 30;
+  c.scene.region_x = c.scene.region_y = 1.5;
+  const auto samples = generate_scene(c, 0).samples;
+  ASSERT_EQ(samples.size(), 2u);
+  EXPECT_EQ(samples[0].record.before.objects.size(), 30u);
+}
+
 }  // namespace
 }  // namespace pushgn::datagen

@@ -1,6 +1,7 @@
 // MJCF text and its compilation through MuJoCo's virtual file system (no temporary files).
 #include "scene_model.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
@@ -41,8 +42,14 @@ std::string scene_mjcf(const std::vector<Object>& objects, const ScenePhysics& p
     throw Error("MuJoCo scene: per-object material of " + std::to_string(p.object_friction.size()) + " objects for " +
                 std::to_string(n));
   // Room for every pair in contact at once: box-table 4, box-box, pusher-box and box-fixture up
-  // to 8 each.
-  const std::size_t contacts = 4 * n + 8 * (n * (n - 1) / 2) + 8 * n + 8 * n * f + 16;
+  // to 8 each. Beyond 10 objects not every pair can touch at once (the bound is quadratic: at 30
+  // objects MuJoCo could not allocate its data): each object is given room for kMaxNeighbours
+  // objects in contact, more than a plane packing of equal footprints allows (6); a scene that
+  // overflows it fails its step with "contact buffer full" and is redrawn. Up to 10 objects the
+  // bound, and so every model compiled, is unchanged.
+  constexpr std::size_t kAllPairsUpTo = 10, kMaxNeighbours = 12;
+  const std::size_t pairs = n <= kAllPairsUpTo ? n * (n - 1) / 2 : std::min(n * (n - 1) / 2, kMaxNeighbours * n / 2);
+  const std::size_t contacts = 4 * n + 8 * pairs + 8 * n + 8 * n * f + 16;
   std::string x = "<mujoco model=\"pushgn-scene\">\n";
   x += "  <compiler angle=\"radian\"/>\n";
   // No equality constraints, limits, friction loss, actuators, sensors or passive forces exist in
