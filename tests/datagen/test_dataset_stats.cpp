@@ -85,5 +85,27 @@ TEST(DatasetStats, TableIIFigures) {
   EXPECT_EQ(data::dataset_stats(path, &only).all.pushes, data::split_of_scene(1) == only ? 3u : 2u);
 }
 
+// A chain: the target (at x = 0) pushed along +x hits box 1, 5 cm beyond it, which moves; box 2,
+// beside the path 30 cm away, stays. The reach is the 5 cm gap the motion crossed; with box 1 left
+// still, nothing moved beyond the pusher's path.
+TEST(InteractionReach, IsTheGapTheMotionCrossed) {
+  data::Sample s = one_box_push({0.1, 0, 0}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, 0, 2);
+  std::vector<Object>& before = s.record.before.objects;
+  before[1].position = {0.15, 0, 0.05};  // faces at x = 0.05 and 0.10: a 5 cm gap
+  before[2].position = {0.2, 0.4, 0.05};
+  s.record.after.objects[1] = before[1];
+  s.record.after.objects[2] = before[2];
+  EXPECT_LT(data::interaction_reach(s.record, 0), 0) << "box 1 did not move";
+  s.record.after.objects[1].position[0] += 0.04;
+  EXPECT_NEAR(data::interaction_reach(s.record, 0), 0.05, 1e-9);
+  // Through a still relay: box 2 moves, 12 cm from box 1 and farther from the target.
+  s.record.after.objects[2].position[1] += 0.01;
+  before[2].position = {0.37, 0, 0.05};
+  EXPECT_NEAR(data::interaction_reach(s.record, 0), 0.12, 1e-9);
+  data::DatasetStats stats;
+  data::accumulate(stats, s);
+  EXPECT_EQ(stats.reach.pushes, 1u);
+}
+
 }  // namespace
 }  // namespace pushgn::test

@@ -46,6 +46,16 @@ struct ShapeSummary {
   std::uint64_t tipped = 0;              // tilted by more than kTippedTilt (tilt_change)
 };
 
+// How far motion reached across the gaps between objects (docs/datagen.md, "Interaction reach"):
+// per push that moved an object the pusher's path did not touch, the smallest r such that every
+// moved object is joined to the pushed ones by a chain of objects whose start footprints are at
+// most r apart. An interaction graph with edges up to r (and to the objects in the pusher's path)
+// cuts no chain the data holds.
+struct InteractionReach {
+  std::uint64_t pushes = 0;     // pushes that moved an object beyond the pusher's path
+  std::vector<float> reach_cm;  // their r, for quantiles
+};
+
 // Table II: all pushes and pushes grouped by the scene's object count, and objects by shape.
 struct DatasetStats {
   std::uint64_t scenes = 0;
@@ -53,7 +63,14 @@ struct DatasetStats {
   std::map<std::uint32_t, MotionSummary> by_object_count;
   std::map<std::string, ShapeSummary> by_shape;
   std::uint64_t unsettled = 0;  // pushes recorded with an object still moving (format version 2)
+  InteractionReach reach;
 };
+
+// A push's interaction reach (InteractionReach; metres), or a negative value when it moved no
+// object beyond the ones its pusher's path touches. The path is the strip of the pusher's width
+// (the record's, else 0.10 m, the widest the generator draws) from the endpoint back by the
+// target's bounding radius plus 0.15 m (approach and depth).
+double interaction_reach(const PushRecord& record, std::uint32_t target);
 
 // "box", "standing cylinder" or "lying cylinder": an object's shape and pose as by_shape groups it.
 std::string shape_pose(const Object& object);

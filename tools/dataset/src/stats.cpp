@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 
 #include "motion.hpp"
+#include "pushgn/shape.hpp"
 
 namespace pushgn::data {
 
@@ -102,10 +104,60 @@ std::string shape_pose(const Object& o) {
   return "box";
 }
 
+double interaction_reach(const PushRecord& record, std::uint32_t target) {
+  const std::vector<Object>& before = record.before.objects;
+  const std::size_t n = before.size();
+  // The pusher's swept strip as a footprint.
+  const double width = record.pusher ? record.pusher->width : 0.10;
+  const double back = bounding_radius(before[target]) + 0.15;
+  const Vec3 d = record.push.direction, e = record.push.endpoint;
+  const double ax = -d[1] * width / 2, ay = d[0] * width / 2;
+  const double fx = e[0], fy = e[1], rx = e[0] - d[0] * back, ry = e[1] - d[1] * back;
+  Footprint strip;  // counter-clockwise
+  strip.count = 4;
+  strip.vertices[0] = {rx - ax, ry - ay};
+  strip.vertices[1] = {fx - ax, fy - ay};
+  strip.vertices[2] = {fx + ax, fy + ay};
+  strip.vertices[3] = {rx + ax, ry + ay};
+  std::vector<Footprint> prints(n);
+  for (std::size_t i = 0; i < n; ++i) prints[i] = footprint(before[i]);
+  // Minimax distances from the seeds (the target and what the path touches) over all objects.
+  std::vector<double> reach(n, std::numeric_limits<double>::infinity());
+  std::vector<char> done(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (i == target || footprint_gap(strip, prints[i]) <= 0) reach[i] = 0;
+  }
+  for (std::size_t round = 0; round < n; ++round) {
+    std::size_t best = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!done[i] && (best == n || reach[i] < reach[best])) best = i;
+    }
+    done[best] = 1;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (done[j]) continue;
+      const double via = std::max(reach[best], std::max(0.0, footprint_gap(prints[best], prints[j])));
+      reach[j] = std::min(reach[j], via);
+    }
+  }
+  double worst = -1;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Object& a = record.after.objects[i];
+    const bool moved =
+        position_change(before[i], a) >= kMovedDistance || orientation_change(before[i], a) >= kMovedAngle;
+    if (moved && reach[i] > 0) worst = std::max(worst, reach[i]);
+  }
+  return worst;
+}
+
 void accumulate(DatasetStats& stats, const Sample& s) {
   add_to(stats.all, s);
   add_to(stats.by_object_count[static_cast<std::uint32_t>(s.record.before.objects.size())], s);
   stats.unsettled += s.info.unsettled ? 1 : 0;
+  const double reach = interaction_reach(s.record, s.info.target);
+  if (reach >= 0) {
+    ++stats.reach.pushes;
+    stats.reach.reach_cm.push_back(static_cast<float>(100.0 * reach));
+  }
   for (std::size_t i = 0; i < s.record.before.objects.size(); ++i) {
     const Object& b = s.record.before.objects[i];
     const Object& a = s.record.after.objects[i];
@@ -145,7 +197,13 @@ std::string stats_to_json(const DatasetStats& stats) {
                       {"all", summary_json(stats.all)},
                       {"by_object_count", by_count},
                       {"by_shape", by_shape},
-                      {"share_unsettled", share(stats.unsettled, stats.all.pushes)}};
+                      {"share_unsettled", share(stats.unsettled, stats.all.pushes)},
+                      {"interaction_reach_cm",
+                       {{"pushes", stats.reach.pushes},
+                        {"p50", quantile(stats.reach.reach_cm, 0.5)},
+                        {"p90", quantile(stats.reach.reach_cm, 0.9)},
+                        {"p99", quantile(stats.reach.reach_cm, 0.99)},
+                        {"max", quantile(stats.reach.reach_cm, 1.0)}}}};
   return j.dump(2);
 }
 
@@ -181,6 +239,14 @@ std::string stats_to_table(const DatasetStats& stats) {
                   100.0 * share(stats.unsettled, stats.all.pushes));
     out += line;
   }
+  char reach[256];
+  std::snprintf(reach, sizeof reach,
+                "interaction reach (the footprint gap motion crossed beyond the pusher's path): %.2f %% of pushes, "
+                "p50 / p90 / p99 / max %.1f / %.1f / %.1f / %.1f cm\n",
+                100.0 * share(stats.reach.pushes, stats.all.pushes), quantile(stats.reach.reach_cm, 0.5),
+                quantile(stats.reach.reach_cm, 0.9), quantile(stats.reach.reach_cm, 0.99),
+                quantile(stats.reach.reach_cm, 1.0));
+  out += reach;
   return out;
 }
 
