@@ -11,6 +11,8 @@ packages=(
   # library at configure time even for a CPU-only user.
   ocl-icd-opencl-dev opencl-headers
   python3 python3-dev pybind11-dev python3-numpy python3-pytest
+  # MPI, optional for the build (docs/cluster.md) and installed here so that CI runs its tests.
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

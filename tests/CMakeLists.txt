@@ -142,3 +142,12 @@ pushgn_header_example(shape.hpp cpp)
 pushgn_header_example(node_inputs.hpp cpp)
 pushgn_header_example(pushgn.h c)
 pushgn_header_example(pushgn_planner.h c)
+
+# MPI (docs/cluster.md): only where the CLI was built with it.
+get_property(pushgn_with_mpi GLOBAL PROPERTY PUSHGN_WITH_MPI)
+if(pushgn_with_mpi AND MPIEXEC_EXECUTABLE)
+  add_test(NAME cluster.mpi_datagen COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_datagen.sh $<TARGET_FILE:pushgn_cli>
+                                            ${MPIEXEC_EXECUTABLE} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+else()
+  message(STATUS "MPI not built: the cluster tests are skipped")
+endif()

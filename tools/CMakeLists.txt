@@ -14,12 +14,27 @@ add_executable(pushgn_cli
   cli/cmd_random_weights.cpp
   cli/commands.cpp
   cli/main.cpp
+  cli/mpi_world.cpp
   cli/push_spec.cpp
 )
 set_target_properties(pushgn_cli PROPERTIES OUTPUT_NAME pushgn)
 target_link_libraries(pushgn_cli PRIVATE pushgn pushgn_accuracy nlohmann_json::nlohmann_json)
 target_link_libraries(pushgn_cli PRIVATE pushgn_datagen pushgn_dataset)
 install(TARGETS pushgn_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# MPI (docs/cluster.md): optional; with it `mpirun -np N pushgn datagen ...` splits the work over
+# ranks. PUSHGN_MPI=OFF builds without it even where it is installed.
+option(PUSHGN_MPI "Build the CLI's MPI support where an MPI is found" ON)
+if(PUSHGN_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
+if(MPI_C_FOUND)
+  target_compile_definitions(pushgn_cli PRIVATE PUSHGN_WITH_MPI=1)
+  target_link_libraries(pushgn_cli PRIVATE MPI::MPI_C)
+  set_property(GLOBAL PROPERTY PUSHGN_WITH_MPI ON)  # for tests/
+  message(STATUS "MPI found (MPI ${MPI_C_VERSION}): pushgn datagen runs under mpirun (docs/cluster.md)")
+else()
+  message(STATUS "MPI not found or PUSHGN_MPI=OFF: pushgn runs in one process only")
+endif()
 
 # The planner's commands (plan, render, evalplan), their pictures and the MuJoCo evaluation.
 # Pictures of plans (SVG): the planner only, so that the Python module can draw them too.

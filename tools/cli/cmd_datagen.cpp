@@ -5,6 +5,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -15,6 +16,9 @@
 #include "cone_option.hpp"
 #include "config.hpp"
 #include "generate.hpp"
+#include "merge.hpp"
+#include "mpi_world.hpp"
+#include "pushgn/types.hpp"
 
 namespace pushgn::cli {
 
@@ -194,6 +198,45 @@ void print_progress(const datagen::Progress& p, bool bar) {
   std::fflush(stderr);
 }
 
+// Rank k's part of an MPI generation: `out`.part-(k+1)-of-N, resumable like any shard.
+std::string mpi_part_path(const std::string& out, const MpiWorld& world) {
+  return out + ".part-" + std::to_string(world.rank + 1) + "-of-" + std::to_string(world.size);
+}
+
+// Every rank generates its part; when all are complete, rank 0 merges them into `out` and removes
+// them. A rank's error stops the whole job (no rank waits for it); an interruption leaves every
+// part resumable by the same command with the same rank count.
+int run_datagen_ranks(const datagen::GeneratorConfig& c, const std::string& out, const std::string& part,
+                      const datagen::RunOptions& options, const MpiWorld& world, bool bar) {
+  datagen::RunResult r;
+  try {
+    r = datagen::generate_dataset(c, part, options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "pushgn datagen: rank %d of %d: %s\n", world.rank, world.size, e.what());
+    mpi_abort(1);
+  }
+  if (bar) std::fputc('\n', stderr);
+  if (!mpi_all_ok(r.complete)) {
+    if (world.rank == 0) {
+      std::fprintf(stderr,
+                   "pushgn datagen: interrupted: the parts %s.part-*-of-%d hold what is done; rerun the same command "
+                   "with %d ranks to resume\n",
+                   out.c_str(), world.size, world.size);
+    }
+    return 130;
+  }
+  if (world.rank == 0) {
+    std::vector<std::string> parts;
+    for (int k = 0; k < world.size; ++k) parts.push_back(mpi_part_path(out, {k, world.size}));
+    const datagen::MergeReport m = datagen::merge_shards(parts, out);
+    for (const std::string& p : parts) std::filesystem::remove(p);
+    std::printf("wrote %s: %llu scenes, %llu pushes from %d ranks; rank 0: %llu new pushes in %.1f s with %d threads\n",
+                out.c_str(), static_cast<unsigned long long>(m.scenes), static_cast<unsigned long long>(m.pushes),
+                world.size, static_cast<unsigned long long>(r.pushes_new), r.seconds, options.threads);
+  }
+  return mpi_all_ok(true) ? 0 : 1;
+}
+
 }  // namespace
 
 int run_datagen(const std::vector<std::string>& argv) {
@@ -320,18 +363,29 @@ int run_datagen(const std::vector<std::string>& argv) {
   if (threads < 1 || threads > 1024) throw UsageError{"--threads must be in 1..1024"};
   options.threads = static_cast<int>(threads);
   if (args.has("shard")) options.shard = parse_shard(args.get("shard", ""));
-  const bool bar = isatty(STDERR_FILENO) != 0;
+  // Under MPI (docs/cluster.md) rank k generates part k + 1 of N, then rank 0 merges the parts
+  // into `out`: the bytes of the single-process run, whatever N and the threads per rank.
+  const MpiWorld world = mpi_world();
+  std::string target = out;
+  if (world.active()) {
+    if (args.has("shard")) throw UsageError{"--shard and MPI ranks both split the scenes: use one of them"};
+    if (std::filesystem::exists(out)) throw pushgn::Error(out + ": exists");  // every rank sees it and stops
+    options.shard = {static_cast<std::uint64_t>(world.rank), static_cast<std::uint64_t>(world.size)};
+    target = mpi_part_path(out, world);
+  }
+  const bool bar = world.rank == 0 && isatty(STDERR_FILENO) != 0;
   const double status_every = args.has("status-every") ? positive(args, "status-every", 60) : 0.0;
   if (bar) {
     options.progress_interval = 0.25;
     options.on_progress = [](const datagen::Progress& p) { print_progress(p, true); };
-  } else if (status_every > 0) {
+  } else if (status_every > 0 && world.rank == 0) {
     options.progress_interval = status_every;
     options.on_progress = [](const datagen::Progress& p) { print_progress(p, false); };
   }
   install_stop_handlers();
   options.stop = [] { return g_interrupted.load(); };
 
+  if (world.active()) return run_datagen_ranks(c, out, target, options, world, bar);
   const datagen::RunResult r = datagen::generate_dataset(c, out, options);
   if (bar) std::fputc('\n', stderr);
   const double rate = r.seconds > 0 ? static_cast<double>(r.pushes_new) / r.seconds : 0.0;

@@ -12,7 +12,7 @@ const std::vector<Command>& commands() {
       {"eval", "measure prediction accuracy on recorded pushes (Table III)", kEvalUsage, run_eval},
       {"info", "show a weight file's architecture and metadata", kInfoUsage, run_info},
       {"random-weights", "write an untrained model with random weights", kRandomWeightsUsage, run_random_weights},
-      {"datagen", "simulate pushes in MuJoCo into a dataset (.pgnd)", kDatagenUsage, run_datagen},
+      {"datagen", "simulate pushes in MuJoCo into a dataset (.pgnd)", kDatagenUsage, run_datagen, true},
       {"merge", "join the shards of a generation into one dataset", kMergeUsage, run_merge},
       {"convert", "convert a dataset to or from JSON Lines push records", kConvertUsage, run_convert},
       {"datastats", "dataset statistics (the paper's Table II)", kDatastatsUsage, run_datastats},

@@ -12,6 +12,7 @@ struct Command {
   const char* summary;
   const char* usage;  // full --help text
   int (*run)(const std::vector<std::string>& args);
+  bool mpi = false;  // splits its work over MPI ranks (docs/cluster.md); others refuse to run under MPI
 };
 
 // Every registered subcommand, in the order `pushgn --help` lists them.

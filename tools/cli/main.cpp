@@ -6,6 +6,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "mpi_world.hpp"
 #include "pushgn/model.hpp"
 #include "pushgn/types.hpp"
 #include "pushgn/version.hpp"
@@ -20,8 +21,10 @@ void print_help() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const std::vector<std::string> all(argv + 1, argv + argc);
+namespace {
+
+// Runs a command; under MPI only the commands that split their work over ranks may run.
+int dispatch(const std::vector<std::string>& all) {
   if (all.empty() || all[0] == "--help" || all[0] == "-h" || all[0] == "help") {
     print_help();
     return all.empty() ? 2 : 0;
@@ -33,6 +36,10 @@ int main(int argc, char** argv) {
   }
   for (const auto& c : pushgn::cli::commands()) {
     if (all[0] != c.name) continue;
+    if (pushgn::cli::mpi_world().active() && !c.mpi) {
+      std::fprintf(stderr, "pushgn %s: does not split its work over MPI ranks; run it as one process\n", c.name);
+      return 2;
+    }
     try {
       return c.run(std::vector<std::string>(all.begin() + 1, all.end()));
     } catch (const pushgn::cli::HelpRequested&) {
@@ -48,4 +55,13 @@ int main(int argc, char** argv) {
   }
   std::fprintf(stderr, "pushgn: unknown command '%s' (see pushgn --help)\n", all[0].c_str());
   return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  pushgn::cli::mpi_start(argc, argv);
+  const int code = dispatch(std::vector<std::string>(argv + 1, argv + argc));
+  pushgn::cli::mpi_finish();
+  return code;
 }

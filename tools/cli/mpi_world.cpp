@@ -1,0 +1,91 @@
+// MPI_Init only under a launcher, so that a plain run never starts MPI's runtime (mpi_world.hpp).
+#include "mpi_world.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+
+#ifdef PUSHGN_WITH_MPI
+// The C API only: Open MPI and MPICH would otherwise pull in their deprecated C++ bindings.
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
+#include <mpi.h>
+#endif
+
+namespace pushgn::cli {
+namespace {
+
+bool g_joined = false;
+
+// Launchers set these for their processes: Open MPI's mpirun, PMIx (srun --mpi=pmix, mpirun of
+// Open MPI 4 and 5), PMI-1/2 (MPICH's hydra, srun --mpi=pmi2).
+bool launched_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+bool mpi_built() {
+#ifdef PUSHGN_WITH_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+void mpi_start(int& argc, char**& argv) {
+#ifdef PUSHGN_WITH_MPI
+  if (!launched_by_mpi()) return;
+  MPI_Init(&argc, &argv);
+  g_joined = true;
+#else
+  (void)argc;
+  (void)argv;
+  if (launched_by_mpi() && std::getenv("PUSHGN_IGNORE_MPI") == nullptr) {
+    std::fprintf(stderr,
+                 "pushgn: started by an MPI launcher, but this build has no MPI: every rank would do the whole "
+                 "work (rebuild with MPI, docs/cluster.md; PUSHGN_IGNORE_MPI=1 runs anyway)\n");
+    std::exit(2);
+  }
+#endif
+}
+
+void mpi_finish() {
+#ifdef PUSHGN_WITH_MPI
+  if (g_joined) MPI_Finalize();
+  g_joined = false;
+#endif
+}
+
+MpiWorld mpi_world() {
+  MpiWorld w;
+#ifdef PUSHGN_WITH_MPI
+  if (g_joined) {
+    MPI_Comm_rank(MPI_COMM_WORLD, &w.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &w.size);
+  }
+#endif
+  return w;
+}
+
+bool mpi_all_ok(bool ok) {
+#ifdef PUSHGN_WITH_MPI
+  if (!g_joined) return ok;
+  int mine = ok ? 1 : 0, all = 0;
+  MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
+  return all == 1;
+#else
+  return ok;
+#endif
+}
+
+void mpi_abort(int code) {
+#ifdef PUSHGN_WITH_MPI
+  if (g_joined) MPI_Abort(MPI_COMM_WORLD, code);
+#endif
+  std::exit(code);
+}
+
+}  // namespace pushgn::cli
