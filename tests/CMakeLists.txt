@@ -148,6 +148,8 @@ get_property(pushgn_with_mpi GLOBAL PROPERTY PUSHGN_WITH_MPI)
 if(pushgn_with_mpi AND MPIEXEC_EXECUTABLE)
   add_test(NAME cluster.mpi_datagen COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_datagen.sh $<TARGET_FILE:pushgn_cli>
                                             ${MPIEXEC_EXECUTABLE} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cluster.mpi_datagen PROPERTIES ENVIRONMENT
+                       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/cluster/lsan-mpi.supp")
 else()
   message(STATUS "MPI not built: the cluster tests are skipped")
 endif()
