@@ -4,9 +4,9 @@
 // linked by the runtime.
 #pragma once
 
-#include "config.hpp"
+#include "datagen/config.hpp"
+#include "datagen/scene_model.hpp"
 #include "pushgn/types.hpp"
-#include "scene_model.hpp"
 
 namespace pushgn::bench {
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
-#include "scene_generator.hpp"
+#include "datagen/config.hpp"
+#include "datagen/scene_generator.hpp"
 
 namespace {
 

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "accuracy.hpp"
-#include "push_source.hpp"
 #include "pushgn/pushgn.hpp"
-#include "scene_pushers.hpp"
+#include "trainer/accuracy.hpp"
+#include "trainer/push_source.hpp"
+#include "trainer/scene_pushers.hpp"
 
 namespace {
 

@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "accuracy.hpp"
 #include "bullet_push.hpp"
-#include "push_source.hpp"
+#include "datagen/scene_generator.hpp"
 #include "pushgn/pushgn.hpp"
-#include "scene_generator.hpp"
-#include "scene_pushers.hpp"
+#include "trainer/accuracy.hpp"
+#include "trainer/push_source.hpp"
+#include "trainer/scene_pushers.hpp"
 
 namespace {
 

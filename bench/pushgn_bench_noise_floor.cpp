@@ -22,13 +22,13 @@
 
 #include "args.hpp"
 #include "cone_option.hpp"
-#include "config.hpp"
-#include "motion.hpp"
+#include "datagen/config.hpp"
+#include "datagen/random.hpp"
+#include "datagen/scene_generator.hpp"
+#include "dataset/motion.hpp"
 #include "planner/mujoco_outcome.hpp"
-#include "push_source.hpp"
 #include "pushgn/geometry.hpp"
-#include "random.hpp"
-#include "scene_generator.hpp"
+#include "trainer/push_source.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <torch/torch.h>
 #include <torch/version.h>
 
-#include "torch_model.hpp"
+#include "trainer/torch_model.hpp"
 
 namespace pushgn::bench {
 

@@ -22,14 +22,14 @@
 #include "exec/forward_flops.hpp"
 #include "kernel_peak.hpp"
 #include "memory_plan.hpp"
-#include "native/adam.hpp"
-#include "native/kernel_dense.hpp"
-#include "native/network.hpp"
-#include "push_graphs.hpp"
 #include "pushgn/pushgn.hpp"
-#include "trainer.hpp"
+#include "trainer/native/adam.hpp"
+#include "trainer/native/kernel_dense.hpp"
+#include "trainer/native/network.hpp"
+#include "trainer/push_graphs.hpp"
+#include "trainer/trainer.hpp"
 #if PUSHGN_BENCH_TORCH
-#include "torch_model.hpp"
+#include "trainer/torch_model.hpp"
 #endif
 
 namespace pushgn::bench {

@@ -6,10 +6,10 @@
 #include <optional>
 
 #include "arrays.hpp"
-#include "evaluate.hpp"
 #include "options.hpp"
-#include "push_source.hpp"
-#include "scene_pushers.hpp"
+#include "trainer/evaluate.hpp"
+#include "trainer/push_source.hpp"
+#include "trainer/scene_pushers.hpp"
 
 namespace pushgn::python {
 

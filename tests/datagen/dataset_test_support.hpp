@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 #include "pushgn/shape.hpp"
 #include "unit/test_support.hpp"
 

@@ -4,13 +4,13 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "config.hpp"
-#include "metadata.hpp"
-#include "motion.hpp"
-#include "planar.hpp"
-#include "random.hpp"
-#include "sampling.hpp"
-#include "scene_generator.hpp"
+#include "datagen/config.hpp"
+#include "datagen/metadata.hpp"
+#include "datagen/planar.hpp"
+#include "datagen/random.hpp"
+#include "datagen/sampling.hpp"
+#include "datagen/scene_generator.hpp"
+#include "dataset/motion.hpp"
 
 namespace pushgn::datagen {
 namespace {

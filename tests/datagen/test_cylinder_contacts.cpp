@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "cylinder_contacts.hpp"
-#include "motion.hpp"
-#include "push_simulator.hpp"
-#include "random.hpp"
-#include "sampling.hpp"
-#include "scene_model.hpp"
+#include "datagen/cylinder_contacts.hpp"
+#include "datagen/push_simulator.hpp"
+#include "datagen/random.hpp"
+#include "datagen/sampling.hpp"
+#include "datagen/scene_model.hpp"
+#include "dataset/motion.hpp"
 
 namespace pushgn::datagen {
 namespace {

@@ -3,9 +3,9 @@
 
 #include <cmath>
 
+#include "dataset/motion.hpp"
+#include "dataset/stats.hpp"
 #include "dataset_test_support.hpp"
-#include "motion.hpp"
-#include "stats.hpp"
 
 namespace pushgn::test {
 namespace {

@@ -6,14 +6,14 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "cylinder_contacts.hpp"
-#include "dataset.hpp"
+#include "datagen/cylinder_contacts.hpp"
+#include "datagen/generate.hpp"
+#include "datagen/merge.hpp"
+#include "datagen/metadata.hpp"
+#include "datagen/scene_generator.hpp"
+#include "dataset/dataset.hpp"
+#include "dataset/stats.hpp"
 #include "dataset_test_support.hpp"
-#include "generate.hpp"
-#include "merge.hpp"
-#include "metadata.hpp"
-#include "scene_generator.hpp"
-#include "stats.hpp"
 
 namespace pushgn::datagen {
 namespace {

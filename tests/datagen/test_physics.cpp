@@ -5,10 +5,10 @@
 #include <cmath>
 #include <numbers>
 
-#include "motion.hpp"
-#include "push_simulator.hpp"
-#include "random.hpp"
-#include "sampling.hpp"
+#include "datagen/push_simulator.hpp"
+#include "datagen/random.hpp"
+#include "datagen/sampling.hpp"
+#include "dataset/motion.hpp"
 
 namespace pushgn::datagen {
 namespace {

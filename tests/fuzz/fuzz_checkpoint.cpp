@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "native/checkpoint.hpp"
 #include "pushgn/checksum.hpp"
+#include "trainer/native/checkpoint.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::vector<std::byte> bytes(reinterpret_cast<const std::byte*>(data),

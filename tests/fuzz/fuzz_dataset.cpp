@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 #include "pushgn/checksum.hpp"
 
 namespace {

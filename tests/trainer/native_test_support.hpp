@@ -5,8 +5,8 @@
 #include <random>
 #include <vector>
 
-#include "push_graphs.hpp"
 #include "pushgn/model.hpp"
+#include "trainer/push_graphs.hpp"
 #include "trainer/synthetic_pushes.hpp"
 
 namespace pushgn::test {

@@ -8,10 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <utility>
 
-#include "accuracy.hpp"
 #include "cli_runner.hpp"
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 #include "pushgn/pushgn.hpp"
+#include "trainer/accuracy.hpp"
 #include "trainer/synthetic_pushes.hpp"
 
 namespace pushgn::eval {

@@ -11,15 +11,15 @@
 #include <filesystem>
 #include <string>
 
-#include "dataset.hpp"
-#include "native/checkpoint.hpp"
-#include "native/eigen_dense.hpp"
-#include "native/native_backend.hpp"
-#include "push_graphs.hpp"
-#include "torch_backend.hpp"
-#include "trainer.hpp"
+#include "dataset/dataset.hpp"
+#include "trainer/native/checkpoint.hpp"
+#include "trainer/native/eigen_dense.hpp"
+#include "trainer/native/native_backend.hpp"
+#include "trainer/push_graphs.hpp"
 #include "trainer/synthetic_pushes.hpp"
+#include "trainer/torch_backend.hpp"
 #include "trainer/torch_parameter_map.hpp"
+#include "trainer/trainer.hpp"
 #include "unit/test_support.hpp"
 
 namespace pushgn::train {

@@ -10,9 +10,9 @@
 #include <limits>
 #include <random>
 
-#include "native/checkpoint.hpp"
-#include "native/network.hpp"
 #include "pushgn/checksum.hpp"
+#include "trainer/native/checkpoint.hpp"
+#include "trainer/native/network.hpp"
 #include "unit/test_support.hpp"
 
 namespace pushgn::train::native {

@@ -7,15 +7,15 @@
 #include <map>
 #include <memory>
 
-#include "loss.hpp"
-#include "native/eigen_dense.hpp"
-#include "native/kernel_dense.hpp"
-#include "native/network.hpp"
-#include "torch_loss.hpp"
-#include "torch_model.hpp"
-#include "trainer.hpp"
+#include "trainer/loss.hpp"
+#include "trainer/native/eigen_dense.hpp"
+#include "trainer/native/kernel_dense.hpp"
+#include "trainer/native/network.hpp"
 #include "trainer/native_test_support.hpp"
+#include "trainer/torch_loss.hpp"
+#include "trainer/torch_model.hpp"
 #include "trainer/torch_parameter_map.hpp"
+#include "trainer/trainer.hpp"
 
 namespace pushgn::train::native {
 namespace {

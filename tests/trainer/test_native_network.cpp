@@ -8,14 +8,14 @@
 #include <random>
 #include <vector>
 
-#include "native/adam.hpp"
-#include "native/eigen_dense.hpp"
-#include "native/kernel_dense.hpp"
-#include "native/network.hpp"
 #include "pushgn/kernels/isa.hpp"
 #include "pushgn/kernels/table.hpp"
-#include "trainer.hpp"
+#include "trainer/native/adam.hpp"
+#include "trainer/native/eigen_dense.hpp"
+#include "trainer/native/kernel_dense.hpp"
+#include "trainer/native/network.hpp"
 #include "trainer/native_test_support.hpp"
+#include "trainer/trainer.hpp"
 
 namespace pushgn::train::native {
 namespace {

@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include "counting_new.hpp"
-#include "native/adam.hpp"
-#include "native/kernel_dense.hpp"
-#include "native/network.hpp"
-#include "trainer.hpp"
+#include "trainer/native/adam.hpp"
+#include "trainer/native/kernel_dense.hpp"
+#include "trainer/native/network.hpp"
 #include "trainer/native_test_support.hpp"
+#include "trainer/trainer.hpp"
 
 namespace pushgn::train::native {
 namespace {

@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <string>
 
-#include "native/checkpoint.hpp"
-#include "native/native_backend.hpp"
-#include "trainer.hpp"
+#include "trainer/native/checkpoint.hpp"
+#include "trainer/native/native_backend.hpp"
 #include "trainer/synthetic_pushes.hpp"
+#include "trainer/trainer.hpp"
 #include "unit/test_support.hpp"
 
 namespace pushgn::train {

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "push_graphs.hpp"
-#include "torch_model.hpp"
+#include "trainer/push_graphs.hpp"
 #include "trainer/synthetic_pushes.hpp"
+#include "trainer/torch_model.hpp"
 #include "unit/test_support.hpp"
 
 namespace pushgn::train {

@@ -6,9 +6,9 @@
 #include <functional>
 #include <set>
 
-#include "config.hpp"
-#include "push_source.hpp"
-#include "scene_pushers.hpp"
+#include "datagen/config.hpp"
+#include "trainer/push_source.hpp"
+#include "trainer/scene_pushers.hpp"
 
 namespace pushgn::eval {
 namespace {

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "pushgn/pushgn.hpp"
-#include "torch_model.hpp"
+#include "trainer/torch_model.hpp"
 #include "unit/test_support.hpp"
 
 namespace pushgn::train {

@@ -9,10 +9,10 @@
 #include <filesystem>
 #include <string>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 #include "pushgn/pushgn.hpp"
-#include "trainer.hpp"
 #include "trainer/synthetic_pushes.hpp"
+#include "trainer/trainer.hpp"
 #include "trainer/training_backends.hpp"
 #include "unit/test_support.hpp"
 

@@ -5,8 +5,8 @@
 #include <map>
 #include <string>
 
-#include "native/network.hpp"
-#include "torch_model.hpp"
+#include "trainer/native/network.hpp"
+#include "trainer/torch_model.hpp"
 
 namespace pushgn::train::native {
 

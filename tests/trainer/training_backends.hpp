@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "training_backend.hpp"
+#include "trainer/training_backend.hpp"
 
 namespace pushgn::test {
 

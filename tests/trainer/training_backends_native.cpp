@@ -1,5 +1,5 @@
 // The loop tests of native_trainer_tests run the native backend.
-#include "native/native_backend.hpp"
+#include "trainer/native/native_backend.hpp"
 #include "trainer/training_backends.hpp"
 
 namespace pushgn::test {

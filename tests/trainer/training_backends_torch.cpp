@@ -1,5 +1,5 @@
 // The loop tests of trainer_tests run the LibTorch backend.
-#include "torch_backend.hpp"
+#include "trainer/torch_backend.hpp"
 #include "trainer/training_backends.hpp"
 
 namespace pushgn::test {

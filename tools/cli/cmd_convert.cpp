@@ -3,9 +3,9 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "convert.hpp"
-#include "dataset.hpp"
-#include "scene_pushers.hpp"
+#include "dataset/convert.hpp"
+#include "dataset/dataset.hpp"
+#include "trainer/scene_pushers.hpp"
 
 namespace pushgn::cli {
 

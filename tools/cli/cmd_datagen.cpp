@@ -14,9 +14,9 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "cone_option.hpp"
-#include "config.hpp"
-#include "generate.hpp"
-#include "merge.hpp"
+#include "datagen/config.hpp"
+#include "datagen/generate.hpp"
+#include "datagen/merge.hpp"
 #include "mpi_world.hpp"
 #include "pushgn/types.hpp"
 

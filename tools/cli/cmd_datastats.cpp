@@ -5,10 +5,10 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "config.hpp"
-#include "dataset.hpp"
+#include "datagen/config.hpp"
+#include "dataset/dataset.hpp"
+#include "dataset/stats.hpp"
 #include "physics_text.hpp"
-#include "stats.hpp"
 
 namespace pushgn::cli {
 

@@ -4,10 +4,10 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "evaluate.hpp"
 #include "precision_option.hpp"
 #include "pusher_option.hpp"
 #include "pushgn/pushgn.hpp"
+#include "trainer/evaluate.hpp"
 
 namespace pushgn::cli {
 

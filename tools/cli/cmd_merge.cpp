@@ -3,7 +3,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "merge.hpp"
+#include "datagen/merge.hpp"
 
 namespace pushgn::cli {
 

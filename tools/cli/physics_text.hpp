@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
 
 namespace pushgn::cli {
 

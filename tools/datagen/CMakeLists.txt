@@ -22,7 +22,7 @@ add_library(pushgn_datagen_spec STATIC
   recorded_physics.cpp
   sampling.cpp
 )
-target_include_directories(pushgn_datagen_spec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(pushgn_datagen_spec PUBLIC ${PROJECT_SOURCE_DIR}/tools)  # "datagen/config.hpp"
 target_link_libraries(pushgn_datagen_spec PUBLIC pushgn_dataset PRIVATE nlohmann_json::nlohmann_json)
 # pushgn_datagen: the MuJoCo simulation and the generation around it.
 add_library(pushgn_datagen STATIC
@@ -34,5 +34,5 @@ add_library(pushgn_datagen STATIC
   scene_generator.cpp
   scene_model.cpp
 )
-target_include_directories(pushgn_datagen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(pushgn_datagen PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(pushgn_datagen PUBLIC pushgn_datagen_spec pushgn_dataset mujoco::mujoco Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 // Validation and the canonical metadata of a generator configuration.
-#include "config.hpp"
+#include "datagen/config.hpp"
 
 #include <cmath>
 #include <nlohmann/json.hpp>

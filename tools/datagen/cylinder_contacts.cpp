@@ -1,4 +1,4 @@
-#include "cylinder_contacts.hpp"
+#include "datagen/cylinder_contacts.hpp"
 
 #include <algorithm>
 #include <array>

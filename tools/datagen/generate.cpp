@@ -1,6 +1,6 @@
 // Worker threads claim scenes in order; the calling thread writes them strictly in scene order
 // through a bounded reorder window, so output never depends on scheduling.
-#include "generate.hpp"
+#include "datagen/generate.hpp"
 
 #include <atomic>
 #include <chrono>
@@ -13,9 +13,9 @@
 #include <thread>
 #include <vector>
 
-#include "dataset.hpp"
-#include "metadata.hpp"
-#include "scene_generator.hpp"
+#include "datagen/metadata.hpp"
+#include "datagen/scene_generator.hpp"
+#include "dataset/dataset.hpp"
 
 namespace pushgn::datagen {
 namespace {

@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
 
 namespace pushgn::datagen {
 

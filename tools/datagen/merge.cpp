@@ -1,14 +1,14 @@
 // Shards are checked against their metadata (seed, settings, shard index/count), then streamed in
 // shard order; the output metadata is the shared one without "shard".
-#include "merge.hpp"
+#include "datagen/merge.hpp"
 
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "config.hpp"
-#include "dataset.hpp"
+#include "datagen/config.hpp"
+#include "dataset/dataset.hpp"
 
 namespace pushgn::datagen {
 

@@ -1,12 +1,12 @@
 // The canonical metadata of a generation (metadata.hpp): with the MuJoCo version it runs on, which
 // is why it lives in the simulating library and config_from_metadata (config.cpp) does not.
-#include "metadata.hpp"
+#include "datagen/metadata.hpp"
 
 #include <mujoco/mujoco.h>
 
 #include <nlohmann/json.hpp>
 
-#include "cylinder_contacts.hpp"
+#include "datagen/cylinder_contacts.hpp"
 #include "pushgn/version.hpp"
 
 namespace pushgn::datagen {

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
 
 namespace pushgn::datagen {
 

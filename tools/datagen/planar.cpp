@@ -1,5 +1,5 @@
 // Convex-hull-in-strip extents, exact for any convex outline.
-#include "planar.hpp"
+#include "datagen/planar.hpp"
 
 #include <algorithm>
 #include <cmath>

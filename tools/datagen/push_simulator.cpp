@@ -1,12 +1,12 @@
 // The push procedure on one MuJoCo model/data pair (docs/datagen.md, "Physics" and "Speed").
-#include "push_simulator.hpp"
+#include "datagen/push_simulator.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <mutex>
 
-#include "planar.hpp"
+#include "datagen/planar.hpp"
 
 namespace pushgn::datagen {
 namespace {

@@ -7,9 +7,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
+#include "datagen/scene_model.hpp"
 #include "pushgn/types.hpp"
-#include "scene_model.hpp"
 
 namespace pushgn::datagen {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <random>
 
-#include "mix.hpp"
+#include "dataset/mix.hpp"
 
 namespace pushgn::datagen {
 

@@ -1,12 +1,12 @@
 // Scene physics from the generator's random streams (recorded_physics.hpp).
-#include "recorded_physics.hpp"
+#include "datagen/recorded_physics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include "random.hpp"
-#include "sampling.hpp"
+#include "datagen/random.hpp"
+#include "datagen/sampling.hpp"
 
 namespace pushgn::datagen {
 

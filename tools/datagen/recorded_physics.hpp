@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
+#include "datagen/scene_physics.hpp"
 #include "pushgn/types.hpp"
-#include "scene_physics.hpp"
 
 namespace pushgn::datagen {
 

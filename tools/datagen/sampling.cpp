@@ -1,10 +1,10 @@
 // Rejection sampling of boxes and pushes; every draw comes from the scene's Rng in a fixed order.
-#include "sampling.hpp"
+#include "datagen/sampling.hpp"
 
 #include <cmath>
 #include <numbers>
 
-#include "planar.hpp"
+#include "datagen/planar.hpp"
 #include "pushgn/geometry.hpp"
 #include "pushgn/shape.hpp"
 

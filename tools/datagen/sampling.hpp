@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
+#include "datagen/random.hpp"
+#include "datagen/scene_physics.hpp"
 #include "pushgn/types.hpp"
-#include "random.hpp"
-#include "scene_physics.hpp"
 
 namespace pushgn::datagen {
 

@@ -1,14 +1,14 @@
 // Draw order per scene: physics (if randomised), boxes, then per push its plan.
-#include "scene_generator.hpp"
+#include "datagen/scene_generator.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include "motion.hpp"
-#include "push_simulator.hpp"
-#include "random.hpp"
-#include "sampling.hpp"
+#include "datagen/push_simulator.hpp"
+#include "datagen/random.hpp"
+#include "datagen/sampling.hpp"
+#include "dataset/motion.hpp"
 
 namespace pushgn::datagen {
 

@@ -5,10 +5,10 @@
 #include <functional>
 #include <vector>
 
-#include "config.hpp"
-#include "dataset.hpp"
-#include "recorded_physics.hpp"
-#include "scene_model.hpp"
+#include "datagen/config.hpp"
+#include "datagen/recorded_physics.hpp"
+#include "datagen/scene_model.hpp"
+#include "dataset/dataset.hpp"
 
 namespace pushgn::datagen {
 

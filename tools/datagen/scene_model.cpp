@@ -1,12 +1,12 @@
 // MJCF text and its compilation through MuJoCo's virtual file system (no temporary files).
-#include "scene_model.hpp"
+#include "datagen/scene_model.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <mutex>
 
-#include "cylinder_contacts.hpp"
+#include "datagen/cylinder_contacts.hpp"
 
 namespace pushgn::datagen {
 namespace {

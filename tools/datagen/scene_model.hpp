@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
+#include "datagen/scene_physics.hpp"
 #include "pushgn/types.hpp"
-#include "scene_physics.hpp"
 
 namespace pushgn::datagen {
 

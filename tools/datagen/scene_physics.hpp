@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
 
 namespace pushgn::datagen {
 

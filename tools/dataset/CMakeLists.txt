@@ -9,6 +9,7 @@ add_library(pushgn_dataset STATIC
   src/writer.cpp
 )
 # Consumers include "dataset.hpp" or "dataset/dataset.hpp"; src/ stays private.
-target_include_directories(pushgn_dataset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/..
+target_include_directories(pushgn_dataset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..  # "dataset/dataset.hpp"
+
                                           PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(pushgn_dataset PUBLIC pushgn PRIVATE nlohmann_json::nlohmann_json)

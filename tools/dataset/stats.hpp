@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 
 namespace pushgn::data {
 

@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "datagen/push_simulator.hpp"
+#include "datagen/random.hpp"
+#include "datagen/sampling.hpp"
 #include "mujoco_outcome.hpp"
-#include "push_simulator.hpp"
-#include "random.hpp"
-#include "sampling.hpp"
 
 namespace pushgn::cli {
 

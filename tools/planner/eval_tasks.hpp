@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
+#include "datagen/scene_model.hpp"
 #include "pushgn/planner.hpp"
-#include "scene_model.hpp"
 
 namespace pushgn::cli {
 

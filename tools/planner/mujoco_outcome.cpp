@@ -6,9 +6,9 @@
 #include <optional>
 #include <utility>
 
-#include "push_simulator.hpp"
-#include "random.hpp"
-#include "sampling.hpp"
+#include "datagen/push_simulator.hpp"
+#include "datagen/random.hpp"
+#include "datagen/sampling.hpp"
 
 namespace pushgn::cli {
 

@@ -1,9 +1,9 @@
 // The generator's MuJoCo physics as a planner outcome model (the slow ground truth).
 #pragma once
 
-#include "config.hpp"
+#include "datagen/config.hpp"
+#include "datagen/scene_model.hpp"
 #include "pushgn/planner.hpp"
-#include "scene_model.hpp"
 
 namespace pushgn::cli {
 

@@ -4,7 +4,7 @@
 #include <optional>
 #include <string>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
 
 namespace pushgn::cli {
 

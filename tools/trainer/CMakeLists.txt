@@ -1,12 +1,12 @@
 # Accuracy evaluation (no Torch; used by `pushgn eval`) and the LibTorch trainer (optional).
 # scene_pushers: each recorded scene's pusher from the generator settings (pushgn_datagen_spec: no MuJoCo).
 add_library(pushgn_accuracy STATIC accuracy.cpp evaluate.cpp push_source.cpp scene_pushers.cpp)
-target_include_directories(pushgn_accuracy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(pushgn_accuracy PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(pushgn_accuracy PUBLIC pushgn pushgn_dataset pushgn_datagen_spec nlohmann_json::nlohmann_json)
 
 # Training data in memory: push graphs, batching, normalisation statistics (no Torch).
 add_library(pushgn_train_data STATIC push_graphs.cpp)
-target_include_directories(pushgn_train_data PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(pushgn_train_data PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(pushgn_train_data PUBLIC pushgn)
 
 # The training loop of pushgn-train over a TrainingBackend: data, schedule, validation on the
@@ -19,7 +19,7 @@ target_link_libraries(pushgn_train_loop PUBLIC pushgn_train_data pushgn_accuracy
 add_library(pushgn_native_trainer STATIC native/network.cpp native/core_steps.cpp native/mlp_tape.cpp
             native/eigen_dense.cpp native/kernel_dense.cpp
             native/adam.cpp native/checkpoint.cpp native/native_backend.cpp)
-target_include_directories(pushgn_native_trainer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(pushgn_native_trainer PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(pushgn_native_trainer PUBLIC pushgn_train_loop pushgn_kernels PRIVATE Eigen3::Eigen)
 
 # pushgn-train: the native backend always, the LibTorch one where LibTorch is found (below).
@@ -40,7 +40,7 @@ message(STATUS "LibTorch ${Torch_VERSION}: pushgn-train gets the LibTorch backen
 # The torch module of docs/model.md and its export to / import from ModelParams; also the
 # LibTorch benchmark peer (FoldedGraphNetwork).
 add_library(pushgn_torch_model STATIC torch_model.cpp)
-target_include_directories(pushgn_torch_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(pushgn_torch_model PUBLIC ${PROJECT_SOURCE_DIR}/tools)
 target_link_libraries(pushgn_torch_model PUBLIC pushgn ${TORCH_LIBRARIES})
 
 # The LibTorch training backend (the oracle of the native one).

@@ -1,5 +1,5 @@
 // Table III statistics.
-#include "accuracy.hpp"
+#include "trainer/accuracy.hpp"
 
 #include <cmath>
 #include <cstdio>

@@ -1,12 +1,12 @@
 // The loop of `pushgn eval`: read, filter, predict in chunks, compare.
-#include "evaluate.hpp"
+#include "trainer/evaluate.hpp"
 
 #include <optional>
 #include <vector>
 
-#include "motion.hpp"
-#include "push_source.hpp"
-#include "scene_pushers.hpp"
+#include "dataset/motion.hpp"
+#include "trainer/push_source.hpp"
+#include "trainer/scene_pushers.hpp"
 
 namespace pushgn::eval {
 namespace {

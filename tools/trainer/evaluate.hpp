@@ -5,8 +5,8 @@
 #include <optional>
 #include <string>
 
-#include "accuracy.hpp"
 #include "pushgn/model.hpp"
+#include "trainer/accuracy.hpp"
 
 namespace pushgn::eval {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "pushgn/wiring.hpp"
-#include "torch_model.hpp"
+#include "trainer/torch_model.hpp"
 
 namespace pushgn::train::detail {
 

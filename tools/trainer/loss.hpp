@@ -7,7 +7,7 @@
 
 #include <cstdint>
 
-#include "normalisation.hpp"
+#include "trainer/normalisation.hpp"
 
 namespace pushgn::train {
 

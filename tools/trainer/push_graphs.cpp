@@ -1,5 +1,5 @@
 // Pre-built push graphs and their batching.
-#include "push_graphs.hpp"
+#include "trainer/push_graphs.hpp"
 
 #include <cmath>
 #include <numeric>

@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <span>
 
-#include "normalisation.hpp"
-#include "push_batch.hpp"
 #include "pushgn/graph.hpp"
 #include "pushgn/types.hpp"
+#include "trainer/normalisation.hpp"
+#include "trainer/push_batch.hpp"
 
 namespace pushgn::train {
 

@@ -1,5 +1,5 @@
 // Opening .pgnd and .jsonl files behind one interface, with the split by scene.
-#include "push_source.hpp"
+#include "trainer/push_source.hpp"
 
 #include <algorithm>
 

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 #include "pushgn/io.hpp"
 #include "pushgn/types.hpp"
 

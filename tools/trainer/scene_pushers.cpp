@@ -1,12 +1,12 @@
 // Pushers of recorded pushes: the record's own, the caller's option, the generator settings.
-#include "scene_pushers.hpp"
+#include "trainer/scene_pushers.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <utility>
 
+#include "datagen/recorded_physics.hpp"
 #include "nlohmann/json.hpp"
-#include "recorded_physics.hpp"
 
 namespace pushgn::eval {
 namespace {

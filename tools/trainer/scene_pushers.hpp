@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "config.hpp"
+#include "datagen/config.hpp"
 #include "pushgn/types.hpp"
 
 namespace pushgn::eval {

@@ -1,12 +1,12 @@
 // The LibTorch backend (torch_backend.hpp).
-#include "torch_backend.hpp"
+#include "trainer/torch_backend.hpp"
 
 #include <ATen/Version.h>
 
 #include <filesystem>
 
-#include "torch_loss.hpp"
-#include "torch_model.hpp"
+#include "trainer/torch_loss.hpp"
+#include "trainer/torch_model.hpp"
 
 namespace pushgn::train {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <torch/torch.h>
 
-#include "loss.hpp"
-#include "torch_model.hpp"
+#include "trainer/loss.hpp"
+#include "trainer/torch_model.hpp"
 
 namespace pushgn::train {
 

@@ -1,10 +1,10 @@
 // LibTorch modules of the network; batch norm folding per step (docs/model.md, "Batch norm").
-#include "torch_model.hpp"
+#include "trainer/torch_model.hpp"
 
 #include <string>
 
-#include "graph_network_flow.hpp"
 #include "pushgn/node_inputs.hpp"
+#include "trainer/graph_network_flow.hpp"
 
 namespace pushgn::train {
 namespace {

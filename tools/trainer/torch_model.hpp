@@ -24,10 +24,10 @@
 #include <array>
 #include <vector>
 
-#include "normalisation.hpp"
-#include "push_batch.hpp"
 #include "pushgn/graph.hpp"
 #include "pushgn/model.hpp"
+#include "trainer/normalisation.hpp"
+#include "trainer/push_batch.hpp"
 
 namespace pushgn::train {
 

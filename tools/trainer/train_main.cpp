@@ -3,7 +3,7 @@
 #include <ATen/Parallel.h>
 #include <ATen/Version.h>
 
-#include "torch_backend.hpp"
+#include "trainer/torch_backend.hpp"
 #endif
 
 #include <cstdio>
@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "args.hpp"
-#include "native/native_backend.hpp"
 #include "pushgn/types.hpp"
-#include "trainer.hpp"
+#include "trainer/native/native_backend.hpp"
+#include "trainer/trainer.hpp"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // pushgn-train's loop (docs/training.md), the same for every backend (training_backend.hpp).
-#include "trainer.hpp"
+#include "trainer/trainer.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -11,14 +11,14 @@
 #include <optional>
 #include <random>
 
-#include "loss.hpp"
-#include "motion.hpp"
-#include "push_graphs.hpp"
-#include "push_source.hpp"
+#include "dataset/motion.hpp"
 #include "pushgn/geometry.hpp"
 #include "pushgn/model.hpp"
 #include "pushgn/version.hpp"
-#include "scene_pushers.hpp"
+#include "trainer/loss.hpp"
+#include "trainer/push_graphs.hpp"
+#include "trainer/push_source.hpp"
+#include "trainer/scene_pushers.hpp"
 
 namespace pushgn::train {
 namespace {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "pushgn/model.hpp"
-#include "training_backend.hpp"
+#include "trainer/training_backend.hpp"
 
 namespace pushgn::train {
 

@@ -13,9 +13,9 @@
 #include <memory>
 #include <string>
 
-#include "normalisation.hpp"
-#include "push_batch.hpp"
 #include "pushgn/model.hpp"
+#include "trainer/normalisation.hpp"
+#include "trainer/push_batch.hpp"
 
 namespace pushgn::train {
 

@@ -1,5 +1,5 @@
 // Binary <-> JSON Lines conversion; binary -> JSON Lines -> binary reproduces the bytes.
-#include "convert.hpp"
+#include "dataset/convert.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
+#include "dataset/motion.hpp"
 #include "format.hpp"
-#include "motion.hpp"
 #include "pushgn/io.hpp"
 #include "pushgn/version.hpp"
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 
 namespace pushgn::data::detail {
 

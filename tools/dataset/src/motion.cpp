@@ -1,5 +1,5 @@
 // Per-object motion measures used by the generator's flags and by the dataset statistics.
-#include "motion.hpp"
+#include "dataset/motion.hpp"
 
 #include <algorithm>
 #include <cmath>

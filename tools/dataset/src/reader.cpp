@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 #include "format.hpp"
 #include "pushgn/byte_io.hpp"
 #include "pushgn/checksum.hpp"

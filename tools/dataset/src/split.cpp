@@ -1,6 +1,6 @@
 // The split by scene: 70 / 20 / 10 % from a fixed hash, so a scene never straddles two splits.
-#include "dataset.hpp"
-#include "mix.hpp"
+#include "dataset/dataset.hpp"
+#include "dataset/mix.hpp"
 
 namespace pushgn::data {
 

@@ -1,5 +1,5 @@
 // One pass over a dataset: displacement and rotation moments, moved-nothing and tipping shares.
-#include "stats.hpp"
+#include "dataset/stats.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "motion.hpp"
+#include "dataset/motion.hpp"
 #include "pushgn/shape.hpp"
 
 namespace pushgn::data {

@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "dataset.hpp"
+#include "dataset/dataset.hpp"
 #include "format.hpp"
 #include "pushgn/checksum.hpp"
 

@@ -1,5 +1,5 @@
 // Adam, element by element in a fixed order (deterministic whatever the thread count).
-#include "native/adam.hpp"
+#include "trainer/native/adam.hpp"
 
 #include <algorithm>
 #include <cmath>

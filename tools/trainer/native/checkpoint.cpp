@@ -1,5 +1,5 @@
 // The .pgnc writer and reader (docs/checkpoint-format.md).
-#include "native/checkpoint.hpp"
+#include "trainer/native/checkpoint.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <type_traits>
 
-#include "native/network.hpp"
 #include "pushgn/byte_io.hpp"
 #include "pushgn/checksum.hpp"
+#include "trainer/native/network.hpp"
 
 namespace pushgn::train::native {
 namespace {

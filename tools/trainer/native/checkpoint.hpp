@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "normalisation.hpp"
 #include "pushgn/model.hpp"
-#include "training_backend.hpp"
+#include "trainer/normalisation.hpp"
+#include "trainer/training_backend.hpp"
 
 namespace pushgn::train::native {
 

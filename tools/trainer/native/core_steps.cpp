@@ -1,5 +1,5 @@
 // The process steps' training-mode forward and backward (core_steps.hpp).
-#include "native/core_steps.hpp"
+#include "trainer/native/core_steps.hpp"
 
 #include <span>
 

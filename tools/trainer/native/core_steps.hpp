@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "native/mlp_tape.hpp"
 #include "pushgn/model.hpp"
+#include "trainer/native/mlp_tape.hpp"
 
 namespace pushgn::train::native {
 

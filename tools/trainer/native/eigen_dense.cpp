@@ -1,5 +1,5 @@
 // Reference dense products as Eigen expressions on strided row-major maps.
-#include "native/eigen_dense.hpp"
+#include "trainer/native/eigen_dense.hpp"
 
 #include <Eigen/Core>
 

@@ -1,7 +1,7 @@
 // DenseOps with Eigen products: the reference every fast path is tested against (float, double).
 #pragma once
 
-#include "native/dense_ops.hpp"
+#include "trainer/native/dense_ops.hpp"
 
 namespace pushgn::train::native {
 

@@ -1,5 +1,5 @@
 // The dense products of training on the micro-kernels: pack the right-hand operand, tile the rows.
-#include "native/kernel_dense.hpp"
+#include "trainer/native/kernel_dense.hpp"
 
 #include <algorithm>
 

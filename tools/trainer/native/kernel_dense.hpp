@@ -7,9 +7,9 @@
 
 #include <vector>
 
-#include "native/dense_ops.hpp"
 #include "pushgn/kernels/table.hpp"
 #include "pushgn/kernels/thread_pool.hpp"
+#include "trainer/native/dense_ops.hpp"
 
 namespace pushgn::train::native {
 

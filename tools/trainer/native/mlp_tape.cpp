@@ -1,5 +1,5 @@
 // Training-mode MLP forward and backward (mlp_tape.hpp).
-#include "native/mlp_tape.hpp"
+#include "trainer/native/mlp_tape.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,9 +7,9 @@
 #include <span>
 #include <vector>
 
-#include "native/dense_ops.hpp"
-#include "native/network.hpp"
-#include "native/rows.hpp"
+#include "trainer/native/dense_ops.hpp"
+#include "trainer/native/network.hpp"
+#include "trainer/native/rows.hpp"
 
 namespace pushgn::train::native {
 

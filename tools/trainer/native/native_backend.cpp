@@ -1,12 +1,12 @@
 // The native backend (native_backend.hpp).
-#include "native/native_backend.hpp"
+#include "trainer/native/native_backend.hpp"
 
 #include <algorithm>
 
-#include "native/adam.hpp"
-#include "native/checkpoint.hpp"
-#include "native/kernel_dense.hpp"
-#include "native/network.hpp"
+#include "trainer/native/adam.hpp"
+#include "trainer/native/checkpoint.hpp"
+#include "trainer/native/kernel_dense.hpp"
+#include "trainer/native/network.hpp"
 
 namespace pushgn::train {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "trainer.hpp"
-#include "training_backend.hpp"
+#include "trainer/trainer.hpp"
+#include "trainer/training_backend.hpp"
 
 namespace pushgn::train {
 

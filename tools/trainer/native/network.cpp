@@ -1,16 +1,16 @@
 // Training-mode forward and backward of the graph network (docs/model.md; layout in network.hpp).
-#include "native/network.hpp"
+#include "trainer/native/network.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
-#include "loss.hpp"
-#include "native/core_steps.hpp"
-#include "native/mlp_tape.hpp"
 #include "pushgn/node_inputs.hpp"
 #include "pushgn/types.hpp"
 #include "pushgn/wiring.hpp"
+#include "trainer/loss.hpp"
+#include "trainer/native/core_steps.hpp"
+#include "trainer/native/mlp_tape.hpp"
 
 namespace pushgn::train::native {
 namespace {

@@ -24,10 +24,10 @@
 #include <string>
 #include <vector>
 
-#include "native/dense_ops.hpp"
-#include "normalisation.hpp"
-#include "push_batch.hpp"
 #include "pushgn/model.hpp"
+#include "trainer/native/dense_ops.hpp"
+#include "trainer/normalisation.hpp"
+#include "trainer/push_batch.hpp"
 
 namespace pushgn::train::native {
 
