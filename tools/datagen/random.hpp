@@ -7,6 +7,7 @@
 #include <random>
 
 #include "dataset/mix.hpp"
+#include "pushgn/random_bits.hpp"
 
 namespace pushgn::datagen {
 
@@ -20,7 +21,7 @@ class Rng {
       : engine_(stream_seed(seed, scene, attempt)) {}
 
   // Uniform in [0, 1) with 53 random bits.
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform() { return unit_double(engine_()); }
   // Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   // Standard normal (Box-Muller on two uniforms; u kept above 0 for the logarithm).

@@ -40,13 +40,12 @@ FeatureNorm column_stats(const std::vector<float>& x, const std::vector<float>* 
 }  // namespace
 
 void mirror_push_features(std::span<float> nodes, std::span<float> edges) {
-  // Node features: position 0-2, rotation 3-11 row-major; entry (i, j) flips sign when exactly one
-  // of i, j is the y axis: (0,1), (1,0), (1,2), (2,1).
-  constexpr int kFlippedNode[] = {1, 3 + 1, 3 + 3, 3 + 5, 3 + 7};
   for (std::size_t r = 0; r + kNodeFeatures <= nodes.size(); r += kNodeFeatures) {
-    for (int c : kFlippedNode) nodes[r + c] = -nodes[r + c];
+    for (int c : kMirroredNodeFeatures) nodes[r + c] = -nodes[r + c];
   }
-  for (std::size_t r = 0; r + kEdgeFeatures <= edges.size(); r += kEdgeFeatures) edges[r + 1] = -edges[r + 1];
+  for (std::size_t r = 0; r + kEdgeFeatures <= edges.size(); r += kEdgeFeatures) {
+    for (int c : kMirroredEdgeFeatures) edges[r + c] = -edges[r + c];
+  }
 }
 
 GraphBatch to_graph_batch(const PushBatch& b) {

@@ -24,6 +24,11 @@ Object to_frame(const Frame& frame, const Object& world);
 // Inverse of to_frame: a frame-local object back in world coordinates.
 Object from_frame(const Frame& frame, const Object& local);
 
+// The push frame mirrored across its x axis (y -> -y) changes the sign of the position's y and of
+// the rotation entries (i, j) with exactly one of i, j the y axis: (0,1), (1,0), (1,2), (2,1),
+// row-major. The one statement of it: mirror averaging and the trainer's augmentation use it.
+inline constexpr int kMirroredPositionEntry = 1;
+inline constexpr int kMirroredRotationEntries[] = {1, 3, 5, 7};
 // The mirror image of a world-frame object across the vertical plane through the push line (push
 // frame y -> -y), with its own y axis negated so that it stays a right-handed box (a box is its
 // own mirror image; the size is unchanged): R -> M R M in the push frame, M = diag(1, -1, 1).

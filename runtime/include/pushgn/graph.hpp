@@ -19,6 +19,12 @@ namespace pushgn {
 
 inline constexpr int kNodeFeatures = 15;
 inline constexpr int kEdgeFeatures = 3;
+// The features a mirrored push frame negates (geometry.hpp, kMirroredRotationEntries): position y
+// and those rotation entries of a node (position 0-2, rotation 3-11), y of an edge.
+inline constexpr int kMirroredNodeFeatures[] = {kMirroredPositionEntry, 3 + kMirroredRotationEntries[0],
+                                                3 + kMirroredRotationEntries[1], 3 + kMirroredRotationEntries[2],
+                                                3 + kMirroredRotationEntries[3]};
+inline constexpr int kMirroredEdgeFeatures[] = {kMirroredPositionEntry};
 // Per-graph pusher features of a model with pusher inputs: width, depth (docs/model.md, "Pusher inputs").
 inline constexpr int kPusherFeatures = 2;
 // The most objects a scene graph may have: a complete graph of N objects has N(N-1) edges, so the

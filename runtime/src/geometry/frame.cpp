@@ -42,9 +42,10 @@ Object from_frame(const Frame& frame, const Object& local) {
 
 Object mirrored_across_push(const Frame& push_frame, const Object& world) {
   Object local = to_frame(push_frame, world);
-  local.position[1] = -local.position[1];
   // (M R M)_ij = m_i m_j R_ij: the entries with exactly one index 1 change sign.
-  for (int i : {1, 3, 5, 7}) local.rotation[i] = -local.rotation[i];
+  local.position[kMirroredPositionEntry] = -local.position[kMirroredPositionEntry];
+  for (int i : kMirroredRotationEntries)
+    local.rotation[static_cast<std::size_t>(i)] = -local.rotation[static_cast<std::size_t>(i)];
   return from_frame(push_frame, local);
 }
 

@@ -6,13 +6,15 @@
 #include <cstdint>
 #include <random>
 
+#include "pushgn/random_bits.hpp"
+
 namespace pushgn::detail {
 
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) : engine_(seed) {}
   // Uniform in [0, 1).
-  double uniform() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
+  double uniform() { return unit_double(engine_()); }
   // Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
   // Standard normal (Box-Muller; one value per call keeps the stream position simple).

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "pushgn/model.hpp"
+#include "pushgn/random_bits.hpp"
 
 namespace pushgn {
 namespace {
@@ -12,7 +13,7 @@ class Uniform {
  public:
   explicit Uniform(std::uint64_t seed) : rng_(seed) {}
   float operator()(float lo, float hi) {
-    const double unit = static_cast<double>(rng_() >> 11) * 0x1.0p-53;
+    const double unit = unit_double(rng_());
     return static_cast<float>(lo + (hi - lo) * unit);
   }
 

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "pushgn/node_inputs.hpp"
+#include "pushgn/random_bits.hpp"
 #include "pushgn/types.hpp"
 #include "pushgn/wiring.hpp"
 #include "trainer/loss.hpp"
@@ -17,7 +18,7 @@ namespace {
 
 // The standard uniform double of 53 random bits (the same on every platform, unlike std's
 // distributions).
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+double uniform01(std::mt19937_64& rng) { return unit_double(rng()); }
 
 }  // namespace
 
