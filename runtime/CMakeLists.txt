@@ -61,6 +61,7 @@ add_library(pushgn_planner
   src/planner/c_api_planner.cpp
   src/planner/collision_world.cpp
   src/planner/goal_parser.cpp
+  src/planner/noisy_copies.cpp
   src/planner/obj_mesh.cpp
   src/planner/observation_filter.cpp
   src/planner/oriented_box.cpp
@@ -73,6 +74,7 @@ add_library(pushgn_planner
   src/planner/relations.cpp
   src/planner/sampler.cpp
   src/planner/scoring.cpp
+  src/planner/search.cpp
   src/planner/trajectory.cpp
 )
 add_library(pushgn::planner ALIAS pushgn_planner)

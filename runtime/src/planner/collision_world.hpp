@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "planner/oriented_box.hpp"
+#include "pushgn/planning_scene.hpp"
 
 namespace pushgn::detail {
 

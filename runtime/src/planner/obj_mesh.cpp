@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "io/whole_file.hpp"
-#include "pushgn/planner.hpp"
+#include "pushgn/planning_scene.hpp"
 
 namespace pushgn {
 namespace {

@@ -1,11 +1,14 @@
 // ObservationFilter: the mean of a box's observations while they agree and no push was predicted
 // to move it.
+#include "pushgn/observation_filter.hpp"
+
 #include <cmath>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "pushgn/geometry.hpp"
 #include "pushgn/io.hpp"
-#include "pushgn/planner.hpp"
 
 namespace pushgn {
 
@@ -28,13 +31,47 @@ void check_noise(double v, const char* what) {
 
 }  // namespace
 
-ObservationFilter::ObservationFilter(double pose_noise_m, double pose_noise_deg)
-    : noise_m_(pose_noise_m), noise_rad_(pose_noise_deg * M_PI / 180.0) {
+struct ObservationFilter::State {
+  struct Track {
+    Object anchor;            // first observation of the current segment
+    double sum[4] = {};       // summed offsets from the anchor: x, y, z, yaw (radians)
+    int count = 0;            // observations in the segment
+    bool since_first = true;  // the segment began with the first observation
+    bool reset = false;       // expect() predicted a move: start over at the next observation
+  };
+  // Whether `seen` agrees with the track's segment; its offsets from the anchor in `offsets`.
+  bool agrees(const Track& t, const Object& seen, double offsets[4]) const;
+  // ObservationFilter::observe and expect on this state.
+  void observe(const Scene& seen);
+  void expect(const Scene& predicted);
+
+  double noise_m, noise_rad;
+  std::vector<Track> tracks;
+  Scene estimate, origin;
+};
+
+ObservationFilter::ObservationFilter(double pose_noise_m, double pose_noise_deg) {
   check_noise(pose_noise_m, "pose_noise_m");
   check_noise(pose_noise_deg, "pose_noise_deg");
+  state_ = std::make_unique<State>(State{pose_noise_m, pose_noise_deg * M_PI / 180.0, {}, {}, {}});
 }
 
-bool ObservationFilter::agrees(const Track& t, const Object& seen, double offsets[4]) const {
+ObservationFilter::ObservationFilter(const ObservationFilter& other) : state_(std::make_unique<State>(*other.state_)) {}
+
+ObservationFilter& ObservationFilter::operator=(const ObservationFilter& other) {
+  if (this != &other) state_ = std::make_unique<State>(*other.state_);
+  return *this;
+}
+
+ObservationFilter::ObservationFilter(ObservationFilter&& other) noexcept = default;
+ObservationFilter& ObservationFilter::operator=(ObservationFilter&& other) noexcept = default;
+ObservationFilter::~ObservationFilter() = default;
+
+const Scene& ObservationFilter::scene() const { return state_->estimate; }
+
+const Scene& ObservationFilter::origin() const { return state_->origin; }
+
+bool ObservationFilter::State::agrees(const Track& t, const Object& seen, double offsets[4]) const {
   // The observation relative to the segment's anchor: a planar move and a turn about the vertical.
   Mat3 turn{};  // seen R times anchor R^T
   for (int i = 0; i < 3; ++i)
@@ -62,32 +99,32 @@ bool ObservationFilter::agrees(const Track& t, const Object& seen, double offset
     }
     return std::abs(e) <= kExact;
   };
-  const bool exact_ok = add(offsets[0] - t.sum[0] / t.count, noise_m_) &&
-                        add(offsets[1] - t.sum[1] / t.count, noise_m_) &&
-                        add(offsets[3] - t.sum[3] / t.count, noise_rad_);
+  const bool exact_ok = add(offsets[0] - t.sum[0] / t.count, noise_m) &&
+                        add(offsets[1] - t.sum[1] / t.count, noise_m) &&
+                        add(offsets[3] - t.sum[3] / t.count, noise_rad);
   return exact_ok && d2 <= kGate[dof];
 }
 
-void ObservationFilter::observe(const Scene& seen) {
+void ObservationFilter::State::observe(const Scene& seen) {
   for (std::size_t i = 0; i < seen.objects.size(); ++i)
     validate_object(seen.objects[i], "ObservationFilter::observe: object " + std::to_string(i));
-  if (tracks_.empty()) {
+  if (tracks.empty()) {
     if (seen.objects.empty()) throw Error("ObservationFilter::observe: scene has no objects");
-    tracks_.resize(seen.objects.size());
+    tracks.resize(seen.objects.size());
     for (std::size_t i = 0; i < seen.objects.size(); ++i) {
-      tracks_[i].anchor = seen.objects[i];
-      tracks_[i].count = 1;
+      tracks[i].anchor = seen.objects[i];
+      tracks[i].count = 1;
     }
-    estimate_ = origin_ = seen;
+    estimate = origin = seen;
     return;
   }
-  if (seen.objects.size() != tracks_.size()) {
+  if (seen.objects.size() != tracks.size()) {
     throw Error("ObservationFilter::observe: observation has " + std::to_string(seen.objects.size()) +
-                " objects, the first had " + std::to_string(tracks_.size()));
+                " objects, the first had " + std::to_string(tracks.size()));
   }
-  const bool noise = noise_m_ > 0 || noise_rad_ > 0;
-  for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    Track& t = tracks_[i];
+  const bool noise = noise_m > 0 || noise_rad > 0;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    Track& t = tracks[i];
     const Object& o = seen.objects[i];
     double offsets[4];
     if (noise && !t.reset && agrees(t, o, offsets)) {
@@ -95,28 +132,32 @@ void ObservationFilter::observe(const Scene& seen) {
       ++t.count;
       Object fused = moved_on_table(t.anchor, t.sum[0] / t.count, t.sum[1] / t.count, t.sum[3] / t.count);
       fused.position[2] += t.sum[2] / t.count;
-      estimate_.objects[i] = fused;
+      estimate.objects[i] = fused;
     } else {
       t = Track{o, {}, 1, false, false};
-      estimate_.objects[i] = o;
+      estimate.objects[i] = o;
     }
-    if (t.since_first) origin_.objects[i] = estimate_.objects[i];
+    if (t.since_first) origin.objects[i] = estimate.objects[i];
   }
 }
 
-void ObservationFilter::expect(const Scene& predicted) {
-  if (tracks_.empty()) throw Error("ObservationFilter::expect: no observation yet");
-  if (predicted.objects.size() != tracks_.size()) {
+void ObservationFilter::State::expect(const Scene& predicted) {
+  if (tracks.empty()) throw Error("ObservationFilter::expect: no observation yet");
+  if (predicted.objects.size() != tracks.size()) {
     throw Error("ObservationFilter::expect: predicted scene has " + std::to_string(predicted.objects.size()) +
-                " objects, the observations " + std::to_string(tracks_.size()));
+                " objects, the observations " + std::to_string(tracks.size()));
   }
-  for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    const Object& now = estimate_.objects[i];
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const Object& now = estimate.objects[i];
     const Object& then = predicted.objects[i];
     const double moved = std::hypot(then.position[0] - now.position[0], then.position[1] - now.position[1]);
     const double turned = rotation_angle(now.rotation, then.rotation);
-    if (!(moved <= 0.5 * noise_m_ && turned <= 0.5 * noise_rad_)) tracks_[i].reset = true;
+    if (!(moved <= 0.5 * noise_m && turned <= 0.5 * noise_rad)) tracks[i].reset = true;
   }
 }
+
+void ObservationFilter::observe(const Scene& seen) { state_->observe(seen); }
+
+void ObservationFilter::expect(const Scene& predicted) { state_->expect(predicted); }
 
 }  // namespace pushgn

@@ -2,7 +2,7 @@
 // collision queries rely on; objects' own surfaces come from pushgn/shape.hpp.
 #pragma once
 
-#include "pushgn/planner.hpp"
+#include "pushgn/pusher.hpp"
 
 namespace pushgn::detail {
 

@@ -1,5 +1,5 @@
 // The learned model behind the planner's outcome-model interface.
-#include "pushgn/planner.hpp"
+#include "pushgn/outcome_model.hpp"
 
 namespace pushgn {
 

@@ -7,7 +7,7 @@
 #include "io/json_locator.hpp"
 #include "io/whole_file.hpp"
 #include "pushgn/io.hpp"
-#include "pushgn/planner.hpp"
+#include "pushgn/planning_scene.hpp"
 
 namespace pushgn {
 

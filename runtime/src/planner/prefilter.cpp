@@ -1,4 +1,5 @@
-// Pre-filters: reachable region, pusher start pose, first contact along the path.
+// Pre-filters: reachable region, pusher start pose, first contact along the path; the post-filter:
+// predicted moves into obstacles.
 #include "planner/prefilter.hpp"
 
 #include <array>
@@ -80,6 +81,17 @@ void count_verdict(FilterCounts& c, Verdict v) {
       ++c.obstacle_in_path;
       break;
   }
+}
+
+bool predicted_into_obstacle(const CollisionWorld& world, const Scene& before, const Scene& after) {
+  if (!world.has_obstacles()) return false;
+  for (std::size_t i = 0; i < after.objects.size(); ++i) {
+    const Vec3& a = after.objects[i].position;
+    const Vec3& b = before.objects[i].position;
+    if (std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]) < 1e-3) continue;
+    if (world.box_hits_obstacle(box_of(after.objects[i]))) return true;
+  }
+  return false;
 }
 
 }  // namespace pushgn::detail

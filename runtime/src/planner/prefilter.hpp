@@ -1,7 +1,9 @@
-// The geometric pre-filters a candidate push passes before the model sees it.
+// The geometric filters around the model: the pre-filters a candidate push passes before the
+// model sees it, and the post-filter on its prediction.
 #pragma once
 
 #include "planner/collision_world.hpp"
+#include "pushgn/planner.hpp"  // PlannerSetup, FilterCounts
 
 namespace pushgn::detail {
 
@@ -23,5 +25,9 @@ Verdict prefilter(const CollisionWorld& world, int target, const Push& push, con
 
 // Adds a verdict to the counts.
 void count_verdict(FilterCounts& counts, Verdict verdict);
+
+// The post-filter: whether the model moved an object of `before` into a static obstacle of
+// `world` (`after` is `before` as predicted after a push).
+bool predicted_into_obstacle(const CollisionWorld& world, const Scene& before, const Scene& after);
 
 }  // namespace pushgn::detail

@@ -3,7 +3,8 @@
 #include <cmath>
 #include <limits>
 
-#include "pushgn/planner.hpp"
+#include "pushgn/pusher.hpp"
+#include "pushgn/shape.hpp"
 
 namespace pushgn {
 

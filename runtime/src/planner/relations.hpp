@@ -3,7 +3,7 @@
 
 #include <span>
 
-#include "pushgn/planner.hpp"
+#include "pushgn/relations.hpp"
 
 namespace pushgn::detail {
 

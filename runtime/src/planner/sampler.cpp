@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pushgn/shape.hpp"
+
 namespace pushgn::detail {
 namespace {
 

@@ -4,7 +4,7 @@
 #include <span>
 
 #include "planner/random.hpp"
-#include "pushgn/planner.hpp"
+#include "pushgn/pusher.hpp"
 
 namespace pushgn::detail {
 
