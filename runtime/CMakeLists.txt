@@ -1,7 +1,15 @@
 # The runtime library: public API, geometry, graphs, weight format, model execution.
 configure_file(include/pushgn/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/pushgn/version.hpp @ONLY)
 
+# The runtime's JSON fields, JSON positions and whole-file reads (src/io): private helpers that the
+# planner's readers and writers use too. Each shared library holds its own hidden copy, so that
+# neither exports them; a static planner uses the runtime's.
+add_library(pushgn_io OBJECT src/io/json_fields.cpp src/io/json_locator.cpp src/io/whole_file.cpp)
+target_include_directories(pushgn_io PRIVATE include ${CMAKE_CURRENT_BINARY_DIR}/include src)
+target_link_libraries(pushgn_io PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+
 add_library(pushgn
+  $<TARGET_OBJECTS:pushgn_io>
   src/api/c_api.cpp
   src/api/predictor.cpp
   src/exec/batch_plan.cpp
@@ -18,12 +26,9 @@ add_library(pushgn
   src/geometry/frame.cpp
   src/geometry/shape.cpp
   src/graph/graph_batch.cpp
-  src/io/json_fields.cpp
-  src/io/json_locator.cpp
   src/io/push_record_json.cpp
   src/io/scene_json.cpp
   src/io/validate.cpp
-  src/io/whole_file.cpp
   src/model/architecture.cpp
   src/model/node_inputs.cpp
   src/model/reference_forward.cpp
@@ -86,9 +91,13 @@ set_target_properties(pushgn_planner PROPERTIES EXPORT_NAME planner VERSION ${PR
 install(TARGETS pushgn_planner EXPORT pushgnTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 
+# The shared libraries export the public ABI only (docs/architecture.md, "Exports"): everything is
+# compiled hidden and the public headers declare their names default; the SIMD kernels, a static
+# archive inside libpushgn.so, are kept out of its interface. tests/unit/test_exports.cpp checks
+# the exported names.
+set_target_properties(pushgn_io pushgn pushgn_planner PROPERTIES CXX_VISIBILITY_PRESET hidden)
 if(BUILD_SHARED_LIBS)
-  # The SIMD kernels are a static archive inside libpushgn.so: keep their symbols out of its
-  # interface (the public API is runtime/include/pushgn/).
+  target_sources(pushgn_planner PRIVATE $<TARGET_OBJECTS:pushgn_io>)
   target_link_options(pushgn PRIVATE "LINKER:--exclude-libs,ALL")
 endif()
 

@@ -32,6 +32,27 @@ pushgn_add_test(runtime_tests
 pushgn_add_test(cli_tests SOURCES unit/test_cli.cpp)
 add_dependencies(cli_tests pushgn_cli)
 
+# The shared libraries' exported names (docs/architecture.md, "Exports"). A static build checks
+# shared copies linked from the static libraries' own objects, as a shared build links them.
+if(BUILD_SHARED_LIBS)
+  set(exports_runtime pushgn)
+  set(exports_planner pushgn_planner)
+else()
+  set(exports_runtime pushgn_exports_runtime)
+  set(exports_planner pushgn_exports_planner)
+  add_library(pushgn_exports_runtime SHARED $<TARGET_OBJECTS:pushgn> $<TARGET_OBJECTS:pushgn_io>)
+  target_link_libraries(pushgn_exports_runtime PRIVATE pushgn_kernels)
+  target_link_options(pushgn_exports_runtime PRIVATE "LINKER:--exclude-libs,ALL")
+  find_package(embree 3 REQUIRED)  # its imported target is the runtime folder's own
+  add_library(pushgn_exports_planner SHARED $<TARGET_OBJECTS:pushgn_planner> $<TARGET_OBJECTS:pushgn_io>)
+  target_link_libraries(pushgn_exports_planner PRIVATE pushgn_exports_runtime embree)
+endif()
+pushgn_add_test(export_tests SOURCES unit/test_exports.cpp)
+target_compile_definitions(export_tests PRIVATE PUSHGN_RUNTIME_LIBRARY="$<TARGET_FILE:${exports_runtime}>"
+                                                PUSHGN_PLANNER_LIBRARY="$<TARGET_FILE:${exports_planner}>"
+                                                PUSHGN_PUBLIC_HEADERS="${PROJECT_SOURCE_DIR}/runtime/include/pushgn")
+add_dependencies(export_tests ${exports_runtime} ${exports_planner})
+
 # The push dataset format and tools, and the MuJoCo data generator (tests/datagen/).
 pushgn_add_test(dataset_tests
   SOURCES

@@ -17,6 +17,7 @@
 
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // Appends a little-endian field to `out`.
@@ -106,3 +107,4 @@ class ByteReader {
 };
 
 }  // namespace pushgn
+#pragma GCC visibility pop

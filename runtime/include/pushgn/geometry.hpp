@@ -6,6 +6,7 @@
 
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // Rigid transform x_world = rotation * x_local + origin; rotation row-major.
@@ -66,3 +67,4 @@ double rotation_angle(const Mat3& a, const Mat3& b);
 double determinant(const Mat3& m);
 
 }  // namespace pushgn
+#pragma GCC visibility pop

@@ -15,6 +15,7 @@
 #include "pushgn/geometry.hpp"
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 inline constexpr int kNodeFeatures = 15;
@@ -73,3 +74,4 @@ GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pus
                              BoxFrames frames = BoxFrames::given, const PusherSize& pusher = {});
 
 }  // namespace pushgn
+#pragma GCC visibility pop

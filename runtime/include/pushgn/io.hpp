@@ -15,6 +15,7 @@
 
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // Parses a scene document {"objects":[...]}; `source` names it in errors.
@@ -62,3 +63,4 @@ void validate_size(const Vec3& size, const std::string& where);
 Push validated_push(const Push& push, const std::string& where);
 
 }  // namespace pushgn
+#pragma GCC visibility pop

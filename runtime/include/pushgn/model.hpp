@@ -15,6 +15,7 @@
 #include "pushgn/graph.hpp"
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // How messages are pooled (docs/model.md, "Aggregation"): sum adds a node's incoming edges and
@@ -150,10 +151,12 @@ void write_weights(const std::string& path, const ModelParams& params);
 // Parses and validates .pgnw bytes; throws Error naming the problem. Never reads out of bounds.
 ModelParams parse_weights(std::span<const std::byte> bytes, const std::string& source = "<memory>");
 
+#pragma GCC visibility push(hidden)  // the runtime's own, not exported
 namespace detail {
 struct PackCache;  // the model packed per kernel family and precision (exec/pack_cache.hpp)
 struct ModelAccess;
 }  // namespace detail
+#pragma GCC visibility pop
 
 // A loaded, validated, immutable model. Copies share the parameters and the packed weights:
 // every Predictor and Planner made from one Model (or its copies) uses one packed copy of the
@@ -311,3 +314,4 @@ class Predictor {
 };
 
 }  // namespace pushgn
+#pragma GCC visibility pop

@@ -22,6 +22,7 @@
 #include "pushgn/graph.hpp"
 #include "pushgn/model.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // One group of node input columns.
@@ -68,3 +69,4 @@ struct NodeInputSources {
 void write_node_inputs(const NodeInputSchema& schema, const NodeInputSources& sources, std::size_t rows, float* out);
 
 }  // namespace pushgn
+#pragma GCC visibility pop

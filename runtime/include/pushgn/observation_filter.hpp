@@ -6,6 +6,7 @@
 
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // Fuses a robot's noisy observations of one task's scene, taken between pushes, into the scene to
@@ -47,3 +48,4 @@ class ObservationFilter {
 };
 
 }  // namespace pushgn
+#pragma GCC visibility pop

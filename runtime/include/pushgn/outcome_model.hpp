@@ -10,6 +10,7 @@
 #include "pushgn/pusher.hpp"
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // Predicts scenes after pushes; the planner calls it with whole batches of candidates.
@@ -55,3 +56,4 @@ class PredictorOutcomeModel final : public PushOutcomeModel {
 };
 
 }  // namespace pushgn
+#pragma GCC visibility pop

@@ -24,6 +24,7 @@
 #include "pushgn/relations.hpp"
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // What the robot is and where it works; fixed for a Planner's life (built once).
@@ -155,3 +156,4 @@ class Planner {
 std::string plan_to_json(const Plan& plan, const Scene& scene, const Goal& goal, const PlannerSetup& setup);
 
 }  // namespace pushgn
+#pragma GCC visibility pop

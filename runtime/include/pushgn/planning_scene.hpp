@@ -13,6 +13,7 @@
 #include "pushgn/shape.hpp"      // Point2
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // A triangle mesh (static obstacle), world frame, metres; triangles counter-clockwise seen
@@ -61,3 +62,4 @@ PlanningScene parse_planning_scene(std::string_view text, const std::string& sou
 PlanningScene load_planning_scene(const std::string& path);
 
 }  // namespace pushgn
+#pragma GCC visibility pop

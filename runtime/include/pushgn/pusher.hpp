@@ -7,6 +7,7 @@
 
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // The pusher: a box `length` along d, `width` across, `height` tall, its bottom `clearance`
@@ -61,3 +62,4 @@ struct Trajectory {
 };
 
 }  // namespace pushgn
+#pragma GCC visibility pop

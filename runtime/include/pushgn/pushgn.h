@@ -43,6 +43,9 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#if defined(__GNUC__)
+#pragma GCC visibility push(default) /* the public ABI (docs/architecture.md, "Exports") */
+#endif
 
 typedef enum pushgn_status {
   PUSHGN_OK = 0,
@@ -113,6 +116,9 @@ pushgn_status pushgn_predict(pushgn_predictor* predictor, const pushgn_object* o
 /* The message of the last failed call on this thread, any family ("" after a success). */
 const char* pushgn_last_error(void);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -34,6 +34,9 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+#if defined(__GNUC__)
+#pragma GCC visibility push(default) /* the public ABI (docs/architecture.md, "Exports") */
+#endif
 
 typedef struct pushgn_planner pushgn_planner;                       /* model, pusher, obstacles, arms; one per thread */
 typedef struct pushgn_plan pushgn_plan;                             /* the result of one planning call */
@@ -113,6 +116,9 @@ pushgn_status pushgn_observation_filter_get(const pushgn_observation_filter* fil
 /* The same as pushgn_last_error() (kept for callers written against the planner's own channel). */
 const char* pushgn_planner_last_error(void);
 
+#if defined(__GNUC__)
+#pragma GCC visibility pop
+#endif
 #ifdef __cplusplus
 }
 #endif

@@ -10,6 +10,7 @@
 #include "pushgn/shape.hpp"  // footprints, on which the relations are defined
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // The viewer's axes on the table; relations are evaluated in this frame. Up is world z.
@@ -100,3 +101,4 @@ std::vector<Relation> parse_relations(std::string_view text, const Scene& scene)
 Goal parse_goal(std::string_view text, const Scene& scene);
 
 }  // namespace pushgn
+#pragma GCC visibility pop

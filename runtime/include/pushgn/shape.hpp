@@ -21,6 +21,7 @@
 
 #include "pushgn/types.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 // A point on the table plane (world x, y), metres.
@@ -84,3 +85,4 @@ double bounding_radius(const Object& object);
 double volume(const Object& object);
 
 }  // namespace pushgn
+#pragma GCC visibility pop

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
 
 using Vec3 = std::array<double, 3>;
@@ -72,3 +73,4 @@ class Error : public std::runtime_error {
 };
 
 }  // namespace pushgn
+#pragma GCC visibility pop

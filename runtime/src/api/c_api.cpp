@@ -10,7 +10,7 @@
 #include "pushgn/model.hpp"
 #include "pushgn/pushgn.h"
 
-struct pushgn_predictor {
+struct PUSHGN_HANDLE pushgn_predictor {
   pushgn::Predictor predictor;
   std::vector<pushgn::Push> pushes;
   std::vector<pushgn::Scene> out;
@@ -102,3 +102,8 @@ pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, 
 const char* pushgn_last_error(void) { return pushgn::detail::c_last_error().c_str(); }
 
 }  // extern "C"
+
+std::string& pushgn::bridge::c_last_error() {
+  thread_local std::string message;
+  return message;
+}

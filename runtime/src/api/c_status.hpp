@@ -9,14 +9,19 @@
 #include "pushgn/pushgn.h"
 #include "pushgn/types.hpp"
 
+namespace pushgn::bridge {
+
+// The calling thread's message of its last failed C call ("" after a successful one). Defined in
+// the runtime (api/c_api.cpp) and exported from libpushgn.so, the one name it exports outside the
+// public headers: libpushgn_planner.so's C API writes the same string (docs/architecture.md,
+// "Exports").
+__attribute__((visibility("default"))) std::string& c_last_error();
+
+}  // namespace pushgn::bridge
+
 namespace pushgn::detail {
 
-// The calling thread's message of its last failed C call ("" after a successful one). Inline, so
-// that every translation unit shares the one thread-local string.
-inline std::string& c_last_error() {
-  thread_local std::string message;
-  return message;
-}
+using bridge::c_last_error;
 
 // Stores `message` as the thread's last error and returns `status`.
 inline pushgn_status fail(pushgn_status status, const std::string& message) {

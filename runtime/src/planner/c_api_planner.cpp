@@ -13,7 +13,7 @@
 #include "pushgn/planner.hpp"
 #include "pushgn/pushgn_planner.h"
 
-struct pushgn_planner {
+struct PUSHGN_HANDLE pushgn_planner {
   pushgn::Model model;
   pushgn::PredictorOptions options;  // how its Predictor runs (pushgn_planner_create_with_options)
   pushgn::PlannerSetup setup;
@@ -23,12 +23,12 @@ struct pushgn_planner {
   int noise_samples = 0;
 };
 
-struct pushgn_plan {
+struct PUSHGN_HANDLE pushgn_plan {
   pushgn::Plan plan;
   std::string json;
 };
 
-struct pushgn_observation_filter {
+struct PUSHGN_HANDLE pushgn_observation_filter {
   pushgn::ObservationFilter filter;
 };
 
