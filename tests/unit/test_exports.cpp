@@ -104,12 +104,15 @@ std::vector<std::string> violations(const std::vector<Symbol>& symbols, const st
                                     bool bridge_allowed) {
   std::vector<std::string> bad;
   for (const Symbol& s : symbols) {
-    if (s.name.rfind("_Z", 0) != 0) {
-      if (!c_api.count(s.name)) bad.push_back(s.name + " (a C name its public header does not declare)");
+    // AddressSanitizer's one-definition indicator of an exported global is judged as the global.
+    const std::string odr = "__odr_asan.";
+    const std::string name = s.name.rfind(odr, 0) == 0 ? s.name.substr(odr.size()) : s.name;
+    if (name.rfind("_Z", 0) != 0) {
+      if (!c_api.count(name)) bad.push_back(s.name + " (a C name its public header does not declare)");
       continue;
     }
     const bool vague = s.type == 'W' || s.type == 'V' || s.type == 'u';
-    switch (home_of(s.name)) {
+    switch (home_of(name)) {
       case Home::pushgn_public:
         break;
       case Home::pushgn_private:
