@@ -6,10 +6,10 @@
 // A static build checks shared copies linked from the static libraries' objects.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -52,10 +52,16 @@ std::set<std::string> declared_c_functions(const std::string& header) {
   std::stringstream text;
   text << in.rdbuf();
   const std::string s = text.str();
+  const auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
   std::set<std::string> names;
-  const std::regex call(R"(\b(pushgn_\w+)\s*\()");
-  for (auto it = std::sregex_iterator(s.begin(), s.end(), call); it != std::sregex_iterator(); ++it)
-    names.insert((*it)[1]);
+  for (std::size_t at = s.find("pushgn_"); at != std::string::npos; at = s.find("pushgn_", at + 1)) {
+    if (at > 0 && word(s[at - 1])) continue;
+    std::size_t end = at;
+    while (end < s.size() && word(s[end])) ++end;
+    std::size_t next = end;
+    while (next < s.size() && std::isspace(static_cast<unsigned char>(s[next]))) ++next;
+    if (next < s.size() && s[next] == '(') names.insert(s.substr(at, end - at));
+  }
   return names;
 }
 
