@@ -5,9 +5,13 @@
 
 #include <cstdint>
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
+
 namespace pushgn {
 
 // The double in [0, 1) given by the top 53 of `bits`.
 constexpr double unit_double(std::uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
 
 }  // namespace pushgn
+
+#pragma GCC visibility pop

@@ -15,6 +15,8 @@
 
 #include "pushgn/model.hpp"
 
+#pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
+
 namespace pushgn {
 
 // The three kinds of latent rows: one per edge, per node and per graph.
@@ -85,3 +87,5 @@ int block_column(const Architecture& arch, const CoreUpdate& c, int b);
 int core_input_width(const Architecture& arch, MlpId mlp);
 
 }  // namespace pushgn
+
+#pragma GCC visibility pop
