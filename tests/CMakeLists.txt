@@ -169,8 +169,12 @@ get_property(pushgn_with_mpi GLOBAL PROPERTY PUSHGN_WITH_MPI)
 if(pushgn_with_mpi AND MPIEXEC_EXECUTABLE)
   add_test(NAME cluster.mpi_datagen COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_datagen.sh $<TARGET_FILE:pushgn_cli>
                                             ${MPIEXEC_EXECUTABLE} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # Under the address sanitizer, leak checking is off for this test: Open MPI keeps allocations past
+  # MPI_Finalize in plug-ins it has unloaded by then, which LeakSanitizer cannot attribute (they
+  # show as "<unknown module>") and so cannot be suppressed by library. Every other check stays on,
+  # and the generator's own leaks are checked by the tests that run it without MPI.
   set_tests_properties(cluster.mpi_datagen PROPERTIES ENVIRONMENT
-                       "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/cluster/lsan-mpi.supp")
+                       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 else()
   message(STATUS "MPI not built: the cluster tests are skipped")
 endif()
