@@ -126,11 +126,11 @@ PlannerSetup setup_from(const std::optional<Obstacles>& obstacles,
 
 // The keyword arguments of Planner.plan that become PlanOptions.
 struct PlanArgs {
-  int max_pushes = 3;
-  std::uint64_t seed = 1;
-  int candidates = 200;
+  int max_pushes = PlanOptions{}.max_pushes;
+  std::uint64_t seed = PlanOptions{}.seed;
+  int candidates = PlanOptions{}.candidates;
   double pose_noise_m = 0, pose_noise_deg = 0;
-  int noise_samples = 4;
+  int noise_samples = kFrontEndNoiseSamples;
   std::optional<Scene> origin;     // the scene the task started from (stay-put); None: `scene`
   std::vector<py::object> pushed;  // objects earlier pushes moved on purpose, by index or name
 };
@@ -320,9 +320,10 @@ void bind_planner(py::module_& m) {
                 planner, scene, g,
                 {max_pushes, seed, candidates, pose_noise_m, pose_noise_deg, noise_samples, origin, pushed});
           },
-          py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = 3, py::arg("seed") = 1,
-          py::arg("candidates") = 200, py::arg("stay_put") = true, py::arg("pose_noise_m") = 0.0,
-          py::arg("pose_noise_deg") = 0.0, py::arg("noise_samples") = 4, py::arg("origin") = py::none(),
+          py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = PlanOptions{}.max_pushes,
+          py::arg("seed") = PlanOptions{}.seed, py::arg("candidates") = PlanOptions{}.candidates,
+          py::arg("stay_put") = true, py::arg("pose_noise_m") = 0.0, py::arg("pose_noise_deg") = 0.0,
+          py::arg("noise_samples") = kFrontEndNoiseSamples, py::arg("origin") = py::none(),
           py::arg("pushed") = std::vector<py::object>{},
           "Pushes that reach `goal` (\"right_of(a, b) and near(a, c)\"; objects by name or index). With a "
           "pose noise (metres on x and y, degrees about the vertical, one standard deviation per box), "
@@ -345,9 +346,10 @@ void bind_planner(py::module_& m) {
                 planner, ps.scene, g,
                 {max_pushes, seed, candidates, pose_noise_m, pose_noise_deg, noise_samples, origin, pushed});
           },
-          py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = 3, py::arg("seed") = 1,
-          py::arg("candidates") = 200, py::arg("stay_put") = true, py::arg("pose_noise_m") = 0.0,
-          py::arg("pose_noise_deg") = 0.0, py::arg("noise_samples") = 4, py::arg("origin") = py::none(),
+          py::arg("scene"), py::arg("goal"), py::arg("max_pushes") = PlanOptions{}.max_pushes,
+          py::arg("seed") = PlanOptions{}.seed, py::arg("candidates") = PlanOptions{}.candidates,
+          py::arg("stay_put") = true, py::arg("pose_noise_m") = 0.0, py::arg("pose_noise_deg") = 0.0,
+          py::arg("noise_samples") = kFrontEndNoiseSamples, py::arg("origin") = py::none(),
           py::arg("pushed") = std::vector<py::object>{},
           "The same on a PlanningScene, whose obstacles and region become the planner's (and its frame the goal's).");
 

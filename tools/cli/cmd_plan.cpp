@@ -171,7 +171,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
     const PoseNoise noise = parse_pose_noise(args.get("pose-noise", ""));
     options.pose_noise_m = noise.position_m;
     options.pose_noise_deg = noise.yaw_deg;
-    options.noise_samples = parse_noise_samples(args, 4);
+    options.noise_samples = parse_noise_samples(args, kFrontEndNoiseSamples);
   }
   if (args.has("physics") == args.has("weights")) throw UsageError{"give either --weights or --physics"};
   if (args.has("cone") && !args.has("physics")) throw UsageError{"--cone sets the physics of --physics"};

@@ -75,6 +75,10 @@ struct PlanOptions {
   int noise_samples = 0;
 };
 
+// The noisy copies the planner's front ends (`pushgn plan --pose-noise`, Python's Planner.plan) ask
+// for when given a pose noise and no count: the one statement of that default.
+inline constexpr int kFrontEndNoiseSamples = 4;
+
 // How many candidates each stage removed (summed over the plan's expansions).
 struct FilterCounts {
   long long sampled = 0;
