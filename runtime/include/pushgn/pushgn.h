@@ -43,6 +43,10 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
+/* Opaque handles, declared before the export region: their definitions are private and hidden
+   (a declaration inside it would give them default visibility, which clang then refuses to change). */
+typedef struct pushgn_model pushgn_model;         /* immutable loaded weights */
+typedef struct pushgn_predictor pushgn_predictor; /* per-thread workspace */
 #if defined(__GNUC__)
 #pragma GCC visibility push(default) /* the public ABI (docs/architecture.md, "Exports") */
 #endif
@@ -92,9 +96,6 @@ typedef struct pushgn_predictor_options {
      scene is an error naming its count and the trained range (docs/model.md, "Trained object counts") */
   int allow_untrained_object_counts;
 } pushgn_predictor_options;
-
-typedef struct pushgn_model pushgn_model;         /* immutable loaded weights */
-typedef struct pushgn_predictor pushgn_predictor; /* per-thread workspace */
 
 /* Loads a .pgnw weight file into *out; on error *out is NULL. */
 pushgn_status pushgn_model_load(const char* path, pushgn_model** out);

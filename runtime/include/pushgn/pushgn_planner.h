@@ -34,13 +34,14 @@
 #ifdef __cplusplus
 extern "C" {
 #endif
-#if defined(__GNUC__)
-#pragma GCC visibility push(default) /* the public ABI (docs/architecture.md, "Exports") */
-#endif
-
+/* Opaque handles, declared before the export region: their definitions are private and hidden
+   (a declaration inside it would give them default visibility, which clang then refuses to change). */
 typedef struct pushgn_planner pushgn_planner;                       /* model, pusher, obstacles, arms; one per thread */
 typedef struct pushgn_plan pushgn_plan;                             /* the result of one planning call */
 typedef struct pushgn_observation_filter pushgn_observation_filter; /* fuses noisy observations */
+#if defined(__GNUC__)
+#pragma GCC visibility push(default) /* the public ABI (docs/architecture.md, "Exports") */
+#endif
 
 typedef struct pushgn_plan_options {
   size_t candidates;       /* candidates per model batch (default 200) */
