@@ -39,20 +39,10 @@ NetworkOutput run_graph_network(const Architecture& a, const GraphTensors& g, co
   const std::int64_t rows_of[3] = {edge_x.size(0), node_x.size(0), g.graphs};  // LatentSet order
 
   // The index of a gathered block (row -> source row) or a pooled one (source row -> row).
+  const torch::Tensor* const indices[] = {nullptr, &g.senders, &g.receivers, &g.edge_graph,
+                                          &g.node_graph};  // BlockIndex order
   const auto index_of = [&](BlockRoute route, LatentSet rows, LatentSet source) -> const torch::Tensor& {
-    switch (route) {
-      case BlockRoute::sender:
-        return g.senders;
-      case BlockRoute::receiver:
-      case BlockRoute::to_receiver:
-        return g.receivers;
-      case BlockRoute::graph:
-        return rows == LatentSet::edge ? g.edge_graph : g.node_graph;
-      case BlockRoute::to_graph:
-      case BlockRoute::own:
-        break;
-    }
-    return source == LatentSet::edge ? g.edge_graph : g.node_graph;
+    return *indices[static_cast<int>(block_index(route, rows, source))];
   };
   // Mean aggregation divides each pooled sum by its count, clamped to 1 (a zero count pooled a zero sum).
   // Counted once per index (receivers, node_graph, edge_graph), not per step.

@@ -74,6 +74,28 @@ inline constexpr std::array<CoreUpdate, 3> kCoreUpdates = {{
        {LatentSet::edge, true, BlockRoute::to_graph}}}},
 }};
 
+// The index array a block routes through: gathered blocks read source row index[r] for row r,
+// pooled blocks add source row k into row index[k]; `own` needs none.
+enum class BlockIndex { none, senders, receivers, edge_graph, node_graph };
+
+// The index of a block with `route` and `source` in an update that writes `rows`.
+constexpr BlockIndex block_index(BlockRoute route, LatentSet rows, LatentSet source) {
+  switch (route) {
+    case BlockRoute::sender:
+      return BlockIndex::senders;
+    case BlockRoute::receiver:
+    case BlockRoute::to_receiver:
+      return BlockIndex::receivers;
+    case BlockRoute::graph:
+      return rows == LatentSet::edge ? BlockIndex::edge_graph : BlockIndex::node_graph;
+    case BlockRoute::to_graph:
+      return source == LatentSet::edge ? BlockIndex::edge_graph : BlockIndex::node_graph;
+    case BlockRoute::own:
+      break;
+  }
+  return BlockIndex::none;
+}
+
 // The width of latent set `s` in `arch`.
 int latent_width(const Architecture& arch, LatentSet s);
 

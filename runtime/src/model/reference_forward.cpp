@@ -73,21 +73,10 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
   const int rows_of[3] = {edges, nodes, graphs};  // LatentSet order
   // The row of the source set each row of `rows` reads (gathered routes), or the row of `rows`
   // each source row adds into (pooled routes).
-  const auto index_of = [&](BlockRoute route, LatentSet rows, LatentSet source) -> const int* {
-    switch (route) {
-      case BlockRoute::sender:
-        return batch.senders.data();
-      case BlockRoute::receiver:
-      case BlockRoute::to_receiver:
-        return batch.receivers.data();
-      case BlockRoute::graph:
-        return rows == LatentSet::edge ? edge_graph.data() : node_graph.data();
-      case BlockRoute::to_graph:
-        return source == LatentSet::edge ? edge_graph.data() : node_graph.data();
-      case BlockRoute::own:
-        break;
-    }
-    return nullptr;
+  const int* const indices[] = {nullptr, batch.senders.data(), batch.receivers.data(), edge_graph.data(),
+                                node_graph.data()};  // BlockIndex order
+  const auto index_of = [&](BlockRoute route, LatentSet rows, LatentSet source) {
+    return indices[static_cast<int>(block_index(route, rows, source))];
   };
   const bool mean = a.aggregation == Aggregation::mean;
 

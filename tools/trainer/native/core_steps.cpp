@@ -37,20 +37,9 @@ struct Walk {
   }
   // Gathered routes: row -> source row; pooled routes: source row -> row.
   const std::int32_t* index_of(BlockRoute route, LatentSet rows, LatentSet source) const {
-    switch (route) {
-      case BlockRoute::sender:
-        return g.senders;
-      case BlockRoute::receiver:
-      case BlockRoute::to_receiver:
-        return g.receivers;
-      case BlockRoute::graph:
-        return rows == LatentSet::edge ? g.edge_graph : g.node_graph;
-      case BlockRoute::to_graph:
-        return source == LatentSet::edge ? g.edge_graph : g.node_graph;
-      case BlockRoute::own:
-        break;
-    }
-    return nullptr;
+    const std::int32_t* const indices[] = {nullptr, g.senders, g.receivers, g.edge_graph,
+                                           g.node_graph};  // BlockIndex order
+    return indices[static_cast<int>(block_index(route, rows, source))];
   }
   const std::vector<T>& count_of(BlockRoute route, LatentSet source) const {
     if (route == BlockRoute::to_receiver) return steps.in_degree;
