@@ -21,6 +21,19 @@
 namespace pushgn::datagen {
 namespace {
 
+// The v4 spec's physics for one object: the generator's defaults, elliptic cones, 5 mm rolling
+// and torsional friction.
+ScenePhysics cylinder_physics(const GeneratorConfig& c) {
+  ScenePhysics physics;
+  physics.timestep = c.physics.timestep;
+  physics.friction = c.physics.friction;
+  physics.density = c.physics.density;
+  physics.elliptic_cones = true;
+  physics.pusher = c.pusher;
+  physics.rolling = physics.torsional = 0.005;
+  return physics;
+}
+
 struct DataDeleter {
   void operator()(mjData* d) const { mj_deleteData(d); }
 };
@@ -123,13 +136,7 @@ TEST(CylinderContacts, AreInstalledForCylinderPairs) {
 // the rim and the cylinder was thrown: 0.9-1.5 m of travel for 5 cm of push in these poses.
 TEST(CylinderContacts, EndOnPushesOfLyingCylindersMoveThemAsFarAsThePusher) {
   GeneratorConfig c;
-  ScenePhysics physics;
-  physics.timestep = c.physics.timestep;
-  physics.friction = c.physics.friction;
-  physics.density = c.physics.density;
-  physics.elliptic_cones = true;
-  physics.pusher = c.pusher;
-  physics.rolling = physics.torsional = 0.005;
+  ScenePhysics physics = cylinder_physics(c);
   const double r = 0.047, h = 0.19, height = physics.pusher.clearance + physics.pusher.height / 2;
   double worst = 0;
   for (double density : {100.0, 400.0}) {
@@ -178,13 +185,7 @@ namespace {
 // 3 r v^2 / (4 b g) (kinetic energy 3/4 m v^2 against the rolling torque b m g), within 10 %.
 TEST(CylinderPhysics, ALyingCylinderRollsAsFarAsRollingFrictionAllows) {
   GeneratorConfig c;
-  ScenePhysics physics;
-  physics.timestep = c.physics.timestep;
-  physics.friction = c.physics.friction;
-  physics.density = c.physics.density;
-  physics.elliptic_cones = true;
-  physics.pusher = c.pusher;
-  physics.rolling = physics.torsional = 0.005;
+  ScenePhysics physics = cylinder_physics(c);
   physics.object_friction = {0.6};
   physics.object_density = {400};
   const double v = 0.2, g = 9.81;
@@ -219,13 +220,7 @@ TEST(CylinderPhysics, ALyingCylinderRollsAsFarAsRollingFrictionAllows) {
 // A standing cylinder pushed through its axis slides without tipping: less than 1 degree of tilt.
 TEST(CylinderPhysics, AStandingCylinderPushedThroughItsAxisStaysUpright) {
   GeneratorConfig c;
-  ScenePhysics physics;
-  physics.timestep = c.physics.timestep;
-  physics.friction = c.physics.friction;
-  physics.density = c.physics.density;
-  physics.elliptic_cones = true;
-  physics.pusher = c.pusher;
-  physics.rolling = physics.torsional = 0.005;
+  ScenePhysics physics = cylinder_physics(c);
   physics.object_friction = {0.6};
   physics.object_density = {400};
   const double height = physics.pusher.clearance + physics.pusher.height / 2;
