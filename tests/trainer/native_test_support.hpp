@@ -23,7 +23,11 @@ inline train::PushBatch native_batch(const std::vector<int>& objects, std::uint6
     const PushRecord record = synthetic_push(objects[i], static_cast<long long>(i), rng);
     graphs.add(record, pushers ? PusherSize{width(rng), depth(rng)} : PusherSize{});
   }
-  if (norm != nullptr) *norm = graphs.normalisation(OutputMode::delta, 1e-3, pushers);
+  if (norm != nullptr) {
+    Architecture arch;
+    arch.set_pusher_inputs(pushers);
+    *norm = graphs.normalisation(OutputMode::delta, 1e-3, node_input_schema(arch));
+  }
   return graphs.range(0, graphs.size());
 }
 

@@ -11,6 +11,7 @@
 #include "pushgn/geometry.hpp"
 #include "pushgn/graph.hpp"
 #include "pushgn/io.hpp"
+#include "pushgn/model.hpp"
 #include "pushgn/shape.hpp"
 
 namespace pushgn {
@@ -249,13 +250,25 @@ TEST(Shape, LayersThatKnowBoxesOnlyRefuseACylinderByName) {
   Scene scene;
   scene.objects = {c};
   const Push push{{1, 0, 0}, {0.4, 0, 0.065}};
+  // A model without shape inputs refuses it by name, never reads it as a box.
+  Predictor boxes_only(Model(ModelParams::random(Architecture::paper(), 1)));
   try {
-    (void)build_push_graphs(scene, {&push, 1});
-    ADD_FAILURE() << "a cylinder became a graph node";
+    std::vector<Scene> out;
+    boxes_only.predict(scene, {&push, 1}, out);
+    ADD_FAILURE() << "a box-only model predicted a cylinder";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("is a cylinder; the model reads boxes only"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("object 0 is a cylinder, and the model reads boxes only"), std::string::npos)
+        << e.what();
   }
-  EXPECT_THROW((void)scene_to_json(scene), Error);
+  // One with shape inputs predicts it, as a cylinder of the same size.
+  Architecture shapes = Architecture::paper();
+  shapes.set_shape_inputs(true);
+  Predictor either(Model(ModelParams::random(shapes, 1)));
+  std::vector<Scene> predicted;
+  either.predict(scene, {&push, 1}, predicted);
+  const Scene& after = predicted[0];
+  EXPECT_EQ(after.objects[0].shape, ShapeKind::cylinder);
+  EXPECT_EQ(after.objects[0].size, c.size);
   validate_object(c, "c");  // a valid cylinder
   c.size[1] = 0.09;
   try {

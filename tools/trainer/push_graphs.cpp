@@ -1,12 +1,14 @@
 // Pre-built push graphs and their batching.
 #include "trainer/push_graphs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <string>
 #include <utility>
 
 #include "pushgn/checksum.hpp"
+#include "pushgn/random_bits.hpp"
 
 namespace pushgn::train {
 namespace {
@@ -14,18 +16,30 @@ namespace {
 // Features whose std is below this are constant in the data (e.g. size deltas): std 1 instead.
 constexpr double kConstantStd = 1e-6;
 
-// Mean and std per column of `rows` rows of width `cols`; `minus` (same shape) is subtracted first.
-// A varying column's std is at least `min_std`.
-FeatureNorm column_stats(const std::vector<float>& x, const std::vector<float>* minus, int cols, double min_std) {
-  const std::size_t rows = x.size() / cols;
-  std::vector<double> sum(cols, 0.0), sum_sq(cols, 0.0);
-  for (std::size_t r = 0; r < rows; ++r) {
-    for (int c = 0; c < cols; ++c) {
-      const double v = double(x[r * cols + c]) - (minus ? double((*minus)[r * cols + c]) : 0.0);
-      sum[c] += v;
-      sum_sq[c] += v * v;
+// Sums per column of rows of width `cols`, row by row in order (so that chunked input sums alike).
+struct ColumnSums {
+  explicit ColumnSums(int cols) : sum(cols, 0.0), sum_sq(cols, 0.0) {}
+  // Adds the rows of x (minus `minus`, same shape, where given).
+  void add(const float* x, const float* minus, std::size_t rows) {
+    const int cols = static_cast<int>(sum.size());
+    for (std::size_t r = 0; r < rows; ++r) {
+      for (int c = 0; c < cols; ++c) {
+        const double v = double(x[r * cols + c]) - (minus ? double(minus[r * cols + c]) : 0.0);
+        sum[c] += v;
+        sum_sq[c] += v * v;
+      }
     }
+    count += rows;
   }
+  // Mean and std per column; a varying column's std is at least `min_std`.
+  FeatureNorm norm(double min_std) const;
+  std::vector<double> sum, sum_sq;
+  std::size_t count = 0;
+};
+
+FeatureNorm ColumnSums::norm(double min_std) const {
+  const std::size_t rows = count;
+  const int cols = static_cast<int>(sum.size());
   FeatureNorm n;
   for (int c = 0; c < cols; ++c) {
     const double mean = rows ? sum[c] / rows : 0.0;
@@ -35,6 +49,25 @@ FeatureNorm column_stats(const std::vector<float>& x, const std::vector<float>* 
     n.std.push_back(static_cast<float>(std < kConstantStd ? 1.0 : std::max(std, min_std)));
   }
   return n;
+}
+
+// Mean and std per column of `rows` rows of width `cols`; `minus` (same shape) is subtracted first.
+FeatureNorm column_stats(const std::vector<float>& x, const std::vector<float>* minus, int cols, double min_std) {
+  ColumnSums sums(cols);
+  sums.add(x.data(), minus ? minus->data() : nullptr, x.size() / static_cast<std::size_t>(cols));
+  return sums.norm(min_std);
+}
+
+// A uniform number in [0, 1) from a hash of four values (splitmix64 steps): the material dropout's draw.
+double hashed_uniform(std::uint64_t seed, std::uint64_t push, std::uint64_t object, std::uint64_t quantity) {
+  std::uint64_t z = seed;
+  for (std::uint64_t v : {push, object, quantity}) {
+    z += 0x9E3779B97F4A7C15ull + v;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+  }
+  return unit_double(z);
 }
 
 }  // namespace
@@ -61,6 +94,8 @@ GraphBatch to_graph_batch(const PushBatch& b) {
   g.senders = b.senders;
   g.receivers = b.receivers;
   g.pushers = b.pushers;
+  g.shapes = b.shapes;
+  g.materials = b.materials;
   return g;
 }
 
@@ -71,13 +106,21 @@ void PushGraphs::add(const PushRecord& record, const PusherSize& pusher) {
   }
   const std::size_t first_node = before_.node_axes.size();
   append_push_graph(before_, record.before, record.push, frames_, pusher);
+  prior_materials_.resize(before_.materials.size());
+  for (std::size_t i = 0; i < record.before.objects.size(); ++i) {
+    Object unknown = record.before.objects[i];
+    unknown.friction.reset();
+    unknown.mass.reset();
+    material_features(unknown, &prior_materials_[(first_node + i) * kMaterialFeatures]);
+  }
   scratch_.clear();
   append_push_graph(scratch_, record.after, record.push, std::span(before_.node_axes).subspan(first_node));
   after_nodes_.insert(after_nodes_.end(), scratch_.nodes.begin(), scratch_.nodes.end());
   after_edges_.insert(after_edges_.end(), scratch_.edges.begin(), scratch_.edges.end());
 }
 
-PushBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror) const {
+PushBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror,
+                            const MaterialDropout& dropout) const {
   if (!mirror.empty() && mirror.size() != indices.size()) throw Error("push graphs: one mirror flag per push expected");
   std::int64_t nodes = 0, edges = 0;
   for (std::int64_t p : indices) {
@@ -95,6 +138,8 @@ PushBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<con
   b.node_graph.resize(static_cast<std::size_t>(nodes));
   b.edge_graph.resize(static_cast<std::size_t>(edges));
   b.pushers.resize(indices.size() * kPusherFeatures);
+  b.shapes.resize(static_cast<std::size_t>(nodes) * kShapeFeatures);
+  b.materials.resize(static_cast<std::size_t>(nodes) * kMaterialFeatures);
   float *xn = b.nodes.data(), *xe = b.edges.data();
   float *yn = b.after_nodes.data(), *ye = b.after_edges.data();
   std::int32_t *snd = b.senders.data(), *rcv = b.receivers.data();
@@ -126,7 +171,24 @@ PushBatch PushGraphs::batch(std::span<const std::int64_t> indices, std::span<con
     }
     for (int c = 0; c < kPusherFeatures; ++c)
       b.pushers[k * kPusherFeatures + c] = before_.pushers[p * kPusherFeatures + c];
-    for (std::int32_t i = n0; i < n1; ++i) ng[node_base + i - n0] = static_cast<std::int32_t>(k);
+    std::copy(before_.shapes.begin() + std::ptrdiff_t(n0) * kShapeFeatures,
+              before_.shapes.begin() + std::ptrdiff_t(n1) * kShapeFeatures,
+              b.shapes.begin() + node_base * kShapeFeatures);
+    for (std::int32_t i = n0; i < n1; ++i) {
+      ng[node_base + i - n0] = static_cast<std::int32_t>(k);
+      const float* told = &before_.materials[std::size_t(i) * kMaterialFeatures];
+      const float* prior = &prior_materials_[std::size_t(i) * kMaterialFeatures];
+      float* m = &b.materials[std::size_t(node_base + i - n0) * kMaterialFeatures];
+      std::copy_n(told, kMaterialFeatures, m);
+      // Columns (value, known) per quantity: 0-1 friction, 2-3 mass.
+      for (int q = 0; dropout.probability > 0 && q < 2; ++q) {
+        if (hashed_uniform(dropout.seed, std::uint64_t(p), std::uint64_t(i - n0), std::uint64_t(q)) <
+            dropout.probability) {
+          m[2 * q] = prior[2 * q];
+          m[2 * q + 1] = prior[2 * q + 1];
+        }
+      }
+    }
     for (std::int32_t j = e0; j < e1; ++j) {
       snd[edge_base + j - e0] = static_cast<std::int32_t>(before_.senders[j] - n0 + node_base);
       rcv[edge_base + j - e0] = static_cast<std::int32_t>(before_.receivers[j] - n0 + node_base);
@@ -148,6 +210,13 @@ std::uint32_t PushGraphs::checksum() const {
   auto bytes = [](const auto& v) { return std::as_bytes(std::span(v)); };
   std::uint32_t crc = crc32(bytes(before_.node_offset));
   for (const auto* v : {&before_.nodes, &before_.edges, &after_nodes_, &after_edges_}) crc = crc32(bytes(*v), crc);
+  // Shapes and materials only where some node is not a box or has material told: box data without
+  // material keeps its checksum.
+  const bool all_boxes = std::all_of(before_.shapes.begin(), before_.shapes.end(), [n = 0](float v) mutable {
+    return v == ((n++ % kShapeFeatures) == 0 ? 1.0f : 0.0f);
+  });
+  if (!all_boxes) crc = crc32(bytes(before_.shapes), crc);
+  if (before_.materials != prior_materials_) crc = crc32(bytes(before_.materials), crc);
   // The pushers only when one differs from the default: data without them keeps its checksum.
   const PusherSize fallback;
   for (std::size_t i = 0; i < before_.pushers.size(); ++i) {
@@ -158,23 +227,21 @@ std::uint32_t PushGraphs::checksum() const {
   return crc;
 }
 
-Normalisation PushGraphs::normalisation(OutputMode output, double min_std, bool pusher_inputs) const {
+Normalisation PushGraphs::normalisation(OutputMode output, double min_std, const NodeInputSchema& schema) const {
   const bool delta = output == OutputMode::delta;
-  FeatureNorm node_in = column_stats(before_.nodes, nullptr, kNodeFeatures, min_std);
-  if (pusher_inputs) {
-    std::vector<float> per_node;  // each graph's pusher once per node
-    per_node.reserve(before_.node_axes.size() * kPusherFeatures);
-    for (std::int64_t g = 0; g < size(); ++g) {
-      for (int i = 0; i < objects(g); ++i) {
-        per_node.insert(per_node.end(), before_.pushers.begin() + g * kPusherFeatures,
-                        before_.pushers.begin() + (g + 1) * kPusherFeatures);
-      }
-    }
-    const FeatureNorm pn = column_stats(per_node, nullptr, kPusherFeatures, min_std);
-    node_in.mean.insert(node_in.mean.end(), pn.mean.begin(), pn.mean.end());
-    node_in.std.insert(node_in.std.end(), pn.std.begin(), pn.std.end());
+  // node_in over the schema's rows, as the model reads them, in chunks of pushes (bounded memory).
+  ColumnSums node_in(schema.width());
+  constexpr std::int64_t kChunk = 4096;
+  std::vector<float> rows;
+  for (std::int64_t first = 0; first < size(); first += kChunk) {
+    const PushBatch b = range(first, std::min(kChunk, size() - first));
+    rows.resize(static_cast<std::size_t>(b.total_nodes()) * static_cast<std::size_t>(schema.width()));
+    write_node_inputs(schema,
+                      {b.nodes.data(), b.pushers.data(), b.node_graph.data(), b.shapes.data(), b.materials.data()},
+                      static_cast<std::size_t>(b.total_nodes()), rows.data());
+    node_in.add(rows.data(), nullptr, static_cast<std::size_t>(b.total_nodes()));
   }
-  return {std::move(node_in), column_stats(before_.edges, nullptr, kEdgeFeatures, min_std),
+  return {node_in.norm(min_std), column_stats(before_.edges, nullptr, kEdgeFeatures, min_std),
           column_stats(after_nodes_, delta ? &before_.nodes : nullptr, kNodeFeatures, min_std),
           column_stats(after_edges_, delta ? &before_.edges : nullptr, kEdgeFeatures, min_std)};
 }

@@ -5,6 +5,7 @@
 #include <span>
 
 #include "pushgn/graph.hpp"
+#include "pushgn/node_inputs.hpp"
 #include "pushgn/types.hpp"
 #include "trainer/normalisation.hpp"
 #include "trainer/push_batch.hpp"
@@ -21,6 +22,14 @@ void mirror_push_features(std::span<float> nodes, std::span<float> edges);
 // node_axes are left empty (predict_graphs does not read them).
 GraphBatch to_graph_batch(const PushBatch& batch);
 
+// Hiding known material from the network in training (docs/model.md, "Material inputs"): each known
+// value of each object of each push is replaced by its prior with probability `probability`, drawn
+// from a hash of (seed, push, object, quantity), so a batch's inputs depend on nothing else.
+struct MaterialDropout {
+  double probability = 0;
+  std::uint64_t seed = 0;
+};
+
 // Pushes stored back to back: for each push the graph of the scene before and of the scene after,
 // both built by append_push_graph with the same push (same frame, same edge order, and each box
 // relabelled as it was before the push).
@@ -35,22 +44,24 @@ class PushGraphs {
   // Objects of push i.
   int objects(std::int64_t i) const { return before_.node_offset[i + 1] - before_.node_offset[i]; }
   // The pushes `indices`, in that order, as one batch; where `mirror` (empty, or one flag per
-  // index) is set, the push is mirrored as by mirror_push_features.
-  PushBatch batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror = {}) const;
+  // index) is set, the push is mirrored as by mirror_push_features; material hidden by `dropout`.
+  PushBatch batch(std::span<const std::int64_t> indices, std::span<const std::uint8_t> mirror = {},
+                  const MaterialDropout& dropout = {}) const;
   // Pushes [first, first + count) as one batch.
   PushBatch range(std::int64_t first, std::int64_t count) const;
   // CRC-32 over the stored features of all pushes (the data checksum of a training run).
   std::uint32_t checksum() const;
-  // Feature normalisation from these pushes: inputs and targets (after - before in delta mode);
-  // features without variance get std 1, the others a std of at least `min_std`. With
-  // `pusher_inputs`, node_in gets the pusher's width and depth as two more columns (over nodes,
-  // as the model reads them).
-  Normalisation normalisation(OutputMode output, double min_std, bool pusher_inputs = false) const;
+  // Feature normalisation from these pushes: inputs (node_in: the rows of `schema`, as the model
+  // reads them, material told) and targets (after - before in delta mode); features without
+  // variance get std 1, the others a std of at least `min_std`.
+  Normalisation normalisation(OutputMode output, double min_std,
+                              const NodeInputSchema& schema = node_input_schema(Architecture{})) const;
 
  private:
   BoxFrames frames_;
   GraphBatch before_;
   std::vector<float> after_nodes_, after_edges_;
+  std::vector<float> prior_materials_;  // [nodes x kMaterialFeatures]: each node's material columns, unknown
   GraphBatch scratch_;
 };
 

@@ -47,6 +47,9 @@ GraphTensors to_tensors(const GraphBatch& batch) {
   // Only models with pusher inputs read them (node_inputs), and only they need a batch to have them.
   if (batch.pushers.size() == static_cast<std::size_t>(batch.graphs()) * kPusherFeatures)
     g.pushers = vector_tensor(batch.pushers).reshape({batch.graphs(), kPusherFeatures});
+  if (!batch.shapes.empty()) g.shapes = vector_tensor(batch.shapes).reshape({batch.total_nodes(), kShapeFeatures});
+  if (batch.materials.size() == static_cast<std::size_t>(batch.total_nodes()) * kMaterialFeatures)
+    g.materials = vector_tensor(batch.materials).reshape({batch.total_nodes(), kMaterialFeatures});
   return g;
 }
 
@@ -66,6 +69,20 @@ torch::Tensor node_inputs(const Architecture& arch, const GraphTensors& g) {
           throw Error("torch model: a model with pusher inputs got graphs without their pushers");
         groups.push_back(g.pushers.index_select(0, g.node_graph));
         break;
+      case NodeInputGroup::shape:
+        if (g.shapes.defined()) {
+          groups.push_back(g.shapes);
+        } else {  // every node a box
+          groups.push_back(torch::cat({torch::ones({g.nodes.size(0), 1}, g.nodes.options()),
+                                       torch::zeros({g.nodes.size(0), kShapeFeatures - 1}, g.nodes.options())},
+                                      1));
+        }
+        break;
+      case NodeInputGroup::material:
+        if (!g.materials.defined())
+          throw Error("torch model: a model with material inputs got graphs without their materials");
+        groups.push_back(g.materials);
+        break;
     }
   }
   return groups.size() == 1 ? groups[0] : torch::cat(groups, 1);
@@ -82,6 +99,8 @@ TrainingBatch to_tensors(const PushBatch& b) {
   t.input.node_graph = index_tensor(b.node_graph);
   t.input.edge_graph = index_tensor(b.edge_graph);
   t.input.pushers = float_rows(b.pushers, kPusherFeatures);
+  t.input.shapes = float_rows(b.shapes, kShapeFeatures);
+  t.input.materials = float_rows(b.materials, kMaterialFeatures);
   t.after_nodes = float_rows(b.after_nodes, kNodeFeatures);
   t.after_edges = float_rows(b.after_edges, kEdgeFeatures);
   return t;

@@ -40,11 +40,13 @@ struct GraphTensors {
   torch::Tensor node_graph;  // [n] int64, graph of each node
   torch::Tensor edge_graph;  // [m] int64, graph of each edge
   torch::Tensor pushers;     // [graphs x 2] float: each graph's pusher width, depth (m)
+  torch::Tensor shapes;      // [n x 2] float: shape one-hot; undefined: every node a box
+  torch::Tensor materials;   // [n x 4] float: material columns
   std::int64_t graphs = 0;
 };
 
 namespace detail {
-// The node input rows a model reads: g.nodes, with pusher inputs followed by each node's graph's pusher.
+// The node input rows a model reads: the schema's groups of g side by side (docs/model.md, "Node inputs").
 torch::Tensor node_inputs(const Architecture& arch, const GraphTensors& g);
 }  // namespace detail
 

@@ -69,6 +69,13 @@ const char* const kUsage =
     "  --pusher-inputs         the model also reads the pusher's width and depth (each push's, from\n"
     "                          its record's \"pusher\" or the data's generator settings; docs/model.md,\n"
     "                          \"Pusher inputs\")\n"
+    "  --shape-inputs          the model reads cylinders too, told each object's shape (docs/model.md,\n"
+    "                          \"Shape inputs\"); without it a cylinder in the data is an error\n"
+    "  --material-inputs       the model is told each object's friction and mass where the data knows\n"
+    "                          them (docs/model.md, \"Material inputs\")\n"
+    "  --material-dropout P    with --material-inputs: hide each known value from the network with\n"
+    "                          probability P per step, push and object (default 0.3), so that the\n"
+    "                          model also predicts for objects whose material is unknown\n"
     "  --progress-every S      seconds between progress lines (default 30)\n";
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -102,7 +109,9 @@ Options parse(const std::vector<std::string>& argv) {
                                    {"process-steps", true},  {"output", true},
                                    {"box-frames", true},     {"progress-every", true},
                                    {"backend", true},        {"max-steps", true},
-                                   {"pusher-inputs", false}, {"aggregation", true}});
+                                   {"pusher-inputs", false}, {"aggregation", true},
+                                   {"shape-inputs", false},  {"material-inputs", false},
+                                   {"material-dropout", true}});
   if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
   Options o;
   o.backend = a.get("backend", o.backend);
@@ -159,6 +168,13 @@ Options parse(const std::vector<std::string>& argv) {
   }
   s.arch.box_frames = frames == "canonical" ? pushgn::BoxFrames::canonical : pushgn::BoxFrames::given;
   s.arch.set_pusher_inputs(a.has("pusher-inputs"));
+  s.arch.set_shape_inputs(a.has("shape-inputs"));
+  s.arch.set_material_inputs(a.has("material-inputs"));
+  if (a.has("material-dropout") && !s.arch.material_inputs)
+    throw UsageError{"--material-dropout needs --material-inputs"};
+  s.material_dropout = a.number("material-dropout", s.material_dropout);
+  if (!(s.material_dropout >= 0 && s.material_dropout <= 1))
+    throw UsageError{"--material-dropout expects a probability in [0, 1]"};
   const std::string aggregation = a.get("aggregation", "sum");
   if (aggregation != "sum" && aggregation != "mean") {
     throw UsageError{"--aggregation expects sum or mean, got '" + aggregation + "'"};

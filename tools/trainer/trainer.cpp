@@ -147,12 +147,19 @@ Validation validate(const ModelParams& params, const PushGraphs& val, int thread
         loss.add_node((double(pi[c]) - ti[c]) / node_std[c]);
       }
       pos_sum += 100 * std::hypot(pi[0] - ti[0], pi[1] - ti[1], pi[2] - ti[2]);
-      Mat3 rp, rt;
-      for (int k = 0; k < 9; ++k) {
-        rp[k] = pi[3 + k];
-        rt[k] = ti[3 + k];
+      if (b.shapes[std::size_t(i) * kShapeFeatures] == 1.0f) {  // a box: its rotation block
+        Mat3 rp, rt;
+        for (int k = 0; k < 9; ++k) {
+          rp[k] = pi[3 + k];
+          rt[k] = ti[3 + k];
+        }
+        rot_sum += rotation_angle(nearest_rotation(rp), nearest_rotation(rt)) * 180.0 / M_PI;
+      } else {  // a cylinder: the angle between the axis lines of its a a^T blocks
+        const Vec3 at = cylinder_axis_from_features(ti, {0, 0, 1});
+        const Vec3 ap = cylinder_axis_from_features(pi, at);
+        const double c = std::abs(ap[0] * at[0] + ap[1] * at[1] + ap[2] * at[2]);
+        rot_sum += std::acos(std::min(1.0, c)) * 180.0 / M_PI;
       }
-      rot_sum += rotation_angle(nearest_rotation(rp), nearest_rotation(rt)) * 180.0 / M_PI;
     }
     for (std::int32_t j = 0; j < b.total_edges(); ++j) {
       for (int c = 0; c < kEdgeFeatures; ++c) {
@@ -185,7 +192,7 @@ double learning_rate(const TrainSettings& s, std::int64_t step, std::int64_t tot
 }  // namespace
 
 nlohmann::json settings_json(const TrainSettings& s, const std::string& backend) {
-  return {{"backend", backend},
+  nlohmann::json j = {{"backend", backend},
           {"epochs", s.epochs},
           {"batch", s.batch},
           {"lr", s.lr},
@@ -214,6 +221,13 @@ nlohmann::json settings_json(const TrainSettings& s, const std::string& backend)
           {"aggregation", s.arch.aggregation == Aggregation::mean ? "mean" : "sum"},
           {"loss", "MSE(node features without size) + MSE(edge features), normalised targets"},
           {"optimizer", "Adam"}};
+  // Written only when on, so that the settings (and model files) of runs without them keep their bytes.
+  if (s.arch.shape_inputs) j["shape_inputs"] = true;
+  if (s.arch.material_inputs) {
+    j["material_inputs"] = true;
+    j["material_dropout"] = s.material_dropout;
+  }
+  return j;
 }
 
 namespace {
@@ -279,7 +293,7 @@ TrainResult train(const TrainSettings& s, const BackendFactory& make_backend, st
                seconds_since(start), static_cast<long long>(steps_per_epoch));
 
   const std::unique_ptr<TrainingBackend> backend =
-      make_backend(s, d.train.normalisation(s.arch.output, s.min_std, s.arch.pusher_inputs));
+      make_backend(s, d.train.normalisation(s.arch.output, s.min_std, node_input_schema(s.arch)));
   std::fprintf(log, "backend %s, %d threads\n", backend->name().c_str(), s.threads);
   RunProgress p;
   p.data_checksum = d.train.checksum();
@@ -340,7 +354,9 @@ TrainResult train(const TrainSettings& s, const BackendFactory& make_backend, st
       const std::int64_t first = p.step_in_epoch * batch;
       const double l = backend->step(
           d.train.batch(std::span(order).subspan(first, batch),
-                        s.mirror ? std::span(mirror).subspan(first, batch) : std::span<const std::uint8_t>{}),
+                        s.mirror ? std::span(mirror).subspan(first, batch) : std::span<const std::uint8_t>{},
+                        {s.arch.material_inputs ? s.material_dropout : 0.0,
+                         s.seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(p.step)}),
           lr);
       ++p.step;
       samples_this_run += batch;

@@ -53,6 +53,9 @@ struct TrainSettings {
   // mirrored in epoch e when p + e is odd, so every two epochs see both versions once.
   bool mirror = false;
   bool keep_tipped = false;  // train on pushes with a box off its base face (rare outliers with our pusher)
+  // With material inputs: the chance that a known value is hidden from the network, per (step, push,
+  // object, quantity) (docs/model.md, "Material inputs"); validation is always told.
+  double material_dropout = 0.3;
   double progress_every_s = 30;
 };
 

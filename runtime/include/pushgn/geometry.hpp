@@ -71,5 +71,13 @@ double rotation_angle(const Mat3& a, const Mat3& b);
 // Determinant of a 3x3 row-major matrix.
 double determinant(const Mat3& m);
 
+// r turned by the smallest rotation that takes its z axis (third column) to the unit vector `axis`:
+// a cylinder given its new axis keeps its spin about it (docs/model.md, "Shape inputs").
+Mat3 turned_to_axis(const Mat3& r, const Vec3& axis);
+
+// How far an object turned from `before` to `after` (radians): the rotation angle for a box, the
+// angle between the axis lines for a cylinder (its spin about the axis means nothing).
+double orientation_change(const Object& before, const Object& after);
+
 }  // namespace pushgn
 #pragma GCC visibility pop

@@ -1,7 +1,9 @@
 // Scenes as graphs: one complete directed graph per (scene, push), batched without padding.
 //
 // Node features (15, push frame): [t(3), R row-major(9), s(3)], of each box as given or in its
-// canonical frame (docs/model.md, "Canonical box frames").
+// canonical frame (docs/model.md, "Canonical box frames"); of a cylinder [t, a a^T, (2r, 2r, h)]
+// with a its axis (docs/model.md, "Shape inputs"). Per node too: the shape one-hot and the
+// material columns (docs/model.md, "Material inputs"), read by models that have those inputs.
 // Edge features (3, push frame): t_receiver - t_sender.
 // Edge order inside a graph of N nodes is receiver-major: for receiver r = 0..N-1, senders
 // s = 0..N-1 with s != r, ascending. The incoming edges of local node r are therefore the
@@ -28,6 +30,10 @@ inline constexpr int kMirroredNodeFeatures[] = {kMirroredPositionEntry, 3 + kMir
 inline constexpr int kMirroredEdgeFeatures[] = {kMirroredPositionEntry};
 // Per-graph pusher features of a model with pusher inputs: width, depth (docs/model.md, "Pusher inputs").
 inline constexpr int kPusherFeatures = 2;
+// Per-node shape one-hot (box, cylinder) and material columns (ln friction, friction known, ln mass,
+// mass known) of models with shape or material inputs (docs/model.md, "Node inputs").
+inline constexpr int kShapeFeatures = 2;
+inline constexpr int kMaterialFeatures = 4;
 // The most objects a scene graph may have: a complete graph of N objects has N(N-1) edges, so the
 // work and memory of one push grow with N^2 (a table holds tens of boxes; the models saw <= 10).
 inline constexpr int kMaxObjects = 256;
@@ -49,6 +55,9 @@ struct GraphBatch {
   std::vector<AxisMap> node_axes;            // [total nodes]; the relabelling behind each node's features
   std::vector<float> pushers;                // [graphs x kPusherFeatures]; the pusher's width, depth (m);
                                              // read (and required) only by models with pusher inputs
+  std::vector<float> shapes;     // [total nodes x kShapeFeatures]; empty: every node a box
+  std::vector<float> materials;  // [total nodes x kMaterialFeatures]; read (and required) only by
+                                 // models with material inputs
 
   int graphs() const { return static_cast<int>(node_offset.size()) - 1; }
   int total_nodes() const { return node_offset.back(); }
@@ -57,12 +66,21 @@ struct GraphBatch {
   void clear();
 };
 
-// Writes the 15 node features of a frame-local object.
+// Writes the 15 node features of a frame-local object (a cylinder: its axis block a a^T).
 void object_features(const Object& local, float out[kNodeFeatures]);
 
-// Reads an object back from 15 node features; the rotation is projected to the nearest
-// proper rotation.
+// Reads a box back from 15 node features; the rotation is projected to the nearest proper rotation.
 Object object_from_features(const float features[kNodeFeatures]);
+
+// The axis line of a cylinder's 15 node features: the principal eigenvector of the symmetrised
+// 3 x 3 block, signed to point within 90 degrees of `near` (docs/model.md, "Shape inputs").
+Vec3 cylinder_axis_from_features(const float features[kNodeFeatures], const Vec3& near);
+
+// Writes an object's shape one-hot.
+void shape_features(const Object& o, float out[kShapeFeatures]);
+
+// Writes an object's material columns; an unknown value gets its prior (docs/model.md, "Material inputs").
+void material_features(const Object& o, float out[kMaterialFeatures]);
 
 // Appends the graph of `world_scene` seen in the push frame of `push` by `pusher`, each box as given
 // or in its canonical frame. Throws Error on an invalid push or pusher, an empty scene or one of

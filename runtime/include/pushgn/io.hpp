@@ -47,8 +47,13 @@ class PushRecordReader {
   long long line_ = 0;
 };
 
-// Validates one object (finite values, proper orthonormal rotation, positive size); `where`
-// prefixes the message.
+// The largest friction coefficient and mass (kg) an object may be given (docs/json-formats.md).
+inline constexpr double kMaxFriction = 5;
+inline constexpr double kMaxMass = 1e4;
+
+// Validates one object (finite values, proper orthonormal rotation, positive size, a cylinder's
+// two equal diameters, friction in (0, kMaxFriction] and mass in (0, kMaxMass] where given);
+// `where` prefixes the message.
 void validate_object(const Object& object, const std::string& where);
 // True when validate_object accepts the object; allocates nothing (for per-call checks).
 bool is_valid_object(const Object& object);

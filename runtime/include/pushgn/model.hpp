@@ -62,12 +62,17 @@ struct Architecture {
   OutputMode output = OutputMode::delta;
   BoxFrames box_frames = BoxFrames::given;  // input convention (docs/model.md, "Canonical box frames")
   bool pusher_inputs = false;  // node rows end with the pusher's width and depth (docs/model.md, "Pusher inputs")
+  bool shape_inputs = false;     // reads cylinders too; the shape one-hot a node input (docs/model.md, "Shape inputs")
+  bool material_inputs = false;  // friction and mass node inputs (docs/model.md, "Material inputs")
   std::array<MlpSpec, kMlpCount> mlps;
 
   // The paper's sizes (encoders [64,64], core edge [128,96], node [256,192,96], global [64,64]).
   static Architecture paper();
   // Turns the pusher inputs on or off: sets pusher_inputs, node_in and the node encoder's input width.
   void set_pusher_inputs(bool on);
+  // The same for the shape and material inputs.
+  void set_shape_inputs(bool on);
+  void set_material_inputs(bool on);
   // Throws Error naming the first inconsistency (widths that do not chain, zero sizes...).
   void validate() const;
   // Normalisation sets (scale/shift rows) a layer of this MLP stores: steps for core MLPs, else 1.

@@ -28,7 +28,9 @@ namespace pushgn {
 // One group of node input columns.
 enum class NodeInputGroup : std::uint32_t {
   object = 0,  // the node's kNodeFeatures: position, rotation, size in the push frame (per node)
-  pusher = 1,  // the pusher's width and depth, kPusherFeatures (per graph, the same on its every node)
+  pusher = 1,    // the pusher's width and depth, kPusherFeatures (per graph, the same on its every node)
+  shape = 2,     // the shape one-hot, kShapeFeatures (per node)
+  material = 3,  // ln friction, known, ln mass, known: kMaterialFeatures (per node)
 };
 
 // A group's width and name (the name as docs/model.md and `pushgn info` write it).
@@ -54,8 +56,8 @@ struct NodeInputSchema {
   bool has(NodeInputGroup group) const;
 };
 
-// The schema of a model: its object features, then the pusher when it has pusher inputs (the
-// weight descriptor's pusher_inputs field records this schema; docs/weight-format.md).
+// The schema of a model: its object features, then the pusher, shape and material groups it has (the
+// weight descriptor's pusher_inputs, shape_inputs and material_inputs fields; docs/weight-format.md).
 NodeInputSchema node_input_schema(const Architecture& arch);
 
 // Where a run of nodes' input values come from; a group the schema lacks needs no source.
@@ -63,6 +65,8 @@ struct NodeInputSources {
   const float* objects = nullptr;            // [rows x kNodeFeatures]
   const float* pushers = nullptr;            // [graphs x kPusherFeatures], indexed by node_graph
   const std::int32_t* node_graph = nullptr;  // [rows]: each node's graph, relative to `pushers`
+  const float* shapes = nullptr;             // [rows x kShapeFeatures]; null: every node a box
+  const float* materials = nullptr;          // [rows x kMaterialFeatures]
 };
 
 // Writes the raw (not normalised) input rows of `rows` nodes, out[rows x schema.width()], row-major.

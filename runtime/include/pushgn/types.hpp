@@ -32,6 +32,10 @@ struct Object {
   Mat3 rotation{1, 0, 0, 0, 1, 0, 0, 0, 1};  // world-from-object
   Vec3 size{};                               // the shape's dimensions in its own frame (a box: edge lengths)
   ShapeKind shape = ShapeKind::box;
+  // What is known of its material (docs/model.md, "Material inputs"); empty: unknown. Models with
+  // material inputs read them, others ignore them.
+  std::optional<double> friction{};  // sliding friction coefficient, in (0, 5]
+  std::optional<double> mass{};      // kg, in (0, 10000]
 };
 
 // An ordered set of objects; the order is the node order of the graph.

@@ -16,9 +16,10 @@ namespace pushgn {
 
 std::size_t batch_bytes(std::size_t nodes, std::size_t edges) {
   // Per node: features in, prediction out, the relabelling, the offsets' share (<= 1 graph per
-  // node), the pusher's share (<= 1 graph per node); per edge: features in and out, sender, receiver.
-  const std::size_t per_node =
-      2 * kNodeFeatures * sizeof(float) + sizeof(AxisMap) + 2 * sizeof(std::int32_t) + kPusherFeatures * sizeof(float);
+  // node), the pusher's share (<= 1 graph per node), the shape and material rows; per edge: features
+  // in and out, sender, receiver.
+  const std::size_t per_node = (2 * kNodeFeatures + kPusherFeatures + kShapeFeatures + kMaterialFeatures) * sizeof(float) +
+                               sizeof(AxisMap) + 2 * sizeof(std::int32_t);
   const std::size_t per_edge = 2 * kEdgeFeatures * sizeof(float) + 2 * sizeof(std::int32_t);
   return nodes * per_node + edges * per_edge;
 }
@@ -54,26 +55,49 @@ void forward(std::optional<detail::Executor>& executor, const ModelParams& param
   if (executor) {
     executor->run(batch, out, edges);  // validates the batch
   } else {
-    detail::validate_graph_batch(batch, params.arch.pusher_inputs);
+    detail::validate_graph_batch(batch, node_input_schema(params.arch));
     detail::reference_forward(params, batch, out);
   }
 }
 
-// Decodes graph g of the prediction into a world-frame scene, each box in the caller's own
-// description (names and sizes from the input, rotations un-relabelled). Assigns field by field
-// so that a reused `out` keeps its strings' memory.
+// Decodes graph g of the prediction into a world-frame scene, each object in the caller's own
+// description (names, shapes, sizes and material from the input; a box's rotation un-relabelled, a
+// cylinder's turned to its predicted axis). Assigns field by field so that a reused `out` keeps its
+// strings' memory.
 void decode(const GraphPrediction& pred, const GraphBatch& batch, int g, const Scene& input, const Push& push,
             Scene& out) {
   const Frame frame = push_frame(push);
   out.objects.resize(input.objects.size());
   for (std::size_t i = 0; i < input.objects.size(); ++i) {
     const std::size_t node = static_cast<std::size_t>(batch.node_offset[g]) + i;
-    const Object o = from_frame(frame, object_from_features(&pred.nodes[node * kNodeFeatures]));
+    const float* f = &pred.nodes[node * kNodeFeatures];
+    const Object& in = input.objects[i];
     Object& r = out.objects[i];
-    r.name = input.objects[i].name;
-    r.position = o.position;
-    r.rotation = unrelabel_rotation(o.rotation, batch.node_axes[node]);
-    r.size = input.objects[i].size;
+    r.name = in.name;
+    r.size = in.size;
+    r.shape = in.shape;
+    r.friction = in.friction;
+    r.mass = in.mass;
+    switch (in.shape) {
+      case ShapeKind::box: {
+        const Object o = from_frame(frame, object_from_features(f));
+        r.position = o.position;
+        r.rotation = unrelabel_rotation(o.rotation, batch.node_axes[node]);
+        break;
+      }
+      case ShapeKind::cylinder: {
+        const Object local_in = to_frame(frame, in);
+        const Vec3 near{local_in.rotation[2], local_in.rotation[5], local_in.rotation[8]};
+        Object local = local_in;
+        local.position = {f[0], f[1], f[2]};
+        const Vec3 a = cylinder_axis_from_features(f, near);
+        local.rotation = turned_to_axis(local_in.rotation, a);
+        const Object o = from_frame(frame, local);
+        r.position = o.position;
+        r.rotation = o.rotation;
+        break;
+      }
+    }
   }
 }
 
@@ -125,10 +149,16 @@ void check_batch_size(const Predictor& predictor, std::size_t pushes, std::size_
   }
 }
 
-void check_scene(const Scene& scene) {
+void check_scene(const Scene& scene, const Architecture& arch) {
   if (scene.objects.empty()) throw Error("predict: scene has no objects");
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    if (!is_valid_object(scene.objects[i])) validate_object(scene.objects[i], "predict: object " + std::to_string(i));
+    const Object& o = scene.objects[i];
+    if (!is_valid_object(o)) validate_object(o, "predict: object " + std::to_string(i));
+    if (o.shape != ShapeKind::box && !arch.shape_inputs) {
+      throw Error("predict: object " + std::to_string(i) + (o.name.empty() ? "" : " (\"" + o.name + "\")") +
+                  " is a " + shape_name(o.shape) +
+                  ", and the model reads boxes only (it has no shape inputs; docs/model.md, \"Shape inputs\")");
+    }
   }
 }
 
@@ -164,7 +194,19 @@ void mirror_scene(const Frame& push_frame, const Scene& scene, Scene& out) {
     r.position = m.position;
     r.rotation = m.rotation;
     r.size = m.size;
+    r.shape = m.shape;
+    r.friction = m.friction;
+    r.mass = m.mass;
   }
+}
+
+// The mean axis of one cylinder predicted twice: the axis lines of a and b averaged (b's signed to
+// a's), and a turned to it.
+Mat3 mean_cylinder_rotation(const Mat3& a, const Mat3& b) {
+  const double dot = a[2] * b[2] + a[5] * b[5] + a[8] * b[8];
+  const double s = dot < 0 ? -1.0 : 1.0;
+  const Vec3 mean{0.5 * (a[2] + s * b[2]), 0.5 * (a[5] + s * b[5]), 0.5 * (a[8] + s * b[8])};
+  return turned_to_axis(a, mean);
 }
 
 }  // namespace
@@ -194,7 +236,7 @@ void Predictor::predict_graphs(const GraphBatch& batch, GraphPrediction& out) {
 }
 
 void Predictor::predict(const Scene& scene, std::span<const Push> pushes, std::vector<Scene>& out) {
-  check_scene(scene);
+  check_scene(scene, model_.architecture());
   run_scenes(
       pushes.size(), [&](std::size_t) -> const Scene& { return scene; }, pushes, {}, out);
 }
@@ -217,7 +259,7 @@ void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pus
   if (!pushers.empty() && pushers.size() != pushes.size())
     throw Error("predict: " + std::to_string(pushers.size()) + " pushers for " + std::to_string(pushes.size()) +
                 " pushes");
-  for (const Scene& s : scenes) check_scene(s);
+  for (const Scene& s : scenes) check_scene(s, model_.architecture());
   run_scenes(
       scenes.size(), [&](std::size_t i) -> const Scene& { return scenes[i]; }, pushes, pushers, out);
 }
@@ -245,14 +287,16 @@ void Predictor::run_scenes(std::size_t count, SceneOf scene_of, std::span<const 
     const Scene& scene = scene_of(i);
     decode(w.prediction, w.batch, static_cast<int>(copies * i), scene, pushes[i], out[i]);
     if (!mirror) continue;
-    // decode reads only names and sizes from its input scene: the mirrored scene's are the same.
-    decode(w.prediction, w.batch, static_cast<int>(copies * i + 1), scene, pushes[i], w.mirrored_out);
+    // The mirrored graph decodes against the mirrored scene (a cylinder turns from its input pose).
+    mirror_scene(push_frame(pushes[i]), scene, w.mirrored);
+    decode(w.prediction, w.batch, static_cast<int>(copies * i + 1), w.mirrored, pushes[i], w.mirrored_out);
     const Frame frame = push_frame(pushes[i]);
     for (std::size_t k = 0; k < scene.objects.size(); ++k) {
       const Object back = mirrored_across_push(frame, w.mirrored_out.objects[k]);
       Object& o = out[i].objects[k];
       for (int j = 0; j < 3; ++j) o.position[j] = 0.5 * (o.position[j] + back.position[j]);
-      o.rotation = mean_box_rotation(o.rotation, back.rotation);
+      o.rotation = o.shape == ShapeKind::cylinder ? mean_cylinder_rotation(o.rotation, back.rotation)
+                                                  : mean_box_rotation(o.rotation, back.rotation);
     }
   }
 }

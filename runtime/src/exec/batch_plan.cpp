@@ -23,7 +23,8 @@ void check_offsets(const std::vector<std::int32_t>& offset, const char* what, st
 
 }  // namespace
 
-void validate_graph_batch(const GraphBatch& b, bool pusher_inputs) {
+void validate_graph_batch(const GraphBatch& b, const NodeInputSchema& schema) {
+  const bool pusher_inputs = schema.has(NodeInputGroup::pusher);
   if (b.node_offset.empty()) throw Error("graph batch: node_offset is empty (needs graphs + 1 entries)");
   const std::size_t graphs = b.node_offset.size() - 1;
   check_offsets(b.node_offset, "node", graphs);
@@ -41,6 +42,21 @@ void validate_graph_batch(const GraphBatch& b, bool pusher_inputs) {
   for (std::size_t g = 0; pusher_inputs && g < graphs; ++g) {
     validate_pusher({b.pushers[g * kPusherFeatures], b.pushers[g * kPusherFeatures + 1]},
                     ("graph batch: pusher of graph " + std::to_string(g) + ":").c_str());
+  }
+  if (!b.shapes.empty() && b.shapes.size() != nodes * kShapeFeatures) {
+    throw Error("graph batch: " + std::to_string(b.shapes.size()) + " shape features for " + std::to_string(nodes) +
+                " nodes (" + std::to_string(kShapeFeatures) + " each, or none: all boxes)");
+  }
+  for (std::size_t i = 0; !schema.has(NodeInputGroup::shape) && i < b.shapes.size(); i += kShapeFeatures) {
+    if (b.shapes[i] != 1.0f) {
+      throw Error("graph batch: node " + std::to_string(i / kShapeFeatures) +
+                  " is not a box, and the model reads boxes only (it has no shape inputs)");
+    }
+  }
+  if (schema.has(NodeInputGroup::material) && b.materials.size() != nodes * kMaterialFeatures) {
+    throw Error("graph batch: " + std::to_string(b.materials.size()) + " material features for " +
+                std::to_string(nodes) + " nodes (" + std::to_string(kMaterialFeatures) +
+                " each: ln friction, known, ln mass, known)");
   }
   if (b.edges.size() != edges * kEdgeFeatures) {
     throw Error("graph batch: " + std::to_string(b.edges.size()) + " edge features for " + std::to_string(edges) +

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pushgn/graph.hpp"
+#include "pushgn/node_inputs.hpp"
 
 namespace pushgn::detail {
 
@@ -21,9 +22,10 @@ struct ChunkSize {
 
 // Throws Error naming the first inconsistency: offsets that do not start at 0, decrease or
 // disagree with the feature arrays, sender/receiver lists of the wrong length, or an edge whose
-// sender or receiver lies outside its own graph; for a model with `pusher_inputs`, pushers
-// missing or outside validate_pusher's range (other models never read them).
-void validate_graph_batch(const GraphBatch& batch, bool pusher_inputs);
+// sender or receiver lies outside its own graph; shape rows of the wrong length, or a cylinder for a
+// schema without the shape group; for a schema with the pusher or material group, those rows missing
+// (pushers outside validate_pusher's range); other models never read them.
+void validate_graph_batch(const GraphBatch& batch, const NodeInputSchema& schema);
 
 // Splits `batch` into consecutive chunks of at most `target_rows` nodes + edges (a larger graph
 // gets a chunk of its own) and at most `max_graphs` graphs; `chunks` keeps its capacity.

@@ -47,7 +47,7 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
 
   const std::size_t n = static_cast<std::size_t>(size.nodes), k = static_cast<std::size_t>(size.edges),
                     g = static_cast<std::size_t>(size.graphs);
-  node_x.reserve(n * (kNodeFeatures + kPusherFeatures));  // room for pusher inputs
+  node_x.reserve(n * static_cast<std::size_t>(m.node_inputs.width()));  // the schema's input rows
   edge_x.reserve(k * kEdgeFeatures);
   for (int i = 0; i < 2; ++i) {
     edge_h[i].reserve(k * s.edge_h);

@@ -20,7 +20,7 @@ void Executor::run_chunk(void* context, int index, int slot) {
 }
 
 void Executor::run(const GraphBatch& batch, GraphPrediction& out, bool edges) {
-  validate_graph_batch(batch, model_->node_inputs.has(NodeInputGroup::pusher));
+  validate_graph_batch(batch, model_->node_inputs);
   const long long rows = static_cast<long long>(batch.total_nodes()) + batch.total_edges();
   const long long slots = runner_.slots();
   long long target = std::clamp<long long>(rows / (4 * slots), config_.chunk_rows_min, config_.chunk_rows_max);

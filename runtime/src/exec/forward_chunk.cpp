@@ -194,9 +194,13 @@ class ChunkForward {
   }
 
   void encode() {
+    const auto rows_from = [](const std::vector<float>& v, std::size_t first, int width) {
+      return v.empty() ? nullptr : v.data() + first * std::size_t(width);
+    };
     normalise_nodes(m_.node_inputs,
-                    {b_.nodes.data() + n0_ * kNodeFeatures, b_.pushers.data() + std::size_t(g0_) * kPusherFeatures,
-                     ws_.node_graph.data()},
+                    {b_.nodes.data() + n0_ * kNodeFeatures, rows_from(b_.pushers, std::size_t(g0_), kPusherFeatures),
+                     ws_.node_graph.data(), rows_from(b_.shapes, std::size_t(n0_), kShapeFeatures),
+                     rows_from(b_.materials, std::size_t(n0_), kMaterialFeatures)},
                     nodes_, m_.node_in_mean, m_.node_in_std, ws_.node_x.data());
     normalise(b_.edges.data() + k0_ * kEdgeFeatures, edges_, m_.edge_in_mean, m_.edge_in_std, ws_.edge_x.data());
     const Rows node_hidden[2] = {f32(ws_.node_h[0].data(), s_.node_h), f32(ws_.node_h[1].data(), s_.node_h)};

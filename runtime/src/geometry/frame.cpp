@@ -1,4 +1,5 @@
 // Push frame and rotation helpers.
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
@@ -84,5 +85,23 @@ double rotation_angle(const Mat3& a, const Mat3& b) {
 }
 
 double determinant(const Mat3& m) { return view(m).determinant(); }
+
+Mat3 turned_to_axis(const Mat3& r, const Vec3& axis) {
+  const Eigen::Vector3d from = view(r).col(2).normalized();
+  const Eigen::Vector3d to = Eigen::Vector3d(axis[0], axis[1], axis[2]).normalized();
+  // FromTwoVectors is Rodrigues' smallest rotation; antiparallel vectors get a half turn.
+  const RowMat3 turn(Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix());
+  Mat3 out;
+  view(out) = turn * view(r);
+  return out;
+}
+
+double orientation_change(const Object& before, const Object& after) {
+  if (before.shape == ShapeKind::cylinder) {
+    const double c = std::abs(view(before.rotation).col(2).normalized().dot(view(after.rotation).col(2).normalized()));
+    return std::acos(std::clamp(c, 0.0, 1.0));
+  }
+  return rotation_angle(before.rotation, after.rotation);
+}
 
 }  // namespace pushgn

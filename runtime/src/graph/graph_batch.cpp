@@ -1,10 +1,13 @@
 // Building complete directed graphs in the push frame (layout documented in pushgn/graph.hpp).
+#include <Eigen/Eigenvalues>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <utility>
 
 #include "pushgn/geometry.hpp"
 #include "pushgn/graph.hpp"
+#include "pushgn/shape.hpp"
 
 namespace pushgn {
 
@@ -17,12 +20,52 @@ void GraphBatch::clear() {
   receivers.clear();
   node_axes.clear();
   pushers.clear();
+  shapes.clear();
+  materials.clear();
 }
 
 void object_features(const Object& local, float out[kNodeFeatures]) {
   for (int i = 0; i < 3; ++i) out[i] = static_cast<float>(local.position[i]);
-  for (int i = 0; i < 9; ++i) out[3 + i] = static_cast<float>(local.rotation[i]);
+  switch (local.shape) {
+    case ShapeKind::box:
+      for (int i = 0; i < 9; ++i) out[3 + i] = static_cast<float>(local.rotation[i]);
+      break;
+    case ShapeKind::cylinder: {
+      // The axis line, a a^T: the same for -a and for every spin about a (docs/model.md, "Shape inputs").
+      const Vec3 a{local.rotation[2], local.rotation[5], local.rotation[8]};
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) out[3 + 3 * i + j] = static_cast<float>(a[i] * a[j]);
+      break;
+    }
+  }
   for (int i = 0; i < 3; ++i) out[12 + i] = static_cast<float>(local.size[i]);
+}
+
+Vec3 cylinder_axis_from_features(const float f[kNodeFeatures], const Vec3& near) {
+  Eigen::Matrix3d m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = 0.5 * (double(f[3 + 3 * i + j]) + double(f[3 + 3 * j + i]));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m);
+  Eigen::Vector3d a = solver.eigenvectors().col(2);  // eigenvalues ascending: the largest last
+  if (!a.allFinite() || a.norm() < 0.5) return near;  // a degenerate block says nothing new
+  a.normalize();
+  if (a.dot(Eigen::Vector3d(near[0], near[1], near[2])) < 0) a = -a;
+  return {a[0], a[1], a[2]};
+}
+
+void shape_features(const Object& o, float out[kShapeFeatures]) {
+  out[0] = o.shape == ShapeKind::box ? 1.0f : 0.0f;
+  out[1] = o.shape == ShapeKind::cylinder ? 1.0f : 0.0f;
+}
+
+void material_features(const Object& o, float out[kMaterialFeatures]) {
+  // The priors of the v4 data spec's log-uniform laws (docs/model.md, "Material inputs").
+  const double prior_ln_friction = 0.5 * (std::log(0.2) + std::log(1.0));
+  const double prior_ln_density = 0.5 * (std::log(100.0) + std::log(3000.0));
+  out[0] = static_cast<float>(o.friction ? std::log(*o.friction) : prior_ln_friction);
+  out[1] = o.friction ? 1.0f : 0.0f;
+  out[2] = static_cast<float>(o.mass ? std::log(*o.mass) : std::log(volume(o)) + prior_ln_density);
+  out[3] = o.mass ? 1.0f : 0.0f;
 }
 
 Object object_from_features(const float f[kNodeFeatures]) {
@@ -48,30 +91,29 @@ void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
     throw Error("graph: scene has " + std::to_string(count) + " objects, more than the " + std::to_string(kMaxObjects) +
                 " a graph may have (its edges grow with the square)");
   }
-  // The network's node features describe boxes (docs/model.md); another shape is refused by name, never
-  // read as a box.
-  for (std::size_t i = 0; i < count; ++i) {
-    if (world_scene.objects[i].shape != ShapeKind::box) {
-      throw Error("graph: object " + std::to_string(i) + " is a " + shape_name(world_scene.objects[i].shape) +
-                  "; the model reads boxes only");
-    }
-  }
   const int n = static_cast<int>(count);
   const Frame frame = push_frame(push);
   const int first = batch.total_nodes();
 
   const std::size_t node_base = batch.nodes.size();
   batch.nodes.resize(node_base + static_cast<std::size_t>(n) * kNodeFeatures);
+  // A batch whose earlier graphs have no shape rows (built by hand: every node a box) gets them now.
+  batch.shapes.resize(static_cast<std::size_t>(first) * kShapeFeatures, 0.0f);
+  for (std::size_t r = 0; r < batch.shapes.size(); r += kShapeFeatures) batch.shapes[r] = 1.0f;
+  batch.shapes.resize(batch.shapes.size() + static_cast<std::size_t>(n) * kShapeFeatures);
+  batch.materials.resize(static_cast<std::size_t>(first + n) * kMaterialFeatures);
   for (int i = 0; i < n; ++i) {
     const Object local = to_frame(frame, world_scene.objects[i]);
     AxisMap map;
     if (!axes.empty()) {
       map = axes[i];
-    } else if (frames == BoxFrames::canonical) {
-      map = canonical_axes(local);
+    } else if (frames == BoxFrames::canonical && local.shape == ShapeKind::box) {
+      map = canonical_axes(local);  // a cylinder's input needs no relabelling
     }
     batch.node_axes.push_back(map);
     object_features(relabel_axes(local, map), &batch.nodes[node_base + i * kNodeFeatures]);
+    shape_features(local, &batch.shapes[static_cast<std::size_t>(first + i) * kShapeFeatures]);
+    material_features(local, &batch.materials[static_cast<std::size_t>(first + i) * kMaterialFeatures]);
   }
   const float* features = &batch.nodes[node_base];
   for (int r = 0; r < n; ++r) {

@@ -44,6 +44,16 @@ PushRecord parse_push_record(std::string_view text, const std::string& source, l
     throw Error(where("objects_after") + ": " + std::to_string(r.after.objects.size()) +
                 " objects, objects_before has " + std::to_string(r.before.objects.size()));
   }
+  for (std::size_t i = 0; i < r.before.objects.size(); ++i) {
+    Object& b = r.before.objects[i];
+    Object& a = r.after.objects[i];
+    if (a.shape != b.shape) {
+      throw Error(where(detail::child("objects_after", i)) + ": a " + shape_name(a.shape) + " after, a " +
+                  shape_name(b.shape) + " before the push");
+    }
+    if (!a.friction) a.friction = b.friction;  // an object's material is its own before and after
+    if (!a.mass) a.mass = b.mass;
+  }
   const json& push = detail::member(doc, "", "push", where);
   r.push.direction = detail::read_numbers<3>(detail::member(push, "push", "direction", where), "push.direction", where);
   r.push.endpoint = detail::read_numbers<3>(detail::member(push, "push", "endpoint", where), "push.endpoint", where);

@@ -48,10 +48,14 @@ bool shape_ok(const Object& o) {
   return false;
 }
 
+bool material_ok(const Object& o) {
+  return (!o.friction || (*o.friction > 0 && *o.friction <= kMaxFriction)) && (!o.mass || (*o.mass > 0 && *o.mass <= kMaxMass));
+}
+
 }  // namespace
 
 bool is_valid_object(const Object& o) {
-  return finite(o.position) && rotation_ok(o.rotation) && size_ok(o.size) && shape_ok(o);
+  return finite(o.position) && rotation_ok(o.rotation) && size_ok(o.size) && shape_ok(o) && material_ok(o);
 }
 
 void validate_rotation(const Mat3& r, const std::string& where) {
@@ -86,10 +90,14 @@ void validate_object(const Object& o, const std::string& where) {
   if (!finite(o.position)) throw Error(where + " position: not finite");
   validate_rotation(o.rotation, where + " rotation");
   validate_size(o.size, where + " size");
-  if (shape_ok(o)) return;
-  if (o.shape == ShapeKind::cylinder)
-    throw Error(where + " size: a cylinder's first two sizes are its diameter and must be equal");
-  throw Error(where + ": unknown shape " + std::to_string(static_cast<unsigned>(o.shape)));
+  if (!shape_ok(o)) {
+    if (o.shape == ShapeKind::cylinder)
+      throw Error(where + " size: a cylinder's first two sizes are its diameter and must be equal");
+    throw Error(where + ": unknown shape " + std::to_string(static_cast<unsigned>(o.shape)));
+  }
+  if (o.friction && !(*o.friction > 0 && *o.friction <= kMaxFriction))
+    throw Error(where + " friction: must be in (0, 5], got " + fixed(*o.friction));
+  throw Error(where + " mass: must be in (0, 10000] kg, got " + fixed(o.mass.value_or(0)));
 }
 
 Push validated_push(const Push& push, const std::string& where) {

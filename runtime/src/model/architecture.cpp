@@ -38,17 +38,35 @@ void require(bool ok, const std::string& what) {
 
 }  // namespace
 
+namespace {
+// The node encoder's input width follows the schema's groups.
+void fit_node_encoder(Architecture& a) {
+  a.node_in = node_input_schema(a).width();
+  a.mlps[kEncoderNode].input = a.node_in;
+}
+}  // namespace
+
 void Architecture::set_pusher_inputs(bool on) {
   pusher_inputs = on;
-  node_in = node_input_schema(*this).width();
-  mlps[kEncoderNode].input = node_in;
+  fit_node_encoder(*this);
+}
+
+void Architecture::set_shape_inputs(bool on) {
+  shape_inputs = on;
+  fit_node_encoder(*this);
+}
+
+void Architecture::set_material_inputs(bool on) {
+  material_inputs = on;
+  fit_node_encoder(*this);
 }
 
 void Architecture::validate() const {
   const int want_node_in = node_input_schema(*this).width();
   require(node_in == want_node_in && node_out == kNodeFeatures,
-          "node feature width must be " + std::to_string(want_node_in) + " in" +
-              (pusher_inputs ? " (15 box features + pusher width and depth)" : "") + " and " +
+          "node feature width must be " + std::to_string(want_node_in) + " in (15 object features" +
+              (pusher_inputs ? " + pusher width and depth" : "") + (shape_inputs ? " + shape one-hot (2)" : "") +
+              (material_inputs ? " + material (4)" : "") + ") and " +
               std::to_string(kNodeFeatures) + " out (got in " + std::to_string(node_in) + ", out " +
               std::to_string(node_out) + ")");
   require(edge_in == kEdgeFeatures && edge_out == kEdgeFeatures,

@@ -13,6 +13,10 @@ NodeInputGroupInfo node_input_group_info(NodeInputGroup group) {
       return {kNodeFeatures, "object"};
     case NodeInputGroup::pusher:
       return {kPusherFeatures, "pusher"};
+    case NodeInputGroup::shape:
+      return {kShapeFeatures, "shape"};
+    case NodeInputGroup::material:
+      return {kMaterialFeatures, "material"};
   }
   throw Error("node inputs: unknown group " + std::to_string(static_cast<std::uint32_t>(group)));
 }
@@ -31,6 +35,8 @@ NodeInputSchema node_input_schema(const Architecture& arch) {
   NodeInputSchema s;
   s.groups[s.count++] = NodeInputGroup::object;
   if (arch.pusher_inputs) s.groups[s.count++] = NodeInputGroup::pusher;
+  if (arch.shape_inputs) s.groups[s.count++] = NodeInputGroup::shape;
+  if (arch.material_inputs) s.groups[s.count++] = NodeInputGroup::material;
   return s;
 }
 
@@ -47,6 +53,20 @@ void write_node_inputs(const NodeInputSchema& schema, const NodeInputSources& so
       case NodeInputGroup::pusher:
         for (std::size_t r = 0; r < rows; ++r)
           std::copy_n(sources.pushers + std::size_t(sources.node_graph[r]) * w, w, out + r * width + column);
+        break;
+      case NodeInputGroup::shape:
+        for (std::size_t r = 0; r < rows; ++r) {
+          float* o = out + r * width + column;
+          if (sources.shapes) {
+            std::copy_n(sources.shapes + r * w, w, o);
+          } else {
+            o[0] = 1.0f;  // a box
+            std::fill_n(o + 1, w - 1, 0.0f);
+          }
+        }
+        break;
+      case NodeInputGroup::material:
+        for (std::size_t r = 0; r < rows; ++r) std::copy_n(sources.materials + r * w, w, out + r * width + column);
         break;
     }
     column += w;

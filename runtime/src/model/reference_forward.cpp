@@ -59,7 +59,9 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
 
   // Node input rows (docs/model.md, "Node inputs").
   Matrix node_x(nodes, a.node_in);
-  write_node_inputs(node_input_schema(a), {batch.nodes.data(), batch.pushers.data(), node_graph.data()},
+  write_node_inputs(node_input_schema(a),
+                    {batch.nodes.data(), batch.pushers.data(), node_graph.data(),
+                     batch.shapes.empty() ? nullptr : batch.shapes.data(), batch.materials.data()},
                     static_cast<std::size_t>(nodes), node_x.data());
   // Latents by set (pushgn/wiring.hpp), the step's input and the step's updates.
   std::array<Matrix, 3> latent, updated;

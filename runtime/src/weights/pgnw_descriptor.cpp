@@ -26,6 +26,7 @@ bool as_bool(std::uint32_t v, const char* field) {
 }  // namespace
 
 std::uint32_t format_version(const Architecture& a, const ObjectCounts& trained_objects) {
+  if (a.shape_inputs || a.material_inputs) return kVersionShapeMaterial;
   if (trained_objects.known()) return kVersionObjectCounts;
   if (a.aggregation == Aggregation::mean) return kVersionMean;
   if (a.pusher_inputs) return kVersionPusher;
@@ -63,8 +64,15 @@ std::vector<std::byte> encode_descriptor(const Architecture& a, const ObjectCoun
   if (version >= kVersionCanonical) w.u32(static_cast<std::uint32_t>(a.box_frames));
   if (version >= kVersionPusher) w.u32(a.pusher_inputs);
   if (version >= kVersionObjectCounts) {
-    w.u32(static_cast<std::uint32_t>(trained_objects.min));
-    w.u32(static_cast<std::uint32_t>(trained_objects.max));
+    // A version 6 model always names its counts; one that comes without them (a test's, a random
+    // one) is recorded as trained on every count.
+    const ObjectCounts c = trained_objects.known() ? trained_objects : ObjectCounts{1, kMaxTrainedObjects};
+    w.u32(static_cast<std::uint32_t>(c.min));
+    w.u32(static_cast<std::uint32_t>(c.max));
+  }
+  if (version >= kVersionShapeMaterial) {
+    w.u32(a.shape_inputs);
+    w.u32(a.material_inputs);
   }
   return std::move(w.bytes());
 }
@@ -121,6 +129,10 @@ Descriptor decode_descriptor(std::span<const std::byte> block, std::uint32_t ver
                   " must satisfy 1 <= min <= max <= " + std::to_string(kMaxTrainedObjects));
     }
     d.trained_objects = {static_cast<int>(lo), static_cast<int>(hi)};
+  }
+  if (version >= kVersionShapeMaterial) {
+    a.shape_inputs = as_bool(r.u32(), "shape_inputs");
+    a.material_inputs = as_bool(r.u32(), "material_inputs");
   }
   if (r.remaining() != 0) throw Error("weights: descriptor has " + std::to_string(r.remaining()) + " trailing bytes");
   try {

@@ -246,6 +246,7 @@ void decode_payload(std::span<const std::byte> p, Sample& s, const std::string& 
     b.name.clear();
     a.name.clear();
     b.shape = a.shape = ShapeKind::box;
+    b.friction.reset(), b.mass.reset(), a.friction.reset(), a.mass.reset();
     if (version >= 2) {
       const std::uint32_t shape = load_u32(p, at), object_flags = load_u32(p, at + 4);
       if (shape > static_cast<std::uint32_t>(kLastShapeKind))
@@ -271,6 +272,10 @@ void decode_payload(std::span<const std::byte> p, Sample& s, const std::string& 
       }
       if (!ph.material_known) zeros = zeros && bits_zero(ph.friction) && bits_zero(ph.density) && bits_zero(ph.mass);
       if (!zeros) throw Error(where + ", object " + std::to_string(i) + ": values stored for unknown fields");
+      if (ph.material_known) {  // the record's objects say what is known of them (Object::friction, mass)
+        b.friction = a.friction = ph.friction;
+        b.mass = a.mass = ph.mass;
+      }
       at += 8;
     }
     get_array(p, at, b.size);

@@ -14,27 +14,10 @@ double position_change(const Object& b, const Object& a) {
 
 namespace {
 
-// The angle between the axis lines (column 2 of the rotations) of two poses, in [0, pi/2]: all a
-// cylinder's pose says of its orientation (it is symmetric about its axis and end for end).
-double axis_line_angle(const Mat3& b, const Mat3& a) {
-  const double c = b[2] * a[2] + b[5] * a[5] + b[8] * a[8];
-  return std::acos(std::min(1.0, std::abs(c)));
-}
-
 // The angle between an axis line and the vertical, in [0, pi/2].
 double axis_tilt(const Mat3& r) { return std::acos(std::min(1.0, std::abs(r[8]))); }
 
 }  // namespace
-
-double orientation_change(const Object& b, const Object& a) {
-  switch (b.shape) {
-    case ShapeKind::box:
-      break;
-    case ShapeKind::cylinder:
-      return axis_line_angle(b.rotation, a.rotation);
-  }
-  return rotation_angle(b.rotation, a.rotation);
-}
 
 double tilt_change(const Object& b, const Object& a) {
   switch (b.shape) {
@@ -68,11 +51,18 @@ bool any_off_base(const Scene& s) {
   // Entry (2, 2) of a world-from-object rotation is the cosine of the object z axis' angle to world up.
   const double min_cos = std::cos(kTippedTilt);
   for (const Object& o : s.objects) {
-    if (o.rotation[8] < min_cos) return true;
+    if (o.shape == ShapeKind::box && o.rotation[8] < min_cos) return true;  // lying is a cylinder's own pose
   }
   return false;
 }
 
-bool any_off_base(const PushRecord& r) { return any_off_base(r.before) || any_off_base(r.after); }
+bool any_off_base(const PushRecord& r) {
+  if (any_off_base(r.before) || any_off_base(r.after)) return true;
+  for (std::size_t i = 0; i < r.before.objects.size() && i < r.after.objects.size(); ++i) {
+    const Object& b = r.before.objects[i];
+    if (b.shape == ShapeKind::cylinder && tilt_change(b, r.after.objects[i]) > kTippedTilt) return true;
+  }
+  return false;
+}
 
 }  // namespace pushgn::data

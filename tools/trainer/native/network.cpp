@@ -145,7 +145,12 @@ double Network<T>::train_step(const PushBatch& b) {
   if (schema.has(NodeInputGroup::pusher) && b.pushers.size() != graphs * kPusherFeatures)
     throw Error("native trainer: batch without its pushers");
   w.node_raw.resize(nodes * static_cast<std::size_t>(schema.width()));
-  write_node_inputs(schema, {b.nodes.data(), b.pushers.data(), b.node_graph.data()}, nodes, w.node_raw.data());
+  if (schema.has(NodeInputGroup::material) && b.materials.size() != nodes * kMaterialFeatures)
+    throw Error("native trainer: batch without its materials");
+  write_node_inputs(schema,
+                    {b.nodes.data(), b.pushers.data(), b.node_graph.data(), b.shapes.empty() ? nullptr : b.shapes.data(),
+                     b.materials.data()},
+                    nodes, w.node_raw.data());
   normalise(w.xn, w.node_raw, nullptr, nodes, schema.width(), norm_.node_in);
   normalise(w.xe, b.edges, nullptr, edges, kEdgeFeatures, norm_.edge_in);
   normalise(w.tn, b.after_nodes, delta ? &b.nodes : nullptr, nodes, kNodeFeatures, norm_.node_out);
