@@ -55,9 +55,9 @@ struct GraphBatch {
   std::vector<AxisMap> node_axes;            // [total nodes]; the relabelling behind each node's features
   std::vector<float> pushers;                // [graphs x kPusherFeatures]; the pusher's width, depth (m);
                                              // read (and required) only by models with pusher inputs
-  std::vector<float> shapes;     // [total nodes x kShapeFeatures]; empty: every node a box
-  std::vector<float> materials;  // [total nodes x kMaterialFeatures]; read (and required) only by
-                                 // models with material inputs
+  std::vector<float> shapes;                 // [total nodes x kShapeFeatures]; empty: every node a box
+  std::vector<float> materials;              // [total nodes x kMaterialFeatures]; read (and required) only by
+                                             // models with material inputs
 
   int graphs() const { return static_cast<int>(node_offset.size()) - 1; }
   int total_nodes() const { return node_offset.back(); }

@@ -61,7 +61,7 @@ struct Architecture {
   bool residual = true;           // core updates add to the latents
   OutputMode output = OutputMode::delta;
   BoxFrames box_frames = BoxFrames::given;  // input convention (docs/model.md, "Canonical box frames")
-  bool pusher_inputs = false;  // node rows end with the pusher's width and depth (docs/model.md, "Pusher inputs")
+  bool pusher_inputs = false;    // node rows end with the pusher's width and depth (docs/model.md, "Pusher inputs")
   bool shape_inputs = false;     // reads cylinders too; the shape one-hot a node input (docs/model.md, "Shape inputs")
   bool material_inputs = false;  // friction and mass node inputs (docs/model.md, "Material inputs")
   std::array<MlpSpec, kMlpCount> mlps;

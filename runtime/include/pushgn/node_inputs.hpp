@@ -27,7 +27,7 @@ namespace pushgn {
 
 // One group of node input columns.
 enum class NodeInputGroup : std::uint32_t {
-  object = 0,  // the node's kNodeFeatures: position, rotation, size in the push frame (per node)
+  object = 0,    // the node's kNodeFeatures: position, rotation, size in the push frame (per node)
   pusher = 1,    // the pusher's width and depth, kPusherFeatures (per graph, the same on its every node)
   shape = 2,     // the shape one-hot, kShapeFeatures (per node)
   material = 3,  // ln friction, known, ln mass, known: kMaterialFeatures (per node)

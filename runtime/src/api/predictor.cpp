@@ -18,8 +18,9 @@ std::size_t batch_bytes(std::size_t nodes, std::size_t edges) {
   // Per node: features in, prediction out, the relabelling, the offsets' share (<= 1 graph per
   // node), the pusher's share (<= 1 graph per node), the shape and material rows; per edge: features
   // in and out, sender, receiver.
-  const std::size_t per_node = (2 * kNodeFeatures + kPusherFeatures + kShapeFeatures + kMaterialFeatures) * sizeof(float) +
-                               sizeof(AxisMap) + 2 * sizeof(std::int32_t);
+  const std::size_t per_node =
+      (2 * kNodeFeatures + kPusherFeatures + kShapeFeatures + kMaterialFeatures) * sizeof(float) + sizeof(AxisMap) +
+      2 * sizeof(std::int32_t);
   const std::size_t per_edge = 2 * kEdgeFeatures * sizeof(float) + 2 * sizeof(std::int32_t);
   return nodes * per_node + edges * per_edge;
 }
@@ -155,8 +156,8 @@ void check_scene(const Scene& scene, const Architecture& arch) {
     const Object& o = scene.objects[i];
     if (!is_valid_object(o)) validate_object(o, "predict: object " + std::to_string(i));
     if (o.shape != ShapeKind::box && !arch.shape_inputs) {
-      throw Error("predict: object " + std::to_string(i) + (o.name.empty() ? "" : " (\"" + o.name + "\")") +
-                  " is a " + shape_name(o.shape) +
+      throw Error("predict: object " + std::to_string(i) + (o.name.empty() ? "" : " (\"" + o.name + "\")") + " is a " +
+                  shape_name(o.shape) +
                   ", and the model reads boxes only (it has no shape inputs; docs/model.md, \"Shape inputs\")");
     }
   }

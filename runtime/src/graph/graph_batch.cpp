@@ -46,7 +46,7 @@ Vec3 cylinder_axis_from_features(const float f[kNodeFeatures], const Vec3& near)
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) m(i, j) = 0.5 * (double(f[3 + 3 * i + j]) + double(f[3 + 3 * j + i]));
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(m);
-  Eigen::Vector3d a = solver.eigenvectors().col(2);  // eigenvalues ascending: the largest last
+  Eigen::Vector3d a = solver.eigenvectors().col(2);   // eigenvalues ascending: the largest last
   if (!a.allFinite() || a.norm() < 0.5) return near;  // a degenerate block says nothing new
   a.normalize();
   if (a.dot(Eigen::Vector3d(near[0], near[1], near[2])) < 0) a = -a;

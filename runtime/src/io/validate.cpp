@@ -49,7 +49,8 @@ bool shape_ok(const Object& o) {
 }
 
 bool material_ok(const Object& o) {
-  return (!o.friction || (*o.friction > 0 && *o.friction <= kMaxFriction)) && (!o.mass || (*o.mass > 0 && *o.mass <= kMaxMass));
+  return (!o.friction || (*o.friction > 0 && *o.friction <= kMaxFriction)) &&
+         (!o.mass || (*o.mass > 0 && *o.mass <= kMaxMass));
 }
 
 }  // namespace

@@ -66,9 +66,8 @@ void Architecture::validate() const {
   require(node_in == want_node_in && node_out == kNodeFeatures,
           "node feature width must be " + std::to_string(want_node_in) + " in (15 object features" +
               (pusher_inputs ? " + pusher width and depth" : "") + (shape_inputs ? " + shape one-hot (2)" : "") +
-              (material_inputs ? " + material (4)" : "") + ") and " +
-              std::to_string(kNodeFeatures) + " out (got in " + std::to_string(node_in) + ", out " +
-              std::to_string(node_out) + ")");
+              (material_inputs ? " + material (4)" : "") + ") and " + std::to_string(kNodeFeatures) + " out (got in " +
+              std::to_string(node_in) + ", out " + std::to_string(node_out) + ")");
   require(edge_in == kEdgeFeatures && edge_out == kEdgeFeatures,
           "edge feature width must be " + std::to_string(kEdgeFeatures) + " (got in " + std::to_string(edge_in) +
               ", out " + std::to_string(edge_out) + ")");

@@ -148,8 +148,8 @@ double Network<T>::train_step(const PushBatch& b) {
   if (schema.has(NodeInputGroup::material) && b.materials.size() != nodes * kMaterialFeatures)
     throw Error("native trainer: batch without its materials");
   write_node_inputs(schema,
-                    {b.nodes.data(), b.pushers.data(), b.node_graph.data(), b.shapes.empty() ? nullptr : b.shapes.data(),
-                     b.materials.data()},
+                    {b.nodes.data(), b.pushers.data(), b.node_graph.data(),
+                     b.shapes.empty() ? nullptr : b.shapes.data(), b.materials.data()},
                     nodes, w.node_raw.data());
   normalise(w.xn, w.node_raw, nullptr, nodes, schema.width(), norm_.node_in);
   normalise(w.xe, b.edges, nullptr, edges, kEdgeFeatures, norm_.edge_in);
