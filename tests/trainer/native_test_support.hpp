@@ -31,6 +31,25 @@ inline train::PushBatch native_batch(const std::vector<int>& objects, std::uint6
   return graphs.range(0, graphs.size());
 }
 
+// Makes every third node of `batch` a cylinder and gives the nodes told, partly told and unknown
+// material columns (random values), and `norm` the normalisation of those six node input columns:
+// a batch for a model with shape and material inputs.
+inline void add_shapes_and_material(train::PushBatch& batch, train::Normalisation& norm, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<float> value(-1.5f, 1.5f);
+  for (std::int32_t i = 0; i < batch.total_nodes(); ++i) {
+    const bool cylinder = i % 3 == 1;
+    batch.shapes[std::size_t(i) * kShapeFeatures] = cylinder ? 0.0f : 1.0f;
+    batch.shapes[std::size_t(i) * kShapeFeatures + 1] = cylinder ? 1.0f : 0.0f;
+    float* m = &batch.materials[std::size_t(i) * kMaterialFeatures];
+    m[0] = value(rng), m[1] = float(i % 2), m[2] = value(rng), m[3] = float(i % 4 < 2);
+  }
+  for (int c = 0; c < kShapeFeatures + kMaterialFeatures; ++c) {
+    norm.node_in.mean.push_back(0.1f * float(c));
+    norm.node_in.std.push_back(0.5f + 0.1f * float(c));
+  }
+}
+
 // A network a few units wide with 3 process steps and batch norm: cheap enough for finite
 // differences over every parameter.
 inline Architecture tiny_architecture() {

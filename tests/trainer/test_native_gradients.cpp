@@ -38,6 +38,8 @@ TrainingBatch as_double(const TrainingBatch& b) {
   d.input.nodes = b.input.nodes.to(torch::kFloat64);
   d.input.edges = b.input.edges.to(torch::kFloat64);
   d.input.pushers = b.input.pushers.to(torch::kFloat64);
+  d.input.shapes = b.input.shapes.to(torch::kFloat64);
+  d.input.materials = b.input.materials.to(torch::kFloat64);
   d.after_nodes = b.after_nodes.to(torch::kFloat64);
   d.after_edges = b.after_edges.to(torch::kFloat64);
   return d;
@@ -77,9 +79,10 @@ torch::Tensor grad_of(const torch::Tensor& p) {
 struct Case {
   std::vector<int> objects;
   bool fp64;
-  bool pushers = false;  // a model with pusher inputs, each push its own pusher
-  bool mean = false;     // mean aggregation
-  bool plain = false;    // no residual connections
+  bool pushers = false;         // a model with pusher inputs, each push its own pusher
+  bool mean = false;            // mean aggregation
+  bool plain = false;           // no residual connections
+  bool shape_material = false;  // shape and material inputs (cylinders, told and unknown material)
 };
 
 // fp64: the reference path (EigenDense<double>); fp32: the fast path (KernelDense).
@@ -89,9 +92,12 @@ TEST_P(NativeAgainstTorch, LossGradientsAndRunningStatistics) {
   const Case c = GetParam();
   torch::manual_seed(21);
   Normalisation norm;
-  const PushBatch batch = native_batch(c.objects, 22, &norm, c.pushers);
+  PushBatch batch = native_batch(c.objects, 22, &norm, c.pushers);
+  if (c.shape_material) test::add_shapes_and_material(batch, norm, 23);
   Architecture arch = canonical_paper();
   arch.set_pusher_inputs(c.pushers);
+  arch.set_shape_inputs(c.shape_material);
+  arch.set_material_inputs(c.shape_material);
   if (c.mean) arch.aggregation = Aggregation::mean;
   if (c.plain) arch.residual = false;
   GraphNetwork torch_net(arch, norm);
@@ -177,11 +183,17 @@ INSTANTIATE_TEST_SUITE_P(Batches, NativeAgainstTorch,
                                            Case{{5, 1, 3, 2, 4, 3, 10}, false, false, true},
                                            // Without residual connections.
                                            Case{{5, 1, 3, 2, 4, 3, 10}, true, false, false, true},
-                                           Case{{5, 1, 3, 2, 4, 3, 10}, true, false, true, true}),
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, true, false, true, true},
+                                           // Shape and material inputs, with the pusher's. Not fp32 on
+                                           // the 1-10 batch: there the step-7 batch-norm offsets of
+                                           // core.node are off by up to 7e-3 in fp32 (ill-conditioned,
+                                           // as for mean above), exact in fp64.
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, true, true, false, false, true},
+                                           Case{{3, 2, 4, 1, 5, 2}, false, true, false, false, true}),
                          [](const ::testing::TestParamInfo<Case>& i) {
                            return std::string(i.param.fp64 ? "fp64" : "fp32") + (i.param.pushers ? "_pusher" : "") +
-                                  (i.param.mean ? "_mean" : "") + (i.param.plain ? "_plain" : "") + "_" +
-                                  std::to_string(i.index);
+                                  (i.param.mean ? "_mean" : "") + (i.param.plain ? "_plain" : "") +
+                                  (i.param.shape_material ? "_shape_material" : "") + "_" + std::to_string(i.index);
                          });
 
 }  // namespace

@@ -96,6 +96,39 @@ TEST_P(NativeNetworkAggregation, GradientsMatchFiniteDifferencesInDouble) {
   EXPECT_GT(checked, 500u);
 }
 
+// The shape and material groups reach the gradients as the object group does: finite differences
+// on a batch with cylinders and told, partly told and unknown material.
+TEST(NativeNetwork, ShapeAndMaterialInputGradientsMatchFiniteDifferences) {
+  Normalisation norm;
+  PushBatch batch = native_batch({2, 3, 1, 4}, 12, &norm);
+  test::add_shapes_and_material(batch, norm, 8);
+  Architecture arch = test::tiny_architecture();
+  arch.set_shape_inputs(true);
+  arch.set_material_inputs(true);
+  Network<double> net(arch, norm, std::make_unique<EigenDense<double>>());
+  net.initialise(6);
+  net.train_step(batch);
+  const std::vector<double> grad(net.gradients().begin(), net.gradients().end());
+  const double h = 1e-6, scale = max_abs(grad);
+  ASSERT_GT(scale, 0);
+  // The node encoder's first layer holds every input column's weights: check it whole.
+  const LayerSlots& first = net.layers(kEncoderNode)[0];
+  ASSERT_EQ(first.in, kNodeFeatures + kShapeFeatures + kMaterialFeatures);
+  for (std::size_t i = first.weight; i < first.weight + std::size_t(first.in) * first.out; ++i) {
+    const double p = net.parameters()[i];
+    net.parameters()[i] = p + h;
+    const double up = net.train_step(batch);
+    net.parameters()[i] = p - h;
+    const double down = net.train_step(batch);
+    net.parameters()[i] = p;
+    EXPECT_NEAR(grad[i], (up - down) / (2 * h), 1e-6 * scale + 1e-9) << "parameter " << i;
+  }
+  // A material column changes the loss: the network reads it.
+  const double before = net.train_step(batch);
+  batch.materials[0] += 1.0f;
+  EXPECT_NE(net.train_step(batch), before);
+}
+
 INSTANTIATE_TEST_SUITE_P(NativeNetwork, NativeNetworkAggregation,
                          ::testing::Values(Aggregation::sum, Aggregation::mean),
                          [](const ::testing::TestParamInfo<Aggregation>& i) {

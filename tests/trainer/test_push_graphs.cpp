@@ -119,5 +119,45 @@ TEST(PushGraphsCanonicalFrames, TargetsKeepTheRelabellingOfTheSceneBefore) {
   EXPECT_GT(alone, 0.5);    // the quarter turn the targets must not contain
 }
 
+// Material dropout (docs/model.md, "Material inputs"): told where the probability is 0, the prior
+// where it is 1, a fixed choice per (seed, push, object, quantity) in between.
+TEST(PushGraphs, MaterialDropoutHidesKnownValuesBehindThePrior) {
+  PushGraphs g(BoxFrames::canonical);
+  for (int k = 0; k < 40; ++k) {
+    PushRecord r;
+    r.scene_id = k;
+    Object o{"b", {0.4, 0.0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}};
+    o.friction = 0.3;
+    o.mass = 2.0;
+    r.before.objects = {o, o};
+    r.before.objects[1].position = {0.6, 0.1, 0.05};
+    r.after = r.before;
+    r.push = {{1, 0, 0}, {0.35, 0, 0.065}};
+    g.add(r);
+  }
+  std::vector<std::int64_t> all(40);
+  for (int k = 0; k < 40; ++k) all[k] = k;
+  const PushBatch told = g.batch(all);
+  Object unknown{"b", {0.4, 0.0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}};
+  float prior[kMaterialFeatures];
+  material_features(unknown, prior);
+  for (std::size_t i = 0; i < told.materials.size(); i += kMaterialFeatures) {
+    EXPECT_FLOAT_EQ(told.materials[i], std::log(0.3f));
+    EXPECT_EQ(told.materials[i + 1], 1.0f);
+    EXPECT_EQ(told.materials[i + 3], 1.0f);
+  }
+  const PushBatch hidden = g.batch(all, {}, {1.0, 5});
+  for (std::size_t i = 0; i < hidden.materials.size(); i += kMaterialFeatures) {
+    for (int c = 0; c < kMaterialFeatures; ++c) EXPECT_EQ(hidden.materials[i + c], prior[c]);
+  }
+  const PushBatch some = g.batch(all, {}, {0.3, 5});
+  EXPECT_EQ(some.materials, g.batch(all, {}, {0.3, 5}).materials);  // deterministic
+  EXPECT_NE(some.materials, g.batch(all, {}, {0.3, 6}).materials);  // and the seed's
+  int dropped = 0;
+  for (std::size_t i = 1; i < some.materials.size(); i += 2) dropped += some.materials[i] == 0.0f;
+  EXPECT_GT(dropped, 30);  // of 160 values, p = 0.3: 48 expected
+  EXPECT_LT(dropped, 70);
+  EXPECT_EQ(some.nodes, told.nodes);  // nothing else changes
+}
 }  // namespace
 }  // namespace pushgn::train
