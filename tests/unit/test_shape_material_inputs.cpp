@@ -88,6 +88,24 @@ TEST(ShapeInputs, EveryDescriptionOfOneCylinderIsOneInputBitForBit) {
   }
 }
 
+TEST(ShapeInputs, EveryGraphOfABatchKeepsItsNodesShapes) {
+  Scene scene;
+  scene.objects = {{"box", {0.3, -0.2, 0.05}, rz(0.4), {0.1, 0.15, 0.1}},
+                   cylinder({0.4, 0.0, 0.075}, rz(1.0)),
+                   cylinder({0.55, 0.1, 0.04}, Mat3{0, 0, 1, 0, 1, 0, -1, 0, 0}, 0.04, 0.2)};
+  const std::vector<Push> pushes = {
+      {{1, 0, 0}, {0.4, 0, 0.065}}, {{0, 1, 0}, {0.55, 0.1, 0.065}}, {{1, 0, 0}, {0.3, -0.2, 0.065}}};
+  const GraphBatch b = build_push_graphs(scene, pushes, BoxFrames::canonical);
+  std::vector<float> want;
+  for (std::size_t p = 0; p < pushes.size(); ++p) want.insert(want.end(), {1, 0, 0, 1, 0, 1});
+  EXPECT_EQ(b.shapes, want);
+  // A hand-built batch without shape rows (all boxes) that gets a graph appended keeps its boxes.
+  GraphBatch hand = build_push_graphs({{scene.objects[0]}}, {&pushes[0], 1});
+  hand.shapes.clear();
+  append_push_graph(hand, scene, pushes[1]);
+  EXPECT_EQ(hand.shapes, (std::vector<float>{1, 0, 1, 0, 0, 1, 0, 1}));
+}
+
 TEST(ShapeInputs, APredictionKeepsTheCallersSpinAndShape) {
   Predictor p(Model(ModelParams::random(shape_material_arch(), 3)));
   std::mt19937_64 rng(11);

@@ -74,10 +74,20 @@ void AccuracyTable::add(const Scene& before, const Scene& truth, const Scene& pr
   for (std::size_t i = 0; i < n; ++i) {
     const Object &b = before.objects[i], &t = truth.objects[i], &p = predicted.objects[i];
     const double pos = 100 * distance(p.position, t.position), base_pos = 100 * distance(b.position, t.position);
-    const double rot = kDegPerRad * rotation_angle(p.rotation, t.rotation);
-    const double base_rot = kDegPerRad * rotation_angle(b.rotation, t.rotation);
+    // A cylinder's orientation is its axis line (orientation_change, docs/model.md "Shape inputs").
+    const double rot = kDegPerRad * orientation_change(t, p);
+    const double base_rot = kDegPerRad * orientation_change(t, b);
     const bool moved = distance(b.position, t.position) > kMovedThreshold;
-    for (ErrorGroup* g : {&all_, &count_all, moved ? &moved_ : nullptr, moved ? &count_moved : nullptr}) {
+    // Standing: the axis within 45 degrees of vertical before the push.
+    const char* shape = b.shape == ShapeKind::box              ? "box"
+                        : std::abs(b.rotation[8]) >= M_SQRT1_2 ? "standing cylinder"
+                                                               : "lying cylinder";
+    any_cylinder_ = any_cylinder_ || b.shape != ShapeKind::box;
+    ErrorGroup& shape_all = by_shape_all_[shape];
+    ErrorGroup& shape_moved = by_shape_moved_[shape];
+    ++shape_all.pushes;  // here: objects of the kind, not pushes
+    for (ErrorGroup* g : {&all_, &count_all, &shape_all, moved ? &moved_ : nullptr, moved ? &count_moved : nullptr,
+                          moved ? &shape_moved : nullptr}) {
       if (!g) continue;
       g->position_cm.add(pos);
       g->orientation_deg.add(rot);
@@ -99,6 +109,17 @@ nlohmann::json AccuracyTable::to_json() const {
     per_count[std::to_string(count)] = c;
   }
   j["per_object_count"] = per_count;
+  if (any_cylinder_) {
+    nlohmann::json per_shape = nlohmann::json::object();
+    for (const auto& [shape, g] : by_shape_all_) {
+      nlohmann::json c = g.to_json();
+      c["objects"] = g.pushes;
+      const auto moved = by_shape_moved_.find(shape);
+      c["moved_over_1cm"] = moved != by_shape_moved_.end() ? moved->second.to_json() : ErrorGroup{}.to_json();
+      per_shape[shape] = c;
+    }
+    j["per_shape"] = per_shape;
+  }
   return j;
 }
 
@@ -113,6 +134,15 @@ std::string AccuracyTable::to_text() const {
     const std::string label =
         std::to_string(count) + (count == 1 ? " object" : " objects") + " (" + std::to_string(g.pushes) + ")";
     s += row(label.c_str(), g) + row("  moved > 1 cm", by_count_moved_.at(count));
+  }
+  if (any_cylinder_) {
+    s += "\nper shape (objects; all, then moved > 1 cm):\n";
+    for (const auto& [shape, g] : by_shape_all_) {
+      const std::string label = shape + " (" + std::to_string(g.pushes) + ")";
+      s += row(label.c_str(), g) + relative_row(g);
+      const auto moved = by_shape_moved_.find(shape);
+      if (moved != by_shape_moved_.end()) s += row("  moved > 1 cm", moved->second) + relative_row(moved->second);
+    }
   }
   return s;
 }

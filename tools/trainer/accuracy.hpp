@@ -64,6 +64,10 @@ class AccuracyTable {
  private:
   ErrorGroup all_, moved_;
   std::map<int, ErrorGroup> by_count_all_, by_count_moved_;
+  // Per shape and pose ("box", "standing cylinder", "lying cylinder"), all objects and moved > 1 cm;
+  // reported only when some object is not a box, so box-only figures keep their bytes.
+  std::map<std::string, ErrorGroup> by_shape_all_, by_shape_moved_;
+  bool any_cylinder_ = false;
 };
 
 }  // namespace pushgn::eval

@@ -98,9 +98,11 @@ void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
   const std::size_t node_base = batch.nodes.size();
   batch.nodes.resize(node_base + static_cast<std::size_t>(n) * kNodeFeatures);
   // A batch whose earlier graphs have no shape rows (built by hand: every node a box) gets them now.
-  batch.shapes.resize(static_cast<std::size_t>(first) * kShapeFeatures, 0.0f);
-  for (std::size_t r = 0; r < batch.shapes.size(); r += kShapeFeatures) batch.shapes[r] = 1.0f;
-  batch.shapes.resize(batch.shapes.size() + static_cast<std::size_t>(n) * kShapeFeatures);
+  for (std::size_t r = batch.shapes.size(); r < static_cast<std::size_t>(first) * kShapeFeatures; r += kShapeFeatures) {
+    batch.shapes.push_back(1.0f);
+    batch.shapes.push_back(0.0f);
+  }
+  batch.shapes.resize(static_cast<std::size_t>(first + n) * kShapeFeatures);
   batch.materials.resize(static_cast<std::size_t>(first + n) * kMaterialFeatures);
   for (int i = 0; i < n; ++i) {
     const Object local = to_frame(frame, world_scene.objects[i]);
