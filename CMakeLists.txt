@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(pushgn VERSION 0.2.0 DESCRIPTION "Predict and plan pushes with a learned graph network" LANGUAGES C CXX)
+project(pushgn VERSION 0.3.0 DESCRIPTION "Predict and plan pushes with a learned graph network" LANGUAGES C CXX)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

@@ -234,6 +234,69 @@ TEST(CApi, SetPusherMatchesTheCppPusher) {
   pushgn_predictor_free(predictor);
 }
 
+// pushgn_predict_solids: cylinders and material reach the model as through the C++ API; a box-only
+// model refuses a cylinder, and a bad shape code or material is a named error.
+TEST(CApi, SolidsCarryShapeAndMaterial) {
+  const std::string path = testing::TempDir() + "/c_api_solids.pgnw";
+  Architecture a = test::small_architecture(16, 3);
+  a.set_shape_inputs(true);
+  a.set_material_inputs(true);
+  const ModelParams params = ModelParams::random(a, 4);
+  write_weights(path, params);
+  pushgn_model* model = nullptr;
+  ASSERT_EQ(pushgn_model_load(path.c_str(), &model), PUSHGN_OK) << pushgn_last_error();
+  pushgn_predictor* predictor = nullptr;
+  ASSERT_EQ(pushgn_predictor_create(model, &predictor), PUSHGN_OK);
+  pushgn_model_free(model);
+  pushgn_solid objects[2] = {};
+  objects[0].object = {{0.5, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}};
+  objects[0].mass = 0.8;
+  objects[1].object = {{0.7, 0.1, 0.04}, {0, 0, 1, 0, 1, 0, -1, 0, 0}, {0.08, 0.08, 0.2}};  // lying
+  objects[1].shape = PUSHGN_SHAPE_CYLINDER;
+  objects[1].friction = 0.3;
+  const pushgn_push push = {{1, 0, 0}, {0.5, 0, 0.065}};
+  pushgn_solid out[2];
+  ASSERT_EQ(pushgn_predict_solids(predictor, objects, 2, &push, 1, out), PUSHGN_OK) << pushgn_last_error();
+  Scene scene;
+  scene.objects = {{"", {0.5, 0, 0.05}, {1, 0, 0, 0, 1, 0, 0, 0, 1}, {0.1, 0.1, 0.1}},
+                   {"", {0.7, 0.1, 0.04}, {0, 0, 1, 0, 1, 0, -1, 0, 0}, {0.08, 0.08, 0.2}, ShapeKind::cylinder}};
+  scene.objects[0].mass = 0.8;
+  scene.objects[1].friction = 0.3;
+  Predictor cpp{Model(params)};
+  std::vector<Scene> expect;
+  const Push p{{1, 0, 0}, {0.5, 0, 0.065}};
+  cpp.predict(scene, std::span(&p, 1), expect);
+  for (int i = 0; i < 2; ++i) {
+    for (int k = 0; k < 9; ++k) EXPECT_DOUBLE_EQ(out[i].object.rotation[k], expect[0].objects[i].rotation[k]);
+    EXPECT_DOUBLE_EQ(out[i].object.position[0], expect[0].objects[i].position[0]);
+  }
+  EXPECT_EQ(out[1].shape, PUSHGN_SHAPE_CYLINDER);
+  EXPECT_EQ(out[1].friction, 0.3);
+  EXPECT_EQ(out[0].mass, 0.8);
+  EXPECT_EQ(out[0].friction, 0.0);  // unknown stays unknown
+
+  objects[1].shape = 7;
+  EXPECT_EQ(pushgn_predict_solids(predictor, objects, 2, &push, 1, out), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("object 1: shape 7 is not a pushgn_shape"), std::string::npos)
+      << pushgn_last_error();
+  objects[1].shape = PUSHGN_SHAPE_CYLINDER;
+  objects[1].friction = -1;
+  EXPECT_EQ(pushgn_predict_solids(predictor, objects, 2, &push, 1, out), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("friction"), std::string::npos) << pushgn_last_error();
+  pushgn_predictor_free(predictor);
+
+  // A box-only model refuses the cylinder by name.
+  write_weights(path, ModelParams::random(test::small_architecture(16, 3), 4));
+  ASSERT_EQ(pushgn_model_load(path.c_str(), &model), PUSHGN_OK) << pushgn_last_error();
+  ASSERT_EQ(pushgn_predictor_create(model, &predictor), PUSHGN_OK);
+  pushgn_model_free(model);
+  objects[1].friction = 0.3;
+  EXPECT_EQ(pushgn_predict_solids(predictor, objects, 2, &push, 1, out), PUSHGN_ERROR_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(pushgn_last_error()).find("is a cylinder, and the model reads boxes only"), std::string::npos)
+      << pushgn_last_error();
+  pushgn_predictor_free(predictor);
+}
+
 TEST(CApi, CorruptFileIsAFormatError) {
   const std::string path = testing::TempDir() + "/corrupt.pgnw";
   std::vector<std::byte> bytes = serialize_weights(ModelParams::random(test::small_architecture(4, 1), 2));

@@ -65,6 +65,21 @@ typedef struct pushgn_object {
   double size[3];     /* full edge lengths */
 } pushgn_object;
 
+/* The kinds of object pushgn_solid describes (docs/json-formats.md, "Shapes and material"). */
+typedef enum pushgn_shape {
+  PUSHGN_SHAPE_BOX = 0,
+  PUSHGN_SHAPE_CYLINDER = 1, /* axis = the object's z (rotation column 2); size = (2r, 2r, h) */
+} pushgn_shape;
+
+/* An object of any shape, with what is known of its material (0.3; pushgn_object stays a box).
+   Zero-initialised apart from the pose and size, it is a box of unknown material. */
+typedef struct pushgn_solid {
+  pushgn_object object; /* centre, rotation, size in the shape's own frame */
+  int shape;            /* a pushgn_shape */
+  double friction;      /* sliding friction coefficient in (0, 5]; 0 = unknown */
+  double mass;          /* kg, in (0, 10000]; 0 = unknown */
+} pushgn_solid;
+
 typedef struct pushgn_push {
   double direction[3]; /* horizontal, non-zero; normalised internally */
   double endpoint[3];  /* pusher centre where the push stops */
@@ -114,6 +129,10 @@ pushgn_status pushgn_predictor_set_pusher(pushgn_predictor* predictor, double wi
 /* Predicts the scene after each push: out[p * n_objects + i] is object i after push p. */
 pushgn_status pushgn_predict(pushgn_predictor* predictor, const pushgn_object* objects, size_t n_objects,
                              const pushgn_push* pushes, size_t n_pushes, pushgn_object* out);
+/* As pushgn_predict, for objects of any shape and known or unknown material (read by models with
+   shape or material inputs; a box-only model refuses a cylinder). */
+pushgn_status pushgn_predict_solids(pushgn_predictor* predictor, const pushgn_solid* objects, size_t n_objects,
+                                    const pushgn_push* pushes, size_t n_pushes, pushgn_solid* out);
 /* The message of the last failed call on this thread, any family ("" after a success). */
 const char* pushgn_last_error(void);
 

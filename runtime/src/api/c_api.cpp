@@ -67,19 +67,55 @@ pushgn_status pushgn_predictor_set_pusher(pushgn_predictor* p, double width, dou
   return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] { p->predictor.set_pusher({width, depth}); });
 }
 
-pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, size_t n_objects,
-                             const pushgn_push* pushes, size_t n_pushes, pushgn_object* out) {
+}  // extern "C"
+
+namespace {
+
+// Copies a C object's pose and size into `o` and back.
+void from_c(const pushgn_object& c, pushgn::Object& o) {
+  std::memcpy(o.position.data(), c.position, sizeof c.position);
+  std::memcpy(o.rotation.data(), c.rotation, sizeof c.rotation);
+  std::memcpy(o.size.data(), c.size, sizeof c.size);
+}
+void to_c(const pushgn::Object& o, pushgn_object& c) {
+  std::memcpy(c.position, o.position.data(), sizeof c.position);
+  std::memcpy(c.rotation, o.rotation.data(), sizeof c.rotation);
+  std::memcpy(c.size, o.size.data(), sizeof c.size);
+}
+
+void from_c(const pushgn_solid& c, pushgn::Object& o) {
+  from_c(c.object, o);
+  if (c.shape < 0 || c.shape > static_cast<int>(pushgn::kLastShapeKind))
+    throw pushgn::Error("shape " + std::to_string(c.shape) + " is not a pushgn_shape");
+  o.shape = static_cast<pushgn::ShapeKind>(c.shape);
+  o.friction.reset();
+  o.mass.reset();
+  if (c.friction != 0) o.friction = c.friction;  // validated with the object
+  if (c.mass != 0) o.mass = c.mass;
+}
+void to_c(const pushgn::Object& o, pushgn_solid& c) {
+  to_c(o, c.object);
+  c.shape = static_cast<int>(o.shape);
+  c.friction = o.friction.value_or(0.0);
+  c.mass = o.mass.value_or(0.0);
+}
+
+// pushgn_predict for either object struct.
+template <class CObject>
+pushgn_status predict_c(pushgn_predictor* p, const CObject* objects, size_t n_objects, const pushgn_push* pushes,
+                        size_t n_pushes, CObject* out, const char* what) {
   if (p == nullptr || objects == nullptr || pushes == nullptr || out == nullptr) {
-    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predict: NULL argument");
+    return fail(PUSHGN_ERROR_INVALID_ARGUMENT, std::string(what) + ": NULL argument");
   }
-  if (n_objects == 0) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, "pushgn_predict: no objects");
+  if (n_objects == 0) return fail(PUSHGN_ERROR_INVALID_ARGUMENT, std::string(what) + ": no objects");
   return guarded(PUSHGN_ERROR_INVALID_ARGUMENT, [&] {
     p->scene.objects.resize(n_objects);
     for (size_t i = 0; i < n_objects; ++i) {
-      pushgn::Object& o = p->scene.objects[i];
-      std::memcpy(o.position.data(), objects[i].position, sizeof o.position);
-      std::memcpy(o.rotation.data(), objects[i].rotation, sizeof o.rotation);
-      std::memcpy(o.size.data(), objects[i].size, sizeof o.size);
+      try {
+        from_c(objects[i], p->scene.objects[i]);
+      } catch (const pushgn::Error& e) {
+        throw pushgn::Error(std::string(what) + ": object " + std::to_string(i) + ": " + e.what());
+      }
     }
     p->pushes.resize(n_pushes);
     for (size_t k = 0; k < n_pushes; ++k) {
@@ -88,15 +124,23 @@ pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, 
     }
     p->predictor.predict(p->scene, p->pushes, p->out);
     for (size_t k = 0; k < n_pushes; ++k) {
-      for (size_t i = 0; i < n_objects; ++i) {
-        const pushgn::Object& o = p->out[k].objects[i];
-        pushgn_object& r = out[k * n_objects + i];
-        std::memcpy(r.position, o.position.data(), sizeof r.position);
-        std::memcpy(r.rotation, o.rotation.data(), sizeof r.rotation);
-        std::memcpy(r.size, o.size.data(), sizeof r.size);
-      }
+      for (size_t i = 0; i < n_objects; ++i) to_c(p->out[k].objects[i], out[k * n_objects + i]);
     }
   });
+}
+
+}  // namespace
+
+extern "C" {
+
+pushgn_status pushgn_predict(pushgn_predictor* p, const pushgn_object* objects, size_t n_objects,
+                             const pushgn_push* pushes, size_t n_pushes, pushgn_object* out) {
+  return predict_c(p, objects, n_objects, pushes, n_pushes, out, "pushgn_predict");
+}
+
+pushgn_status pushgn_predict_solids(pushgn_predictor* p, const pushgn_solid* objects, size_t n_objects,
+                                    const pushgn_push* pushes, size_t n_pushes, pushgn_solid* out) {
+  return predict_c(p, objects, n_objects, pushes, n_pushes, out, "pushgn_predict_solids");
 }
 
 const char* pushgn_last_error(void) { return pushgn::detail::c_last_error().c_str(); }
