@@ -6,7 +6,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "pushgn/io.hpp"
@@ -59,6 +62,43 @@ inline Scene scene_from_arrays(const Array& positions, const Array& rotations, c
   }
   validate_names(s, [](std::size_t i) { return "names[" + std::to_string(i) + "]"; });  // as scene files are
   return s;
+}
+
+// Shapes ("box", "cylinder") and material (N values each, NaN: unknown) set on the objects of `s`;
+// an empty list or an absent array leaves the defaults (boxes, unknown material).
+inline void set_shapes_and_material(Scene& s, const std::vector<std::string>& shapes,
+                                    const std::optional<Array>& friction, const std::optional<Array>& mass) {
+  const py::ssize_t n = static_cast<py::ssize_t>(s.objects.size());
+  if (!shapes.empty() && static_cast<py::ssize_t>(shapes.size()) != n)
+    throw py::value_error("shapes: " + std::to_string(shapes.size()) + " shapes for " + std::to_string(n) + " objects");
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    if (shapes[i] == "box") {
+      s.objects[i].shape = ShapeKind::box;
+    } else if (shapes[i] == "cylinder") {
+      s.objects[i].shape = ShapeKind::cylinder;
+    } else {
+      throw py::value_error("shapes[" + std::to_string(i) + "]: expected 'box' or 'cylinder', got '" + shapes[i] + "'");
+    }
+  }
+  for (const auto& [values, field, what] :
+       {std::tuple{&friction, &Object::friction, "friction"}, std::tuple{&mass, &Object::mass, "mass"}}) {
+    if (!*values) continue;
+    expect_shape(**values, {n}, what);
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const double v = (*values)->at(i);
+      if (!std::isnan(v)) s.objects[static_cast<std::size_t>(i)].*field = v;
+    }
+  }
+  for (std::size_t i = 0; i < s.objects.size(); ++i) validate_object(s.objects[i], "object " + std::to_string(i));
+}
+
+// One optional value per object (friction or mass), NaN where unknown, as an (N,) array.
+inline Array optional_values(const Scene& s, std::optional<double> Object::*field) {
+  Array a({static_cast<py::ssize_t>(s.objects.size())});
+  auto v = a.mutable_unchecked<1>();
+  for (std::size_t i = 0; i < s.objects.size(); ++i)
+    v(static_cast<py::ssize_t>(i)) = (s.objects[i].*field).value_or(std::nan(""));
+  return a;
 }
 
 // One Vec3 field of every object (position or size) as an (N,3) array.

@@ -20,6 +20,8 @@ py::dict architecture_dict(const Architecture& a) {
   d["steps"] = a.steps;
   d["box_frames"] = a.box_frames == BoxFrames::canonical ? "canonical" : "given";
   d["pusher_inputs"] = a.pusher_inputs;
+  d["shape_inputs"] = a.shape_inputs;
+  d["material_inputs"] = a.material_inputs;
   d["aggregation"] = a.aggregation == Aggregation::mean ? "mean" : "sum";
   return d;
 }

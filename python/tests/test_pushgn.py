@@ -534,3 +534,40 @@ def test_the_module_needs_no_simulator():
         loaded = maps.read()
     assert "libmujoco" not in loaded
     assert "libtorch" not in loaded
+
+
+def test_cylinders_and_material_through_scene_json_and_a_shape_model(tmp_path):
+    # A can and a lying bottle beside a box, material partly told (docs/model.md, "Shape inputs",
+    # "Material inputs"); NaN is unknown.
+    lying = [[0, 0, 1], [0, 1, 0], [-1, 0, 0]]
+    scene = pushgn.Scene([[0.5, 0, 0.05], [0.7, 0.12, 0.06], [0.55, -0.25, 0.04]],
+                         [np.eye(3), np.eye(3), lying], [[0.1, 0.1, 0.1], [0.066, 0.066, 0.12], [0.08, 0.08, 0.22]],
+                         names=["box", "can", "bottle"], shapes=["box", "cylinder", "cylinder"],
+                         friction=[np.nan, 0.3, np.nan], mass=[0.6, 0.35, np.nan])
+    assert scene.shapes == ["box", "cylinder", "cylinder"]
+    assert np.isnan(scene.friction[0]) and scene.friction[1] == 0.3
+    doc = json.loads(scene.to_json())
+    assert doc["objects"][1]["shape"] == "cylinder" and doc["objects"][1]["radius"] == 0.033
+    assert "size" not in doc["objects"][1] and "friction" not in doc["objects"][0]
+    path = tmp_path / "mixed.json"
+    path.write_text(scene.to_json())
+    again = pushgn.load_scene(str(path))
+    assert again.shapes == scene.shapes and np.array_equal(again.sizes, scene.sizes)
+    with pytest.raises(ValueError, match=r"shapes\[1\]: expected 'box' or 'cylinder', got 'cone'"):
+        pushgn.Scene(scene.positions, scene.rotations, scene.sizes, shapes=["box", "cone", "box"])
+    with pytest.raises(ValueError, match=r"object 1 friction: must be in \(0, 5\]"):
+        pushgn.Scene(scene.positions, scene.rotations, scene.sizes, friction=[np.nan, -1, np.nan])
+    # A box-only model refuses the cylinders by name; one with shape and material inputs predicts them.
+    boxes = tmp_path / "boxes.pgnw"
+    shapes = tmp_path / "shapes.pgnw"
+    for out, extra in ((boxes, []), (shapes, ["--shape-inputs", "--material-inputs"])):
+        subprocess.run([os.environ["PUSHGN_CLI"], "random-weights", "--out", str(out), "--width", "16"] + extra,
+                       check=True, capture_output=True)
+    push = (np.array([[1.0, 0, 0]]), np.array([[0.5, 0, 0.065]]))
+    with pytest.raises(ValueError, match=r'object 1 \("can"\) is a cylinder, and the model reads boxes only'):
+        pushgn.Predictor(pushgn.Model.load(str(boxes))).predict_scenes([scene], *push)
+    model = pushgn.Model.load(str(shapes))
+    assert model.architecture["shape_inputs"] and model.architecture["material_inputs"]
+    [after] = pushgn.Predictor(model).predict_scenes([scene], *push)
+    assert after.shapes == scene.shapes and np.array_equal(after.sizes, scene.sizes)
+    assert after.friction[1] == 0.3 and np.all(np.isfinite(after.rotations))

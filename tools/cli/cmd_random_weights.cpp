@@ -9,16 +9,26 @@ namespace pushgn::cli {
 
 const char* const kRandomWeightsUsage =
     "usage: pushgn random-weights --out W.pgnw [--seed S] [--width N] [--steps K] [--box-frames F]\n"
+    "                             [--pusher-inputs] [--shape-inputs] [--material-inputs]\n"
     "\n"
     "Writes a model of the paper's architecture with deterministic random weights. It is\n"
     "untrained: its predictions are meaningless; use it to test and benchmark.\n"
     "  --seed S    random seed (default 1)\n"
     "  --width N   use N for every latent and hidden width instead of the paper's sizes\n"
     "  --steps K   process steps (default 10)\n"
-    "  --box-frames F  given (default) or canonical: the model's input convention\n";
+    "  --box-frames F  given (default) or canonical: the model's input convention\n"
+    "  --pusher-inputs, --shape-inputs, --material-inputs\n"
+    "              the node input groups of docs/model.md, \"Node inputs\" (default: none)\n";
 
 int run_random_weights(const std::vector<std::string>& argv) {
-  const Args args(argv, {{"out", true}, {"seed", true}, {"width", true}, {"steps", true}, {"box-frames", true}});
+  const Args args(argv, {{"out", true},
+                         {"seed", true},
+                         {"width", true},
+                         {"steps", true},
+                         {"box-frames", true},
+                         {"pusher-inputs", false},
+                         {"shape-inputs", false},
+                         {"material-inputs", false}});
   Architecture a = Architecture::paper();
   a.steps = static_cast<int>(args.integer("steps", a.steps));
   const std::string frames = args.get("box-frames", "given");
@@ -39,6 +49,9 @@ int run_random_weights(const std::vector<std::string>& argv) {
     a.mlps[kDecoderNode] = {n, {n, a.node_out}, false};
     a.mlps[kDecoderEdge] = {n, {n, a.edge_out}, false};
   }
+  a.set_pusher_inputs(args.has("pusher-inputs"));
+  a.set_shape_inputs(args.has("shape-inputs"));
+  a.set_material_inputs(args.has("material-inputs"));
   const std::string out = args.required("out");
   write_weights(out, ModelParams::random(a, static_cast<std::uint64_t>(args.integer("seed", 1))));
   std::printf("wrote %s (untrained, %lld parameters)\n", out.c_str(), a.parameter_count());
