@@ -12,6 +12,7 @@ add_library(pushgn
   $<TARGET_OBJECTS:pushgn_io>
   src/api/c_api.cpp
   src/api/predictor.cpp
+  src/estimate/material_estimator.cpp
   src/exec/batch_plan.cpp
   src/exec/chunk_workspace.cpp
   src/exec/dense.cpp

@@ -22,6 +22,7 @@ pushgn_add_test(runtime_tests
     unit/test_shape.cpp
     unit/test_node_inputs.cpp
     unit/test_shape_material_inputs.cpp
+    unit/test_material_estimator.cpp
     unit/test_weights.cpp
     unit/test_reference_forward.cpp
     unit/test_predictor.cpp

@@ -6,10 +6,9 @@
 
 namespace pushgn::data {
 
-// An object moved if its centre travelled at least this far (metres) ...
-inline constexpr double kMovedDistance = 1e-3;
-// ... or it turned by at least this angle (radians, 1 degree).
-inline constexpr double kMovedAngle = 0.017453292519943295;
+// An object moved if its centre travelled kMovedDistance or it turned kMovedAngle (pushgn/geometry.hpp).
+using pushgn::kMovedAngle;
+using pushgn::kMovedDistance;
 // An object tipped (non-planar motion) if its up axis tilted by more than this (radians, 5 degrees).
 inline constexpr double kTippedTilt = 0.087266462599716477;
 

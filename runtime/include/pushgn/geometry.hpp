@@ -75,6 +75,11 @@ double determinant(const Mat3& m);
 // a cylinder given its new axis keeps its spin about it (docs/model.md, "Shape inputs").
 Mat3 turned_to_axis(const Mat3& r, const Vec3& axis);
 
+// An object moved in a push if its centre travelled at least kMovedDistance (metres) or it turned by
+// at least kMovedAngle (radians, 1 degree): datastats' rule, and the material estimator's.
+inline constexpr double kMovedDistance = 1e-3;
+inline constexpr double kMovedAngle = 0.017453292519943295;
+
 // How far an object turned from `before` to `after` (radians): the rotation angle for a box, the
 // angle between the axis lines for a cylinder (its spin about the axis means nothing).
 double orientation_change(const Object& before, const Object& after);

@@ -12,6 +12,7 @@
 #include "pushgn/graph.hpp"
 #include "pushgn/io.hpp"
 #include "pushgn/model.hpp"
+#include "pushgn/material_estimator.hpp"
 #include "pushgn/node_inputs.hpp"
 #include "pushgn/shape.hpp"
 #include "pushgn/types.hpp"
