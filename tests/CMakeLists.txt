@@ -130,6 +130,8 @@ pushgn_add_test(planner_tests
   LIBS nlohmann_json::nlohmann_json)
 pushgn_add_test(planner_cli_tests SOURCES planner/test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(planner_cli_tests pushgn_cli)
+pushgn_add_test(estimate_cli_tests SOURCES unit/test_estimate_cli.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(estimate_cli_tests pushgn_cli)
 pushgn_add_test(planner_mujoco_tests SOURCES planner/test_evalplan.cpp planner/test_closed_loop_eval.cpp LIBS
                 pushgn_planner_tools)
 if(TARGET pushgn_bullet_push)  # the second engine of pushgn-bench-bullet (bench/bullet_push.hpp)

@@ -9,6 +9,7 @@ add_executable(pushgn_cli
   cli/cmd_eval.cpp
   cli/cmd_info.cpp
   cli/cmd_merge.cpp
+  cli/cmd_estimate.cpp
   cli/cmd_predict.cpp
   cli/physics_text.cpp
   cli/cmd_random_weights.cpp

@@ -45,6 +45,10 @@ int run_info(const std::vector<std::string>& argv) {
                                            : "given (rotations and sizes as described)");
   std::printf("pusher inputs:   %s\n", a.pusher_inputs ? "yes (each node also reads the pusher's width and depth)"
                                                        : "no (the model is not told the pusher's size)");
+  std::printf("shape inputs:    %s\n", a.shape_inputs ? "yes (boxes and cylinders; each node reads its shape)"
+                                                      : "no (boxes only; a cylinder is refused)");
+  std::printf("material inputs: %s\n", a.material_inputs ? "yes (each node reads its friction and mass where known)"
+                                                         : "no (the model is not told material)");
   for (int m = 0; m < kMlpCount; ++m)
     std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
   std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());

@@ -19,6 +19,7 @@ struct Command {
 const std::vector<Command>& commands();
 
 int run_predict(const std::vector<std::string>& args);
+int run_estimate(const std::vector<std::string>& args);
 int run_eval(const std::vector<std::string>& args);
 int run_info(const std::vector<std::string>& args);
 int run_random_weights(const std::vector<std::string>& args);
@@ -31,6 +32,7 @@ int run_convert(const std::vector<std::string>& args);
 int run_datastats(const std::vector<std::string>& args);
 
 extern const char* const kPredictUsage;
+extern const char* const kEstimateUsage;
 extern const char* const kEvalUsage;
 extern const char* const kInfoUsage;
 extern const char* const kRandomWeightsUsage;
