@@ -74,7 +74,7 @@ int run_estimate(const std::vector<std::string>& argv) {
   std::printf("  %-16s %-9s %-24s %s\n", "object", "", "friction", "mass (kg)");
   for (std::size_t i = 0; i < beliefs.size(); ++i) {
     const MaterialBelief& b = beliefs[i];
-    const std::string name = scene.objects[i].name.empty() ? "#" + std::to_string(i) : scene.objects[i].name;
+    const std::string name = object_label(scene, i);
     std::printf("  %-16s %-9s %.3f (%.3f-%.3f)      %.3f (%.3f-%.3f)\n", name.c_str(), b.touched ? "moved" : "prior",
                 b.friction, b.friction / std::exp(b.ln_friction_sd), b.friction * std::exp(b.ln_friction_sd), b.mass,
                 b.mass / std::exp(b.ln_mass_sd), b.mass * std::exp(b.ln_mass_sd));

@@ -89,9 +89,7 @@ void write_file(const std::string& path, const std::string& text) {
   if (!out) throw Error(path + ": cannot write");
 }
 
-std::string label(const Scene& s, int i) {
-  return s.objects[i].name.empty() ? "#" + std::to_string(i) : s.objects[i].name;
-}
+std::string label(const Scene& s, int i) { return object_label(s, static_cast<std::size_t>(i)); }
 
 void print_plan(const Plan& plan, const PlanningScene& ps, const Goal& goal, const PlannerSetup& setup) {
   std::printf("goal: %s%s\n", goal_to_string(goal, ps.scene).c_str(), goal.stay_put ? " (others stay put)" : "");

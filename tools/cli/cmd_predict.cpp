@@ -69,10 +69,10 @@ int run_predict(const std::vector<std::string>& argv) {
     const Object& a = after[0].objects[i];
     const double moved =
         std::hypot(a.position[0] - b.position[0], a.position[1] - b.position[1], a.position[2] - b.position[2]);
-    const std::string name = b.name.empty() ? "#" + std::to_string(i) : b.name;
+    const std::string name = object_label(scene, i);
     std::printf("%-16s %8.3f %8.3f %8.3f  %8.3f %8.3f %8.3f  %10.2f %12.2f\n", name.c_str(), b.position[0],
                 b.position[1], b.position[2], a.position[0], a.position[1], a.position[2], 100.0 * moved,
-                rotation_angle(b.rotation, a.rotation) * 180.0 / M_PI);
+                orientation_change(b, a) * 180.0 / M_PI);
   }
   return 0;
 }

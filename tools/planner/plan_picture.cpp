@@ -55,8 +55,7 @@ std::string plan_svg(const PlanningScene& ps, const Goal& goal, const Plan& plan
   }
   for (const StayPutResult& s : plan.result.stay_put) {
     if (s.ok) continue;
-    const Object& o = ps.scene.objects[s.object];
-    svg.caption("disturbed: " + (o.name.empty() ? "#" + std::to_string(s.object) : o.name) + " moves " +
+    svg.caption("disturbed: " + object_label(ps.scene, static_cast<std::size_t>(s.object)) + " moves " +
                 fixed(100 * s.moved, 1) + " cm, turns " + fixed(s.turned_deg, 1) + " deg");
   }
   return svg.str();
@@ -83,9 +82,8 @@ std::string record_svg(const PushRecord& record, const std::optional<Scene>& pre
       const Object& p = predicted->objects[i];
       const double err =
           std::hypot(t.position[0] - p.position[0], t.position[1] - p.position[1], t.position[2] - p.position[2]);
-      const std::string name = t.name.empty() ? "#" + std::to_string(i) : t.name;
-      svg.caption(name + ": prediction off by " + fixed(100 * err, 1) + " cm, " +
-                  fixed(rotation_angle(t.rotation, p.rotation) * 180 / M_PI, 1) + " deg");
+      svg.caption(object_label(record.after, i) + ": prediction off by " + fixed(100 * err, 1) + " cm, " +
+                  fixed(orientation_change(t, p) * 180 / M_PI, 1) + " deg");
     }
   }
   return svg.str();

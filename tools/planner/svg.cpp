@@ -79,8 +79,7 @@ void TopDownSvg::scene(const Scene& scene, Look look, bool labels, const std::ve
       p.stroke_width = 2.5;
     }
     polygons_.push_back(std::move(p));
-    if (labels)
-      labels_.push_back({{o.position[0], o.position[1]}, o.name.empty() ? "#" + std::to_string(i) : o.name, 11});
+    if (labels) labels_.push_back({{o.position[0], o.position[1]}, object_label(scene, i), 11});
   }
 }
 

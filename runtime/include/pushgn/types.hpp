@@ -43,6 +43,9 @@ struct Scene {
   std::vector<Object> objects;
 };
 
+// How messages and pictures name object `index` of a scene: its name, or "#index" when unnamed.
+std::string object_label(const Scene& scene, std::size_t index);
+
 // A straight push: the pusher moves along `direction` (unit, horizontal) and stops with
 // its centre at `endpoint`.
 struct Push {

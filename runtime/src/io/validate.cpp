@@ -55,6 +55,11 @@ bool material_ok(const Object& o) {
 
 }  // namespace
 
+std::string object_label(const Scene& scene, std::size_t index) {
+  const std::string& name = scene.objects.at(index).name;
+  return name.empty() ? "#" + std::to_string(index) : name;
+}
+
 bool is_valid_object(const Object& o) {
   return finite(o.position) && rotation_ok(o.rotation) && size_ok(o.size) && shape_ok(o) && material_ok(o);
 }

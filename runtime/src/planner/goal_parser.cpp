@@ -76,9 +76,10 @@ class GoalParser {
     return r;
   }
 
+  // The object's label (pushgn::object_label), a name in quotes as the goal text writes it.
   std::string object_label(int i) const {
-    const std::string& n = scene_.objects[i].name;
-    return n.empty() ? "#" + std::to_string(i) : "'" + n + "'";
+    const std::string label = pushgn::object_label(scene_, static_cast<std::size_t>(i));
+    return scene_.objects[static_cast<std::size_t>(i)].name.empty() ? label : "'" + label + "'";
   }
 
   // An object reference up to `end` (',' or ')'): a name of the scene, else an index.

@@ -151,7 +151,7 @@ void ObservationFilter::State::expect(const Scene& predicted) {
     const Object& now = estimate.objects[i];
     const Object& then = predicted.objects[i];
     const double moved = std::hypot(then.position[0] - now.position[0], then.position[1] - now.position[1]);
-    const double turned = rotation_angle(now.rotation, then.rotation);
+    const double turned = orientation_change(now, then);
     if (!(moved <= 0.5 * noise_m && turned <= 0.5 * noise_rad)) tracks[i].reset = true;
   }
 }

@@ -133,7 +133,7 @@ StayPutResult stay_put_of(const Scene& before, const Scene& after, int i, const 
   StayPutResult s;
   s.object = i;
   s.moved = std::hypot(a.position[0] - b.position[0], a.position[1] - b.position[1], a.position[2] - b.position[2]);
-  s.turned_deg = rotation_angle(b.rotation, a.rotation) * kDeg;
+  s.turned_deg = orientation_change(b, a) * kDeg;  // a cylinder: its axis line (its spin means nothing)
   s.ok = s.moved < th.stay_move && s.turned_deg < th.stay_turn_deg;
   return s;
 }
