@@ -124,11 +124,12 @@ BatchShape BatchShape::complete(int objects, int batch) {
   return {b * n, b * n * (n - 1), b};
 }
 
-// GraphBatch: node and edge features, senders and receivers, node/edge offsets, pushers; the
-// pushes it was built from (two Vec3 of doubles each).
+// GraphBatch: node features with each node's shape and material rows and its relabelling (3 bytes),
+// edge features, senders and receivers, node/edge offsets, pushers; the pushes it was built from
+// (two Vec3 of doubles each).
 std::int64_t graph_batch_bytes(const BatchShape& b) {
-  return b.nodes * kNodeFeatures * kF + b.edges * (kEdgeFeatures * kF + 2 * kI32) + b.graphs * (2 * kI32) +
-         b.graphs * (kPusherFeatures * kF + 6 * 8);
+  return b.nodes * ((kNodeFeatures + kShapeFeatures + kMaterialFeatures) * kF + 3) +
+         b.edges * (kEdgeFeatures * kF + 2 * kI32) + b.graphs * (2 * kI32) + b.graphs * (kPusherFeatures * kF + 6 * 8);
 }
 
 std::int64_t prediction_bytes(const BatchShape& b) {
