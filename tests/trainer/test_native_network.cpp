@@ -64,6 +64,17 @@ void expect_same_gradients(const Network<A>& a, const Network<B>& b, double tole
   }
 }
 
+// The loss's central difference in parameter i (step h); the parameter is restored.
+double central_difference(Network<double>& net, const PushBatch& batch, std::size_t i, double h) {
+  const double p = net.parameters()[i];
+  net.parameters()[i] = p + h;
+  const double up = net.train_step(batch);
+  net.parameters()[i] = p - h;
+  const double down = net.train_step(batch);
+  net.parameters()[i] = p;
+  return (up - down) / (2 * h);
+}
+
 class NativeNetworkAggregation : public ::testing::TestWithParam<Aggregation> {};
 
 TEST_P(NativeNetworkAggregation, GradientsMatchFiniteDifferencesInDouble) {
@@ -83,14 +94,7 @@ TEST_P(NativeNetworkAggregation, GradientsMatchFiniteDifferencesInDouble) {
   ASSERT_GT(scale, 0);
   std::size_t checked = 0;
   for (std::size_t i = 0; i < net.parameters().size(); ++i) {
-    const double p = net.parameters()[i];
-    net.parameters()[i] = p + h;
-    const double up = net.train_step(batch);
-    net.parameters()[i] = p - h;
-    const double down = net.train_step(batch);
-    net.parameters()[i] = p;
-    const double fd = (up - down) / (2 * h);
-    EXPECT_NEAR(grad[i], fd, 1e-6 * scale + 1e-9) << "parameter " << i;
+    EXPECT_NEAR(grad[i], central_difference(net, batch, i, h), 1e-6 * scale + 1e-9) << "parameter " << i;
     ++checked;
   }
   EXPECT_GT(checked, 500u);
@@ -115,13 +119,7 @@ TEST(NativeNetwork, ShapeAndMaterialInputGradientsMatchFiniteDifferences) {
   const LayerSlots& first = net.layers(kEncoderNode)[0];
   ASSERT_EQ(first.in, kNodeFeatures + kShapeFeatures + kMaterialFeatures);
   for (std::size_t i = first.weight; i < first.weight + std::size_t(first.in) * first.out; ++i) {
-    const double p = net.parameters()[i];
-    net.parameters()[i] = p + h;
-    const double up = net.train_step(batch);
-    net.parameters()[i] = p - h;
-    const double down = net.train_step(batch);
-    net.parameters()[i] = p;
-    EXPECT_NEAR(grad[i], (up - down) / (2 * h), 1e-6 * scale + 1e-9) << "parameter " << i;
+    EXPECT_NEAR(grad[i], central_difference(net, batch, i, h), 1e-6 * scale + 1e-9) << "parameter " << i;
   }
   // A material column changes the loss: the network reads it.
   const double before = net.train_step(batch);
