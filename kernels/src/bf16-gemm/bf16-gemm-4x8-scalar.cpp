@@ -24,10 +24,15 @@ void bf16_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const
       const float* y = ep.init2 + (ep.init2_index != nullptr ? ep.init2_index[m] : m) * ep.init2_stride + n0;
       for (std::size_t j = 0; j < cols; ++j) acc[m][j] += y[j];
     }
+    // Rows past mr read row 0 again and are never stored: GCC 12 at -O3 vectorises this loop across
+    // the rows and then loads a row past mr (read past the buffer's end in the avx2 bf16 path, found
+    // by valgrind), so every row pointer is kept valid whatever the compiler does with the loop.
+    const bf16* row[kMr];
+    for (std::size_t m = 0; m < kMr; ++m) row[m] = a + (m < mr ? m : 0) * a_stride;
     const bf16* wp = w + (n0 / kNr) * kc * kNr;
     for (std::size_t k = 0; k < kc; k += 2, wp += 2 * kNr) {
-      for (std::size_t m = 0; m < mr; ++m) {
-        const float x0 = scalar::to_f32(a[m * a_stride + k]), x1 = scalar::to_f32(a[m * a_stride + k + 1]);
+      for (std::size_t m = 0; m < kMr; ++m) {
+        const float x0 = scalar::to_f32(row[m][k]), x1 = scalar::to_f32(row[m][k + 1]);
         for (std::size_t j = 0; j < kNr; ++j) {
           acc[m][j] += x0 * scalar::to_f32(wp[2 * j]);
           acc[m][j] += x1 * scalar::to_f32(wp[2 * j + 1]);

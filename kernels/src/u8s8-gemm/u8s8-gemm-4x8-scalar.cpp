@@ -20,10 +20,14 @@ void u8s8_gemm_4x8__scalar(std::size_t mr, std::size_t nc, std::size_t kc, const
   for (std::size_t n0 = 0; n0 < nc; n0 += kNr) {
     const std::size_t cols = nc - n0 < kNr ? nc - n0 : kNr;
     std::int32_t acc[kMr][kNr] = {};
+    // Rows past mr read row 0 again and are never stored, so every load is in bounds however the
+    // compiler unrolls or vectorises the rows (as bf16-gemm-4x8-scalar.cpp).
+    const std::uint8_t* row[kMr];
+    for (std::size_t m = 0; m < kMr; ++m) row[m] = a + (m < mr ? m : 0) * a_stride;
     const std::int8_t* wp = w + (n0 / kNr) * kc * kNr;
     for (std::size_t k = 0; k < kc; k += kKpack, wp += kKpack * kNr) {
-      for (std::size_t m = 0; m < mr; ++m) {
-        const std::uint8_t* x = a + m * a_stride + k;
+      for (std::size_t m = 0; m < kMr; ++m) {
+        const std::uint8_t* x = row[m] + k;
         for (std::size_t j = 0; j < kNr; ++j) {
           for (std::size_t i = 0; i < kKpack; ++i) acc[m][j] += std::int32_t{x[i]} * wp[j * kKpack + i];
         }
