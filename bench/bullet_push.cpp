@@ -135,7 +135,7 @@ Scene bullet_push(const Scene& scene, const Push& push, const datagen::ScenePhys
 
   // The pusher's straight path in the plane at the start's height, its x axis along the path, its
   // position after k steps a function of k alone (PushSimulator::push).
-  const Pusher pusher = cli::planner_pusher(physics.pusher);
+  const Pusher pusher = physics.pusher;
   const Vec3 start = push_start(scene.objects[cli::push_target(scene, push)], push, pusher);
   const double dx = push.endpoint[0] - start[0], dy = push.endpoint[1] - start[1];
   const double length = std::hypot(dx, dy);
@@ -144,7 +144,7 @@ Scene bullet_push(const Scene& scene, const Push& push, const datagen::ScenePhys
   const auto path_steps = static_cast<long long>(std::ceil(length / step_length));
   const Mat3 yaw{d[0], -d[1], 0, d[1], d[0], 0, 0, 0, 1};
   btRigidBody* tool =
-      world.add(std::make_unique<btBoxShape>(btVector3(pusher.length / 2, pusher.width / 2, pusher.height / 2)), 0,
+      world.add(std::make_unique<btBoxShape>(btVector3(pusher.depth / 2, pusher.width / 2, pusher.height / 2)), 0,
                 transform_of(start, yaw), kPusher, kBox, true);
   for (long long k = 1; k <= path_steps; ++k) {
     const double along = std::min(static_cast<double>(k) * step_length, length);

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     std::vector<PushRecord> records;
     std::vector<Scene> scenes, out32, out16;
     std::vector<Push> pushes;
-    std::vector<PusherSize> pusher_sizes;
+    std::vector<Pusher> pusher_sizes;
     std::optional<eval::ScenePushers> pushers;  // a model with pusher inputs gets each scene's own
     if (model.architecture().pusher_inputs) pushers.emplace(source.metadata_json(), data);
     const auto flush = [&] {

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
       const Scene bullet = bench::bullet_push(record.before, record.push, physics, config.settle);
       const Scene before[1] = {record.before};
       const Push push[1] = {record.push};
-      std::vector<PusherSize> pusher;
+      std::vector<Pusher> pusher;
       if (pushers) pusher.push_back(pushers->of(record));
       predictor.predict(before, push, pusher, predicted);
       model_vs_bullet.add(record.before, bullet, predicted[0]);

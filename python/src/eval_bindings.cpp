@@ -19,7 +19,7 @@ namespace {
 class DatasetIterator {
  public:
   DatasetIterator(const std::string& path, const std::string& split, int batch, bool allow_unfinished,
-                  const std::optional<PusherSize>& pusher)
+                  const std::optional<Pusher>& pusher)
       : batch_(batch) {
     eval::EvalRequest request;  // checks the split's name and the pusher the way `pushgn eval` does
     request.split = split;
@@ -53,7 +53,7 @@ class DatasetIterator {
   // A record and its pusher, where known.
   struct Read {
     PushRecord record;
-    std::optional<PusherSize> pusher;
+    std::optional<Pusher> pusher;
   };
 
   bool read(Read& r) {
@@ -101,7 +101,7 @@ class DatasetIterator {
       Array sizes({b, py::ssize_t{2}});
       auto w = sizes.mutable_unchecked<2>();
       for (py::ssize_t i = 0; i < b; ++i) {
-        const PusherSize& p = *records[static_cast<std::size_t>(i)].pusher;
+        const Pusher& p = *records[static_cast<std::size_t>(i)].pusher;
         w(i, 0) = p.width, w(i, 1) = p.depth;
       }
       d["pushers"] = sizes;
@@ -134,9 +134,9 @@ py::object evaluate_to_dict(Predictor& predictor, const eval::EvalRequest& reque
 // The pusher= argument: (width, depth) in metres, or None.
 using PusherArg = std::optional<std::pair<double, double>>;
 
-std::optional<PusherSize> pusher_of(const PusherArg& pusher) {
+std::optional<Pusher> pusher_of(const PusherArg& pusher) {
   if (!pusher) return std::nullopt;
-  return PusherSize{pusher->first, pusher->second};
+  return Pusher{pusher->first, pusher->second};
 }
 
 eval::EvalRequest request_of(const std::string& data, const std::string& split, const std::string& boxes,

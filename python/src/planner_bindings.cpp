@@ -109,14 +109,14 @@ PlannerSetup setup_from(const std::optional<Obstacles>& obstacles,
   if (reachable) setup.reachable = region_from_tuple(*reachable);
   if (pusher) {
     for (const auto& [key, value] : *pusher) {
-      double* field = key == "length"      ? &setup.pusher.length
+      double* field = key == "depth"       ? &setup.pusher.depth
                       : key == "width"     ? &setup.pusher.width
                       : key == "height"    ? &setup.pusher.height
                       : key == "clearance" ? &setup.pusher.clearance
                       : key == "approach"  ? &setup.pusher.approach
                                            : nullptr;
       if (field == nullptr) {
-        throw py::value_error("pusher: unknown key '" + key + "' (length, width, height, clearance, approach)");
+        throw py::value_error("pusher: unknown key '" + key + "' (width, depth, height, clearance, approach)");
       }
       *field = value;
     }
@@ -278,7 +278,7 @@ void bind_planner(py::module_& m) {
            py::arg("model"), py::arg("obstacles") = py::none(), py::arg("reachable") = py::none(),
            py::arg("pusher") = py::none(), py::arg("allow_untrained_object_counts") = false,
            "A planner on a loaded model; obstacles, reachable (x_min, y_min, x_max, y_max) and pusher "
-           "(dict of length, width, height, clearance, approach in m) default to the library's. "
+           "(dict of width, depth, height, clearance, approach in m) default to the library's. "
            "allow_untrained_object_counts: plan on scenes whose object count lies outside "
            "Model.trained_objects (default: pushgn.Error).")
       .def(py::init([](const std::string& path, const std::optional<Obstacles>& obstacles,

@@ -120,7 +120,7 @@ void bind_predictor(py::module_& m) {
               throw py::value_error("predict_scenes: " + std::to_string(scenes.size()) + " scenes but " +
                                     std::to_string(pushes.size()) + " pushes");
             }
-            std::vector<PusherSize> sizes;
+            std::vector<Pusher> sizes;
             if (pushers) {
               expect_shape(*pushers, {directions.shape(0), 2}, "pushers");
               for (py::ssize_t i = 0; i < pushers->shape(0); ++i)

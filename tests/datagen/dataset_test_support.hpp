@@ -90,7 +90,7 @@ inline void add_version2_fields(data::Sample& s, std::mt19937_64& rng) {
     }
     s.info.unsettled = s.info.unsettled || p.unsettled;
   }
-  s.record.pusher = PusherSize{0.05 + 0.05 * unit(rng), 0.02 + 0.03 * unit(rng)};
+  s.record.pusher = Pusher{0.05 + 0.05 * unit(rng), 0.02 + 0.03 * unit(rng)};
 }
 
 // Writes `scenes` scenes of `per_scene` pushes (1-5 objects) in format `version` (version 2 with

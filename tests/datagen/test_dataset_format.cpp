@@ -118,7 +118,7 @@ TEST(DatasetFormat, Version2ChecksNameTheProblem) {
   nan.physics[0].friction = std::nan("");
   expect_rejected(nan, "finite");
   Sample pusher = base;
-  pusher.record.pusher = PusherSize{-0.1, 0.03};
+  pusher.record.pusher = Pusher{-0.1, 0.03};
   expect_rejected(pusher, "pusher width");
   Sample shape = base;
   shape.record.after.objects[0].shape = ShapeKind::cylinder;

@@ -59,7 +59,7 @@ class SlideModel final : public PushOutcomeModel {
         target = static_cast<int>(i);
     }
     if (target < 0) return out;
-    const double front = push.endpoint[0] * dx + push.endpoint[1] * dy + 0.5 * pusher_.length;
+    const double front = push.endpoint[0] * dx + push.endpoint[1] * dy + 0.5 * pusher_.depth;
     const double shift = front - extent(footprint(scene.objects[target]), dx, dy).first;
     if (shift <= 0) return out;
     Object& t = out.objects[target];

@@ -335,10 +335,10 @@ TEST(Planner, TellsTheOutcomeModelItsPusher) {
   Planner planner(model, setup);
   ASSERT_EQ(model.pushers.size(), 1u);
   EXPECT_EQ(model.pushers[0].width, 0.065);
-  setup.pusher.length = 0.045;
+  setup.pusher.depth = 0.045;
   planner.set_setup(setup);
   ASSERT_EQ(model.pushers.size(), 2u);
-  EXPECT_EQ(model.pushers[1].length, 0.045);
+  EXPECT_EQ(model.pushers[1].depth, 0.045);
   PlannerSetup bad = setup;
   bad.pusher.width = -1;
   EXPECT_THROW(planner.set_setup(bad), Error);

@@ -21,7 +21,7 @@ inline train::PushBatch native_batch(const std::vector<int>& objects, std::uint6
   std::uniform_real_distribution<double> width(0.06, 0.10), depth(0.02, 0.05);
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const PushRecord record = synthetic_push(objects[i], static_cast<long long>(i), rng);
-    graphs.add(record, pushers ? PusherSize{width(rng), depth(rng)} : PusherSize{});
+    graphs.add(record, pushers ? Pusher{width(rng), depth(rng)} : Pusher{});
   }
   if (norm != nullptr) {
     Architecture arch;

@@ -192,7 +192,7 @@ TEST_F(EvalCli, PusherOptionFillsInRecordsWithoutTheirOwn) {
   const ModelParams told_params = ModelParams::random(told, 5);
   write_weights((dir / "told.pgnw").string(), told_params);
   std::vector<PushRecord> mixed = records;
-  for (std::size_t k = 0; k < mixed.size(); k += 3) mixed[k].pusher = PusherSize{0.1, 0.05};
+  for (std::size_t k = 0; k < mixed.size(); k += 3) mixed[k].pusher = Pusher{0.1, 0.05};
   test::write_jsonl((dir / "mixed.jsonl").string(), mixed);
   const std::string cmd =
       "eval --json --weights " + (dir / "told.pgnw").string() + " --data " + (dir / "mixed.jsonl").string();
@@ -205,7 +205,7 @@ TEST_F(EvalCli, PusherOptionFillsInRecordsWithoutTheirOwn) {
   RunningStats pos;
   std::vector<Scene> after;
   for (const PushRecord& rec : mixed) {
-    const PusherSize pusher = rec.pusher ? *rec.pusher : PusherSize{0.06, 0.02};
+    const Pusher pusher = rec.pusher ? *rec.pusher : Pusher{0.06, 0.02};
     predictor.predict(std::span(&rec.before, 1), std::span(&rec.push, 1), std::span(&pusher, 1), after);
     for (std::size_t i = 0; i < rec.before.objects.size(); ++i) {
       const Vec3 &p = after[0].objects[i].position, &t = rec.after.objects[i].position;

@@ -23,7 +23,7 @@ TEST(ScenePushers, RandomisedDataGivesEachSceneItsOwnDraw) {
   std::set<long long> scenes;
   PushRecord record, first;
   while (source.next(record)) {
-    const PusherSize p = pushers.of(record);
+    const Pusher p = pushers.of(record);
     EXPECT_GE(p.width, config.randomization.pusher_width->lo);
     EXPECT_LE(p.width, config.randomization.pusher_width->hi);
     EXPECT_GE(p.depth, config.randomization.pusher_depth->lo);
@@ -56,7 +56,7 @@ TEST(ScenePushers, FixedPhysicsAndMissingSettings) {
   ScenePushers pushers(source.metadata_json(), path);
   PushRecord record;
   ASSERT_TRUE(source.next(record));
-  const PusherSize p = pushers.of(record);
+  const Pusher p = pushers.of(record);
   const datagen::GeneratorConfig config = datagen::config_from_metadata(source.metadata_json());
   EXPECT_EQ(p.width, config.pusher.width);
   EXPECT_EQ(p.depth, config.pusher.depth);
@@ -78,7 +78,7 @@ std::string error_of(const std::function<void()>& f) {
 }
 
 PushRecord with_pusher(PushRecord r, double width, double depth) {
-  r.pusher = PusherSize{width, depth};
+  r.pusher = Pusher{width, depth};
   return r;
 }
 
@@ -98,18 +98,18 @@ TEST(ScenePushers, RecordThenOptionWithoutGeneratorSettings) {
   EXPECT_EQ(error_of([&] { trainer.of(plain); }).find("--pusher"), std::string::npos);
   EXPECT_EQ(error_of([&] { trainer.of(plain); }).rfind("p.jsonl: the pusher of this push is unknown", 0), 0u);
 
-  ScenePushers option("{}", "p.jsonl", PusherSize{0.07, 0.04}, "--pusher");
+  ScenePushers option("{}", "p.jsonl", Pusher{0.07, 0.04}, "--pusher");
   EXPECT_EQ(option.of(plain).width, 0.07);
   EXPECT_EQ(option.of(plain).depth, 0.04);
   EXPECT_EQ(option.of(own).width, 0.1);  // the record's own comes first
   EXPECT_EQ(option.of(own).depth, 0.05);
 
   EXPECT_EQ(error_of([] {
-              ScenePushers("{}", "p.jsonl", PusherSize{-0.08, 0.03}, "pusher");
+              ScenePushers("{}", "p.jsonl", Pusher{-0.08, 0.03}, "pusher");
             }),
             "pusher width must be in [0.001, 1] m, got -0.08");
   EXPECT_EQ(error_of([] {
-              ScenePushers("{}", "p.jsonl", PusherSize{0.08, std::nan("")}, "--pusher");
+              ScenePushers("{}", "p.jsonl", Pusher{0.08, std::nan("")}, "--pusher");
             }),
             "--pusher depth must be in [0.001, 1] m, got nan");
 }
@@ -120,13 +120,13 @@ TEST(ScenePushers, FixedGeneratorSettingsMustAgreeWithRecordAndOption) {
   PushRecord record;
   ASSERT_TRUE(source.next(record));
   const std::string metadata = source.metadata_json();
-  ScenePushers same(metadata, path, PusherSize{0.08, 0.03}, "--pusher");
+  ScenePushers same(metadata, path, Pusher{0.08, 0.03}, "--pusher");
   EXPECT_EQ(same.of(record).width, 0.08);
   EXPECT_EQ(same.of(with_pusher(record, 0.08 + 5e-7, 0.03)).width, 0.08 + 5e-7);  // within 1e-6 m
   EXPECT_EQ(error_of([&] { same.of(with_pusher(record, 0.08, 0.03 + 2e-6)); }),
             path + ": pusher: the record's 0.08 x 0.030002 m differs from the generator settings' 0.08 x 0.03 m");
   EXPECT_EQ(error_of([&] {
-              ScenePushers(metadata, path, PusherSize{0.09, 0.03}, "--pusher");
+              ScenePushers(metadata, path, Pusher{0.09, 0.03}, "--pusher");
             }),
             path + ": --pusher 0.09 x 0.03 m differs from the generator settings' 0.08 x 0.03 m");
   ScenePushers settings(metadata, path);
@@ -140,10 +140,10 @@ TEST(ScenePushers, RandomisedGeneratorSettingsMustAgreeWithRecordAndOption) {
   PushRecord record;
   ASSERT_TRUE(source.next(record));
   ScenePushers settings(source.metadata_json(), path);
-  const PusherSize drawn = settings.of(record);
-  EXPECT_NE(drawn.width, PusherSize{}.width);
+  const Pusher drawn = settings.of(record);
+  EXPECT_NE(drawn.width, Pusher{}.width);
   EXPECT_EQ(settings.of(with_pusher(record, drawn.width, drawn.depth)).depth, drawn.depth);
-  ScenePushers option(source.metadata_json(), path, PusherSize{}, "--pusher");  // only scenes can disagree
+  ScenePushers option(source.metadata_json(), path, Pusher{}, "--pusher");  // only scenes can disagree
   const std::string e = error_of([&] { option.of(record); });
   EXPECT_EQ(e.rfind(path + ": --pusher 0.08 x 0.03 m differs from the generator settings' ", 0), 0u) << e;
   EXPECT_NE(e.find(" of scene " + std::to_string(record.scene_id)), std::string::npos) << e;

@@ -181,7 +181,7 @@ TEST_P(TrainingTest, PusherInputsReadEachRecordsPusher) {
   std::vector<PushRecord> pushes = test::synthetic_pushes(60, 5, 7);
   double nodes = 0, width = 0, depth = 0;
   for (PushRecord& r : pushes) {
-    r.pusher = r.scene_id % 2 ? PusherSize{0.06, 0.02} : PusherSize{0.1, 0.05};
+    r.pusher = r.scene_id % 2 ? Pusher{0.06, 0.02} : Pusher{0.1, 0.05};
     if (data::split_of_scene(static_cast<std::uint64_t>(r.scene_id)) != data::Split::train) continue;
     const double n = static_cast<double>(r.before.objects.size());
     nodes += n, width += n * r.pusher->width, depth += n * r.pusher->depth;

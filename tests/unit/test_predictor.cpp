@@ -190,7 +190,7 @@ TEST(Predictor, PusherInputs) {
     scenes.push_back(test::random_scene(n, rng));
     pushes.push_back(test::random_push(scenes.back(), rng));
   }
-  const std::vector<PusherSize> pushers = {{0.06, 0.02}, {0.10, 0.05}, {0.08, 0.03}};
+  const std::vector<Pusher> pushers = {{0.06, 0.02}, {0.10, 0.05}, {0.08, 0.03}};
   std::vector<Scene> each, one, defaults;
   pred.predict(scenes, pushes, pushers, each);
   pred.predict(scenes, pushes, defaults);
@@ -205,8 +205,7 @@ TEST(Predictor, PusherInputs) {
   EXPECT_THROW(pred.set_pusher({NAN, 0.03}), Error);
   EXPECT_THROW(pred.set_pusher({0.08, 0}), Error);
   EXPECT_THROW(pred.set_pusher({1.5, 0.03}), Error);
-  EXPECT_THROW(pred.predict(scenes, pushes, std::vector<PusherSize>{{0.08, 0.03}, {-1, 0.03}, {0.08, 0.03}}, each),
-               Error);
+  EXPECT_THROW(pred.predict(scenes, pushes, std::vector<Pusher>{{0.08, 0.03}, {-1, 0.03}, {0.08, 0.03}}, each), Error);
   PredictorOptions bad;
   bad.pusher.depth = INFINITY;
   EXPECT_THROW(Predictor(Model(params), bad), Error);

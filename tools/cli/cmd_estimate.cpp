@@ -46,7 +46,7 @@ int run_estimate(const std::vector<std::string>& argv) {
   o.iterations = bounded("iterations", o.iterations, 1, 100);
   o.elites = bounded("elites", o.elites, 1, o.hypotheses);
   o.seed = static_cast<std::uint64_t>(args.integer("seed", 1));
-  const PusherSize fallback = args.has("pusher") ? parse_pusher_option(args.get("pusher", "")) : PusherSize{};
+  const Pusher fallback = args.has("pusher") ? parse_pusher_option(args.get("pusher", "")) : Pusher{};
   const std::string path = args.required("observed");
   std::vector<ObservedPush> observed;
   PushRecordReader reader(path);

@@ -202,7 +202,7 @@ int run_plan(const std::vector<std::string>& argv_in) {
   std::unique_ptr<Planner> owned;
   if (args.has("physics")) {
     const datagen::ScenePhysics p = fixed_physics(physics);
-    setup.pusher = planner_pusher(p.pusher);
+    setup.pusher = p.pusher;
     mujoco = std::make_unique<MujocoOutcomeModel>(p, physics.settle, physics.shortcuts);
     owned = std::make_unique<Planner>(*mujoco, setup);
   } else {

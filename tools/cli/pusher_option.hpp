@@ -11,8 +11,8 @@ namespace pushgn::cli {
 
 // Parses "W,D" in metres, each in validate_pusher's range [0.001, 1]; throws UsageError naming the
 // option and the text otherwise.
-inline PusherSize parse_pusher_option(const std::string& text) {
-  PusherSize pusher;
+inline Pusher parse_pusher_option(const std::string& text) {
+  Pusher pusher;
   char rest = 0;
   if (std::sscanf(text.c_str(), "%lf,%lf%c", &pusher.width, &pusher.depth, &rest) != 2) {
     throw UsageError{"--pusher expects W,D in metres, e.g. 0.08,0.03, got '" + text + "'"};

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "pushgn/types.hpp"
+
 namespace pushgn::datagen {
 
 // Bumped whenever the generator's procedure changes what a seed produces.
@@ -42,13 +44,10 @@ struct PhysicsParams {
   double torsional = 0.005;
 };
 
-struct PusherParams {
-  double depth = 0.03;       // extent along the push (m)
-  double width = 0.08;       // extent across the push (m)
-  double height = 0.12;      // m
-  double clearance = 0.005;  // bottom face above the table (m)
-  double speed = 0.2;        // m/s
-  double approach = 0.10;    // start: front face this far before the target's footprint (m)
+// The generator's pusher: its body (pushgn::Pusher: width across the push, depth along it, height,
+// clearance above the table, approach before the target's footprint) and how fast it moves.
+struct PusherParams : Pusher {
+  double speed = 0.2;  // m/s
 };
 
 struct SettleParams {

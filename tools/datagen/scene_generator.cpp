@@ -62,7 +62,7 @@ void record_physics(const PushSimulator& sim, const ScenePhysics& physics, const
     p.unsettled = !motion[i].at_rest;
     s.info.unsettled = s.info.unsettled || p.unsettled;
   }
-  s.record.pusher = PusherSize{physics.pusher.width, physics.pusher.depth};
+  s.record.pusher = Pusher{physics.pusher.width, physics.pusher.depth};
 }
 
 std::vector<data::Sample> simulate_scene(const GeneratorConfig& config, std::uint64_t scene, int attempt,

@@ -19,7 +19,7 @@ struct ConvertReport {
 
 // The pusher of a dataset's push record where the dataset's metadata gives one (the CLI passes
 // eval::ScenePushers, which reads the generator settings), or nothing.
-using PusherOf = std::function<std::optional<PusherSize>(const PushRecord&)>;
+using PusherOf = std::function<std::optional<Pusher>(const PushRecord&)>;
 
 // Writes one JSON push record per line, each with an extra "info" object (push_index, target,
 // steps, target_touched, tipped) and, where `pusher_of` gives one, its "pusher"; writes the

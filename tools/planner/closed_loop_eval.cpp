@@ -146,7 +146,7 @@ TaskOutcome run_planner(Planner& planner, const EvalTask& task, const datagen::G
 TaskOutcome heuristic(const EvalTask& task, const datagen::GeneratorConfig& config, int max_pushes,
                       const PoseNoise& noise, std::uint64_t seed, std::uint64_t index) {
   TaskOutcome o;
-  const Pusher pusher = planner_pusher(task.physics.pusher);
+  const Pusher pusher = task.physics.pusher;
   std::vector<Push> pushes;
   std::vector<int> targets;
   std::vector<char> movable(task.scene.objects.size(), 0);
@@ -288,7 +288,7 @@ datagen::GeneratorConfig simulation_config(const Model& learned, const EvalPlanS
 
 PlannerSetup planner_setup(const datagen::GeneratorConfig& config) {
   PlannerSetup setup;
-  setup.pusher = planner_pusher(config.pusher);
+  setup.pusher = config.pusher;
   setup.reachable = {{-2.0, -2.0}, {2.0, 2.0}};  // the evaluation has no robot: everything is in reach
   return setup;
 }

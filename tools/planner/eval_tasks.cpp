@@ -98,7 +98,7 @@ bool pusher_meets_fixture(const Vec3& start, const Vec3& end, const Pusher& push
   Object swept;
   swept.position = {0.5 * (start[0] + end[0]), 0.5 * (start[1] + end[1]), start[2]};
   swept.rotation = {c, -s, 0, s, c, 0, 0, 0, 1};
-  swept.size = {pusher.length + travel, pusher.width, pusher.height};
+  swept.size = {pusher.depth + travel, pusher.width, pusher.height};
   const Footprint sf = footprint(swept);
   for (const Object& f : fixtures) {
     const double half_z = resting_height(f);  // half its vertical extent
@@ -193,7 +193,7 @@ Scene execute_pushes(const EvalTask& task, const datagen::GeneratorConfig& confi
                      const std::vector<int>& targets, int* fixture_hits) {
   datagen::PushSimulator sim(task.scene.objects, task.physics, config.settle, config.shortcuts, task.fixtures);
   sim.settle();
-  const Pusher pusher = planner_pusher(task.physics.pusher);
+  const Pusher pusher = task.physics.pusher;
   Scene now = task.scene;
   if (fixture_hits) *fixture_hits = 0;
   for (std::size_t k = 0; k < pushes.size(); ++k) {
@@ -257,7 +257,7 @@ Push heuristic_push(const Scene& scene, const Goal& goal, const Pusher& pusher, 
     lo = std::min(lo, t);
     hi = std::max(hi, t);
   }
-  const double along = std::clamp(lo + m - 0.5 * pusher.length, lo, hi);
+  const double along = std::clamp(lo + m - 0.5 * pusher.depth, lo, hi);
   p.endpoint = {a.position[0] + along * p.direction[0], a.position[1] + along * p.direction[1], pusher.centre_z()};
   return p;
 }

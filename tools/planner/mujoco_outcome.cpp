@@ -18,16 +18,6 @@ datagen::ScenePhysics fixed_physics(const datagen::GeneratorConfig& config) {
   return datagen::draw_physics(config, unused);
 }
 
-Pusher planner_pusher(const datagen::PusherParams& p) {
-  Pusher out;
-  out.length = p.depth;
-  out.width = p.width;
-  out.height = p.height;
-  out.clearance = p.clearance;
-  out.approach = p.approach;
-  return out;
-}
-
 int push_target(const Scene& scene, const Push& push) {
   int nearest = 0;
   double best = std::numeric_limits<double>::infinity();
@@ -45,7 +35,7 @@ MujocoOutcomeModel::MujocoOutcomeModel(const datagen::ScenePhysics& physics, con
     : physics_(physics),
       settle_(settle),
       shortcuts_(shortcuts),
-      pusher_(planner_pusher(physics.pusher)),
+      pusher_(physics.pusher),
       fixtures_(std::move(fixtures)) {}
 
 namespace {

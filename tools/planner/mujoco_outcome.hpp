@@ -10,9 +10,6 @@ namespace pushgn::cli {
 // The generator's physics without domain randomisation (throws Error if `config` randomises).
 datagen::ScenePhysics fixed_physics(const datagen::GeneratorConfig& config);
 
-// The planner's pusher for the generator's pusher parameters.
-Pusher planner_pusher(const datagen::PusherParams& p);
-
 // Simulates every push from its scene (the scene taken to be at rest, settled once and every push
 // started from that state), with the pusher starting as the planner's pusher does, and reads where
 // the boxes settle.

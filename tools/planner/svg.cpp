@@ -89,7 +89,7 @@ void TopDownSvg::push(const Vec3& start, const Push& push, const Pusher& pusher,
   const double n = std::hypot(push.direction[0], push.direction[1]);
   const double c = push.direction[0] / n, s = push.direction[1] / n;
   body.rotation = {c, -s, 0, s, c, 0, 0, 0, 1};
-  body.size = {pusher.length, pusher.width, pusher.height};
+  body.size = {pusher.depth, pusher.width, pusher.height};
   const Footprint f = footprint(body);
   Polygon p;
   p.points.assign(f.vertices.begin(), f.vertices.begin() + f.count);

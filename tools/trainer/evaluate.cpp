@@ -34,7 +34,7 @@ EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
   std::vector<PushRecord> records;
   std::vector<Scene> scenes, predicted;
   std::vector<Push> pushes;
-  std::vector<PusherSize> pusher_sizes;
+  std::vector<Pusher> pusher_sizes;
   std::optional<ScenePushers> pushers;  // a model with pusher inputs gets each push's own
   if (predictor.model().architecture().pusher_inputs) {
     pushers.emplace(source.metadata_json(), request.data, request.pusher, request.pusher_option);

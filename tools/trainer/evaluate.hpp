@@ -18,7 +18,7 @@ struct EvalRequest {
   bool allow_unfinished = false;  // read a dataset still being generated
   // The pusher of pushes whose record gives none (`pushgn eval --pusher`; docs/json-formats.md,
   // "The pusher of a push"), named `pusher_option` in errors; read by models with pusher inputs.
-  std::optional<PusherSize> pusher;
+  std::optional<Pusher> pusher;
   std::string pusher_option = "--pusher";
 };
 

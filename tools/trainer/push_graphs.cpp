@@ -99,7 +99,7 @@ GraphBatch to_graph_batch(const PushBatch& b) {
   return g;
 }
 
-void PushGraphs::add(const PushRecord& record, const PusherSize& pusher) {
+void PushGraphs::add(const PushRecord& record, const Pusher& pusher) {
   if (record.before.objects.size() != record.after.objects.size()) {
     throw Error("push record: " + std::to_string(record.before.objects.size()) + " objects before but " +
                 std::to_string(record.after.objects.size()) + " after");
@@ -218,7 +218,7 @@ std::uint32_t PushGraphs::checksum() const {
   if (!all_boxes) crc = crc32(bytes(before_.shapes), crc);
   if (before_.materials != prior_materials_) crc = crc32(bytes(before_.materials), crc);
   // The pushers only when one differs from the default: data without them keeps its checksum.
-  const PusherSize fallback;
+  const Pusher fallback;
   for (std::size_t i = 0; i < before_.pushers.size(); ++i) {
     if (before_.pushers[i] != static_cast<float>(i % 2 ? fallback.depth : fallback.width)) {
       return crc32(bytes(before_.pushers), crc);

@@ -38,7 +38,7 @@ class PushGraphs {
   // Graphs with boxes as given or in their canonical frames (the model's input convention).
   explicit PushGraphs(BoxFrames frames = BoxFrames::given) : frames_(frames) {}
   // Adds one push record made by `pusher`. Throws Error if before and after differ in object count.
-  void add(const PushRecord& record, const PusherSize& pusher = {});
+  void add(const PushRecord& record, const Pusher& pusher = {});
   // Number of pushes.
   std::int64_t size() const { return before_.graphs(); }
   // Objects of push i.

@@ -13,12 +13,12 @@ namespace {
 
 constexpr double kSameSize = 1e-6;  // m: two sources agree on a pusher within a micrometre
 
-bool same(const PusherSize& a, const PusherSize& b) {
+bool same(const Pusher& a, const Pusher& b) {
   return std::abs(a.width - b.width) <= kSameSize && std::abs(a.depth - b.depth) <= kSameSize;
 }
 
 // Seven digits: two sizes in [0.001, 1] m that differ by more than kSameSize print differently.
-std::string text(const PusherSize& p) {
+std::string text(const Pusher& p) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.7g x %.7g m", p.width, p.depth);
   return buf;
@@ -26,8 +26,8 @@ std::string text(const PusherSize& p) {
 
 }  // namespace
 
-ScenePushers::ScenePushers(const std::string& metadata_json, const std::string& source,
-                           std::optional<PusherSize> option, std::string option_name)
+ScenePushers::ScenePushers(const std::string& metadata_json, const std::string& source, std::optional<Pusher> option,
+                           std::string option_name)
     : source_(source), option_(option), option_name_(std::move(option_name)) {
   if (option_) validate_pusher(*option_, option_name_.empty() ? "pusher" : option_name_.c_str());
   const nlohmann::json j = nlohmann::json::parse(metadata_json, nullptr, false);
@@ -49,7 +49,7 @@ std::string ScenePushers::where(long long line) const {
   return line > 0 ? source_ + ":" + std::to_string(line) : source_;
 }
 
-std::optional<PusherSize> ScenePushers::recorded(const PushRecord& record, long long line) {
+std::optional<Pusher> ScenePushers::recorded(const PushRecord& record, long long line) {
   if (!config_) return std::nullopt;
   if (!per_scene_) return last_;
   if (record.scene_id < 0) {
@@ -68,8 +68,8 @@ std::optional<PusherSize> ScenePushers::recorded(const PushRecord& record, long 
   return last_;
 }
 
-std::optional<PusherSize> ScenePushers::find(const PushRecord& record, long long line) {
-  const std::optional<PusherSize> settings = recorded(record, line);
+std::optional<Pusher> ScenePushers::find(const PushRecord& record, long long line) {
+  const std::optional<Pusher> settings = recorded(record, line);
   const auto settings_text = [&] {
     return "the generator settings' " + text(*settings) +
            (per_scene_ ? " of scene " + std::to_string(record.scene_id) : std::string());
@@ -89,8 +89,8 @@ std::optional<PusherSize> ScenePushers::find(const PushRecord& record, long long
   return settings;
 }
 
-PusherSize ScenePushers::of(const PushRecord& record, long long line) {
-  if (const std::optional<PusherSize> p = find(record, line)) return *p;
+Pusher ScenePushers::of(const PushRecord& record, long long line) {
+  if (const std::optional<Pusher> p = find(record, line)) return *p;
   throw Error(where(line) + ": the pusher of this push is unknown: the record has no \"pusher\"" +
               (option_name_.empty() ? std::string(",") : ", no " + option_name_ + " was given") +
               " and the metadata holds no generator settings (a model with pusher inputs needs it; "

@@ -22,26 +22,26 @@ class ScenePushers {
   // the caller's option, named `option_name` in errors (e.g. "--pusher"); `source` names the file
   // in errors. Throws Error for an option outside validate_pusher's range, unreadable generator
   // settings, or an option that differs from their fixed pusher.
-  ScenePushers(const std::string& metadata_json, const std::string& source,
-               std::optional<PusherSize> option = std::nullopt, std::string option_name = "");
+  ScenePushers(const std::string& metadata_json, const std::string& source, std::optional<Pusher> option = std::nullopt,
+               std::string option_name = "");
   // The pusher of `record`; `line` is its line in a JSON Lines file for errors (0: none). Throws
   // Error when no source gives one, when the record's or the option differs from the generator
   // settings', or for a record without a scene id in data whose pusher is drawn per scene.
-  PusherSize of(const PushRecord& record, long long line = 0);
+  Pusher of(const PushRecord& record, long long line = 0);
   // The same, but nothing where no source gives one (read_dataset: the pusher where it is known).
-  std::optional<PusherSize> find(const PushRecord& record, long long line = 0);
+  std::optional<Pusher> find(const PushRecord& record, long long line = 0);
 
  private:
-  std::optional<PusherSize> recorded(const PushRecord& record, long long line);
+  std::optional<Pusher> recorded(const PushRecord& record, long long line);
   std::string where(long long line) const;
 
   std::string source_;
-  std::optional<PusherSize> option_;
+  std::optional<Pusher> option_;
   std::string option_name_;
   std::optional<datagen::GeneratorConfig> config_;  // empty without generator settings
   bool per_scene_ = false;
   std::optional<long long> last_scene_;
-  PusherSize last_{};
+  Pusher last_{};
 };
 
 }  // namespace pushgn::eval

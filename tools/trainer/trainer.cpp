@@ -58,7 +58,7 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
     eval::PushSource source(path, std::nullopt, data::OpenMode::allow_unfinished);
     std::optional<eval::ScenePushers> pushers;  // only a model with pusher inputs reads them
     if (s.arch.pusher_inputs) pushers.emplace(source.metadata_json(), path);
-    const auto pusher_of = [&](const PushRecord& r) { return pushers ? pushers->of(r, source.line()) : PusherSize{}; };
+    const auto pusher_of = [&](const PushRecord& r) { return pushers ? pushers->of(r, source.line()) : Pusher{}; };
     std::int64_t train = 0, validation = 0, test = 0;
     while (source.next(record)) {
       if (record.scene_id < 0)

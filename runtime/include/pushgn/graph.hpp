@@ -86,16 +86,16 @@ void material_features(const Object& o, float out[kMaterialFeatures]);
 // or in its canonical frame. Throws Error on an invalid push or pusher, an empty scene or one of
 // over kMaxObjects.
 void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
-                       BoxFrames frames = BoxFrames::given, const PusherSize& pusher = {});
+                       BoxFrames frames = BoxFrames::given, const Pusher& pusher = {});
 
 // The same with the relabelling of every object fixed by the caller (one per object): the scene
 // after a push, relabelled as it was before, for training targets.
 void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes,
-                       const PusherSize& pusher = {});
+                       const Pusher& pusher = {});
 
 // One graph per push, all of the same scene and pusher.
 GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes,
-                             BoxFrames frames = BoxFrames::given, const PusherSize& pusher = {});
+                             BoxFrames frames = BoxFrames::given, const Pusher& pusher = {});
 
 }  // namespace pushgn
 #pragma GCC visibility pop

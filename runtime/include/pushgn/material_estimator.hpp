@@ -24,7 +24,7 @@ struct ObservedPush {
   Scene before;
   Push push;
   Scene after;
-  PusherSize pusher;
+  Pusher pusher;
 };
 
 // What the observations say of one object's material: log-normal beliefs, the median and the
@@ -59,7 +59,7 @@ class MaterialEstimator {
   MaterialEstimatorOptions options_;
   std::vector<Scene> scenes_, predicted_;
   std::vector<Push> pushes_;
-  std::vector<PusherSize> pushers_;
+  std::vector<Pusher> pushers_;
 };
 
 }  // namespace pushgn

@@ -249,7 +249,7 @@ struct PredictorOptions {
   CallerThreadPool caller_pool{};  // parallel_for set: run on the caller's pool instead of threads
   // The pusher the predictions are for, read by models with pusher inputs (docs/model.md,
   // "Pusher inputs"); sizes in [0.001, 1] m (checked for every model). Other models ignore it.
-  PusherSize pusher{};
+  Pusher pusher{};
   // Also predict each push's mirror image (the scene mirrored across the vertical plane through
   // the push line, which maps the push onto itself) and return the mean of the two outcomes,
   // mirrored back: positions averaged, rotations the nearest rotation to the mean matrix. The
@@ -293,10 +293,10 @@ class Predictor {
   // The world-frame scene after pushes[i] applied to scenes[i] (equal lengths).
   void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::vector<Scene>& out);
   // The same with push i made by pushers[i] (equal lengths; empty: options().pusher for all).
-  void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::span<const PusherSize> pushers,
+  void predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::span<const Pusher> pushers,
                std::vector<Scene>& out);
   // Changes the pusher later calls predict for (options().pusher); throws Error for a size outside [0.001, 1] m.
-  void set_pusher(const PusherSize& pusher);
+  void set_pusher(const Pusher& pusher);
   // Network output for an already built batch (built with the model's architecture().box_frames);
   // its graphs' object counts are checked as predict checks scenes'.
   void predict_graphs(const GraphBatch& batch, GraphPrediction& out);
@@ -312,8 +312,8 @@ class Predictor {
   struct Workspace;
   // The shared body of the scene-level predict calls (scenes already checked).
   template <class SceneOf>
-  void run_scenes(std::size_t count, SceneOf scene_of, std::span<const Push> pushes,
-                  std::span<const PusherSize> pushers, std::vector<Scene>& out);
+  void run_scenes(std::size_t count, SceneOf scene_of, std::span<const Push> pushes, std::span<const Pusher> pushers,
+                  std::vector<Scene>& out);
   Model model_;
   std::unique_ptr<Workspace> ws_;
 };

@@ -1,4 +1,4 @@
-// The pusher, the arms that move it and the hand trajectory of a push (docs/planner.md).
+// Where a push starts, the arms that move it and the hand trajectory of a push (docs/planner.md).
 #pragma once
 
 #include <span>
@@ -9,14 +9,6 @@
 
 #pragma GCC visibility push(default)  // the public ABI (docs/architecture.md, "Exports")
 namespace pushgn {
-
-// The pusher: a box `length` along d, `width` across, `height` tall, its bottom `clearance`
-// above the table; it starts with its front face `approach` before the target's footprint.
-struct Pusher {
-  double length = 0.03, width = 0.08, height = 0.12, clearance = 0.005, approach = 0.10;
-  // Height of the pusher's centre, the endpoint's z (0.065 m by default).
-  double centre_z() const { return clearance + 0.5 * height; }
-};
 
 // The pusher's centre at the start of a push on `target`: its front face `approach` before the
 // target's footprint along -d; z = pusher.centre_z().

@@ -53,24 +53,27 @@ struct Push {
   Vec3 endpoint{};
 };
 
-// The pusher's footprint as a model with pusher inputs sees it (docs/model.md, "Pusher inputs"):
-// `width` across the push direction, `depth` along it, metres; the data generator's default pusher.
-struct PusherSize {
-  double width = 0.08;
-  double depth = 0.03;
+// The pusher: a box `width` across the push direction d, `depth` along it and `height` tall, its
+// bottom `clearance` above the table; a push starts with its front face `approach` before the
+// target's footprint (metres; the data generator's default pusher). A model with pusher inputs reads
+// its width and depth (docs/model.md, "Pusher inputs"); the planner all of it (docs/planner.md).
+struct Pusher {
+  double width = 0.08, depth = 0.03, height = 0.12, clearance = 0.005, approach = 0.10;
+  // Height of the pusher's centre, a push endpoint's z (0.065 m by default).
+  double centre_z() const { return clearance + 0.5 * height; }
 };
 
-// Throws Error unless both sizes are finite and in [0.001, 1] m (a millimetre to a metre), for
-// every model; `what` names the source in the message.
-void validate_pusher(const PusherSize& pusher, const char* what = "pusher");
+// Throws Error unless the width and depth a model reads are finite and in [0.001, 1] m (a
+// millimetre to a metre), for every model; `what` names the source in the message.
+void validate_pusher(const Pusher& pusher, const char* what = "pusher");
 
 // One recorded push: the scene before, the push, and the scene after (same objects, same order).
 struct PushRecord {
   Scene before;
   Push push;
   Scene after;
-  long long scene_id = -1;           // optional "scene" key; -1 when absent
-  std::optional<PusherSize> pusher;  // optional "pusher" key: the pusher that made the push
+  long long scene_id = -1;       // optional "scene" key; -1 when absent
+  std::optional<Pusher> pusher;  // optional "pusher" key: the width and depth of the pusher that made the push
 };
 
 // The single exception type of the C++ API; what() names the problem.

@@ -246,13 +246,13 @@ void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pus
   predict(scenes, pushes, {}, out);
 }
 
-void Predictor::set_pusher(const PusherSize& pusher) {
+void Predictor::set_pusher(const Pusher& pusher) {
   validate_pusher(pusher, "predictor: pusher");
   ws_->options.pusher = pusher;
 }
 
-void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pushes,
-                        std::span<const PusherSize> pushers, std::vector<Scene>& out) {
+void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pushes, std::span<const Pusher> pushers,
+                        std::vector<Scene>& out) {
   if (scenes.size() != pushes.size())
     throw Error("predict: " + std::to_string(scenes.size()) + " scenes but " + std::to_string(pushes.size()) +
                 " pushes");
@@ -267,14 +267,14 @@ void Predictor::predict(std::span<const Scene> scenes, std::span<const Push> pus
 
 template <class SceneOf>
 void Predictor::run_scenes(std::size_t count, SceneOf scene_of, std::span<const Push> pushes,
-                           std::span<const PusherSize> pushers, std::vector<Scene>& out) {
+                           std::span<const Pusher> pushers, std::vector<Scene>& out) {
   Workspace& w = *ws_;
   const bool mirror = w.options.mirror_average;
   const std::size_t copies = mirror ? 2 : 1;  // graph copies * i + c: the push, then its mirror image
   check_batch_size(*this, count, copies, scene_of);
   w.batch.clear();
   for (std::size_t i = 0; i < count; ++i) {
-    const PusherSize& pusher = pushers.empty() ? w.options.pusher : pushers[i];
+    const Pusher& pusher = pushers.empty() ? w.options.pusher : pushers[i];
     append_push_graph(w.batch, scene_of(i), pushes[i], model_.architecture().box_frames, pusher);
     if (mirror) {
       mirror_scene(push_frame(pushes[i]), scene_of(i), w.mirrored);

@@ -83,7 +83,7 @@ namespace {
 // The graph of `world_scene` in the push frame; object i relabelled by axes[i], or by its
 // canonical axes when `axes` is empty.
 void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, BoxFrames frames,
-                  std::span<const AxisMap> axes, const PusherSize& pusher) {
+                  std::span<const AxisMap> axes, const Pusher& pusher) {
   validate_pusher(pusher, "graph: pusher");
   const std::size_t count = world_scene.objects.size();
   if (count == 0) throw Error("graph: scene has no objects");
@@ -136,7 +136,7 @@ void append_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
 
 }  // namespace
 
-void validate_pusher(const PusherSize& pusher, const char* what) {
+void validate_pusher(const Pusher& pusher, const char* what) {
   for (const auto& [name, v] : {std::pair{"width", pusher.width}, std::pair{"depth", pusher.depth}}) {
     if (!(v >= 0.001 && v <= 1)) {  // NaN fails too
       char got[32];
@@ -147,12 +147,12 @@ void validate_pusher(const PusherSize& pusher, const char* what) {
 }
 
 void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, BoxFrames frames,
-                       const PusherSize& pusher) {
+                       const Pusher& pusher) {
   append_graph(batch, world_scene, push, frames, {}, pusher);
 }
 
 void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes,
-                       const PusherSize& pusher) {
+                       const Pusher& pusher) {
   if (axes.size() != world_scene.objects.size()) {
     throw Error("graph: " + std::to_string(axes.size()) + " axis relabellings for " +
                 std::to_string(world_scene.objects.size()) + " objects");
@@ -161,7 +161,7 @@ void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& 
 }
 
 GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes, BoxFrames frames,
-                             const PusherSize& pusher) {
+                             const Pusher& pusher) {
   GraphBatch batch;
   for (const Push& p : pushes) append_push_graph(batch, world_scene, p, frames, pusher);
   return batch;

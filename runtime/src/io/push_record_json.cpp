@@ -18,9 +18,9 @@ Scene read_objects(const json& j, const std::string& path, const detail::Where& 
 }
 
 // {"width": W, "depth": D}, each a number in validate_pusher's range; other keys are ignored.
-PusherSize read_pusher(const json& j, const detail::Where& where) {
+Pusher read_pusher(const json& j, const detail::Where& where) {
   if (!j.is_object()) throw Error(where("pusher") + ": expected {\"width\": W, \"depth\": D} in metres");
-  PusherSize p;
+  Pusher p;
   for (const auto& [key, value] : {std::pair{"width", &p.width}, std::pair{"depth", &p.depth}}) {
     const json& v = detail::member(j, "pusher", key, where);
     if (!v.is_number()) throw Error(where(detail::child("pusher", key)) + ": expected a number (metres)");

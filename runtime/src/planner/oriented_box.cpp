@@ -41,7 +41,7 @@ OrientedBox box_of(const Object& o) {
 OrientedBox pusher_box(const Vec3& centre, const Vec3& d, const Pusher& pusher) {
   const double n = std::hypot(d[0], d[1]);
   const double c = d[0] / n, s = d[1] / n;
-  return {centre, {c, -s, 0, s, c, 0, 0, 0, 1}, {0.5 * pusher.length, 0.5 * pusher.width, 0.5 * pusher.height}};
+  return {centre, {c, -s, 0, s, c, 0, 0, 0, 1}, {0.5 * pusher.depth, 0.5 * pusher.width, 0.5 * pusher.height}};
 }
 
 bool box_overlaps_triangle(const OrientedBox& box, const Vec3& a, const Vec3& b, const Vec3& c) {

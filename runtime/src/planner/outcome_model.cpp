@@ -27,7 +27,7 @@ void PredictorOutcomeModel::check_object_count(std::size_t objects, const std::s
 
 void PredictorOutcomeModel::set_pusher(const Pusher& pusher) {
   // Only a model that reads the pusher can object to its size.
-  if (predictor_.model().architecture().pusher_inputs) predictor_.set_pusher({pusher.width, pusher.length});
+  if (predictor_.model().architecture().pusher_inputs) predictor_.set_pusher(pusher);
 }
 
 }  // namespace pushgn

@@ -44,7 +44,7 @@ void check_options(const PlanOptions& o) {
 // Throws Error for an impossible setup; returns its obstacles for the collision world.
 const Obstacles& checked_obstacles(const PlannerSetup& s) {
   const Pusher& p = s.pusher;
-  for (double v : {p.length, p.width, p.height}) {
+  for (double v : {p.width, p.depth, p.height}) {
     if (!(v > 0) || !std::isfinite(v)) throw Error("planner: pusher sizes must be finite and > 0");
   }
   if (!(p.clearance >= 0) || !(p.approach >= 0) || !std::isfinite(p.clearance) || !std::isfinite(p.approach)) {

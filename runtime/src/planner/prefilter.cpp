@@ -33,7 +33,7 @@ Verdict prefilter(const CollisionWorld& world, int target, const Push& push, con
 
   const double dx = push.direction[0], dy = push.direction[1];
   const Vec3 dir{dx, dy, 0.0};
-  const double front = 0.5 * pusher.length;
+  const double front = 0.5 * pusher.depth;
   std::array<Vec3, kRaysAcross * kRaysUp> origins;
   for (int i = 0; i < kRaysAcross; ++i) {
     const double across = (-0.5 + static_cast<double>(i) / (kRaysAcross - 1)) * (pusher.width - 2 * kInset);
@@ -51,7 +51,7 @@ Verdict prefilter(const CollisionWorld& world, int target, const Push& push, con
   if (world.has_obstacles()) {
     const Vec3 middle{path.start[0] + 0.5 * path.length * dx, path.start[1] + 0.5 * path.length * dy, path.start[2]};
     Pusher swept = pusher;
-    swept.length += path.length;
+    swept.depth += path.length;
     if (world.box_hits_obstacle(pusher_box(middle, push.direction, swept))) return Verdict::obstacle_in_path;
   }
   const RayHit first = world.first_object_hit(origins, dir, path.length);

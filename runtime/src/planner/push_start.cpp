@@ -19,7 +19,7 @@ Vec3 push_start(const Object& target, const Push& push, const Pusher& pusher) {
     nearest =
         std::min(nearest, (f.vertices[i][0] - push.endpoint[0]) * dx + (f.vertices[i][1] - push.endpoint[1]) * dy);
   }
-  const double back = nearest - pusher.approach - 0.5 * pusher.length;
+  const double back = nearest - pusher.approach - 0.5 * pusher.depth;
   return {push.endpoint[0] + back * dx, push.endpoint[1] + back * dy, pusher.centre_z()};
 }
 

@@ -234,7 +234,7 @@ void decode_payload(std::span<const std::byte> p, Sample& s, const std::string& 
   if (version >= 2) {
     const double width = load_f64(p, 80), depth = load_f64(p, 88);
     const bool unknown = bits_zero(width) && bits_zero(depth);
-    if (!unknown) s.record.pusher = PusherSize{width, depth};
+    if (!unknown) s.record.pusher = Pusher{width, depth};
   }
   s.record.before.objects.resize(n);
   s.record.after.objects.resize(n);
