@@ -8,6 +8,8 @@ namespace pushgn::cli {
 namespace {
 
 constexpr const char* kWeights = "weights/pushgn-general-v3.pgnw";
+// A random model with pusher, shape and material inputs (pushgn random-weights).
+constexpr const char* kShapeWeights = "tests/fuzz/corpus/weights/tiny-shape-material.pgnw";
 
 EvalPlanSettings basic(bool baselines) {
   EvalPlanSettings s;
@@ -68,6 +70,25 @@ TEST(ClosedLoopEvaluation, RefusesSettingsOutOfRange) {
   s = basic(false);
   s.noise_samples = 2;  // without pose noise
   EXPECT_THROW(ClosedLoopEvaluation(Model::load(kWeights), s), Error);
+}
+
+TEST(ClosedLoopEvaluation, TheShapesFamilyNeedsAModelWithShapeInputs) {
+  EvalPlanSettings s = basic(false);
+  s.family = TaskFamily::shapes;
+  try {
+    ClosedLoopEvaluation eval(Model::load(kWeights), s);  // general-v3 reads boxes only
+    ADD_FAILURE() << "a box-only model was given cylinders";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("boxes only"), std::string::npos) << e.what();
+  }
+  // A (random) model with shape inputs plans and executes a mixed task, deterministically.
+  ClosedLoopEvaluation a(Model::load(kShapeWeights), s), b(Model::load(kShapeWeights), s);
+  const TaskReport first = a.run(0), again = b.run(0);
+  EXPECT_GE(first.objects, 2u);
+  EXPECT_EQ(first.goal, again.goal);
+  EXPECT_EQ(first.model.pushes, again.model.pushes);
+  EXPECT_EQ(first.model.predicted_margin, again.model.predicted_margin);
+  EXPECT_EQ(first.model.success, again.model.success);
 }
 
 TEST(WilsonInterval, MatchesHandComputedValues) {

@@ -125,6 +125,37 @@ TEST(EvalTasks, FamiliesHaveTheirObjectCountsAndGoals) {
             cli::make_task(config(), cli::TaskFamily::clutter, 7, 3).scene.objects[0].position);
 }
 
+TEST(EvalTasks, ShapesTasksHaveACylinderAndNamesThatSayTheShape) {
+  EXPECT_EQ(cli::parse_task_family("shapes"), cli::TaskFamily::shapes);
+  int cylinders = 0, lying = 0, boxes = 0;
+  for (std::uint64_t i = 0; i < 6; ++i) {
+    const EvalTask a = cli::make_task(config(), cli::TaskFamily::shapes, 5, i),
+                   b = cli::make_task(config(), cli::TaskFamily::shapes, 5, i);
+    const std::size_t n = a.scene.objects.size();
+    ASSERT_GE(n, 2u);
+    ASSERT_LE(n, 6u);
+    ASSERT_EQ(n, b.scene.objects.size());
+    bool any = false;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Object& o = a.scene.objects[k];
+      EXPECT_EQ(o.position, b.scene.objects[k].position);  // deterministic in (seed, index)
+      const bool cylinder = o.shape == ShapeKind::cylinder;
+      any |= cylinder;
+      cylinders += cylinder, boxes += !cylinder;
+      // A lying cylinder's axis is horizontal; its centre rests at r, a standing one's at h / 2.
+      if (cylinder && std::abs(o.rotation[8]) < 0.5) ++lying;
+      EXPECT_EQ(o.name, (cylinder ? "can" : "box") + std::to_string(k));
+      EXPECT_NEAR(o.position[2], resting_height(o), 3e-3) << o.name << " settled on the table";
+    }
+    EXPECT_TRUE(any) << "task " << i << " has a cylinder";
+    ASSERT_EQ(a.goal.relations.size(), 1u);
+    EXPECT_FALSE(evaluate_goal(a.scene, a.scene, a.goal).satisfied);
+  }
+  EXPECT_GT(boxes, 0);
+  EXPECT_GT(lying, 0);
+  EXPECT_GT(cylinders, lying);  // standing ones too
+}
+
 // Volume enclosed by a closed triangle mesh, positive when its triangles turn counter-clockwise
 // seen from outside (divergence theorem).
 double signed_volume(const TriangleMesh& m) {

@@ -38,7 +38,9 @@ const char* const kEvalplanUsage =
     "  --family F      basic (2-5 boxes, one relation; default), clutter (6-10 boxes, one relation),\n"
     "                  compound (3-5 boxes, two relations sharing their subject; use --max-pushes 3),\n"
     "                  noisy (basic and clutter tasks alternating; --pose-noise 0.005,2 unless given),\n"
-    "                  obstacles (2-5 boxes among 1-3 static fixtures the pusher must not touch)\n"
+    "                  obstacles (2-5 boxes among 1-3 static fixtures the pusher must not touch),\n"
+    "                  shapes (2-6 boxes and cylinders, standing and lying, at least one cylinder;\n"
+    "                  needs a model with shape inputs)\n"
     "  --pose-noise M,DEG  perturb every observed box at every (re)planning step: Gaussian, M metres\n"
     "                  in x and y, DEG degrees about the vertical; execution uses the true poses\n"
     "  --noise-samples M  tell the model's planner the pose noise: it also predicts every candidate\n"
@@ -111,7 +113,11 @@ int run_evalplan(const std::vector<std::string>& argv) {
   nlohmann::json rows = nlohmann::json::array();
   for (long long t = first; t < first + tasks; ++t) {
     const TaskReport r = eval.run(t, trace);
-    std::string line = "task " + std::to_string(t) + ": " + std::to_string(r.objects) + " boxes, " +
+    const std::string objects = r.cylinders == 0 ? std::to_string(r.objects) + " boxes, "
+                                                 : std::to_string(r.objects - r.cylinders) + " boxes and " +
+                                                       std::to_string(r.cylinders) + " cylinders (" +
+                                                       std::to_string(r.lying) + " lying), ";
+    std::string line = "task " + std::to_string(t) + ": " + objects +
                        (r.fixtures ? std::to_string(r.fixtures) + " fixtures, " : std::string()) + r.goal +
                        ", feasible " + (r.feasible ? "yes" : "no") + "; model: predicted " +
                        (r.model.predicted ? "yes" : "no") + ", MuJoCo " + (r.model.success ? "yes" : "no") +

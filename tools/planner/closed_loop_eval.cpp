@@ -225,6 +225,8 @@ nlohmann::json TaskReport::json() const {
   nlohmann::json row = {{"task", task},
                         {"objects", objects},
                         {"fixtures", fixtures},
+                        {"cylinders", cylinders},
+                        {"lying_cylinders", lying},
                         {"goal", goal},
                         {"feasible", feasible},
                         {"oracle_pushes", oracle_pushes},
@@ -283,6 +285,7 @@ datagen::GeneratorConfig simulation_config(const Model& learned, const EvalPlanS
   // The model is checked in the physics it learned, unless asked otherwise.
   config.physics.elliptic_cones = s.elliptic_cones.value_or(
       trained_on_elliptic_cones(learned.params().metadata_json).value_or(config.physics.elliptic_cones));
+  if (s.family == TaskFamily::shapes) config.settle.max_time = kShapesSettleTime;
   return config;
 }
 
@@ -297,6 +300,9 @@ PlannerSetup planner_setup(const datagen::GeneratorConfig& config) {
 
 ClosedLoopEvaluation::ClosedLoopEvaluation(Model learned, const EvalPlanSettings& settings) {
   const EvalPlanSettings s = checked(settings);
+  if (s.family == TaskFamily::shapes && !learned.architecture().shape_inputs) {
+    throw Error("the shapes family has cylinders, and this model reads boxes only (it has no shape inputs)");
+  }
   const datagen::GeneratorConfig config = simulation_config(learned, s);
   impl_ = std::make_unique<Impl>(std::move(learned), s, config, planner_setup(config));
   Impl& m = *impl_;
@@ -321,6 +327,11 @@ TaskReport ClosedLoopEvaluation::run(long long t, std::FILE* trace) {
   TaskReport r;
   r.task = t;
   r.objects = task.scene.objects.size();
+  for (const Object& o : task.scene.objects) {
+    if (o.shape != ShapeKind::cylinder) continue;
+    ++r.cylinders;
+    r.lying += std::abs(o.rotation[8]) < 0.5;  // the axis (object z) nearer horizontal than vertical
+  }
   r.fixtures = task.obstacles.boxes.size() + task.obstacles.meshes.size();
   r.goal = goal_to_string(task.goal, task.scene);
   MujocoOutcomeModel mujoco(task.physics, m.config.settle, m.config.shortcuts, task.fixtures);

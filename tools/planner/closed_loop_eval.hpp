@@ -71,6 +71,7 @@ struct EvalPlanSettings {
 struct TaskReport {
   long long task = 0;
   std::size_t objects = 0, fixtures = 0;
+  std::size_t cylinders = 0, lying = 0;  // of the objects: cylinders, and those of them lying on their side
   std::string goal;
   bool feasible = false;
   std::size_t oracle_pushes = 0;

@@ -30,9 +30,9 @@ Relation draw_relation(datagen::Rng& rng, int n, int subject, int avoid) {
   return r;
 }
 
-// Settled boxes of `params`; a region too small for them is grown by a quarter, up to 4 times.
-std::vector<Object> settled_boxes(datagen::SceneParams params, const datagen::GeneratorConfig& config,
-                                  const datagen::ScenePhysics& physics, datagen::Rng& rng) {
+// Settled objects of `params`; a region too small for them is grown by a quarter, up to 4 times.
+std::vector<Object> settled_objects(datagen::SceneParams params, const datagen::GeneratorConfig& config,
+                                    const datagen::ScenePhysics& physics, datagen::Rng& rng) {
   for (int grow = 0;; ++grow) {
     try {
       datagen::PushSimulator sim(datagen::sample_objects(params, rng), physics, config.settle, config.shortcuts);
@@ -89,6 +89,18 @@ TriangleMesh l_fixture(const Object& b, std::vector<Object>& boxes) {
   return m;
 }
 
+// How far an object reaches from its centre on the table: an upright box's half diagonal (the
+// heuristic's figure before cylinders, kept to the bit), otherwise its footprint's farthest vertex.
+double table_reach(const Object& o) {
+  if (o.shape == ShapeKind::box) return 0.5 * std::hypot(o.size[0], o.size[1]);
+  const Footprint f = footprint(o);
+  double reach = 0;
+  for (int i = 0; i < f.count; ++i) {
+    reach = std::max(reach, std::hypot(f.vertices[i][0] - o.position[0], f.vertices[i][1] - o.position[1]));
+  }
+  return reach;
+}
+
 }  // namespace
 
 bool pusher_meets_fixture(const Vec3& start, const Vec3& end, const Pusher& pusher,
@@ -121,16 +133,18 @@ const char* task_family_name(TaskFamily family) {
       return "noisy";
     case TaskFamily::obstacles:
       return "obstacles";
+    case TaskFamily::shapes:
+      return "shapes";
   }
   return "unknown";
 }
 
 TaskFamily parse_task_family(const std::string& name) {
-  for (TaskFamily f :
-       {TaskFamily::basic, TaskFamily::clutter, TaskFamily::compound, TaskFamily::noisy, TaskFamily::obstacles}) {
+  for (TaskFamily f : {TaskFamily::basic, TaskFamily::clutter, TaskFamily::compound, TaskFamily::noisy,
+                       TaskFamily::obstacles, TaskFamily::shapes}) {
     if (name == task_family_name(f)) return f;
   }
-  throw Error("unknown task family '" + name + "' (basic, clutter, compound, noisy or obstacles)");
+  throw Error("unknown task family '" + name + "' (basic, clutter, compound, noisy, obstacles or shapes)");
 }
 
 EvalTask make_task(const datagen::GeneratorConfig& config, TaskFamily family, std::uint64_t seed, std::uint64_t index) {
@@ -149,11 +163,23 @@ EvalTask make_task(const datagen::GeneratorConfig& config, TaskFamily family, st
     // The fixtures are drawn as boxes of the scene (so nothing overlaps) and frozen after settling.
     fixtures = static_cast<int>(rng.integer(1, 3));
     params.min_objects = params.max_objects = static_cast<int>(rng.integer(2, 5)) + fixtures;
+  } else if (family == TaskFamily::shapes) {
+    params.min_objects = 2, params.max_objects = 6;
+    params.cylinders = kShapesCylinderShare, params.lying = kShapesLyingShare;
   } else {
     params.min_objects = std::max(params.min_objects, 2);
     params.max_objects = std::max(params.max_objects, params.min_objects);
   }
-  task.scene.objects = settled_boxes(params, config, task.physics, rng);
+  task.scene.objects = settled_objects(params, config, task.physics, rng);
+  // The shapes family redraws (on the same stream) until a cylinder is among the objects.
+  const auto has_cylinder = [&] {
+    return std::any_of(task.scene.objects.begin(), task.scene.objects.end(),
+                       [](const Object& o) { return o.shape == ShapeKind::cylinder; });
+  };
+  for (int redraw = 0; family == TaskFamily::shapes && !has_cylinder(); ++redraw) {
+    if (redraw == 100) throw Error("shapes task: no cylinder in 100 draws");
+    task.scene.objects = settled_objects(params, config, task.physics, rng);
+  }
   if (fixtures > 0) {
     const std::size_t movable = task.scene.objects.size() - static_cast<std::size_t>(fixtures);
     task.obstacles.meshes.push_back(l_fixture(task.scene.objects[movable], task.fixtures));
@@ -165,7 +191,10 @@ EvalTask make_task(const datagen::GeneratorConfig& config, TaskFamily family, st
     task.scene.objects.resize(movable);
   }
   const int n = static_cast<int>(task.scene.objects.size());
-  for (int i = 0; i < n; ++i) task.scene.objects[i].name = "box" + std::to_string(i);
+  for (int i = 0; i < n; ++i) {
+    task.scene.objects[i].name =
+        (task.scene.objects[i].shape == ShapeKind::cylinder ? "can" : "box") + std::to_string(i);
+  }
   // Redraw until the goal does not hold yet; a scene where every goal holds keeps the last.
   for (int attempt = 0; attempt < 100; ++attempt) {
     const Relation first = draw_relation(rng, n, -1, -1);
@@ -231,8 +260,8 @@ Push heuristic_push(const Scene& scene, const Goal& goal, const Pusher& pusher, 
                                                              : -90.0;
     const double c = std::cos(centre * M_PI / 180), s = std::sin(centre * M_PI / 180);
     const Vec3 u{c * frame.right[0] + s * frame.forward[0], c * frame.right[1] + s * frame.forward[1], 0};
-    // Far enough for the footprints to clear: the current distance, or both half diagonals plus 2 cm.
-    const double clear = 0.5 * std::hypot(a.size[0], a.size[1]) + 0.5 * std::hypot(b.size[0], b.size[1]) + 0.02;
+    // Far enough for the footprints to clear: the current distance, or both reaches plus 2 cm.
+    const double clear = table_reach(a) + table_reach(b) + 0.02;
     const double reach = std::max(dist, clear);
     gx = b.position[0] + reach * u[0];
     gy = b.position[1] + reach * u[1];

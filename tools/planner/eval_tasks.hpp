@@ -28,10 +28,20 @@ struct EvalTask {
 //   compound:  3-5 boxes, two relations sharing their subject, not both holding yet;
 //   noisy:     basic tasks at even indices, clutter tasks at odd ones (run with pose noise);
 //   obstacles: 2-5 boxes and 1-3 static fixtures among them (an L-shaped one given to the planner
-//              as a mesh, the others boxes), one relation, stay-put on.
-enum class TaskFamily { basic, clutter, compound, noisy, obstacles };
+//              as a mesh, the others boxes), one relation, stay-put on;
+//   shapes:    2-6 objects, at least one a cylinder (each object one with chance
+//              kShapesCylinderShare, a cylinder lying with chance kShapesLyingShare), one relation,
+//              stay-put on.
+enum class TaskFamily { basic, clutter, compound, noisy, obstacles, shapes };
 
-// "basic", "clutter", "compound", "noisy" or "obstacles".
+// The shapes family's draws: the data spec v4's lying share (docs/data-spec-v4.md), more cylinders.
+inline constexpr double kShapesCylinderShare = 0.5;
+inline constexpr double kShapesLyingShare = 0.4;
+// How long the shapes family lets a scene settle after a push (s; v4's --settle-time): a rolling
+// cylinder takes longer than the 1 s boxes need.
+inline constexpr double kShapesSettleTime = 3.0;
+
+// "basic", "clutter", "compound", "noisy", "obstacles" or "shapes".
 const char* task_family_name(TaskFamily family);
 // Parses a family name; throws Error listing the names otherwise.
 TaskFamily parse_task_family(const std::string& name);
