@@ -12,12 +12,12 @@ ROOT = pathlib.Path(__file__).resolve().parent
 
 
 class CMakeBuild(build_ext):
-    """Configures the repository without its tests, builds the module and copies it in place."""
+    """Configures the repository without its tests and tools (no MuJoCo), builds the module and copies it in place."""
 
     def build_extension(self, ext):
         build = pathlib.Path(self.build_temp).resolve() / "cmake"
         subprocess.run(["cmake", "-S", str(ROOT), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release",
-                        "-DPUSHGN_BUILD_TESTS=OFF", f"-DPython_EXECUTABLE={sys.executable}"], check=True)
+                        "-DPUSHGN_BUILD_TESTS=OFF", "-DPUSHGN_BUILD_TOOLS=OFF", f"-DPython_EXECUTABLE={sys.executable}"], check=True)
         subprocess.run(["cmake", "--build", str(build), "--target", "pushgn_python", "-j", str(os.cpu_count() or 1)],
                        check=True)
         built = next((build / "python" / "pushgn").glob("_pushgn*.so"))

@@ -19,6 +19,11 @@ if(PUSHGN_BUILD_TESTS)
   # pytest over the module of this build, from the source tree (the tests read weights/ and examples/).
   add_test(NAME python.pytest COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
-                       "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PUSHGN_CLI=$<TARGET_FILE:pushgn_cli>")
+  # The tests that compare with the CLI are skipped where it was not built (PUSHGN_BUILD_TOOLS=OFF).
+  if(TARGET pushgn_cli)
+    set_tests_properties(python.pytest PROPERTIES ENVIRONMENT
+                         "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};PUSHGN_CLI=$<TARGET_FILE:pushgn_cli>")
+  else()
+    set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}")
+  endif()
 endif()

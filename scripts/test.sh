@@ -36,7 +36,10 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 # libraries alone, built again with BUILD_SHARED_LIBS): find_package(pushgn) and pkg-config, C and
 # C++, prediction without the planner or Embree.
 bash scripts/consumer-check.sh build build/install
+# The same build has no tools (no MuJoCo, no LibTorch, no CLI): its tests show that the kernels,
+# runtime, planner and Python module need none (docs/architecture.md, "Tools libraries and MuJoCo").
 cmake -S . -B build/shared -DCMAKE_BUILD_TYPE=Release -DPUSHGN_WERROR=ON -DBUILD_SHARED_LIBS=ON \
-      -DPUSHGN_BUILD_TOOLS=OFF -DPUSHGN_BUILD_PYTHON=OFF >/dev/null
+      -DPUSHGN_BUILD_TOOLS=OFF >/dev/null
 cmake --build build/shared -j"$jobs" >/dev/null
+ctest --test-dir build/shared --output-on-failure -j"$jobs"
 bash scripts/consumer-check.sh build/shared build/install-shared

@@ -10,9 +10,15 @@ function(pushgn_add_test name)
   target_link_libraries(${name} PRIVATE pushgn pushgn_planner GTest::gtest GTest::gtest_main ${ARG_LIBS})
   # Tests may look inside the runtime (its private headers) to check internals.
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src ${PROJECT_SOURCE_DIR}/tests)
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "PUSHGN_CLI=$<TARGET_FILE:pushgn_cli>")
+  if(TARGET pushgn_cli)
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                         PROPERTIES ENVIRONMENT "PUSHGN_CLI=$<TARGET_FILE:pushgn_cli>")
+  else()
+    gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
+
+# --- Built with or without the tools (no MuJoCo, no CLI needed) ---
 
 pushgn_add_test(runtime_tests
   SOURCES
@@ -30,9 +36,6 @@ pushgn_add_test(runtime_tests
     unit/test_json.cpp
     unit/test_c_api.cpp
   LIBS Eigen3::Eigen nlohmann_json::nlohmann_json)
-
-pushgn_add_test(cli_tests SOURCES unit/test_cli.cpp)
-add_dependencies(cli_tests pushgn_cli)
 
 # The shared libraries' exported names (docs/architecture.md, "Exports"). A static build checks
 # shared copies linked from the static libraries' own objects, as a shared build links them.
@@ -55,12 +58,61 @@ target_compile_definitions(export_tests PRIVATE PUSHGN_RUNTIME_LIBRARY="$<TARGET
                                                 PUSHGN_PUBLIC_HEADERS="${PROJECT_SOURCE_DIR}/runtime/include/pushgn")
 add_dependencies(export_tests ${exports_runtime} ${exports_planner})
 
-# The push dataset format and tools, and the MuJoCo data generator (tests/datagen/).
+# The push dataset format (tests/datagen/test_dataset_*: no simulator).
 pushgn_add_test(dataset_tests
   SOURCES
     datagen/test_dataset_format.cpp
     datagen/test_dataset_stats.cpp
   LIBS pushgn_dataset)
+
+# The planner: relations, goals, pre-filters, planning with an analytic model, C API, CLI.
+pushgn_add_test(planner_tests
+  SOURCES
+    planner/test_relations.cpp
+    planner/test_goal_parser.cpp
+    planner/test_prefilter.cpp
+    planner/test_planning_scene.cpp
+    planner/test_planner.cpp
+    planner/test_observation_filter.cpp
+    planner/test_c_api_planner.cpp
+  LIBS nlohmann_json::nlohmann_json)
+
+# SIMD kernels and the batched executor (tests/kernels/).
+add_subdirectory(kernels)
+
+# Every worked example in a public header, compiled and run from the source tree.
+add_executable(pushgn_extract_example header_examples/extract_example.cpp)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/header_examples)
+# pushgn_header_example(HEADER c|cpp): a program and a test HeaderExample.<header>.
+function(pushgn_header_example header lang)
+  string(REPLACE "." "_" name "example_${header}")
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/header_examples/${name}.${lang})
+  set(path ${PROJECT_SOURCE_DIR}/runtime/include/pushgn/${header})
+  add_custom_command(OUTPUT ${src} COMMAND pushgn_extract_example ${path} ${src} ${lang}
+                     DEPENDS pushgn_extract_example ${path} COMMENT "worked example of ${header}")
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE pushgn pushgn_planner)
+  target_compile_options(${name} PRIVATE -Wno-unused)  # examples show values they do not use
+  add_test(NAME HeaderExample.${header} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endfunction()
+pushgn_header_example(pushgn.hpp cpp)
+pushgn_header_example(planner.hpp cpp)
+pushgn_header_example(byte_io.hpp cpp)
+pushgn_header_example(shape.hpp cpp)
+pushgn_header_example(node_inputs.hpp cpp)
+pushgn_header_example(pushgn.h c)
+pushgn_header_example(pushgn_planner.h c)
+
+# --- The tools' tests: the CLI, the MuJoCo generator, evaluation, trainers, benchmarks ---
+if(NOT PUSHGN_BUILD_TOOLS)
+  message(STATUS "PUSHGN_BUILD_TOOLS=OFF: the kernel, runtime, planner and dataset tests only")
+  return()
+endif()
+
+pushgn_add_test(cli_tests SOURCES unit/test_cli.cpp)
+add_dependencies(cli_tests pushgn_cli)
+
+# The MuJoCo data generator and its command (tests/datagen/).
 pushgn_add_test(datagen_tests
   SOURCES
     datagen/test_generate.cpp
@@ -117,17 +169,7 @@ if(TARGET pushgn_trainer)
     LIBS pushgn_trainer pushgn_native_trainer)
 endif()
 
-# The planner: relations, goals, pre-filters, planning with an analytic model, C API, CLI.
-pushgn_add_test(planner_tests
-  SOURCES
-    planner/test_relations.cpp
-    planner/test_goal_parser.cpp
-    planner/test_prefilter.cpp
-    planner/test_planning_scene.cpp
-    planner/test_planner.cpp
-    planner/test_observation_filter.cpp
-    planner/test_c_api_planner.cpp
-  LIBS nlohmann_json::nlohmann_json)
+# The planner's commands and the MuJoCo evaluation.
 pushgn_add_test(planner_cli_tests SOURCES planner/test_plan_cli.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(planner_cli_tests pushgn_cli)
 pushgn_add_test(estimate_cli_tests SOURCES unit/test_estimate_cli.cpp LIBS nlohmann_json::nlohmann_json)
@@ -138,35 +180,9 @@ if(TARGET pushgn_bullet_push)  # the second engine of pushgn-bench-bullet (bench
   pushgn_add_test(bullet_push_tests SOURCES planner/test_bullet_push.cpp LIBS pushgn_bullet_push)
 endif()
 
-# SIMD kernels and the batched executor (tests/kernels/).
-add_subdirectory(kernels)
-
 if(PUSHGN_FUZZ)
   add_subdirectory(fuzz)
 endif()
-
-# Every worked example in a public header, compiled and run from the source tree.
-add_executable(pushgn_extract_example header_examples/extract_example.cpp)
-file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/header_examples)
-# pushgn_header_example(HEADER c|cpp): a program and a test HeaderExample.<header>.
-function(pushgn_header_example header lang)
-  string(REPLACE "." "_" name "example_${header}")
-  set(src ${CMAKE_CURRENT_BINARY_DIR}/header_examples/${name}.${lang})
-  set(path ${PROJECT_SOURCE_DIR}/runtime/include/pushgn/${header})
-  add_custom_command(OUTPUT ${src} COMMAND pushgn_extract_example ${path} ${src} ${lang}
-                     DEPENDS pushgn_extract_example ${path} COMMENT "worked example of ${header}")
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE pushgn pushgn_planner)
-  target_compile_options(${name} PRIVATE -Wno-unused)  # examples show values they do not use
-  add_test(NAME HeaderExample.${header} COMMAND ${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-endfunction()
-pushgn_header_example(pushgn.hpp cpp)
-pushgn_header_example(planner.hpp cpp)
-pushgn_header_example(byte_io.hpp cpp)
-pushgn_header_example(shape.hpp cpp)
-pushgn_header_example(node_inputs.hpp cpp)
-pushgn_header_example(pushgn.h c)
-pushgn_header_example(pushgn_planner.h c)
 
 # MPI (docs/cluster.md): only where the CLI was built with it.
 get_property(pushgn_with_mpi GLOBAL PROPERTY PUSHGN_WITH_MPI)

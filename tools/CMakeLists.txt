@@ -1,6 +1,23 @@
-# Command-line tools.
+# The tools' libraries that need no simulator (the dataset, the generator's settings, accuracy
+# evaluation, plan pictures: what the Python module and the tests read recorded data and draw plans
+# with), then, with PUSHGN_BUILD_TOOLS, the command-line tools, the MuJoCo generator and the trainers.
 add_subdirectory(dataset)
-add_subdirectory(datagen)
+add_subdirectory(datagen)  # pushgn_datagen_spec; pushgn_datagen (MuJoCo) with the tools
+# Accuracy evaluation (`pushgn eval`, Python's eval); scene_pushers: each recorded scene's pusher
+# from the generator settings.
+add_library(pushgn_accuracy STATIC trainer/accuracy.cpp trainer/evaluate.cpp trainer/push_source.cpp
+            trainer/scene_pushers.cpp)
+target_include_directories(pushgn_accuracy PUBLIC ${PROJECT_SOURCE_DIR}/tools)
+target_link_libraries(pushgn_accuracy PUBLIC pushgn pushgn_dataset pushgn_datagen_spec nlohmann_json::nlohmann_json)
+# Pictures of plans (SVG): the planner only, so that the Python module can draw them too.
+add_library(pushgn_pictures STATIC planner/plan_picture.cpp planner/svg.cpp)
+target_include_directories(pushgn_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pushgn_pictures PUBLIC pushgn_planner)
+if(NOT PUSHGN_BUILD_TOOLS)
+  return()
+endif()
+
+# Command-line tools.
 add_executable(pushgn_cli
   cli/args.cpp
   cli/cmd_convert.cpp
@@ -37,11 +54,7 @@ else()
   message(STATUS "MPI not found or PUSHGN_MPI=OFF: pushgn runs in one process only")
 endif()
 
-# The planner's commands (plan, render, evalplan), their pictures and the MuJoCo evaluation.
-# Pictures of plans (SVG): the planner only, so that the Python module can draw them too.
-add_library(pushgn_pictures STATIC planner/plan_picture.cpp planner/svg.cpp)
-target_include_directories(pushgn_pictures PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(pushgn_pictures PUBLIC pushgn_planner)
+# The planner's commands (plan, render, evalplan) and the MuJoCo evaluation.
 add_library(pushgn_planner_tools STATIC planner/closed_loop_eval.cpp planner/eval_tasks.cpp planner/mujoco_outcome.cpp
             planner/training_physics.cpp)
 target_include_directories(pushgn_planner_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -49,5 +62,5 @@ target_link_libraries(pushgn_planner_tools PUBLIC pushgn_planner pushgn_pictures
 target_sources(pushgn_cli PRIVATE cli/cmd_evalplan.cpp cli/cmd_plan.cpp cli/cmd_render.cpp)
 target_link_libraries(pushgn_cli PRIVATE pushgn_planner_tools)
 
-# Accuracy evaluation and the optional LibTorch trainer.
+# The trainers and the optional LibTorch one.
 add_subdirectory(trainer)

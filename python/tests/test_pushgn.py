@@ -12,6 +12,8 @@ import pushgn
 
 WEIGHTS = "weights/pushgn-general-v3.pgnw"
 SCENE = "examples/two_boxes.json"
+# The tests that compare with the command-line tool, which a build without the tools lacks.
+needs_cli = pytest.mark.skipif("PUSHGN_CLI" not in os.environ, reason="pushgn CLI not built (PUSHGN_CLI unset)")
 
 
 @pytest.fixture(scope="module")
@@ -50,6 +52,7 @@ def test_pusher_option(model):
         pushgn.Predictor(model, pusher=(float("nan"), 0.03))
 
 
+@needs_cli
 def test_predict_matches_the_cli_bytes(model):
     # The CLI prints doubles with round-trip precision: equal floats are equal bytes.
     push = "1,0.2,0;0.47,0.01,0.065"
@@ -65,6 +68,7 @@ def test_predict_matches_the_cli_bytes(model):
         assert rot[0, i].reshape(9).tolist() == o["rotation"]
 
 
+@needs_cli
 def test_mirror_average_matches_the_cli_bytes(model):
     # The same option through the CLI and Python; and it changes the prediction.
     push = "1,0.2,0;0.47,0.01,0.065"
@@ -150,6 +154,7 @@ def eleven_boxes():
                         np.full((n, 3), 0.1), [f"box{i}" for i in range(n)])
 
 
+@needs_cli
 def test_untrained_object_counts_are_refused_unless_allowed(model, tmp_path):
     # The shipped model was trained on 1-10 boxes (its metadata says so): 11 are refused, naming
     # the count, the range and the keyword; allow_untrained_object_counts=True predicts them as the
@@ -313,6 +318,7 @@ def test_the_example_script_runs(tmp_path):
 DATA = "tests/data/regression-general-v2.pgnd"
 
 
+@needs_cli
 def test_eval_equals_the_cli_and_an_independent_computation(model):
     cli = json.loads(subprocess.run([os.environ["PUSHGN_CLI"], "eval", "--json", "--weights", WEIGHTS, "--data", DATA,
                                      "--split", "test"], check=True, capture_output=True, text=True).stdout)
@@ -370,6 +376,7 @@ def test_eval_equals_the_cli_and_an_independent_computation(model):
         pushgn.eval(model, "tests/data/regression-test.pgnd", boxes="off-base")
 
 
+@needs_cli
 def test_eval_and_read_dataset_take_a_pusher_for_records_without_one(tmp_path):
     # JSON Lines converted from the one-pusher regression set, its pushers taken out: unknown to a
     # model with pusher inputs unless pusher= says it (then as the CLI's --pusher, and the
@@ -423,6 +430,7 @@ def test_eval_and_read_dataset_take_a_pusher_for_records_without_one(tmp_path):
         pushgn.eval(WEIGHTS, str(stripped), pusher=(0.08,))
 
 
+@needs_cli
 def test_scene_names_must_differ_as_in_scene_files(tmp_path):
     # The library's check behind both: the same message as the CLI's scene reader.
     scene = pushgn.load_scene(SCENE)
@@ -458,6 +466,7 @@ def untimed(plan_json):
     return doc
 
 
+@needs_cli
 def test_plan_with_obstacles_and_region_equals_the_cli(model):
     path = "examples/blocked_box.json"
     goal = "right_of(brown_box, orange_box)"
@@ -536,6 +545,7 @@ def test_the_module_needs_no_simulator():
     assert "libtorch" not in loaded
 
 
+@needs_cli
 def test_cylinders_and_material_through_scene_json_and_a_shape_model(tmp_path):
     # A can and a lying bottle beside a box, material partly told (docs/model.md, "Shape inputs",
     # "Material inputs"); NaN is unknown.

@@ -1,8 +1,5 @@
-# Accuracy evaluation (no Torch; used by `pushgn eval`) and the LibTorch trainer (optional).
-# scene_pushers: each recorded scene's pusher from the generator settings (pushgn_datagen_spec: no MuJoCo).
-add_library(pushgn_accuracy STATIC accuracy.cpp evaluate.cpp push_source.cpp scene_pushers.cpp)
-target_include_directories(pushgn_accuracy PUBLIC ${PROJECT_SOURCE_DIR}/tools)
-target_link_libraries(pushgn_accuracy PUBLIC pushgn pushgn_dataset pushgn_datagen_spec nlohmann_json::nlohmann_json)
+# The trainers: the native one (no Torch) and the LibTorch one (optional). pushgn_accuracy, which
+# validation uses, is built by tools/CMakeLists.txt with the libraries that need no simulator.
 
 # Training data in memory: push graphs, batching, normalisation statistics (no Torch).
 add_library(pushgn_train_data STATIC push_graphs.cpp)
