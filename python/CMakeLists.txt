@@ -4,8 +4,15 @@ if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, whose python3-numpy the tests use
 endif()
 set(PYBIND11_FINDPYTHON ON)
-find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
-find_package(pybind11 CONFIG REQUIRED)
+find_package(Python COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(NOT Python_FOUND OR NOT pybind11_FOUND)  # the demo's lean install (scripts/install-deps.sh --planning)
+  message(STATUS "Python development files or pybind11 not found (Debian: python3-dev, pybind11-dev): "
+                 "the Python module is not built")
+  return()
+endif()
 pybind11_add_module(pushgn_python MODULE src/module.cpp src/scene_bindings.cpp src/predictor_bindings.cpp
                     src/planner_bindings.cpp src/eval_bindings.cpp)
 target_link_libraries(pushgn_python PRIVATE pushgn pushgn_planner pushgn_pictures pushgn_accuracy)

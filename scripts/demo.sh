@@ -3,7 +3,7 @@
 # weights: "the brown box right of the orange box, nothing else disturbed".
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh
+bash scripts/build.sh --planning  # the planning packages and the CLI only; test.sh adds the rest
 weights=weights/pushgn-general-v3.pgnw
 if [ ! -f "$weights" ]; then
   # Before trained weights ship, run the same pipeline on an untrained model and say so.

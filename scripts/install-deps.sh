@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages pushgn builds and tests with; does nothing if all are present.
+#   scripts/install-deps.sh              everything: the tests, trainers, benchmark peers, Python, MPI
+#   scripts/install-deps.sh --planning   what the library, the planner and the CLI need (the demo)
 set -euo pipefail
 
+planning=(
+  build-essential cmake pkgconf
+  libeigen3-dev nlohmann-json3-dev libembree-dev
+  libmujoco-dev  # the CLI's generator, `evalplan` and `plan --physics`
+)
 packages=(
   build-essential cmake git pkgconf clang clang-format-14 libclang-rt-14-dev
   libeigen3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
@@ -14,6 +21,10 @@ packages=(
   # MPI, optional for the build (docs/cluster.md) and installed here so that CI runs its tests.
   libopenmpi-dev openmpi-bin
 )
+
+if [ "${1:-}" = "--planning" ]; then
+  packages=("${planning[@]}")
+fi
 
 missing=()
 for p in "${packages[@]}"; do

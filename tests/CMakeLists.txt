@@ -1,5 +1,9 @@
 # Test suite: GoogleTest executables registered with CTest.
-find_package(GTest REQUIRED)
+find_package(GTest QUIET)
+if(NOT GTest_FOUND)  # the demo's lean install (scripts/install-deps.sh --planning)
+  message(STATUS "GoogleTest not found (Debian: libgtest-dev): the tests are not built")
+  return()
+endif()
 include(GoogleTest)
 
 # pushgn_add_test(NAME SOURCES... [LIBS libs...]): one GoogleTest executable; its tests run

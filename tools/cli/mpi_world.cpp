@@ -14,7 +14,9 @@
 namespace pushgn::cli {
 namespace {
 
-bool g_joined = false;
+#ifdef PUSHGN_WITH_MPI
+bool g_joined = false;  // this process called MPI_Init
+#endif
 
 // Launchers set these for their processes: Open MPI's mpirun, PMIx (srun --mpi=pmix, mpirun of
 // Open MPI 4 and 5), PMI-1/2 (MPICH's hydra, srun --mpi=pmi2).
