@@ -36,10 +36,15 @@ ctest --test-dir build --output-on-failure -j"$jobs"
 # libraries alone, built again with BUILD_SHARED_LIBS): find_package(pushgn) and pkg-config, C and
 # C++, prediction without the planner or Embree.
 bash scripts/consumer-check.sh build build/install
-# The same build has no tools (no MuJoCo, no LibTorch, no CLI): its tests show that the kernels,
-# runtime, planner and Python module need none (docs/architecture.md, "Tools libraries and MuJoCo").
 cmake -S . -B build/shared -DCMAKE_BUILD_TYPE=Release -DPUSHGN_WERROR=ON -DBUILD_SHARED_LIBS=ON \
-      -DPUSHGN_BUILD_TOOLS=OFF >/dev/null
+      -DPUSHGN_BUILD_TOOLS=OFF -DPUSHGN_BUILD_TESTS=OFF -DPUSHGN_BUILD_PYTHON=OFF >/dev/null
 cmake --build build/shared -j"$jobs" >/dev/null
-ctest --test-dir build/shared --output-on-failure -j"$jobs"
 bash scripts/consumer-check.sh build/shared build/install-shared
+
+# Without the tools (no MuJoCo, no LibTorch, no CLI): the kernel, runtime, planner, dataset and
+# Python tests build and pass, so none of them quietly needs a simulator (docs/architecture.md,
+# "Tools libraries and MuJoCo"). Static: the tests look inside the runtime, which a shared
+# library hides.
+cmake -S . -B build/notools -DCMAKE_BUILD_TYPE=Release -DPUSHGN_WERROR=ON -DPUSHGN_BUILD_TOOLS=OFF >/dev/null
+cmake --build build/notools -j"$jobs" >/dev/null
+ctest --test-dir build/notools --output-on-failure -j"$jobs"
