@@ -152,4 +152,5 @@ def read_dataset(path: str, split: str = "all", batch: int = 0, allow_unfinished
 
 def eval(model: Union[Model, str], data: str, split: str = "all", boxes: str = "all", allow_unfinished: bool = False,
          threads: int = 0, precision: str = "fp32", mirror_average: bool = False,
-         pusher: Optional[Tuple[float, float]] = None, allow_untrained_object_counts: bool = False) -> Dict[str, Any]: ...
+         pusher: Optional[Tuple[float, float]] = None, allow_untrained_object_counts: bool = False,
+         hide_material: bool = False) -> Dict[str, Any]: ...

@@ -140,8 +140,9 @@ std::optional<Pusher> pusher_of(const PusherArg& pusher) {
 }
 
 eval::EvalRequest request_of(const std::string& data, const std::string& split, const std::string& boxes,
-                             bool allow_unfinished, const PusherArg& pusher) {
+                             bool allow_unfinished, const PusherArg& pusher, bool hide_material) {
   eval::EvalRequest r;
+  r.hide_material = hide_material;
   r.data = data;
   r.split = split;
   r.boxes = boxes;
@@ -172,34 +173,36 @@ void bind_eval(py::module_& m) {
       "eval",
       [](const Model& model, const std::string& data, const std::string& split, const std::string& boxes,
          bool allow_unfinished, int threads, const std::string& precision, bool mirror_average, const PusherArg& pusher,
-         bool allow_untrained_object_counts) {
+         bool allow_untrained_object_counts, bool hide_material) {
         PredictorOptions o = predictor_options(threads, "automatic", precision, PredictorOptions{}.max_objects);
         o.mirror_average = mirror_average;
         o.allow_untrained_object_counts = allow_untrained_object_counts;
         Predictor predictor(model, o);
-        return evaluate_to_dict(predictor, request_of(data, split, boxes, allow_unfinished, pusher), "");
+        return evaluate_to_dict(predictor, request_of(data, split, boxes, allow_unfinished, pusher, hide_material), "");
       },
       py::arg("model"), py::arg("data"), py::arg("split") = "all", py::arg("boxes") = "all",
       py::arg("allow_unfinished") = false, py::arg("threads") = 0, py::arg("precision") = "fp32",
       py::arg("mirror_average") = false, py::arg("pusher") = py::none(),
-      py::arg("allow_untrained_object_counts") = false,
+      py::arg("allow_untrained_object_counts") = false, py::arg("hide_material") = false,
       "Prediction accuracy on recorded pushes: the figures of `pushgn eval --json`, as a dict. pusher: "
-      "(width, depth) in metres for records without their own, as `pushgn eval --pusher W,D`.");
+      "(width, depth) in metres for records without their own, as `pushgn eval --pusher W,D`; hide_material: "
+      "tell the model no object's friction or mass, as `pushgn eval --hide-material`.");
   m.def(
       "eval",
       [](const std::string& weights, const std::string& data, const std::string& split, const std::string& boxes,
          bool allow_unfinished, int threads, const std::string& precision, bool mirror_average, const PusherArg& pusher,
-         bool allow_untrained_object_counts) {
+         bool allow_untrained_object_counts, bool hide_material) {
         PredictorOptions o = predictor_options(threads, "automatic", precision, PredictorOptions{}.max_objects);
         o.mirror_average = mirror_average;
         o.allow_untrained_object_counts = allow_untrained_object_counts;
         Predictor predictor(Model::load(weights), o);
-        return evaluate_to_dict(predictor, request_of(data, split, boxes, allow_unfinished, pusher), weights);
+        return evaluate_to_dict(predictor, request_of(data, split, boxes, allow_unfinished, pusher, hide_material),
+                                weights);
       },
       py::arg("weights"), py::arg("data"), py::arg("split") = "all", py::arg("boxes") = "all",
       py::arg("allow_unfinished") = false, py::arg("threads") = 0, py::arg("precision") = "fp32",
       py::arg("mirror_average") = false, py::arg("pusher") = py::none(),
-      py::arg("allow_untrained_object_counts") = false,
+      py::arg("allow_untrained_object_counts") = false, py::arg("hide_material") = false,
       "The same with a weight file's path (kept as the dict's \"weights\", as the command line does).");
 }
 

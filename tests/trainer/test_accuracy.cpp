@@ -262,6 +262,45 @@ void expect_same_figures(const nlohmann::json& a, const nlohmann::json& b, const
 // dataset's own figures with the shipped model, which reads the pusher: on data whose pusher is
 // drawn per scene and on data with one pusher. The figures agree to 1e-9, not to the bit: the JSON
 // reader normalises each direction (docs/json-formats.md), the dataset keeps the stored numbers.
+// --hide-material scores a model with material inputs as a robot that is not told: every object's
+// friction and mass cleared before prediction (an independent computation gives its figure); told,
+// the figure differs; a model without material inputs gives the same figure either way.
+TEST_F(EvalCli, HideMaterialScoresTheRobotThatIsNotTold) {
+  Architecture told = test_architecture();
+  told.set_material_inputs(true);
+  const ModelParams told_params = ModelParams::random(told, 6);
+  write_weights((dir / "material.pgnw").string(), told_params);
+  std::vector<PushRecord> known = records;
+  for (std::size_t k = 0; k < known.size(); ++k) {
+    for (Object& o : known[k].before.objects) o.friction = 0.2 + 0.01 * static_cast<double>(k % 50), o.mass = 2.5;
+  }
+  test::write_jsonl((dir / "known.jsonl").string(), known);
+  const auto mean_cm = [&](const std::string& weights, const std::string& extra) {
+    const CliResult r = run_cli(
+        "eval --json --weights " + (dir / weights).string() + " --data " + (dir / "known.jsonl").string() + extra,
+        false);
+    EXPECT_EQ(r.code, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["material"], extra.empty() ? "as recorded" : "hidden");
+    return j["position_error_cm"]["mean"].get<double>();
+  };
+  const double hidden = mean_cm("material.pgnw", " --hide-material"), as_told = mean_cm("material.pgnw", "");
+  Predictor predictor{Model(told_params)};
+  RunningStats pos;
+  std::vector<Scene> after;
+  for (PushRecord rec : known) {
+    for (Object& o : rec.before.objects) o.friction.reset(), o.mass.reset();
+    predictor.predict(std::span(&rec.before, 1), std::span(&rec.push, 1), after);
+    for (std::size_t i = 0; i < rec.before.objects.size(); ++i) {
+      const Vec3 &p = after[0].objects[i].position, &t = rec.after.objects[i].position;
+      pos.add(100 * std::hypot(p[0] - t[0], p[1] - t[1], p[2] - t[2]));
+    }
+  }
+  EXPECT_NEAR(hidden, pos.mean(), 1e-6);
+  EXPECT_NE(as_told, hidden);
+  EXPECT_EQ(mean_cm("w.pgnw", " --hide-material"), mean_cm("w.pgnw", ""));
+}
+
 TEST_F(EvalCli, JsonLinesConvertedFromADatasetGiveItsFigures) {
   const std::string weights = "weights/pushgn-general-v3.pgnw";
   if (!fs::exists(weights)) GTEST_SKIP() << "needs " << weights;

@@ -13,8 +13,8 @@ namespace pushgn::cli {
 
 const char* const kEvalUsage =
     "usage: pushgn eval --weights W.pgnw --data D [--split all|train|validation|test] [--json]\n"
-    "                   [--boxes all|off-base|base] [--pusher W,D] [--mirror-average] [--bf16 | --int8]\n"
-    "                   [--allow-unfinished] [--allow-untrained-object-counts]\n"
+    "                   [--boxes all|off-base|base] [--pusher W,D] [--hide-material] [--mirror-average]\n"
+    "                   [--bf16 | --int8] [--allow-unfinished] [--allow-untrained-object-counts]\n"
     "\n"
     "Predicts every recorded push of D with the runtime and compares with what really happened\n"
     "(docs/accuracy.md): mean and std of the position error (cm, box centres) and orientation error\n"
@@ -29,6 +29,9 @@ const char* const kEvalUsage =
     "  --pusher W,D  the pusher's width across the push and depth along it, metres, for records\n"
     "                without their own \"pusher\" (read by models with pusher inputs; a dataset whose\n"
     "                generator settings give another is an error; docs/json-formats.md)\n"
+    "  --hide-material  tell the model no object's friction or mass, though the data records them\n"
+    "                (a model with material inputs then reads its prior: the robot that is not told;\n"
+    "                default: each object's material as recorded; docs/material-estimation.md)\n"
     "  --mirror-average  predict each push and its mirror image and average the two (twice the\n"
     "                cost; PredictorOptions::mirror_average)\n"
     "  --bf16, --int8  predict with the process block in bf16, or most of the model in int8, as\n"
@@ -44,6 +47,7 @@ int run_eval(const std::vector<std::string>& argv) {
                          {"split", true},
                          {"boxes", true},
                          {"pusher", true},
+                         {"hide-material", false},
                          {"json", false},
                          {"mirror-average", false},
                          {"bf16", false},
@@ -57,6 +61,7 @@ int run_eval(const std::vector<std::string>& argv) {
   request.split = args.get("split", "all");
   request.boxes = args.get("boxes", "all");
   request.allow_unfinished = args.has("allow-unfinished");
+  request.hide_material = args.has("hide-material");
   if (args.has("pusher")) request.pusher = parse_pusher_option(args.get("pusher", ""));
   try {
     eval::check_request(request);
@@ -81,10 +86,11 @@ int run_eval(const std::vector<std::string>& argv) {
     if (request.pusher) {
       std::snprintf(pusher, sizeof pusher, ", --pusher %g x %g m", request.pusher->width, request.pusher->depth);
     }
-    std::printf("weights: %s%s%s\ndata: %s (split %s%s%s%s)\n%s", weights.c_str(),
+    std::printf("weights: %s%s%s\ndata: %s (split %s%s%s%s%s)\n%s", weights.c_str(),
                 options.mirror_average ? " (mirror-averaged)" : "", precision.c_str(), request.data.c_str(),
                 request.split.c_str(), request.boxes == "all" ? "" : (", boxes " + request.boxes).c_str(), pusher,
-                result.data_finished ? "" : ", unfinished file", result.table.to_text().c_str());
+                request.hide_material ? ", material hidden" : "", result.data_finished ? "" : ", unfinished file",
+                result.table.to_text().c_str());
   }
   return 0;
 }

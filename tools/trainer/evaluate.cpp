@@ -56,6 +56,9 @@ EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
   for (PushRecord r; source.next(r);) {
     if (!all_boxes && data::any_off_base(r.before) != off_base) continue;
     if (pushers) pusher_sizes.push_back(pushers->of(r, source.line()));
+    if (request.hide_material) {
+      for (Object& o : r.before.objects) o.friction.reset(), o.mass.reset();
+    }
     records.push_back(std::move(r));
     if (records.size() == kChunk) flush();
   }
@@ -78,6 +81,7 @@ nlohmann::json result_json(const EvalResult& result, const EvalRequest& request)
   j["data_finished"] = result.data_finished;
   j["mirror_average"] = result.mirror_average;
   j["precision"] = precision_name(result.precision);
+  j["material"] = request.hide_material ? "hidden" : "as recorded";
   j["pusher"] = request.pusher ? nlohmann::json{{"width", request.pusher->width}, {"depth", request.pusher->depth}}
                                : nlohmann::json(nullptr);
   return j;

@@ -20,6 +20,10 @@ struct EvalRequest {
   // "The pusher of a push"), named `pusher_option` in errors; read by models with pusher inputs.
   std::optional<Pusher> pusher;
   std::string pusher_option = "--pusher";
+  // Predict as a robot that is not told any object's friction or mass (`pushgn eval
+  // --hide-material`): both cleared before prediction, so a model with material inputs reads its
+  // prior (docs/model.md, "Material inputs"). Models without material inputs read neither anyway.
+  bool hide_material = false;
 };
 
 // The outcome: the accuracy table and whether the dataset was finished.
