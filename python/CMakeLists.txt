@@ -18,6 +18,16 @@ pybind11_add_module(pushgn_python MODULE src/module.cpp src/scene_bindings.cpp s
 target_link_libraries(pushgn_python PRIVATE pushgn pushgn_planner pushgn_pictures pushgn_accuracy)
 set_target_properties(pushgn_python PROPERTIES OUTPUT_NAME _pushgn LIBRARY_OUTPUT_DIRECTORY
                                                ${CMAKE_CURRENT_BINARY_DIR}/pushgn)
+# pushgn.evalplan's module: the closed-loop evaluation in MuJoCo, only where the tools are built; a
+# module of its own so that importing pushgn never loads MuJoCo.
+if(TARGET pushgn_planner_tools)
+  pybind11_add_module(pushgn_evalplan MODULE src/evalplan_module.cpp)
+  target_link_libraries(pushgn_evalplan PRIVATE pushgn_planner_tools nlohmann_json::nlohmann_json)
+  set_target_properties(pushgn_evalplan PROPERTIES OUTPUT_NAME _evalplan LIBRARY_OUTPUT_DIRECTORY
+                                                   ${CMAKE_CURRENT_BINARY_DIR}/pushgn)
+else()
+  message(STATUS "pushgn.evalplan not built (it needs the tools and MuJoCo: PUSHGN_BUILD_TOOLS)")
+endif()
 configure_file(pushgn/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/pushgn/__init__.py COPYONLY)
 configure_file(pushgn/__init__.pyi ${CMAKE_CURRENT_BINARY_DIR}/pushgn/__init__.pyi COPYONLY)
 configure_file(pushgn/py.typed ${CMAKE_CURRENT_BINARY_DIR}/pushgn/py.typed COPYONLY)

@@ -154,3 +154,7 @@ def eval(model: Union[Model, str], data: str, split: str = "all", boxes: str = "
          threads: int = 0, precision: str = "fp32", mirror_average: bool = False,
          pusher: Optional[Tuple[float, float]] = None, allow_untrained_object_counts: bool = False,
          hide_material: bool = False) -> Dict[str, Any]: ...
+
+def evalplan(weights: str, tasks: int, seed: int, family: str = "basic", max_pushes: int = 1, candidates: int = 200,
+             first: int = 0, physics: bool = False, heuristic: bool = False,
+             open_loop: bool = False) -> Dict[str, Any]: ...

@@ -581,3 +581,35 @@ def test_cylinders_and_material_through_scene_json_and_a_shape_model(tmp_path):
     [after] = pushgn.Predictor(model).predict_scenes([scene], *push)
     assert after.shapes == scene.shapes and np.array_equal(after.sizes, scene.sizes)
     assert after.friction[1] == 0.3 and np.all(np.isfinite(after.rotations))
+
+
+def _untimed(doc):
+    """evalplan's document without its timings (plan_ms_*, per-task ms) and the weights' path."""
+    if isinstance(doc, dict):
+        return {k: _untimed(v) for k, v in doc.items() if k != "weights" and k != "ms" and not k.startswith("plan_ms")}
+    if isinstance(doc, list):
+        return [_untimed(v) for v in doc]
+    return doc
+
+
+@needs_cli
+def test_evalplan_equals_the_cli(tmp_path):
+    """pushgn.evalplan runs the closed-loop evaluation of `pushgn evalplan` (a module of its own, loaded on
+    first use): the same document, timings aside; bad settings are ValueErrors."""
+    try:
+        import pushgn._evalplan  # noqa: F401
+    except ImportError:
+        pytest.skip("pushgn built without its tools (no MuJoCo)")
+    out = tmp_path / "evalplan.json"
+    subprocess.run([os.environ["PUSHGN_CLI"], "evalplan", "--weights", WEIGHTS, "--tasks", "2", "--seed", "3",
+                    "--candidates", "40", "--heuristic", "--quiet", "--json", str(out)], check=True,
+                   capture_output=True)
+    cli = json.loads(out.read_text())
+    got = pushgn.evalplan(WEIGHTS, tasks=2, seed=3, candidates=40, heuristic=True)
+    assert got["weights"] == WEIGHTS
+    assert len(got["rows"]) == 2 and got["family"] == "basic"
+    assert _untimed(got) == _untimed(cli)
+    with pytest.raises(ValueError, match="unknown task family"):
+        pushgn.evalplan(WEIGHTS, tasks=1, seed=0, family="chaos")
+    with pytest.raises(ValueError, match="shapes family"):
+        pushgn.evalplan(WEIGHTS, tasks=1, seed=0, family="shapes")  # general-v3 reads boxes only

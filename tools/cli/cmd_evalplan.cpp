@@ -165,27 +165,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
     std::printf("\n");
   }
   if (args.has("json")) {
-    nlohmann::json doc = {{"tasks", tasks},
-                          {"seed", seed},
-                          {"first", first},
-                          {"max_pushes", max_pushes},
-                          {"closed_loop", closed_loop},
-                          {"cone", cone},
-                          {"family", task_family_name(family)},
-                          {"precision", precision},
-                          {"mirror_average", run.mirror_average},
-                          {"pose_noise", {{"position_m", noise.position_m}, {"yaw_deg", noise.yaw_deg}}},
-                          {"noise_samples", noise_samples},
-                          {"fused_observations", fuse && noise.any()},
-                          {"candidates", candidates},
-                          {"feasible", feasible_tasks},
-                          {"simulated", simulated},
-                          {"simulations_given_up", simulation_failures},
-                          {"methods", nlohmann::json::array()},
-                          {"rows", rows}};
-    for (const MethodStats* m : {&model, &physics, &floor}) {
-      if (m->tasks) doc["methods"].push_back(m->json());
-    }
+    const nlohmann::json doc = eval.json(first, tasks, std::move(rows));
     std::ofstream out(args.get("json", ""));
     out << doc.dump(2) << "\n";
     if (!out) throw Error(args.get("json", "") + ": cannot write");

@@ -374,6 +374,32 @@ const MethodStats& ClosedLoopEvaluation::heuristic_stats() const { return impl_-
 int ClosedLoopEvaluation::feasible() const { return impl_->feasible; }
 long long ClosedLoopEvaluation::simulated() const { return impl_->simulated; }
 long long ClosedLoopEvaluation::simulations_given_up() const { return impl_->simulation_failures; }
+nlohmann::json ClosedLoopEvaluation::json(long long first, long long tasks, nlohmann::json rows) const {
+  const EvalPlanSettings& s = impl_->settings;
+  nlohmann::json doc = {{"tasks", tasks},
+                        {"seed", static_cast<long long>(s.seed)},
+                        {"first", first},
+                        {"max_pushes", s.max_pushes},
+                        {"closed_loop", s.closed_loop},
+                        {"cone", cone()},
+                        {"family", task_family_name(s.family)},
+                        {"precision", precision_name(s.run.precision)},
+                        {"mirror_average", s.run.mirror_average},
+                        {"pose_noise", {{"position_m", s.noise.position_m}, {"yaw_deg", s.noise.yaw_deg}}},
+                        {"noise_samples", s.noise_samples},
+                        {"fused_observations", s.fuse && s.noise.any()},
+                        {"candidates", s.candidates},
+                        {"feasible", feasible()},
+                        {"simulated", simulated()},
+                        {"simulations_given_up", simulations_given_up()},
+                        {"methods", nlohmann::json::array()},
+                        {"rows", std::move(rows)}};
+  for (const MethodStats* m : {&model_stats(), &physics_stats(), &heuristic_stats()}) {
+    if (m->tasks) doc["methods"].push_back(m->json());
+  }
+  return doc;
+}
+
 const char* ClosedLoopEvaluation::cone() const {
   return impl_->config.physics.elliptic_cones ? "elliptic" : "pyramidal";
 }

@@ -103,6 +103,10 @@ class ClosedLoopEvaluation {
   long long simulations_given_up() const;  // of those, given up by MuJoCo (counted as moving nothing)
   const char* cone() const;                // "elliptic" or "pyramidal"
 
+  // evalplan's JSON document (docs/planner.md) for the tasks [first, first + tasks) run so far,
+  // with their `rows` (TaskReport::json of each, in order).
+  nlohmann::json json(long long first, long long tasks, nlohmann::json rows) const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
