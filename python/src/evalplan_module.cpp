@@ -29,7 +29,7 @@ py::object run(const std::string& weights, long long tasks, long long seed, cons
   {
     py::gil_scoped_release release;
     s.family = pushgn::cli::parse_task_family(family);
-    if (s.family == pushgn::cli::TaskFamily::noisy) s.noise = {0.005, 2.0};  // as evalplan --family noisy
+    if (s.family == pushgn::cli::TaskFamily::noisy) s.noise = pushgn::cli::kNoisyFamilyNoise;
     pushgn::cli::ClosedLoopEvaluation eval(pushgn::Model::load(weights), s);
     nlohmann::json rows = nlohmann::json::array();
     for (long long t = first; t < first + tasks; ++t) rows.push_back(eval.run(t).json());

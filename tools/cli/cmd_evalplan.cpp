@@ -83,7 +83,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
     throw UsageError{std::string("--family: ") + e.what()};
   }
   PoseNoise noise;
-  if (family == TaskFamily::noisy) noise = {0.005, 2.0};
+  if (family == TaskFamily::noisy) noise = kNoisyFamilyNoise;
   if (args.has("pose-noise")) noise = parse_pose_noise(args.get("pose-noise", ""));
 
   EvalPlanSettings settings;

@@ -72,8 +72,10 @@ struct DatasetStats {
 // target's bounding radius plus 0.15 m (approach and depth).
 double interaction_reach(const PushRecord& record, std::uint32_t target);
 
-// "box", "standing cylinder" or "lying cylinder": an object's shape and pose as by_shape groups it.
-std::string shape_pose(const Object& object);
+// "box", "standing cylinder" or "lying cylinder": an object's shape and pose as by_shape, pushgn
+// eval's per-shape rows and evalplan's lying count group it (standing: the axis within 45 degrees of
+// vertical).
+const char* shape_pose(const Object& object);
 
 // Adds one push to the statistics.
 void accumulate(DatasetStats& stats, const Sample& sample);

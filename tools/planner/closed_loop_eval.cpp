@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string_view>
 
+#include "dataset/stats.hpp"
 #include "planner/mujoco_outcome.hpp"
 #include "planner/training_physics.hpp"
 
@@ -330,7 +332,7 @@ TaskReport ClosedLoopEvaluation::run(long long t, std::FILE* trace) {
   for (const Object& o : task.scene.objects) {
     if (o.shape != ShapeKind::cylinder) continue;
     ++r.cylinders;
-    r.lying += std::abs(o.rotation[8]) < 0.5;  // the axis (object z) nearer horizontal than vertical
+    r.lying += std::string_view(data::shape_pose(o)) == "lying cylinder";
   }
   r.fixtures = task.obstacles.boxes.size() + task.obstacles.meshes.size();
   r.goal = goal_to_string(task.goal, task.scene);

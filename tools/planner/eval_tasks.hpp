@@ -57,6 +57,9 @@ struct PoseNoise {
   bool any() const { return position_m > 0 || yaw_deg > 0; }
 };
 
+// The noisy family's perception error unless another is given: 5 mm and 2 deg.
+inline constexpr PoseNoise kNoisyFamilyNoise{0.005, 2.0};
+
 // The scene as a camera with `noise` sees it; deterministic in (seed, task, observation).
 Scene observe(const Scene& truth, const PoseNoise& noise, std::uint64_t seed, std::uint64_t task,
               std::uint64_t observation);

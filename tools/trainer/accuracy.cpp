@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "dataset/stats.hpp"
 #include "pushgn/geometry.hpp"
 
 namespace pushgn::eval {
@@ -78,10 +79,7 @@ void AccuracyTable::add(const Scene& before, const Scene& truth, const Scene& pr
     const double rot = kDegPerRad * orientation_change(t, p);
     const double base_rot = kDegPerRad * orientation_change(t, b);
     const bool moved = distance(b.position, t.position) > kMovedThreshold;
-    // Standing: the axis within 45 degrees of vertical before the push.
-    const char* shape = b.shape == ShapeKind::box              ? "box"
-                        : std::abs(b.rotation[8]) >= M_SQRT1_2 ? "standing cylinder"
-                                                               : "lying cylinder";
+    const char* shape = data::shape_pose(b);  // its shape and pose before the push
     any_cylinder_ = any_cylinder_ || b.shape != ShapeKind::box;
     ErrorGroup& shape_all = by_shape_all_[shape];
     ErrorGroup& shape_moved = by_shape_moved_[shape];

@@ -94,7 +94,7 @@ nlohmann::json shape_json(const ShapeSummary& m) {
 
 }  // namespace
 
-std::string shape_pose(const Object& o) {
+const char* shape_pose(const Object& o) {
   switch (o.shape) {
     case ShapeKind::box:
       break;
