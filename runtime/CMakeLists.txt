@@ -27,6 +27,7 @@ add_library(pushgn
   src/geometry/frame.cpp
   src/geometry/shape.cpp
   src/graph/graph_batch.cpp
+  src/graph/interaction_edges.cpp
   src/io/push_record_json.cpp
   src/io/scene_json.cpp
   src/io/validate.cpp

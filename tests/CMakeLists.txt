@@ -28,6 +28,7 @@ pushgn_add_test(runtime_tests
   SOURCES
     unit/test_geometry.cpp
     unit/test_graph.cpp
+    unit/test_interaction_edges.cpp
     unit/test_box_axes.cpp
     unit/test_shape.cpp
     unit/test_node_inputs.cpp

@@ -22,6 +22,7 @@ py::dict architecture_dict(const Architecture& a) {
   d["pusher_inputs"] = a.pusher_inputs;
   d["shape_inputs"] = a.shape_inputs;
   d["material_inputs"] = a.material_inputs;
+  d["edge_radius"] = a.edge_radius_mm / 1000.0;  // metres; 0: complete graphs
   d["aggregation"] = a.aggregation == Aggregation::mean ? "mean" : "sum";
   return d;
 }

@@ -119,6 +119,34 @@ TEST(PushGraphsCanonicalFrames, TargetsKeepTheRelabellingOfTheSceneBefore) {
   EXPECT_GT(alone, 0.5);    // the quarter turn the targets must not contain
 }
 
+// With an edge rule the training graphs have the runtime's edges (append_push_graph with the
+// radius), and the targets keep the edges of the scene before the push: after-edge features are
+// the after-push positions' differences along the same edges.
+TEST(PushGraphs, EdgeRuleGraphsKeepTheBeforeEdgesForTheTargets) {
+  const double radius = 0.05;
+  PushGraphs g(BoxFrames::canonical, radius);
+  std::vector<PushRecord> records = test::synthetic_pushes(20, 10, 5);
+  for (const PushRecord& r : records) g.add(r);
+  std::int64_t sparse = 0, complete = 0;
+  for (std::int64_t i = 0; i < g.size(); ++i) {
+    const PushBatch b = g.range(i, 1);
+    GraphBatch runtime;
+    append_push_graph(runtime, records[i].before, records[i].push, BoxFrames::canonical, {}, radius);
+    EXPECT_EQ(b.senders, runtime.senders);
+    EXPECT_EQ(b.receivers, runtime.receivers);
+    for (std::size_t k = 0; k < b.senders.size(); ++k) {
+      for (int c = 0; c < kEdgeFeatures; ++c) {
+        EXPECT_EQ(b.after_edges[k * kEdgeFeatures + c],
+                  b.after_nodes[b.receivers[k] * kNodeFeatures + c] - b.after_nodes[b.senders[k] * kNodeFeatures + c]);
+      }
+    }
+    const std::int64_t n = g.objects(i);
+    sparse += static_cast<std::int64_t>(b.senders.size());
+    complete += n * (n - 1);
+  }
+  EXPECT_LT(sparse, complete);  // the rule did cut edges in these scenes
+}
+
 // Material dropout (docs/model.md, "Material inputs"): told where the probability is 0, the prior
 // where it is 1, a fixed choice per (seed, push, object, quantity) in between.
 TEST(PushGraphs, MaterialDropoutHidesKnownValuesBehindThePrior) {

@@ -287,6 +287,39 @@ TEST(Weights, Version5KeepsEveryArchitectureField) {
   EXPECT_EQ(serialize_weights(q), b);
 }
 
+// An edge rule is version 7: version 6's descriptor with edge_radius_mm appended; 0 and values
+// over 10 m are rejected; models without one keep their version.
+TEST(Weights, EdgeRuleIsVersion7AndItsFieldIsChecked) {
+  ModelParams p = ModelParams::random(test::small_architecture(8, 3), 5);
+  p.trained_objects = {1, 10};
+  const std::vector<std::byte> before = serialize_weights(p);
+  ASSERT_EQ(get_u32(before, pgnw::kOffVersion), pgnw::kVersionObjectCounts);
+  p.arch.edge_radius_mm = 200;
+  std::vector<std::byte> b = serialize_weights(p);
+  EXPECT_EQ(get_u32(b, pgnw::kOffVersion), pgnw::kVersionEdgeRule);
+  const std::uint64_t desc = get_u64(b, pgnw::kOffDescOffset), size = get_u64(b, pgnw::kOffDescSize);
+  ASSERT_EQ(size, get_u64(before, pgnw::kOffDescSize) + 3 * 4);  // shape, material, radius
+  EXPECT_EQ(get_u32(b, desc + size - 4), 200u);
+  const ModelParams q = parse_weights(b);
+  EXPECT_EQ(q.arch.edge_radius_mm, 200);
+  EXPECT_EQ(serialize_weights(q), b);
+  EXPECT_EQ(parse_weights(before).arch.edge_radius_mm, 0);
+  for (std::uint32_t bad : {0u, 10001u, 0xFFFFFFFFu}) {
+    put_u32(b, desc + size - 4, bad);
+    fix_crc(b);
+    EXPECT_NE(error_of(b).find("edge_radius_mm " + std::to_string(bad)), std::string::npos) << error_of(b);
+  }
+  // A version 6 reader's view: one trailing word.
+  b = serialize_weights(p);
+  put_u32(b, pgnw::kOffVersion, pgnw::kVersionShapeMaterial);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("4 trailing bytes"), std::string::npos) << error_of(b);
+  p.arch.edge_radius_mm = -1;
+  EXPECT_THROW(serialize_weights(p), Error);
+  p.arch.edge_radius_mm = kMaxEdgeRadiusMm + 1;
+  EXPECT_THROW(Model{p}, Error);
+}
+
 // The shipped weight files predate version 5: each still parses, writes back byte for byte, and
 // gets the counts its metadata implies (read off by hand: data[i].metadata.scene.objects and the
 // trainer's settings.min_objects / max_objects; docs/weight-format.md).

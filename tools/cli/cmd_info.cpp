@@ -49,6 +49,12 @@ int run_info(const std::vector<std::string>& argv) {
                                                       : "no (boxes only; a cylinder is refused)");
   std::printf("material inputs: %s\n", a.material_inputs ? "yes (each node reads its friction and mass where known)"
                                                          : "no (the model is not told material)");
+  if (a.edge_radius_mm > 0) {
+    std::printf("graph edges:     edge rule, radius %.3f m (objects within it, or driven by the pusher)\n",
+                a.edge_radius_mm / 1000.0);
+  } else {
+    std::printf("graph edges:     complete (every pair of objects)\n");
+  }
   for (int m = 0; m < kMlpCount; ++m)
     std::printf("  %-14s %s\n", mlp_name(static_cast<MlpId>(m)), layers_text(a.mlps[m]).c_str());
   std::printf("parameters:      %lld (linear weights and biases)\n", a.parameter_count());

@@ -10,6 +10,7 @@ namespace pushgn::cli {
 const char* const kRandomWeightsUsage =
     "usage: pushgn random-weights --out W.pgnw [--seed S] [--width N] [--steps K] [--box-frames F]\n"
     "                             [--pusher-inputs] [--shape-inputs] [--material-inputs]\n"
+    "                             [--edge-radius R]\n"
     "\n"
     "Writes a model of the paper's architecture with deterministic random weights. It is\n"
     "untrained: its predictions are meaningless; use it to test and benchmark.\n"
@@ -18,7 +19,9 @@ const char* const kRandomWeightsUsage =
     "  --steps K   process steps (default 10)\n"
     "  --box-frames F  given (default) or canonical: the model's input convention\n"
     "  --pusher-inputs, --shape-inputs, --material-inputs\n"
-    "              the node input groups of docs/model.md, \"Node inputs\" (default: none)\n";
+    "              the node input groups of docs/model.md, \"Node inputs\" (default: none)\n"
+    "  --edge-radius R  the edge rule's radius in metres (docs/model.md, \"Interaction graph\";\n"
+    "              default 0: complete graphs)\n";
 
 int run_random_weights(const std::vector<std::string>& argv) {
   const Args args(argv, {{"out", true},
@@ -28,7 +31,8 @@ int run_random_weights(const std::vector<std::string>& argv) {
                          {"box-frames", true},
                          {"pusher-inputs", false},
                          {"shape-inputs", false},
-                         {"material-inputs", false}});
+                         {"material-inputs", false},
+                         {"edge-radius", true}});
   Architecture a = Architecture::paper();
   a.steps = static_cast<int>(args.integer("steps", a.steps));
   const std::string frames = args.get("box-frames", "given");
@@ -52,6 +56,7 @@ int run_random_weights(const std::vector<std::string>& argv) {
   a.set_pusher_inputs(args.has("pusher-inputs"));
   a.set_shape_inputs(args.has("shape-inputs"));
   a.set_material_inputs(args.has("material-inputs"));
+  a.edge_radius_mm = edge_radius_mm(args.number("edge-radius", 0), "--edge-radius");
   const std::string out = args.required("out");
   write_weights(out, ModelParams::random(a, static_cast<std::uint64_t>(args.integer("seed", 1))));
   std::printf("wrote %s (untrained, %lld parameters)\n", out.c_str(), a.parameter_count());

@@ -105,7 +105,7 @@ void PushGraphs::add(const PushRecord& record, const Pusher& pusher) {
                 std::to_string(record.after.objects.size()) + " after");
   }
   const std::size_t first_node = before_.node_axes.size();
-  append_push_graph(before_, record.before, record.push, frames_, pusher);
+  append_push_graph(before_, record.before, record.push, frames_, pusher, edge_radius_);
   prior_materials_.resize(before_.materials.size());
   for (std::size_t i = 0; i < record.before.objects.size(); ++i) {
     Object unknown = record.before.objects[i];
@@ -114,7 +114,7 @@ void PushGraphs::add(const PushRecord& record, const Pusher& pusher) {
     material_features(unknown, &prior_materials_[(first_node + i) * kMaterialFeatures]);
   }
   scratch_.clear();
-  append_push_graph(scratch_, record.after, record.push, std::span(before_.node_axes).subspan(first_node));
+  append_push_graph(scratch_, record.after, record.push, before_, before_.graphs() - 1);
   after_nodes_.insert(after_nodes_.end(), scratch_.nodes.begin(), scratch_.nodes.end());
   after_edges_.insert(after_edges_.end(), scratch_.edges.begin(), scratch_.edges.end());
 }

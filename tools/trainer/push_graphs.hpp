@@ -31,16 +31,20 @@ struct MaterialDropout {
 };
 
 // Pushes stored back to back: for each push the graph of the scene before and of the scene after,
-// both built by append_push_graph with the same push (same frame, same edge order, and each box
-// relabelled as it was before the push).
+// both built by append_push_graph with the same push (same frame, the edges of the scene before in
+// the same order, and each box relabelled as it was before the push).
 class PushGraphs {
  public:
-  // Graphs with boxes as given or in their canonical frames (the model's input convention).
-  explicit PushGraphs(BoxFrames frames = BoxFrames::given) : frames_(frames) {}
+  // Graphs with boxes as given or in their canonical frames (the model's input convention),
+  // complete or with the edge rule of radius `edge_radius` m (Architecture::edge_radius_mm / 1000).
+  explicit PushGraphs(BoxFrames frames = BoxFrames::given, double edge_radius = 0)
+      : frames_(frames), edge_radius_(edge_radius) {}
   // Adds one push record made by `pusher`. Throws Error if before and after differ in object count.
   void add(const PushRecord& record, const Pusher& pusher = {});
   // Number of pushes.
   std::int64_t size() const { return before_.graphs(); }
+  // Edges of all pushes' graphs (before the push).
+  std::int64_t edges() const { return before_.total_edges(); }
   // Objects of push i.
   int objects(std::int64_t i) const { return before_.node_offset[i + 1] - before_.node_offset[i]; }
   // The pushes `indices`, in that order, as one batch; where `mirror` (empty, or one flag per
@@ -59,6 +63,7 @@ class PushGraphs {
 
  private:
   BoxFrames frames_;
+  double edge_radius_;
   GraphBatch before_;
   std::vector<float> after_nodes_, after_edges_;
   std::vector<float> prior_materials_;  // [nodes x kMaterialFeatures]: each node's material columns, unknown

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "args.hpp"
+#include "pushgn/graph.hpp"
 #include "pushgn/types.hpp"
 #include "trainer/native/native_backend.hpp"
 #include "trainer/trainer.hpp"
@@ -76,6 +77,10 @@ const char* const kUsage =
     "  --material-dropout P    with --material-inputs: hide each known value from the network with\n"
     "                          probability P per step, push and object (default 0.3), so that the\n"
     "                          model also predicts for objects whose material is unknown\n"
+    "  --edge-radius R         graphs join only objects whose footprints are within R m of each\n"
+    "                          other or that the pusher drives (the edge rule, docs/model.md,\n"
+    "                          \"Interaction graph\"; 0.2 is the measured choice); default 0: complete\n"
+    "                          graphs, as the paper's\n"
     "  --progress-every S      seconds between progress lines (default 30)\n";
 
 std::vector<std::string> split_list(const std::string& s) {
@@ -128,7 +133,8 @@ Options parse(const std::vector<std::string>& argv) {
                                    {"aggregation", true},
                                    {"shape-inputs", false},
                                    {"material-inputs", false},
-                                   {"material-dropout", true}});
+                                   {"material-dropout", true},
+                                   {"edge-radius", true}});
   if (!a.positional().empty()) throw UsageError{"unexpected argument '" + a.positional()[0] + "'"};
   Options o;
   o.backend = a.get("backend", o.backend);
@@ -192,6 +198,7 @@ Options parse(const std::vector<std::string>& argv) {
   s.material_dropout = a.number("material-dropout", s.material_dropout);
   if (!(s.material_dropout >= 0 && s.material_dropout <= 1))
     throw UsageError{"--material-dropout expects a probability in [0, 1]"};
+  s.arch.edge_radius_mm = pushgn::edge_radius_mm(a.number("edge-radius", 0), "--edge-radius");
   const std::string aggregation = a.get("aggregation", "sum");
   if (aggregation != "sum" && aggregation != "mean") {
     throw UsageError{"--aggregation expects sum or mean, got '" + aggregation + "'"};

@@ -51,7 +51,8 @@ ObjectCounts merged(const ObjectCounts& a, const ObjectCounts& b) {
 }
 
 Data load_data(const TrainSettings& s, std::FILE* log) {
-  Data d{PushGraphs(s.arch.box_frames), PushGraphs(s.arch.box_frames)};
+  const double radius = s.arch.edge_radius_mm / 1000.0;
+  Data d{PushGraphs(s.arch.box_frames, radius), PushGraphs(s.arch.box_frames, radius)};
   PushRecord record;
   std::int64_t skipped = 0, tipped = 0;
   for (const std::string& path : s.data) {
@@ -114,6 +115,13 @@ Data load_data(const TrainSettings& s, std::FILE* log) {
   if (tipped) {
     std::fprintf(log, "data: %lld training/validation pushes with a tipped box left out (--keep-tipped keeps them)\n",
                  static_cast<long long>(tipped));
+  }
+  if (s.arch.edge_radius_mm > 0 && d.train.size() > 0) {
+    double complete = 0;
+    for (std::int64_t i = 0; i < d.train.size(); ++i) complete += double(d.train.objects(i)) * (d.train.objects(i) - 1);
+    std::fprintf(log, "graphs: edge rule r = %.3f m keeps %lld of the complete graphs' %.0f edges (%.1f %%)\n", radius,
+                 static_cast<long long>(d.train.edges()), complete,
+                 complete > 0 ? 100.0 * double(d.train.edges()) / complete : 100.0);
   }
   if (d.train.size() < 2) throw Error("training data: fewer than 2 training pushes");
   if (d.validation.size() < 1)
@@ -223,6 +231,7 @@ nlohmann::json settings_json(const TrainSettings& s, const std::string& backend)
                       {"optimizer", "Adam"}};
   // Written only when on, so that the settings (and model files) of runs without them keep their bytes.
   if (s.arch.shape_inputs) j["shape_inputs"] = true;
+  if (s.arch.edge_radius_mm > 0) j["edge_radius_m"] = s.arch.edge_radius_mm / 1000.0;
   if (s.arch.material_inputs) {
     j["material_inputs"] = true;
     j["material_dropout"] = s.material_dropout;

@@ -1,4 +1,6 @@
-// Scenes as graphs: one complete directed graph per (scene, push), batched without padding.
+// Scenes as graphs: one directed graph per (scene, push), batched without padding; complete, or
+// with a model's edge rule only the edges between objects within its radius or driven by the
+// pusher (docs/model.md, "Interaction graph").
 //
 // Node features (15, push frame): [t(3), R row-major(9), s(3)], of each box as given or in its
 // canonical frame (docs/model.md, "Canonical box frames"); of a cylinder [t, a a^T, (2r, 2r, h)]
@@ -6,8 +8,9 @@
 // material columns (docs/model.md, "Material inputs"), read by models that have those inputs.
 // Edge features (3, push frame): t_receiver - t_sender.
 // Edge order inside a graph of N nodes is receiver-major: for receiver r = 0..N-1, senders
-// s = 0..N-1 with s != r, ascending. The incoming edges of local node r are therefore the
-// contiguous run [r*(N-1), (r+1)*(N-1)), which makes the receiver sum a segmented reduction.
+// s = 0..N-1 with s != r, ascending (an edge rule keeps this order for the edges it keeps). The
+// incoming edges of a node are therefore one contiguous run (in a complete graph local node r's
+// are [r*(N-1), (r+1)*(N-1))), which makes the receiver sum a segmented reduction.
 #pragma once
 
 #include <cstdint>
@@ -37,6 +40,8 @@ inline constexpr int kMaterialFeatures = 4;
 // The most objects a scene graph may have: a complete graph of N objects has N(N-1) edges, so the
 // work and memory of one push grow with N^2 (a table holds tens of boxes; the models saw <= 10).
 inline constexpr int kMaxObjects = 256;
+// The largest edge-rule radius, in millimetres (10 m: beyond any table).
+inline constexpr int kMaxEdgeRadiusMm = 10000;
 
 // A model's input convention for box rotations and sizes (weight-file descriptor field).
 enum class BoxFrames : std::uint32_t {
@@ -83,19 +88,24 @@ void shape_features(const Object& o, float out[kShapeFeatures]);
 void material_features(const Object& o, float out[kMaterialFeatures]);
 
 // Appends the graph of `world_scene` seen in the push frame of `push` by `pusher`, each box as given
-// or in its canonical frame. Throws Error on an invalid push or pusher, an empty scene or one of
-// over kMaxObjects.
+// or in its canonical frame; complete, or with `edge_radius` > 0 (metres, a model's
+// Architecture::edge_radius_mm / 1000) the edge rule's edges. Throws Error on an invalid push,
+// pusher or radius, an empty scene or one of over kMaxObjects.
 void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push,
-                       BoxFrames frames = BoxFrames::given, const Pusher& pusher = {});
+                       BoxFrames frames = BoxFrames::given, const Pusher& pusher = {}, double edge_radius = 0);
 
-// The same with the relabelling of every object fixed by the caller (one per object): the scene
-// after a push, relabelled as it was before, for training targets.
-void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, std::span<const AxisMap> axes,
-                       const Pusher& pusher = {});
+// The scene after a push as graph `graph` of `before` saw it: every object relabelled as there and
+// the same edges (training targets). Throws Error unless that graph has the scene's object count.
+void append_push_graph(GraphBatch& batch, const Scene& world_scene, const Push& push, const GraphBatch& before,
+                       int graph, const Pusher& pusher = {});
+
+// A radius of `metres` in whole millimetres, as a model stores its edge rule (Architecture::
+// edge_radius_mm). Throws Error, naming `what`, unless it is in [0, 10] m in whole millimetres.
+int edge_radius_mm(double metres, const char* what);
 
 // One graph per push, all of the same scene and pusher.
 GraphBatch build_push_graphs(const Scene& world_scene, std::span<const Push> pushes,
-                             BoxFrames frames = BoxFrames::given, const Pusher& pusher = {});
+                             BoxFrames frames = BoxFrames::given, const Pusher& pusher = {}, double edge_radius = 0);
 
 }  // namespace pushgn
 #pragma GCC visibility pop

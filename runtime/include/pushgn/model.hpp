@@ -64,6 +64,9 @@ struct Architecture {
   bool pusher_inputs = false;    // node rows end with the pusher's width and depth (docs/model.md, "Pusher inputs")
   bool shape_inputs = false;     // reads cylinders too; the shape one-hot a node input (docs/model.md, "Shape inputs")
   bool material_inputs = false;  // friction and mass node inputs (docs/model.md, "Material inputs")
+  // The edge rule's radius r in millimetres: graphs join only objects within r of each other or
+  // driven by the pusher; 0 = complete graphs (docs/model.md, "Interaction graph").
+  int edge_radius_mm = 0;
   std::array<MlpSpec, kMlpCount> mlps;
 
   // The paper's sizes (encoders [64,64], core edge [128,96], node [256,192,96], global [64,64]).

@@ -7,6 +7,7 @@
 #include "exec/batch_plan.hpp"
 #include "exec/executor.hpp"
 #include "exec/predictor_options.hpp"
+#include "graph/interaction_edges.hpp"
 #include "model/reference_forward.hpp"
 #include "pushgn/geometry.hpp"
 #include "pushgn/io.hpp"
@@ -31,6 +32,8 @@ struct Predictor::Workspace {
   GraphBatch batch;
   GraphPrediction prediction;
   Scene mirrored, mirrored_out;  // mirror_average: one push's mirrored scene, then its outcome
+  NearPairs near;                // a model with an edge rule: the pairs of the scene last built for
+  RuleScratch rule_scratch;
 };
 
 Predictor::Predictor(Model model) : Predictor(std::move(model), PredictorOptions{}) {}
@@ -273,12 +276,23 @@ void Predictor::run_scenes(std::size_t count, SceneOf scene_of, std::span<const 
   const std::size_t copies = mirror ? 2 : 1;  // graph copies * i + c: the push, then its mirror image
   check_batch_size(*this, count, copies, scene_of);
   w.batch.clear();
+  const Architecture& arch = model_.architecture();
+  GraphEdges edges{.radius = arch.edge_radius_mm / 1000.0, .near = &w.near, .scratch = &w.rule_scratch};
+  const Scene* near_of = nullptr;  // the scene w.near holds the pairs of, within this call
   for (std::size_t i = 0; i < count; ++i) {
     const Pusher& pusher = pushers.empty() ? w.options.pusher : pushers[i];
-    append_push_graph(w.batch, scene_of(i), pushes[i], model_.architecture().box_frames, pusher);
+    const Scene& scene = scene_of(i);
+    if (edges.radius > 0 && near_of != &scene) {  // footprint gaps serve every push of one scene
+      w.near.build(scene, edges.radius);
+      near_of = &scene;
+    }
+    append_graph(w.batch, scene, pushes[i], arch.box_frames, {}, pusher, edges);
     if (mirror) {
-      mirror_scene(push_frame(pushes[i]), scene_of(i), w.mirrored);
-      append_push_graph(w.batch, w.mirrored, pushes[i], model_.architecture().box_frames, pusher);
+      // The mirror image has the same edges (the rule is symmetric about the push line); copied,
+      // so that a borderline gap cannot differ between the two.
+      mirror_scene(push_frame(pushes[i]), scene, w.mirrored);
+      append_graph(w.batch, w.mirrored, pushes[i], arch.box_frames, {}, pusher,
+                   GraphEdges{.copy_from = &w.batch, .copy_graph = w.batch.graphs() - 1});
     }
   }
   out.resize(count);

@@ -83,6 +83,9 @@ void Architecture::validate() const {
           "unknown output mode " + std::to_string(static_cast<unsigned>(output)));
   require(box_frames == BoxFrames::given || box_frames == BoxFrames::canonical,
           "unknown box frames " + std::to_string(static_cast<unsigned>(box_frames)));
+  require(edge_radius_mm >= 0 && edge_radius_mm <= kMaxEdgeRadiusMm,
+          "edge rule radius " + std::to_string(edge_radius_mm) + " mm outside [0, " + std::to_string(kMaxEdgeRadiusMm) +
+              "] (0: complete graphs)");
 
   const int v = node_latent, e = edge_latent, u = global_latent;
   const int want_in[kMlpCount] = {node_in,

@@ -26,6 +26,7 @@ bool as_bool(std::uint32_t v, const char* field) {
 }  // namespace
 
 std::uint32_t format_version(const Architecture& a, const ObjectCounts& trained_objects) {
+  if (a.edge_radius_mm > 0) return kVersionEdgeRule;
   if (a.shape_inputs || a.material_inputs) return kVersionShapeMaterial;
   if (trained_objects.known()) return kVersionObjectCounts;
   if (a.aggregation == Aggregation::mean) return kVersionMean;
@@ -64,7 +65,7 @@ std::vector<std::byte> encode_descriptor(const Architecture& a, const ObjectCoun
   if (version >= kVersionCanonical) w.u32(static_cast<std::uint32_t>(a.box_frames));
   if (version >= kVersionPusher) w.u32(a.pusher_inputs);
   if (version >= kVersionObjectCounts) {
-    // A version 6 model always names its counts; one that comes without them (a test's, a random
+    // A version 6 or 7 model always names its counts; one that comes without them (a test's, a random
     // one) is recorded as trained on every count.
     const ObjectCounts c = trained_objects.known() ? trained_objects : ObjectCounts{1, kMaxTrainedObjects};
     w.u32(static_cast<std::uint32_t>(c.min));
@@ -74,6 +75,7 @@ std::vector<std::byte> encode_descriptor(const Architecture& a, const ObjectCoun
     w.u32(a.shape_inputs);
     w.u32(a.material_inputs);
   }
+  if (version >= kVersionEdgeRule) w.u32(static_cast<std::uint32_t>(a.edge_radius_mm));
   return std::move(w.bytes());
 }
 
@@ -133,6 +135,14 @@ Descriptor decode_descriptor(std::span<const std::byte> block, std::uint32_t ver
   if (version >= kVersionShapeMaterial) {
     a.shape_inputs = as_bool(r.u32(), "shape_inputs");
     a.material_inputs = as_bool(r.u32(), "material_inputs");
+  }
+  if (version >= kVersionEdgeRule) {
+    const std::uint32_t radius = r.u32();
+    if (radius < 1 || radius > static_cast<std::uint32_t>(kMaxEdgeRadiusMm)) {
+      throw Error("weights: descriptor edge_radius_mm " + std::to_string(radius) + " must be in [1, " +
+                  std::to_string(kMaxEdgeRadiusMm) + "] (format version 7 names an edge rule)");
+    }
+    a.edge_radius_mm = static_cast<int>(radius);
   }
   if (r.remaining() != 0) throw Error("weights: descriptor has " + std::to_string(r.remaining()) + " trailing bytes");
   try {

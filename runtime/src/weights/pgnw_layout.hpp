@@ -14,14 +14,16 @@ namespace pushgn::pgnw {
 inline constexpr char kMagic[4] = {'P', 'G', 'N', 'W'};
 // Version 1: no box_frames field (boxes as given); version 2 adds it; version 3 adds
 // pusher_inputs; version 4 (the layout of 3) allows mean aggregation; version 5 adds the trained
-// object counts; version 6 adds shape_inputs and material_inputs (docs/weight-format.md).
+// object counts; version 6 adds shape_inputs and material_inputs; version 7 edge_radius_mm
+// (docs/weight-format.md).
 inline constexpr std::uint32_t kVersionGiven = 1;
 inline constexpr std::uint32_t kVersionCanonical = 2;
 inline constexpr std::uint32_t kVersionPusher = 3;
 inline constexpr std::uint32_t kVersionMean = 4;
 inline constexpr std::uint32_t kVersionObjectCounts = 5;
 inline constexpr std::uint32_t kVersionShapeMaterial = 6;
-inline constexpr std::uint32_t kVersionLatest = kVersionShapeMaterial;
+inline constexpr std::uint32_t kVersionEdgeRule = 7;
+inline constexpr std::uint32_t kVersionLatest = kVersionEdgeRule;
 inline constexpr std::size_t kHeaderSize = 64;
 inline constexpr std::size_t kTableEntrySize = 128;
 inline constexpr std::size_t kNameSize = 64;
