@@ -65,3 +65,9 @@ if(TARGET pushgn_torch_model)
   target_link_libraries(pushgn-bench-train PRIVATE pushgn_torch_model)
   target_compile_definitions(pushgn-bench-train PRIVATE PUSHGN_BENCH_TORCH=1)
 endif()
+
+# Crowded scenes: prediction and planning per object count, complete graphs against the edge rule
+# (docs/performance.md, "Crowded scenes").
+add_executable(pushgn-bench-crowded pushgn_bench_crowded.cpp kernel_peak.cpp)
+target_link_libraries(pushgn-bench-crowded PRIVATE pushgn_planner pushgn_kernels pushgn_bench_memory
+                                                   nlohmann_json::nlohmann_json)

@@ -198,7 +198,9 @@ if(pushgn_with_mpi AND MPIEXEC_EXECUTABLE)
   # MPI_Finalize in plug-ins it has unloaded by then, which LeakSanitizer cannot attribute (they
   # show as "<unknown module>") and so cannot be suppressed by library. Every other check stays on,
   # and the generator's own leaks are checked by the tests that run it without MPI.
-  set_tests_properties(cluster.mpi_datagen PROPERTIES ENVIRONMENT
+  add_test(NAME cluster.mpi_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_eval.sh $<TARGET_FILE:pushgn_cli>
+                                         ${MPIEXEC_EXECUTABLE} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cluster.mpi_datagen cluster.mpi_eval PROPERTIES ENVIRONMENT
                        "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 else()
   message(STATUS "MPI not built: the cluster tests are skipped")

@@ -4,17 +4,34 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "mpi_world.hpp"
 #include "precision_option.hpp"
 #include "pusher_option.hpp"
 #include "pushgn/pushgn.hpp"
 #include "trainer/evaluate.hpp"
 
 namespace pushgn::cli {
+namespace {
+
+// The ranks of an MPI job as evaluate()'s processes (docs/cluster.md, "Evaluation").
+class MpiEvalWorkers final : public eval::EvalWorkers {
+ public:
+  explicit MpiEvalWorkers(const MpiWorld& world) : world_(world) {}
+  int rank() const override { return world_.rank; }
+  int size() const override { return world_.size; }
+  void send_poses(std::span<const double> poses) override { mpi_send(0, poses); }
+  void receive_poses(int from, std::span<double> poses) override { mpi_receive(from, poses); }
+
+ private:
+  MpiWorld world_;
+};
+
+}  // namespace
 
 const char* const kEvalUsage =
     "usage: pushgn eval --weights W.pgnw --data D [--split all|train|validation|test] [--json]\n"
     "                   [--boxes all|off-base|base] [--pusher W,D] [--hide-material] [--mirror-average]\n"
-    "                   [--bf16 | --int8] [--allow-unfinished] [--allow-untrained-object-counts]\n"
+    "                   [--bf16 | --int8] [--threads T] [--allow-unfinished] [--allow-untrained-object-counts]\n"
     "\n"
     "Predicts every recorded push of D with the runtime and compares with what really happened\n"
     "(docs/accuracy.md): mean and std of the position error (cm, box centres) and orientation error\n"
@@ -36,10 +53,13 @@ const char* const kEvalUsage =
     "                cost; PredictorOptions::mirror_average)\n"
     "  --bf16, --int8  predict with the process block in bf16, or most of the model in int8, as\n"
     "                plan and evalplan can (default fp32; docs/performance.md)\n"
+    "  --threads T   predictor threads (default 0: all cores; under MPI give each rank its share)\n"
     "  --json        print one JSON object instead of the table\n"
     "  --allow-unfinished  read a dataset still being generated up to its last complete record\n"
     "  --allow-untrained-object-counts  also predict pushes whose scene's object count lies outside the\n"
-    "                counts the model was trained on (pushgn info; default: an error; docs/model.md)\n";
+    "                counts the model was trained on (pushgn info; default: an error; docs/model.md)\n"
+    "Under MPI (mpirun -np N pushgn eval ...) the ranks share the predictions and rank 0 prints\n"
+    "the one-process output, byte for byte (docs/cluster.md).\n";
 
 int run_eval(const std::vector<std::string>& argv) {
   const Args args(argv, {{"weights", true},
@@ -53,7 +73,8 @@ int run_eval(const std::vector<std::string>& argv) {
                          {"bf16", false},
                          {"int8", false},
                          {"allow-unfinished", false},
-                         {"allow-untrained-object-counts", false}});
+                         {"allow-untrained-object-counts", false},
+                         {"threads", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const std::string weights = args.required("weights");
   eval::EvalRequest request;
@@ -72,8 +93,14 @@ int run_eval(const std::vector<std::string>& argv) {
   options.mirror_average = args.has("mirror-average");
   options.precision = parse_precision_flags(args);
   options.allow_untrained_object_counts = args.has("allow-untrained-object-counts");
+  const long long threads = args.integer("threads", 0);
+  if (threads < 0 || threads > 1024) throw UsageError{"--threads expects 0 (all cores) to 1024"};
+  options.threads = static_cast<int>(threads);
   Predictor predictor(Model::load(weights), options);
-  const eval::EvalResult result = eval::evaluate(predictor, request);
+  const MpiWorld world = mpi_world();
+  MpiEvalWorkers workers(world);
+  const eval::EvalResult result = eval::evaluate(predictor, request, &workers);
+  if (world.rank != 0) return 0;  // rank 0 holds the table
 
   if (args.has("json")) {
     nlohmann::json j = eval::result_json(result, request);

@@ -43,14 +43,23 @@ int dispatch(const std::vector<std::string>& all) {
     try {
       return c.run(std::vector<std::string>(all.begin() + 1, all.end()));
     } catch (const pushgn::cli::HelpRequested&) {
-      std::fputs(c.usage, stdout);
+      if (pushgn::cli::mpi_world().rank == 0) std::fputs(c.usage, stdout);
       return 0;
     } catch (const pushgn::cli::UsageError& e) {
-      std::fprintf(stderr, "pushgn %s: %s (see pushgn %s --help)\n", c.name, e.message.c_str(), c.name);
+      // Every rank parses the same arguments: one message, and every rank returns alike.
+      if (pushgn::cli::mpi_world().rank == 0)
+        std::fprintf(stderr, "pushgn %s: %s (see pushgn %s --help)\n", c.name, e.message.c_str(), c.name);
       return 2;
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "pushgn %s: %s\n", c.name, e.what());
-      return 1;
+      const pushgn::cli::MpiWorld world = pushgn::cli::mpi_world();
+      if (!world.active()) {
+        std::fprintf(stderr, "pushgn %s: %s\n", c.name, e.what());
+        return 1;
+      }
+      // Another rank may be waiting for this one: stop the job rather than leave it hanging.
+      std::fprintf(stderr, "pushgn %s (rank %d of %d): %s\n", c.name, world.rank, world.size, e.what());
+      std::fflush(stderr);
+      pushgn::cli::mpi_abort(1);
     }
   }
   std::fprintf(stderr, "pushgn: unknown command '%s' (see pushgn --help)\n", all[0].c_str());

@@ -1,8 +1,12 @@
 // MPI_Init only under a launcher, so that a plain run never starts MPI's runtime (mpi_world.hpp).
 #include "mpi_world.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
+
+#include "pushgn/types.hpp"  // Error
 
 #ifdef PUSHGN_WITH_MPI
 // The C API only: Open MPI and MPICH would otherwise pull in their deprecated C++ bindings.
@@ -80,6 +84,42 @@ bool mpi_all_ok(bool ok) {
   return all == 1;
 #else
   return ok;
+#endif
+}
+
+void mpi_send(int to, std::span<const double> values) {
+#ifdef PUSHGN_WITH_MPI
+  if (!g_joined) throw Error("mpi: send outside an MPI job");
+  // Chunks of at most 2^30 values: MPI counts are int.
+  for (std::size_t at = 0; at < values.size() || at == 0; at += std::size_t{1} << 30) {
+    const int count = static_cast<int>(std::min<std::size_t>(values.size() - at, std::size_t{1} << 30));
+    MPI_Send(values.data() + at, count, MPI_DOUBLE, to, 0, MPI_COMM_WORLD);
+    if (values.empty()) break;
+  }
+#else
+  (void)to, (void)values;
+  throw Error("mpi: this build has no MPI");
+#endif
+}
+
+void mpi_receive(int from, std::span<double> values) {
+#ifdef PUSHGN_WITH_MPI
+  if (!g_joined) throw Error("mpi: receive outside an MPI job");
+  for (std::size_t at = 0; at < values.size() || at == 0; at += std::size_t{1} << 30) {
+    const int count = static_cast<int>(std::min<std::size_t>(values.size() - at, std::size_t{1} << 30));
+    MPI_Status status;
+    MPI_Recv(values.data() + at, count, MPI_DOUBLE, from, 0, MPI_COMM_WORLD, &status);
+    int got = 0;
+    MPI_Get_count(&status, MPI_DOUBLE, &got);
+    if (got != count) {
+      throw Error("mpi: rank " + std::to_string(from) + " sent " + std::to_string(got) + " values, " +
+                  std::to_string(count) + " expected");
+    }
+    if (values.empty()) break;
+  }
+#else
+  (void)from, (void)values;
+  throw Error("mpi: this build has no MPI");
 #endif
 }
 

@@ -3,6 +3,7 @@
 // MPI, in a build with or without it. Private to the CLI; the runtime never links MPI.
 #pragma once
 
+#include <span>
 #include <string>
 
 namespace pushgn::cli {
@@ -20,6 +21,10 @@ void mpi_finish();
 MpiWorld mpi_world();
 // Waits for every rank and tells whether every rank passed `ok` (a collective: all ranks call it).
 bool mpi_all_ok(bool ok);
+// Sends `values` to rank `to` (blocking until the receiver takes them or MPI buffers them).
+void mpi_send(int to, std::span<const double> values);
+// Receives exactly values.size() values from rank `from`; throws Error on a message of another size.
+void mpi_receive(int from, std::span<double> values);
 // Stops the whole job after a rank's fatal error, so that no rank waits forever for it.
 [[noreturn]] void mpi_abort(int code);
 // Whether this build can join MPI jobs.

@@ -1,6 +1,7 @@
 // The loop of `pushgn eval`: read, filter, predict in chunks, compare.
 #include "trainer/evaluate.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -25,7 +26,12 @@ void check_request(const EvalRequest& request) {
   if (request.pusher) validate_pusher(*request.pusher, "pusher");
 }
 
-EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
+EvalResult evaluate(Predictor& predictor, const EvalRequest& request, EvalWorkers* workers) {
+  EvalWorkers one_process;
+  EvalWorkers& team = workers ? *workers : one_process;
+  const int rank = team.rank(), size = team.size();
+  if (size < 1 || rank < 0 || rank >= size)
+    throw Error("eval: process " + std::to_string(rank) + " of " + std::to_string(size));
   check_request(request);
   const std::optional<data::Split> split = parse_split_option(request.split);
   PushSource source(request.data, split,
@@ -39,16 +45,51 @@ EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
   if (predictor.model().architecture().pusher_inputs) {
     pushers.emplace(source.metadata_json(), request.data, request.pusher, request.pusher_option);
   }
+  std::vector<double> poses;
+  long long chunk = 0, seen = 0;
   auto flush = [&] {
-    scenes.clear();
-    pushes.clear();
-    for (const PushRecord& r : records) {
-      scenes.push_back(r.before);
-      pushes.push_back(r.push);
+    const int owner = static_cast<int>(chunk++ % size);
+    std::size_t objects = 0;
+    for (const PushRecord& r : records) objects += r.before.objects.size();
+    poses.resize(objects * EvalWorkers::kPoseValues);
+    if (owner == rank) {
+      scenes.clear();
+      pushes.clear();
+      for (const PushRecord& r : records) {
+        scenes.push_back(r.before);
+        pushes.push_back(r.push);
+      }
+      predictor.predict(scenes, pushes, pusher_sizes, predicted);
+      if (rank != 0) {
+        double* at = poses.data();
+        for (const Scene& s : predicted) {
+          for (const Object& o : s.objects) {
+            at = std::copy(o.position.begin(), o.position.end(), at);
+            at = std::copy(o.rotation.begin(), o.rotation.end(), at);
+          }
+        }
+        team.send_poses(poses);
+      }
+    } else if (rank == 0) {
+      // Another process predicted this chunk: its poses on the scenes before (what the predictor
+      // returns: the input's objects at their predicted poses).
+      team.receive_poses(owner, poses);
+      predicted.resize(records.size());
+      const double* at = poses.data();
+      for (std::size_t i = 0; i < records.size(); ++i) {
+        predicted[i] = records[i].before;
+        for (Object& o : predicted[i].objects) {
+          std::copy(at, at + 3, o.position.begin());
+          std::copy(at + 3, at + 12, o.rotation.begin());
+          at += EvalWorkers::kPoseValues;
+        }
+      }
     }
-    predictor.predict(scenes, pushes, pusher_sizes, predicted);
-    for (std::size_t i = 0; i < records.size(); ++i)
-      result.table.add(records[i].before, records[i].after, predicted[i]);
+    if (rank == 0) {
+      for (std::size_t i = 0; i < records.size(); ++i)
+        result.table.add(records[i].before, records[i].after, predicted[i]);
+    }
+    seen += static_cast<long long>(records.size());
     records.clear();
     pusher_sizes.clear();
   };
@@ -63,7 +104,7 @@ EvalResult evaluate(Predictor& predictor, const EvalRequest& request) {
     if (records.size() == kChunk) flush();
   }
   if (!records.empty()) flush();
-  if (result.table.pushes() == 0) {
+  if (seen == 0) {
     throw Error(request.data + ": no pushes" + (split ? " in split " + request.split : std::string()) +
                 (all_boxes ? std::string() : " with --boxes " + request.boxes));
   }

@@ -3,6 +3,7 @@
 
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "pushgn/model.hpp"
@@ -38,9 +39,30 @@ struct EvalResult {
 // if any, is in validate_pusher's range.
 void check_request(const EvalRequest& request);
 
-// Predicts every push of the request with `predictor` (in chunks) and accumulates the table.
-// Throws Error on a bad request, an unreadable file or when no push passes the filters.
-EvalResult evaluate(Predictor& predictor, const EvalRequest& request);
+// The processes an evaluation is shared by (the CLI's MPI ranks, docs/cluster.md): every process
+// reads the pushes, chunk c of them is predicted by process c % size(), and process 0 scores every
+// chunk in order, with the poses the others send it, so that its table is the one-process table
+// bit for bit. The default is one process; the CLI implements it over MPI (the library links no
+// MPI).
+class EvalWorkers {
+ public:
+  virtual ~EvalWorkers() = default;
+  // This process's index, 0..size() - 1.
+  virtual int rank() const { return 0; }
+  // The number of processes.
+  virtual int size() const { return 1; }
+  // Sends one chunk's predicted poses (kPoseValues per object, in push and object order) to process 0.
+  virtual void send_poses(std::span<const double> poses) { (void)poses; }
+  // Receives one chunk's predicted poses from process `from`.
+  virtual void receive_poses(int from, std::span<double> poses) { (void)from, (void)poses; }
+  // Values per object: position (3), rotation (9).
+  static constexpr int kPoseValues = 12;
+};
+
+// Predicts every push of the request with `predictor` (in chunks) and accumulates the table; with
+// `workers` of several processes only process 0's result holds the table. Throws Error on a bad
+// request, an unreadable file or when no push passes the filters.
+EvalResult evaluate(Predictor& predictor, const EvalRequest& request, EvalWorkers* workers = nullptr);
 
 // The JSON object `pushgn eval --json` prints, less its "weights" key (docs/accuracy.md).
 nlohmann::json result_json(const EvalResult& result, const EvalRequest& request);
