@@ -200,6 +200,13 @@ if(pushgn_with_mpi AND MPIEXEC_EXECUTABLE)
   # and the generator's own leaks are checked by the tests that run it without MPI.
   add_test(NAME cluster.mpi_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_eval.sh $<TARGET_FILE:pushgn_cli>
                                          ${MPIEXEC_EXECUTABLE} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  find_program(PUSHGN_TEST_PYTHON NAMES python3)
+  if(PUSHGN_TEST_PYTHON)
+    add_test(NAME cluster.mpi_evalplan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_evalplan.sh
+                                               $<TARGET_FILE:pushgn_cli> ${MPIEXEC_EXECUTABLE} ${PUSHGN_TEST_PYTHON}
+             WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cluster.mpi_evalplan PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
   set_tests_properties(cluster.mpi_datagen cluster.mpi_eval PROPERTIES ENVIRONMENT
                        "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 else()

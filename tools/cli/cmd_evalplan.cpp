@@ -6,6 +6,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "cone_option.hpp"
+#include "mpi_world.hpp"
 #include "planner/closed_loop_eval.hpp"
 #include "pose_noise_option.hpp"
 #include "precision_option.hpp"
@@ -18,7 +19,8 @@ const char* const kEvalplanUsage =
     "usage: pushgn evalplan --weights W.pgnw --tasks N --seed S [--max-pushes K] [--candidates 200]\n"
     "                       [--physics] [--heuristic] [--open-loop] [--first T] [--cone C] [--json OUT.json]\n"
     "                       [--family F] [--pose-noise M,DEG] [--noise-samples M] [--no-fusion] [--bf16 | --int8]\n"
-    "                       [--mirror-average] [--allow-untrained-object-counts] [--quiet] [--trace]\n"
+    "                       [--mirror-average] [--allow-untrained-object-counts] [--threads T] [--quiet]\n"
+    "                       [--trace]\n"
     "\n"
     "Random scenes of the generator's distribution and random relation goals that do not hold\n"
     "yet (docs/planner.md, \"Evaluation\"). A task is feasible when the planner driven by MuJoCo, sampling without\n"
@@ -53,10 +55,14 @@ const char* const kEvalplanUsage =
     "  --mirror-average  the model predicts every candidate and its mirror image, averaged\n"
     "  --allow-untrained-object-counts  let the model plan tasks whose object count lies outside the\n"
     "                  counts it was trained on (pushgn info; default: an error; docs/model.md)\n"
+    "  --threads T     the model's predictor threads (default 0: all cores)\n"
     "  --json OUT      write the figures and every task as JSON\n"
     "  --quiet         no line per task\n"
     "  --trace         write every (re)planning step of the planners' loops to stderr: the goal as\n"
-    "                  the planner sees it and as it truly is, and what the plan decided\n";
+    "                  the planner sees it and as it truly is, and what the plan decided\n"
+    "Under MPI (mpirun -np N pushgn evalplan ...) rank k runs tasks k, k + N, ... and rank 0 prints\n"
+    "every task's line and the summary and writes --json: the same per-task outcomes as one process\n"
+    "(docs/cluster.md).\n";
 
 int run_evalplan(const std::vector<std::string>& argv) {
   const Args args(argv, {{"weights", true},    {"tasks", true},         {"seed", true},
@@ -65,7 +71,8 @@ int run_evalplan(const std::vector<std::string>& argv) {
                          {"quiet", false},     {"open-loop", false},    {"family", true},
                          {"pose-noise", true}, {"noise-samples", true}, {"no-fusion", false},
                          {"bf16", false},      {"int8", false},         {"mirror-average", false},
-                         {"trace", false},     {"cone", true},          {"allow-untrained-object-counts", false}});
+                         {"trace", false},     {"cone", true},          {"allow-untrained-object-counts", false},
+                         {"threads", true}});
   if (!args.positional().empty()) throw UsageError{"unexpected argument '" + args.positional()[0] + "'"};
   const long long tasks = args.integer("tasks", -1), seed = args.integer("seed", -1), first = args.integer("first", 0);
   if (tasks < 1) throw UsageError{"--tasks must be >= 1"};
@@ -103,6 +110,9 @@ int run_evalplan(const std::vector<std::string>& argv) {
   settings.run.precision = parse_precision_flags(args);
   settings.run.mirror_average = args.has("mirror-average");
   settings.run.allow_untrained_object_counts = args.has("allow-untrained-object-counts");
+  const long long threads = args.integer("threads", 0);
+  if (threads < 0 || threads > 1024) throw UsageError{"--threads expects 0 (all cores) to 1024"};
+  settings.run.threads = static_cast<int>(threads);
   const int noise_samples = settings.noise_samples;
   const bool fuse = settings.fuse;
   const PredictorOptions& run = settings.run;
@@ -110,9 +120,22 @@ int run_evalplan(const std::vector<std::string>& argv) {
   ClosedLoopEvaluation eval(Model::load(args.required("weights")), settings);
   const char* cone = eval.cone();
 
+  // Under MPI rank k runs the tasks k, k + N, ... of the range and sends each report to rank 0,
+  // which prints and counts every task in order (docs/cluster.md, "Evaluation").
+  const MpiWorld world = mpi_world();
   nlohmann::json rows = nlohmann::json::array();
   for (long long t = first; t < first + tasks; ++t) {
-    const TaskReport r = eval.run(t, trace);
+    const int owner = static_cast<int>((t - first) % world.size);
+    TaskReport r;
+    if (owner == world.rank) {
+      r = eval.run(t, trace);
+      if (world.rank != 0) mpi_send_text(0, r.serialize());
+    } else if (world.rank == 0) {
+      r = TaskReport::deserialize(mpi_receive_text(owner));
+      if (r.task != t) throw Error("evalplan: rank " + std::to_string(owner) + " sent task " + std::to_string(r.task));
+      eval.add(r);
+    }
+    if (world.rank != 0) continue;
     const std::string objects = r.cylinders == 0 ? std::to_string(r.objects) + " boxes, "
                                                  : std::to_string(r.objects - r.cylinders) + " boxes and " +
                                                        std::to_string(r.cylinders) + " cylinders (" +
@@ -131,6 +154,7 @@ int run_evalplan(const std::vector<std::string>& argv) {
     if (!quiet) std::printf("%s\n", line.c_str());
     std::fflush(stdout);
   }
+  if (world.rank != 0) return 0;  // rank 0 prints the summary and writes the document
   const int feasible_tasks = eval.feasible();
   const long long simulated = eval.simulated(), simulation_failures = eval.simulations_given_up();
   const MethodStats &model = eval.model_stats(), &physics = eval.physics_stats(), &floor = eval.heuristic_stats();

@@ -8,7 +8,7 @@ const std::vector<Command>& commands() {
       {"predict", "predict the scene after a push", kPredictUsage, run_predict},
       {"plan", "plan pushes that make a goal of spatial relations true", kPlanUsage, run_plan},
       {"render", "draw a recorded push (before, true after, predicted) as SVG", kRenderUsage, run_render},
-      {"evalplan", "evaluate the planner closed-loop in MuJoCo", kEvalplanUsage, run_evalplan},
+      {"evalplan", "evaluate the planner closed-loop in MuJoCo", kEvalplanUsage, run_evalplan, true},
       {"eval", "measure prediction accuracy on recorded pushes (Table III)", kEvalUsage, run_eval, true},
       {"estimate", "estimate objects' friction and mass from observed pushes", kEstimateUsage, run_estimate},
       {"info", "show a weight file's architecture and metadata", kInfoUsage, run_info},

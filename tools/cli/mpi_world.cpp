@@ -123,6 +123,33 @@ void mpi_receive(int from, std::span<double> values) {
 #endif
 }
 
+void mpi_send_text(int to, const std::string& text) {
+#ifdef PUSHGN_WITH_MPI
+  if (!g_joined) throw Error("mpi: send outside an MPI job");
+  if (text.size() > 0x7FFFFFFFu) throw Error("mpi: a text message over 2 GiB");
+  MPI_Send(text.data(), static_cast<int>(text.size()), MPI_CHAR, to, 1, MPI_COMM_WORLD);
+#else
+  (void)to, (void)text;
+  throw Error("mpi: this build has no MPI");
+#endif
+}
+
+std::string mpi_receive_text(int from) {
+#ifdef PUSHGN_WITH_MPI
+  if (!g_joined) throw Error("mpi: receive outside an MPI job");
+  MPI_Status status;
+  MPI_Probe(from, 1, MPI_COMM_WORLD, &status);
+  int count = 0;
+  MPI_Get_count(&status, MPI_CHAR, &count);
+  std::string text(static_cast<std::size_t>(count), '\0');
+  MPI_Recv(text.data(), count, MPI_CHAR, from, 1, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return text;
+#else
+  (void)from;
+  throw Error("mpi: this build has no MPI");
+#endif
+}
+
 void mpi_abort(int code) {
 #ifdef PUSHGN_WITH_MPI
   if (g_joined) MPI_Abort(MPI_COMM_WORLD, code);

@@ -25,6 +25,10 @@ bool mpi_all_ok(bool ok);
 void mpi_send(int to, std::span<const double> values);
 // Receives exactly values.size() values from rank `from`; throws Error on a message of another size.
 void mpi_receive(int from, std::span<double> values);
+// Sends a text message to rank `to` (at most 2^31 - 1 bytes).
+void mpi_send_text(int to, const std::string& text);
+// Receives the next text message from rank `from`, whatever its length.
+std::string mpi_receive_text(int from);
 // Stops the whole job after a rank's fatal error, so that no rank waits forever for it.
 [[noreturn]] void mpi_abort(int code);
 // Whether this build can join MPI jobs.

@@ -2,6 +2,7 @@
 #include "planner/closed_loop_eval.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <string_view>
@@ -256,6 +257,70 @@ nlohmann::json TaskReport::json() const {
   return row;
 }
 
+namespace {
+
+// Doubles travel as their bits: exact, and infinities and NaN included.
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+double from_bits(const nlohmann::json& j) { return std::bit_cast<double>(j.get<std::uint64_t>()); }
+
+nlohmann::json outcome_transfer(const TaskOutcome& o) {
+  return {o.predicted, o.success, o.pushes, o.fixture_hits, bits(o.plan_ms), bits(o.predicted_margin), o.failed};
+}
+
+TaskOutcome outcome_from_transfer(const nlohmann::json& j) {
+  TaskOutcome o;
+  o.predicted = j.at(0).get<bool>();
+  o.success = j.at(1).get<bool>();
+  o.pushes = j.at(2).get<int>();
+  o.fixture_hits = j.at(3).get<int>();
+  o.plan_ms = from_bits(j.at(4));
+  o.predicted_margin = from_bits(j.at(5));
+  o.failed = j.at(6).get<std::string>();
+  return o;
+}
+
+}  // namespace
+
+std::string TaskReport::serialize() const {
+  nlohmann::json j = {{"task", task},
+                      {"objects", objects},
+                      {"fixtures", fixtures},
+                      {"cylinders", cylinders},
+                      {"lying", lying},
+                      {"goal", goal},
+                      {"feasible", feasible},
+                      {"oracle_pushes", oracle_pushes},
+                      {"model", outcome_transfer(model)},
+                      {"simulated", simulated},
+                      {"simulations_given_up", simulations_given_up}};
+  if (physics) j["physics"] = outcome_transfer(*physics);
+  if (heuristic) j["heuristic"] = outcome_transfer(*heuristic);
+  return j.dump();
+}
+
+TaskReport TaskReport::deserialize(const std::string& text) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(text);
+    TaskReport r;
+    r.task = j.at("task").get<long long>();
+    r.objects = j.at("objects").get<std::size_t>();
+    r.fixtures = j.at("fixtures").get<std::size_t>();
+    r.cylinders = j.at("cylinders").get<std::size_t>();
+    r.lying = j.at("lying").get<std::size_t>();
+    r.goal = j.at("goal").get<std::string>();
+    r.feasible = j.at("feasible").get<bool>();
+    r.oracle_pushes = j.at("oracle_pushes").get<std::size_t>();
+    r.model = outcome_from_transfer(j.at("model"));
+    if (j.contains("physics")) r.physics = outcome_from_transfer(j.at("physics"));
+    if (j.contains("heuristic")) r.heuristic = outcome_from_transfer(j.at("heuristic"));
+    r.simulated = j.at("simulated").get<long long>();
+    r.simulations_given_up = j.at("simulations_given_up").get<long long>();
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(std::string("evalplan: a task report that does not read back: ") + e.what());
+  }
+}
+
 struct ClosedLoopEvaluation::Impl {
   EvalPlanSettings settings;
   datagen::GeneratorConfig config;
@@ -346,27 +411,34 @@ TaskReport ClosedLoopEvaluation::run(long long t, std::FILE* trace) {
   const Plan oracle = physics_planner.plan(task.scene, task.goal, o);
   r.feasible = oracle.satisfied;
   r.oracle_pushes = oracle.pushes.size();
-  m.feasible += r.feasible;
 
   PlanOptions mo = m.model_options;
   mo.seed = o.seed;
   r.model = run_planner(m.model_planner, task, m.config, mo, s.closed_loop, s.noise, s.fuse, s.seed,
                         static_cast<std::uint64_t>(t), trace, "model");
-  m.model.add(r.model, r.feasible);
   if (s.physics) {
     PlanOptions po = m.options;
     po.seed = o.seed;
     r.physics = run_planner(physics_planner, task, m.config, po, s.closed_loop, s.noise, s.fuse, s.seed,
                             static_cast<std::uint64_t>(t), trace, "physics");
-    m.physics.add(*r.physics, r.feasible);
   }
   if (s.heuristic) {
     r.heuristic = heuristic(task, m.config, s.max_pushes, s.noise, s.seed, static_cast<std::uint64_t>(t));
-    m.floor.add(*r.heuristic, r.feasible);
   }
-  m.simulated += mujoco.simulated();
-  m.simulation_failures += mujoco.failed();
+  r.simulated = mujoco.simulated();
+  r.simulations_given_up = mujoco.failed();
+  add(r);
   return r;
+}
+
+void ClosedLoopEvaluation::add(const TaskReport& r) {
+  Impl& m = *impl_;
+  m.feasible += r.feasible;
+  m.model.add(r.model, r.feasible);
+  if (r.physics) m.physics.add(*r.physics, r.feasible);
+  if (r.heuristic) m.floor.add(*r.heuristic, r.feasible);
+  m.simulated += r.simulated;
+  m.simulation_failures += r.simulations_given_up;
 }
 
 const EvalPlanSettings& ClosedLoopEvaluation::settings() const { return impl_->settings; }

@@ -77,9 +77,14 @@ struct TaskReport {
   std::size_t oracle_pushes = 0;
   TaskOutcome model;
   std::optional<TaskOutcome> physics, heuristic;
+  long long simulated = 0, simulations_given_up = 0;  // MuJoCo's pushes for this task (not in json())
 
   // The task as an entry of evalplan's JSON "rows".
   nlohmann::json json() const;
+  // Every field, as one rank of an MPI job sends the report to rank 0 (docs/cluster.md), and back.
+  std::string serialize() const;
+  // Throws Error on text that serialize() did not write.
+  static TaskReport deserialize(const std::string& text);
 };
 
 class ClosedLoopEvaluation {
@@ -93,6 +98,8 @@ class ClosedLoopEvaluation {
   // Runs task `t` (a function of the seed and t alone); writes the planners' steps to `trace`
   // when given.
   TaskReport run(long long t, std::FILE* trace = nullptr);
+  // Counts a task run elsewhere (by another rank of an MPI job) as run() counts its own.
+  void add(const TaskReport& report);
 
   const EvalPlanSettings& settings() const;
   const MethodStats& model_stats() const;
