@@ -2,27 +2,34 @@
 # Installs the build in $1 to $2 and builds robot programs against it as an integrator would:
 # CMake find_package (C++ and C, prediction and planner) and pkg-config (C), then runs them.
 # A prediction-only program must not depend on Embree.
+#   consumer-check.sh BUILD PREFIX         install BUILD to PREFIX (relative to the tree), then check
+#   consumer-check.sh --installed PREFIX   check what is installed in PREFIX (e.g. /usr, the packages)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=$1 prefix=$2
 jobs=$(nproc)
-rm -rf "$prefix" "$prefix-consumer"
-cmake --install "$build" --prefix "$prefix" >/dev/null
-cmake -S tests/consumer -B "$prefix-consumer" -DCMAKE_PREFIX_PATH="$PWD/$prefix" >/dev/null
-cmake --build "$prefix-consumer" -j"$jobs" >/dev/null
-export LD_LIBRARY_PATH="$PWD/$prefix/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
-"$prefix-consumer/consumer_predict" "$prefix-consumer/untrained.pgnw"
-"$prefix-consumer/consumer_plan" "$prefix-consumer/untrained.pgnw"
-if readelf -d "$prefix-consumer/consumer_predict" | grep -q embree; then
+if [ "$1" = "--installed" ]; then
+  prefix=$(realpath "$2") work=build/consumer-installed
+  rm -rf "$work"
+else
+  build=$1 prefix=$PWD/$2 work=$2-consumer
+  rm -rf "$prefix" "$work"
+  cmake --install "$build" --prefix "$prefix" >/dev/null
+fi
+cmake -S tests/consumer -B "$work" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build "$work" -j"$jobs" >/dev/null
+export LD_LIBRARY_PATH="$prefix/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+"$work/consumer_predict" "$work/untrained.pgnw"
+"$work/consumer_plan" "$work/untrained.pgnw"
+if readelf -d "$work/consumer_predict" | grep -q embree; then
   echo "consumer-check: a prediction-only program depends on Embree" >&2
   exit 1
 fi
 
 # pkg-config, C only: static archives need --static (their private libraries).
-export PKG_CONFIG_PATH="$PWD/$prefix/lib/pkgconfig"
+export PKG_CONFIG_PATH="$prefix/lib/pkgconfig"
 static=""
 [ -e "$prefix/lib/libpushgn.so" ] || static=--static
-cat > "$prefix-consumer/pc_predict.c" <<'C'
+cat > "$work/pc_predict.c" <<'C'
 #include <stdio.h>
 #include "pushgn/pushgn.h"
 int main(int argc, char** argv) {
@@ -37,9 +44,9 @@ int main(int argc, char** argv) {
 }
 C
 # shellcheck disable=SC2046
-cc -o "$prefix-consumer/pc_predict" "$prefix-consumer/pc_predict.c" $(pkg-config $static --cflags --libs pushgn)
-"$prefix-consumer/pc_predict" "$prefix-consumer/untrained.pgnw"
-cat > "$prefix-consumer/pc_plan.c" <<'C'
+cc -o "$work/pc_predict" "$work/pc_predict.c" $(pkg-config $static --cflags --libs pushgn)
+"$work/pc_predict" "$work/untrained.pgnw"
+cat > "$work/pc_plan.c" <<'C'
 #include <stdio.h>
 #include "pushgn/pushgn_planner.h"
 int main(int argc, char** argv) {
@@ -54,5 +61,5 @@ int main(int argc, char** argv) {
 }
 C
 # shellcheck disable=SC2046
-cc -o "$prefix-consumer/pc_plan" "$prefix-consumer/pc_plan.c" $(pkg-config $static --cflags --libs pushgn-planner)
-"$prefix-consumer/pc_plan" "$prefix-consumer/untrained.pgnw"
+cc -o "$work/pc_plan" "$work/pc_plan.c" $(pkg-config $static --cflags --libs pushgn-planner)
+"$work/pc_plan" "$work/untrained.pgnw"

@@ -20,6 +20,8 @@ packages=(
   python3 python3-dev pybind11-dev python3-numpy python3-pytest
   # MPI, optional for the build (docs/cluster.md) and installed here so that CI runs its tests.
   libopenmpi-dev openmpi-bin
+  # The Debian packages of pushgn (scripts/build-debs.sh: dpkg-shlibdeps).
+  dpkg-dev
 )
 
 if [ "${1:-}" = "--planning" ]; then

@@ -41,6 +41,10 @@ cmake -S . -B build/shared -DCMAKE_BUILD_TYPE=Release -DPUSHGN_WERROR=ON -DBUILD
 cmake --build build/shared -j"$jobs" >/dev/null
 bash scripts/consumer-check.sh build/shared build/install-shared
 
+# The Debian packages (README, "Installing the packages"): built from these two builds, installed
+# with apt-get, the consumers built against /usr, then removed again.
+bash scripts/deb-check.sh
+
 # Without the tools (no MuJoCo, no LibTorch, no CLI): the kernel, runtime, planner, dataset and
 # Python tests build and pass, so none of them quietly needs a simulator (docs/architecture.md,
 # "Tools libraries and MuJoCo"). Static: the tests look inside the runtime, which a shared
