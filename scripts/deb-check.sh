@@ -10,10 +10,13 @@ if [ "$(id -u)" != 0 ]; then
   exit 0
 fi
 packages=(pushgn-tools libpushgn-dev libpushgn0)
-if dpkg -s "${packages[@]}" > /dev/null 2>&1; then
-  echo "deb-check: pushgn packages are already installed here; not replacing them" >&2
-  exit 1
-fi
+# Left from an interrupted run (or installed by hand): removed, so that the check installs these.
+for p in "${packages[@]}"; do
+  if dpkg -s "$p" > /dev/null 2>&1; then
+    echo "deb-check: removing the installed $p first"
+    apt-get remove -y "$p" > /dev/null
+  fi
+done
 [ -n "${PUSHGN_DEBS_BUILT:-}" ] || bash scripts/build-debs.sh build/debs
 cleanup() { apt-get remove -y "${packages[@]}" > /dev/null 2>&1 || true; }
 trap cleanup EXIT
