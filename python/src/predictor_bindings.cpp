@@ -23,7 +23,7 @@ py::dict architecture_dict(const Architecture& a) {
   d["shape_inputs"] = a.shape_inputs;
   d["material_inputs"] = a.material_inputs;
   d["edge_radius"] = a.edge_radius_mm / 1000.0;  // metres; 0: complete graphs
-  d["aggregation"] = a.aggregation == Aggregation::mean ? "mean" : "sum";
+  d["aggregation"] = aggregation_name(a.aggregation);
   return d;
 }
 

@@ -219,6 +219,26 @@ TEST_P(FastForward, MeanAggregation) {
   expect_close(fast(mean, sparse, options()), reference(mean, sparse), precision());
 }
 
+// graph_mean aggregation (sums to receivers, means to the graph) against the reference, complete
+// and sparse; it differs from both sum and mean wherever a graph has more than one node.
+TEST_P(FastForward, GraphMeanAggregation) {
+  std::mt19937_64 rng(29);
+  Architecture a = Architecture::paper();
+  a.aggregation = Aggregation::graph_mean;
+  ModelParams p = ModelParams::random(a, 41);
+  const GraphBatch full = test::random_batch(test::random_counts(16, 2, 10, rng), rng);
+  const GraphPrediction got = fast(p, full, options());
+  expect_close(got, reference(p, full), precision());
+  for (Aggregation other : {Aggregation::sum, Aggregation::mean}) {
+    ModelParams q = p;
+    q.arch.aggregation = other;
+    EXPECT_GT(test::max_abs_diff(fast(q, full, options()).nodes, got.nodes), 1e-4) << aggregation_name(other);
+  }
+  const GraphBatch sparse = some_edges(
+      full, [&](int k) { return full.receivers[k] % 3 != 0 && rng() % 2 == 0; }, rng);
+  expect_close(fast(p, sparse, options()), reference(p, sparse), precision());
+}
+
 // Same bytes for any thread count, and a graph's result does not depend on its batch.
 TEST_P(FastForward, DeterministicAcrossThreadsAndBatches) {
   std::mt19937_64 rng(24);

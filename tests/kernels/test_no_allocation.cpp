@@ -13,7 +13,8 @@ using test::count_allocations;
 class NoAllocation : public ::testing::TestWithParam<Precision> {};
 
 TEST_P(NoAllocation, PredictGraphsInSteadyState) {
-  for (const Aggregation aggregation : {Aggregation::sum, Aggregation::mean}) {  // mean: its count buffers
+  for (const Aggregation aggregation :
+       {Aggregation::sum, Aggregation::mean, Aggregation::graph_mean}) {  // mean: its count buffers
     std::mt19937_64 rng(40);
     Architecture a = Architecture::paper();
     a.aggregation = aggregation;

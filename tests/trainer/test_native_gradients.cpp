@@ -80,9 +80,10 @@ struct Case {
   std::vector<int> objects;
   bool fp64;
   bool pushers = false;         // a model with pusher inputs, each push its own pusher
-  bool mean = false;            // mean aggregation
+  bool mean = false;            // mean aggregation (graph_mean with `graph_mean`)
   bool plain = false;           // no residual connections
   bool shape_material = false;  // shape and material inputs (cylinders, told and unknown material)
+  bool graph_mean = false;      // graph_mean aggregation: sums to receivers, means to the graph
 };
 
 // fp64: the reference path (EigenDense<double>); fp32: the fast path (KernelDense).
@@ -99,6 +100,7 @@ TEST_P(NativeAgainstTorch, LossGradientsAndRunningStatistics) {
   arch.set_shape_inputs(c.shape_material);
   arch.set_material_inputs(c.shape_material);
   if (c.mean) arch.aggregation = Aggregation::mean;
+  if (c.graph_mean) arch.aggregation = Aggregation::graph_mean;
   if (c.plain) arch.residual = false;
   GraphNetwork torch_net(arch, norm);
   torch_net->train();
@@ -189,11 +191,15 @@ INSTANTIATE_TEST_SUITE_P(Batches, NativeAgainstTorch,
                                            // core.node are off by up to 7e-3 in fp32 (ill-conditioned,
                                            // as for mean above), exact in fp64.
                                            Case{{5, 1, 3, 2, 4, 3, 10}, true, true, false, false, true},
-                                           Case{{3, 2, 4, 1, 5, 2}, false, true, false, false, true}),
+                                           Case{{3, 2, 4, 1, 5, 2}, false, true, false, false, true},
+                                           // graph_mean aggregation.
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, true, false, false, false, false, true},
+                                           Case{{5, 1, 3, 2, 4, 3, 10}, false, false, false, false, false, true}),
                          [](const ::testing::TestParamInfo<Case>& i) {
                            return std::string(i.param.fp64 ? "fp64" : "fp32") + (i.param.pushers ? "_pusher" : "") +
                                   (i.param.mean ? "_mean" : "") + (i.param.plain ? "_plain" : "") +
-                                  (i.param.shape_material ? "_shape_material" : "") + "_" + std::to_string(i.index);
+                                  (i.param.shape_material ? "_shape_material" : "") +
+                                  (i.param.graph_mean ? "_graph_mean" : "") + "_" + std::to_string(i.index);
                          });
 
 }  // namespace

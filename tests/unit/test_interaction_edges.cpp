@@ -190,7 +190,7 @@ TEST(EdgeRule, RadiusIsCheckedAndStoredInWholeMillimetres) {
 // edge included), and with r beyond the scene it equals the same weights on complete graphs.
 TEST(EdgeRule, PredictorOnSparseGraphsMatchesTheReference) {
   std::mt19937_64 rng(8);
-  for (Aggregation agg : {Aggregation::sum, Aggregation::mean}) {
+  for (Aggregation agg : {Aggregation::sum, Aggregation::mean, Aggregation::graph_mean}) {
     Architecture arch = test::small_architecture(16, 3);
     arch.aggregation = agg;
     arch.set_shape_inputs(true);

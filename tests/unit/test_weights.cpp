@@ -314,6 +314,18 @@ TEST(Weights, EdgeRuleIsVersion7AndItsFieldIsChecked) {
   put_u32(b, pgnw::kOffVersion, pgnw::kVersionShapeMaterial);
   fix_crc(b);
   EXPECT_NE(error_of(b).find("4 trailing bytes"), std::string::npos) << error_of(b);
+  // graph_mean aggregation is version 7 too, complete graphs allowed (radius 0); an older version
+  // naming it is refused.
+  p.arch.edge_radius_mm = 0;
+  p.arch.aggregation = Aggregation::graph_mean;
+  b = serialize_weights(p);
+  EXPECT_EQ(get_u32(b, pgnw::kOffVersion), pgnw::kVersionEdgeRule);
+  EXPECT_EQ(parse_weights(b).arch.aggregation, Aggregation::graph_mean);
+  EXPECT_EQ(parse_weights(b).arch.edge_radius_mm, 0);
+  put_u32(b, pgnw::kOffVersion, pgnw::kVersionShapeMaterial);
+  fix_crc(b);
+  EXPECT_NE(error_of(b).find("aggregation 2 is not defined in format version 6"), std::string::npos) << error_of(b);
+  p.arch.aggregation = Aggregation::sum;
   p.arch.edge_radius_mm = -1;
   EXPECT_THROW(serialize_weights(p), Error);
   p.arch.edge_radius_mm = kMaxEdgeRadiusMm + 1;

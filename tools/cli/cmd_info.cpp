@@ -36,7 +36,10 @@ int run_info(const std::vector<std::string>& argv) {
   std::printf("process steps:   %d (core weights shared, %s)\n", a.steps,
               a.residual ? "residual updates" : "latents replaced");
   std::printf("aggregation:     %s; activation: ReLU\n",
-              a.aggregation == Aggregation::mean ? "mean (pooled sums divided by their counts)" : "sum");
+              a.aggregation == Aggregation::mean ? "mean (pooled sums divided by their counts)"
+              : a.aggregation == Aggregation::graph_mean
+                  ? "graph-mean (incoming edges summed, the graph's nodes and edges averaged)"
+                  : "sum");
   std::printf("normalisation:   %s\n", a.batch_norm ? "batch norm per step, folded into per-step scale/shift" : "none");
   std::printf("output:          %s\n",
               a.output == OutputMode::delta ? "delta (after - before, push frame)" : "absolute (push frame)");

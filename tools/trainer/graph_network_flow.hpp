@@ -46,7 +46,6 @@ NetworkOutput run_graph_network(const Architecture& a, const GraphTensors& g, co
   };
   // Mean aggregation divides each pooled sum by its count, clamped to 1 (a zero count pooled a zero sum).
   // Counted once per index (receivers, node_graph, edge_graph), not per step.
-  const bool mean = a.aggregation == Aggregation::mean;
   std::vector<std::pair<const torch::Tensor*, torch::Tensor>> count_cache;
   count_cache.reserve(3);  // the references handed out stay valid
   const auto counts = [&](std::int64_t rows, const torch::Tensor& index) -> const torch::Tensor& {
@@ -72,6 +71,7 @@ NetworkOutput run_graph_network(const Architecture& a, const GraphTensors& g, co
         const torch::Tensor& index = index_of(spec.route, c.output, spec.source);
         if (spec.route == BlockRoute::to_receiver || spec.route == BlockRoute::to_graph) {
           torch::Tensor pooled = torch::zeros({rows, src.size(1)}, opts).index_add(0, index, src);
+          const bool mean = pools_mean(a.aggregation, spec.route == BlockRoute::to_graph);
           blocks.push_back(mean ? pooled / counts(rows, index) : pooled);
         } else {
           blocks.push_back(src.index_select(0, index));

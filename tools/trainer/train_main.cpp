@@ -63,7 +63,9 @@ const char* const kUsage =
     "                          after the push (default: left out)\n"
     "  --process-steps N       core applications (default 10)\n"
     "  --aggregation A         sum (default, the paper's) | mean (each pooled sum divided by its\n"
-    "                          count; docs/model.md, \"Aggregation\")\n"
+    "                          count) | graph-mean (a node's incoming edges summed, the graph's\n"
+    "                          nodes and edges averaged: with --edge-radius, every latent keeps its\n"
+    "                          scale at any object count; docs/model.md, \"Aggregation\")\n"
     "  --output MODE           delta (default) | absolute\n"
     "  --box-frames F          canonical (default: each box in its canonical frame, docs/model.md)\n"
     "                          | given (rotations and sizes as recorded, the v1 models)\n"
@@ -200,10 +202,12 @@ Options parse(const std::vector<std::string>& argv) {
     throw UsageError{"--material-dropout expects a probability in [0, 1]"};
   s.arch.edge_radius_mm = pushgn::edge_radius_mm(a.number("edge-radius", 0), "--edge-radius");
   const std::string aggregation = a.get("aggregation", "sum");
-  if (aggregation != "sum" && aggregation != "mean") {
-    throw UsageError{"--aggregation expects sum or mean, got '" + aggregation + "'"};
+  if (aggregation != "sum" && aggregation != "mean" && aggregation != "graph-mean") {
+    throw UsageError{"--aggregation expects sum, mean or graph-mean, got '" + aggregation + "'"};
   }
-  s.arch.aggregation = aggregation == "mean" ? pushgn::Aggregation::mean : pushgn::Aggregation::sum;
+  s.arch.aggregation = aggregation == "mean"         ? pushgn::Aggregation::mean
+                       : aggregation == "graph-mean" ? pushgn::Aggregation::graph_mean
+                                                     : pushgn::Aggregation::sum;
   return o;
 }
 

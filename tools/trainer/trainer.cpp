@@ -226,7 +226,7 @@ nlohmann::json settings_json(const TrainSettings& s, const std::string& backend)
                       {"output", s.arch.output == OutputMode::delta ? "delta" : "absolute"},
                       {"box_frames", s.arch.box_frames == BoxFrames::canonical ? "canonical" : "given"},
                       {"pusher_inputs", s.arch.pusher_inputs},
-                      {"aggregation", s.arch.aggregation == Aggregation::mean ? "mean" : "sum"},
+                      {"aggregation", aggregation_name(s.arch.aggregation)},
                       {"loss", "MSE(node features without size) + MSE(edge features), normalised targets"},
                       {"optimizer", "Adam"}};
   // Written only when on, so that the settings (and model files) of runs without them keep their bytes.

@@ -20,8 +20,18 @@ namespace pushgn {
 
 // How messages are pooled (docs/model.md, "Aggregation"): sum adds a node's incoming edges and
 // a graph's nodes and edges (the paper's); mean divides each of those sums by its count, so the
-// pooled latents keep their scale whatever the number of boxes.
-enum class Aggregation : std::uint32_t { sum = 0, mean = 1 };
+// pooled latents keep their scale whatever the number of boxes; graph_mean sums a node's incoming
+// edges (its neighbourhood, bounded under an edge rule) and averages the graph's nodes and edges,
+// so that the global latent keeps its scale whatever the number of objects.
+enum class Aggregation : std::uint32_t { sum = 0, mean = 1, graph_mean = 2 };
+
+// "sum", "mean" or "graph-mean" (pushgn-train --aggregation, the trainer's settings, Python).
+const char* aggregation_name(Aggregation a);
+
+// Whether a pool along `to_graph` (true) or `to_receiver` (false) divides its sum by its count.
+constexpr bool pools_mean(Aggregation a, bool to_graph) {
+  return a == Aggregation::mean || (a == Aggregation::graph_mean && to_graph);
+}
 enum class Activation : std::uint32_t { relu = 0 };
 // absolute: the decoder predicts the after-push node features; delta: it predicts
 // after - before, added to the input features.

@@ -29,7 +29,7 @@ enum class BlockRoute {
   receiver,     // gathered: each edge's receiver node
   graph,        // gathered: each row's graph
   to_receiver,  // pooled: the sum (or, with mean aggregation, the mean) over each node's incoming edges
-  to_graph,     // pooled: the sum (or mean) over each graph's rows
+  to_graph,     // pooled: the sum (or mean: mean and graph_mean aggregation) over each graph's rows
 };
 
 // One input block of a core MLP.

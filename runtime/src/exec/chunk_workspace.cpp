@@ -92,7 +92,7 @@ void ChunkWorkspace::reserve(const PackedModel& m, const ChunkSize& size) {
   receiver_edges.reserve(k);
   graph_offset.reserve(g + 1);
   fill.reserve(n);
-  if (m.mean) {
+  if (m.mean_receivers || m.mean_graph) {
     in_degree.reserve(n);
     graph_nodes.reserve(g);
     graph_edges.reserve(g);

@@ -172,7 +172,7 @@ class ChunkForward {
       for (std::size_t k = 0; k < edges_; ++k) order[fill[receiver[k]]++] = static_cast<std::int32_t>(k);
       receiver_edges_ = order;
     }
-    if (m_.mean) {
+    if (m_.mean_receivers || m_.mean_graph) {
       float* in_degree = ws_.in_degree.data();
       float* graph_nodes = ws_.graph_nodes.data();
       float* graph_edges = ws_.graph_edges.data();
@@ -253,10 +253,8 @@ class ChunkForward {
     const std::int32_t* graph_offset = ws_.graph_offset.data();
     kt_.f32_segsum(nodes_, e, e_new, s_.e, ws_.receiver_offset.data(), receiver_edges_, node_in + v, s_.node_in);
     kt_.f32_segsum(graphs_, e, node_in + v, s_.node_in, graph_offset, nullptr, graph_in + u + v, s_.graph_in);
-    if (m_.mean) {
-      divide_rows(nodes_, e, ws_.in_degree.data(), node_in + v, s_.node_in);
-      divide_rows(graphs_, e, ws_.graph_edges.data(), graph_in + u + v, s_.graph_in);
-    }
+    if (m_.mean_receivers) divide_rows(nodes_, e, ws_.in_degree.data(), node_in + v, s_.node_in);
+    if (m_.mean_graph) divide_rows(graphs_, e, ws_.graph_edges.data(), graph_in + u + v, s_.graph_in);
     if (e8_ && step + 1 < m_.steps) {
       kt_.f32_vadd_u8_quant(edges_, e, m_.edge_first.kc, e_new, s_.e, ws_.e.data(), s_.e, e8.q, m_.edge_first.kc,
                             e8.row_scale);
@@ -280,7 +278,7 @@ class ChunkForward {
 
     // Global MLP on [u, sum v', sum e'] (or the means; the edge part was formed above).
     kt_.f32_segsum(graphs_, v, v_new, s_.v_new, graph_offset, nullptr, graph_in + u, s_.graph_in);
-    if (m_.mean) divide_rows(graphs_, v, ws_.graph_nodes.data(), graph_in + u, s_.graph_in);
+    if (m_.mean_graph) divide_rows(graphs_, v, ws_.graph_nodes.data(), graph_in + u, s_.graph_in);
     if (bf16) {
       kt_.f32_bf16_cvt(graphs_, v + e, graph_in + u, s_.graph_in, ws_.graph_in16.data() + u, s_.graph_in16);
     }

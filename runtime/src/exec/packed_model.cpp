@@ -133,7 +133,8 @@ PackedModel::PackedModel(const ModelParams& p, const kernels::KernelTable& kt, P
   global_latent = a.global_latent;
   steps = a.steps;
   residual = a.residual;
-  mean = a.aggregation == Aggregation::mean;
+  mean_receivers = pools_mean(a.aggregation, false);
+  mean_graph = pools_mean(a.aggregation, true);
   delta = a.output == OutputMode::delta;
   const auto final_relu = [&](MlpId id) { return a.mlps[id].activate_final; };
 

@@ -41,7 +41,7 @@ struct PackedModel {
 
   int node_latent = 0, edge_latent = 0, global_latent = 0, steps = 0;
   bool residual = true, delta = true;
-  bool mean = false;  // mean aggregation: pooled sums divided by their counts
+  bool mean_receivers = false, mean_graph = false;  // pooled sums divided by their counts (pools_mean)
 
   std::vector<PackedDense> encoder_node, encoder_edge, decoder_node, decoder_edge;  // fp32 but under int8
   std::vector<PackedDense> core_global;

@@ -13,6 +13,18 @@ const char* mlp_name(MlpId id) {
   return (id >= 0 && id < kMlpCount) ? names[id] : "invalid";
 }
 
+const char* aggregation_name(Aggregation a) {
+  switch (a) {
+    case Aggregation::sum:
+      return "sum";
+    case Aggregation::mean:
+      return "mean";
+    case Aggregation::graph_mean:
+      return "graph-mean";
+  }
+  return "invalid";
+}
+
 Architecture Architecture::paper() {
   Architecture a;
   const int v = a.node_latent, e = a.edge_latent, u = a.global_latent;
@@ -75,7 +87,7 @@ void Architecture::validate() const {
     require(w >= 1 && w <= kMaxWidth, "latent width " + std::to_string(w) + " outside [1, 4096]");
   }
   require(steps >= 1 && steps <= kMaxSteps, "process steps " + std::to_string(steps) + " outside [1, 100]");
-  require(aggregation == Aggregation::sum || aggregation == Aggregation::mean,
+  require(aggregation == Aggregation::sum || aggregation == Aggregation::mean || aggregation == Aggregation::graph_mean,
           "unknown aggregation " + std::to_string(static_cast<unsigned>(aggregation)));
   require(activation == Activation::relu, "unknown activation " + std::to_string(static_cast<unsigned>(activation)));
   require(!batch_norm || batch_norm_folded, "batch norm must be folded into per-step scale/shift");

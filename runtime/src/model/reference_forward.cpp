@@ -80,7 +80,6 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
   const auto index_of = [&](BlockRoute route, LatentSet rows, LatentSet source) {
     return indices[static_cast<int>(block_index(route, rows, source))];
   };
-  const bool mean = a.aggregation == Aggregation::mean;
 
   for (int step = 0; step < a.steps; ++step) {
     for (const CoreUpdate& c : kCoreUpdates) {
@@ -101,6 +100,7 @@ void reference_forward(const ModelParams& p, const GraphBatch& batch, GraphPredi
             pooled.row(index[k]) += src.row(k);
             count[index[k]] += 1.0f;
           }
+          const bool mean = pools_mean(a.aggregation, spec.route == BlockRoute::to_graph);
           for (int r = 0; r < rows && mean; ++r) {
             if (count[r] > 0) pooled.row(r) /= count[r];
           }

@@ -26,7 +26,7 @@ bool as_bool(std::uint32_t v, const char* field) {
 }  // namespace
 
 std::uint32_t format_version(const Architecture& a, const ObjectCounts& trained_objects) {
-  if (a.edge_radius_mm > 0) return kVersionEdgeRule;
+  if (a.edge_radius_mm > 0 || a.aggregation == Aggregation::graph_mean) return kVersionEdgeRule;
   if (a.shape_inputs || a.material_inputs) return kVersionShapeMaterial;
   if (trained_objects.known()) return kVersionObjectCounts;
   if (a.aggregation == Aggregation::mean) return kVersionMean;
@@ -92,10 +92,13 @@ Descriptor decode_descriptor(std::span<const std::byte> block, std::uint32_t ver
   a.global_latent = as_int(r.u32(), "global_latent");
   a.steps = as_int(r.u32(), "steps");
   const std::uint32_t aggregation = r.u32();
-  // Mean aggregation came with version 4: an older file that names it is corrupt, not a mean model.
-  if (aggregation > 1 || (aggregation == 1 && version < kVersionMean)) {
+  // Mean aggregation came with version 4, graph_mean with 7: an older file that names one is
+  // corrupt, not such a model.
+  if (aggregation > 2 || (aggregation == 1 && version < kVersionMean) ||
+      (aggregation == 2 && version < kVersionEdgeRule)) {
     throw Error("weights: descriptor aggregation " + std::to_string(aggregation) +
-                " is not defined in format version " + std::to_string(version) + " (0 = sum; 1 = mean from version 4)");
+                " is not defined in format version " + std::to_string(version) +
+                " (0 = sum; 1 = mean from version 4; 2 = graph_mean from version 7)");
   }
   a.aggregation = static_cast<Aggregation>(aggregation);
   a.activation = static_cast<Activation>(r.u32());
@@ -138,9 +141,10 @@ Descriptor decode_descriptor(std::span<const std::byte> block, std::uint32_t ver
   }
   if (version >= kVersionEdgeRule) {
     const std::uint32_t radius = r.u32();
-    if (radius < 1 || radius > static_cast<std::uint32_t>(kMaxEdgeRadiusMm)) {
+    if (radius > static_cast<std::uint32_t>(kMaxEdgeRadiusMm) || (radius == 0 && aggregation != 2)) {
       throw Error("weights: descriptor edge_radius_mm " + std::to_string(radius) + " must be in [1, " +
-                  std::to_string(kMaxEdgeRadiusMm) + "] (format version 7 names an edge rule)");
+                  std::to_string(kMaxEdgeRadiusMm) +
+                  "] (format version 7 names an edge rule; 0, complete graphs, only with graph_mean aggregation)");
     }
     a.edge_radius_mm = static_cast<int>(radius);
   }

@@ -16,8 +16,11 @@ template <class T>
 struct Walk {
   const CoreGraph& g;
   CoreSteps<T>& steps;
-  const bool mean;
+  const Aggregation aggregation;
   const std::size_t step_count;
+
+  // Whether the pool of `route` is a mean (pools_mean); only pooled routes ask.
+  bool mean(BlockRoute route) const { return pools_mean(aggregation, route == BlockRoute::to_graph); }
 
   std::size_t rows_of(LatentSet x) const {
     return x == LatentSet::edge ? g.edges : x == LatentSet::node ? g.nodes : g.graphs;
@@ -49,7 +52,7 @@ struct Walk {
 
 template <class T>
 Walk<T> walk(const Architecture& arch, const CoreGraph& g, CoreSteps<T>& steps) {
-  return {g, steps, arch.aggregation == Aggregation::mean, static_cast<std::size_t>(arch.steps)};
+  return {g, steps, arch.aggregation, static_cast<std::size_t>(arch.steps)};
 }
 
 }  // namespace
@@ -64,7 +67,7 @@ void core_prepare(const Architecture& arch, const CoreGraph& g, CoreSteps<T>& w)
   w.pooled.resize(steps);
   w.empty.zero(0, static_cast<std::size_t>(arch.edge_latent));
   // Mean aggregation's counts: incoming edges per node, nodes and edges per graph.
-  if (arch.aggregation != Aggregation::mean) return;
+  if (arch.aggregation == Aggregation::sum) return;
   w.in_degree.assign(g.nodes, T(0));
   w.graph_nodes.assign(g.graphs, T(0));
   w.graph_edges.assign(g.graphs, T(0));
@@ -94,7 +97,7 @@ void core_forward(DenseOps<T>& ops, const Architecture& arch, const ParameterLay
           sum.zero(rows, static_cast<std::size_t>(latent_width(arch, spec.source)));
           if (src.rows > 0) {
             scatter_add(sum, src, index);
-            if (w.mean) divide_rows(sum, w.count_of(spec.route, spec.source));
+            if (w.mean(spec.route)) divide_rows(sum, w.count_of(spec.route, spec.source));
           }
           in[static_cast<std::size_t>(b)] = {&sum, nullptr, nullptr};
         } else {
@@ -158,9 +161,9 @@ void core_backward(DenseOps<T>& ops, const Architecture& arch, const ParameterLa
       }
       mlp_backward<T>(ops, layout.mlps[c.mlp], params, grads, set,
                       std::span<const InputBlock<T>>(in.data(), c.block_count), tape, scratch, partial);
-      for (int b = 0; b < c.block_count && w.mean; ++b) {  // a mean passes 1/count of its gradient to each term
+      for (int b = 0; b < c.block_count; ++b) {  // a mean passes 1/count of its gradient to each term
         const InputBlockSpec& spec = c.blocks[b];
-        if (pooled_route(spec.route))
+        if (pooled_route(spec.route) && w.mean(spec.route))
           divide_rows(w.steps.dpooled[ci][static_cast<std::size_t>(b)], w.count_of(spec.route, spec.source));
       }
     }
