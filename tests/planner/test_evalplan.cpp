@@ -125,6 +125,24 @@ TEST(EvalTasks, FamiliesHaveTheirObjectCountsAndGoals) {
             cli::make_task(config(), cli::TaskFamily::clutter, 7, 3).scene.objects[0].position);
 }
 
+// crowded: 15-30 boxes that do not overlap, one relation that does not hold yet.
+TEST(EvalTasks, CrowdedTasksHaveFifteenToThirtyBoxesApart) {
+  EXPECT_EQ(cli::parse_task_family("crowded"), cli::TaskFamily::crowded);
+  for (std::uint64_t i = 0; i < 2; ++i) {
+    const EvalTask t = cli::make_task(config(), cli::TaskFamily::crowded, 3, i);
+    const std::size_t n = t.scene.objects.size();
+    EXPECT_GE(n, 15u);
+    EXPECT_LE(n, 30u);
+    for (std::size_t a = 0; a < n; ++a) {
+      for (std::size_t b = a + 1; b < n; ++b)
+        EXPECT_GT(footprint_gap(footprint(t.scene.objects[a]), footprint(t.scene.objects[b])), -2e-3) << a << ", " << b;
+    }
+    ASSERT_EQ(t.goal.relations.size(), 1u);
+    EXPECT_TRUE(t.goal.stay_put);
+    EXPECT_FALSE(evaluate_goal(t.scene, t.scene, t.goal).satisfied);
+  }
+}
+
 TEST(EvalTasks, ShapesTasksHaveACylinderAndNamesThatSayTheShape) {
   EXPECT_EQ(cli::parse_task_family("shapes"), cli::TaskFamily::shapes);
   int cylinders = 0, lying = 0, boxes = 0;

@@ -135,16 +135,18 @@ const char* task_family_name(TaskFamily family) {
       return "obstacles";
     case TaskFamily::shapes:
       return "shapes";
+    case TaskFamily::crowded:
+      return "crowded";
   }
   return "unknown";
 }
 
 TaskFamily parse_task_family(const std::string& name) {
   for (TaskFamily f : {TaskFamily::basic, TaskFamily::clutter, TaskFamily::compound, TaskFamily::noisy,
-                       TaskFamily::obstacles, TaskFamily::shapes}) {
+                       TaskFamily::obstacles, TaskFamily::shapes, TaskFamily::crowded}) {
     if (name == task_family_name(f)) return f;
   }
-  throw Error("unknown task family '" + name + "' (basic, clutter, compound, noisy, obstacles or shapes)");
+  throw Error("unknown task family '" + name + "' (basic, clutter, compound, noisy, obstacles, shapes or crowded)");
 }
 
 EvalTask make_task(const datagen::GeneratorConfig& config, TaskFamily family, std::uint64_t seed, std::uint64_t index) {
@@ -157,6 +159,8 @@ EvalTask make_task(const datagen::GeneratorConfig& config, TaskFamily family, st
   int fixtures = 0;
   if (family == TaskFamily::clutter) {
     params.min_objects = 6, params.max_objects = 10;
+  } else if (family == TaskFamily::crowded) {
+    params.min_objects = 15, params.max_objects = 30;
   } else if (family == TaskFamily::compound) {
     params.min_objects = 3, params.max_objects = 5;
   } else if (family == TaskFamily::obstacles) {

@@ -31,8 +31,10 @@ struct EvalTask {
 //              as a mesh, the others boxes), one relation, stay-put on;
 //   shapes:    2-6 objects, at least one a cylinder (each object one with chance
 //              kShapesCylinderShare, a cylinder lying with chance kShapesLyingShare), one relation,
-//              stay-put on.
-enum class TaskFamily { basic, clutter, compound, noisy, obstacles, shapes };
+//              stay-put on;
+//   crowded:   15-30 boxes (the region grown to hold them), one relation, stay-put on: the
+//              crowded scenes of issue 42, beyond the 1-10 objects the general models saw.
+enum class TaskFamily { basic, clutter, compound, noisy, obstacles, shapes, crowded };
 
 // The shapes family's draws: the data spec v4's lying share (docs/data-spec-v4.md), more cylinders.
 inline constexpr double kShapesCylinderShare = 0.5;
@@ -41,7 +43,7 @@ inline constexpr double kShapesLyingShare = 0.4;
 // cylinder takes longer than the 1 s boxes need.
 inline constexpr double kShapesSettleTime = 3.0;
 
-// "basic", "clutter", "compound", "noisy", "obstacles" or "shapes".
+// "basic", "clutter", "compound", "noisy", "obstacles", "shapes" or "crowded".
 const char* task_family_name(TaskFamily family);
 // Parses a family name; throws Error listing the names otherwise.
 TaskFamily parse_task_family(const std::string& name);
