@@ -350,3 +350,32 @@ TEST(TrainedObjects, MeanModelKeepsFarBoxesStillAtThirtyBoxes) {
 
 }  // namespace
 }  // namespace pushgn
+
+namespace pushgn {
+namespace {
+
+// A model with the edge rule (r = 0.2 m) and graph_mean aggregation, trained on 1-10 objects
+// (the issue 42 A/B's third arm, 6,000 steps; docs/model.md, "Interaction graph"): on the 30-box
+// scene the boxes far from the push stay within issue 42's 1 mm on average, where the same
+// command with sums (complete graphs or the rule) predicts them to move metres or centimetres.
+TEST(TrainedObjects, EdgeRuleGraphMeanModelKeepsFarBoxesStillAtThirtyBoxes) {
+  const std::string path = "tests/data/edge-rule-graph-mean-6k.pgnw";
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "needs " << path;
+  const Model model = Model::load(path);
+  ASSERT_EQ(model.architecture().edge_radius_mm, 200);
+  ASSERT_EQ(model.architecture().aggregation, Aggregation::graph_mean);
+  ASSERT_EQ(model.trained_objects(), (ObjectCounts{1, 10}));
+  PredictorOptions allow;
+  allow.allow_untrained_object_counts = true;
+  Predictor allowed(model, allow);
+  const FarMotion m = far_motion(allowed, thirty_boxes());
+  std::printf("edge rule + graph_mean at 30 boxes: pushed box %.3f cm; %d far boxes: mean %.4f cm, max %.4f cm\n",
+              m.pushed_mean_cm, m.far_boxes, m.far_mean_cm, m.far_max_cm);
+  EXPECT_GT(m.far_boxes, 26 * 10);
+  EXPECT_GT(m.pushed_mean_cm, 3.0);  // the pushed box does move
+  EXPECT_LT(m.far_mean_cm, 0.1);     // issue 42: less than 1 mm
+  EXPECT_LT(m.far_max_cm, kFarMaxBoundCm);
+}
+
+}  // namespace
+}  // namespace pushgn
