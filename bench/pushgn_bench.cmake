@@ -18,7 +18,7 @@ add_library(pushgn_bench_memory STATIC memory_plan.cpp)
 target_include_directories(pushgn_bench_memory PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(pushgn_bench_memory PUBLIC pushgn)
 
-add_executable(pushgn-bench pushgn_bench.cpp kernel_peak.cpp)
+add_executable(pushgn-bench pushgn_bench.cpp bench_scenes.cpp kernel_peak.cpp)
 target_include_directories(pushgn-bench PRIVATE ${PROJECT_SOURCE_DIR}/runtime/src)  # forward_flops.hpp
 target_link_libraries(pushgn-bench PRIVATE pushgn pushgn_kernels pushgn_bench_memory nlohmann_json::nlohmann_json)
 if(TARGET pushgn_suitesparse_reference)
@@ -68,6 +68,6 @@ endif()
 
 # Crowded scenes: prediction and planning per object count, complete graphs against the edge rule
 # (docs/performance.md, "Crowded scenes").
-add_executable(pushgn-bench-crowded pushgn_bench_crowded.cpp kernel_peak.cpp)
+add_executable(pushgn-bench-crowded pushgn_bench_crowded.cpp bench_scenes.cpp kernel_peak.cpp)
 target_link_libraries(pushgn-bench-crowded PRIVATE pushgn_planner pushgn_kernels pushgn_bench_memory
                                                    nlohmann_json::nlohmann_json)

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_scenes.hpp"
 #include "kernel_peak.hpp"  // thread_cpu_seconds
 #include "memory_plan.hpp"
 #include "pushgn/graph.hpp"
@@ -114,35 +115,6 @@ bool parse(int argc, char** argv, Settings& s) {
   return true;
 }
 
-// A table top of n boxes in a square of side 0.25 m * sqrt(n), yaw only (pushgn-bench's scenes).
-Scene crowded_scene(int n, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const double side = 0.25 * std::sqrt(static_cast<double>(n));
-  Scene s;
-  for (int i = 0; i < n; ++i) {
-    Object o;
-    o.name = "box" + std::to_string(i);
-    o.size = {0.05 + 0.15 * unit(rng), 0.05 + 0.15 * unit(rng), 0.05 + 0.15 * unit(rng)};
-    o.position = {side * (unit(rng) - 0.5), side * (unit(rng) - 0.5), o.size[2] / 2};
-    const double yaw = 6.283185307179586 * unit(rng), c = std::cos(yaw), sn = std::sin(yaw);
-    o.rotation = {c, -sn, 0, sn, c, 0, 0, 0, 1};
-    s.objects.push_back(o);
-  }
-  return s;
-}
-
-std::vector<Push> candidate_pushes(const Scene& s, int count, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<Push> out;
-  for (int i = 0; i < count; ++i) {
-    const Object& o = s.objects[static_cast<std::size_t>(unit(rng) * s.objects.size()) % s.objects.size()];
-    const double a = 6.283185307179586 * unit(rng);
-    out.push_back({{std::cos(a), std::sin(a), 0},
-                   {o.position[0] + 0.1 * (unit(rng) - 0.5), o.position[1] + 0.1 * (unit(rng) - 0.5), 0.065}});
-  }
-  return out;
-}
-
 // The best of `runs` timed calls of each function, alternating a, b, a, b... after a warm-up each.
 std::pair<double, double> best_of_alternating(const std::function<void()>& a, const std::function<void()>& b,
                                               const Settings& s) {
@@ -182,8 +154,8 @@ int run(const Settings& s) {
   json rows = json::array(), skipped = json::array();
   for (int n : s.objects) {
     std::mt19937_64 rng(s.seed + static_cast<std::uint64_t>(n));
-    const Scene scene = crowded_scene(n, rng);
-    const std::vector<Push> pushes = candidate_pushes(scene, s.batch, rng);
+    const Scene scene = random_scene(n, rng);
+    const std::vector<Push> pushes = random_pushes(scene, s.batch, rng);
     // The complete batch bounds both (the rule's edges are a subset), with the Predictor's buffers.
     const BatchShape shape = BatchShape::complete(n, s.batch);
     const std::int64_t need = graph_batch_bytes(shape) + pushgn_bytes(arch, shape, s.threads);
