@@ -1,7 +1,6 @@
 // MPI_Init only under a launcher, so that a plain run never starts MPI's runtime (mpi_world.hpp).
 #include "mpi_world.hpp"
 
-#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -90,12 +89,8 @@ bool mpi_all_ok(bool ok) {
 void mpi_send(int to, std::span<const double> values) {
 #ifdef PUSHGN_WITH_MPI
   if (!g_joined) throw Error("mpi: send outside an MPI job");
-  // Chunks of at most 2^30 values: MPI counts are int.
-  for (std::size_t at = 0; at < values.size() || at == 0; at += std::size_t{1} << 30) {
-    const int count = static_cast<int>(std::min<std::size_t>(values.size() - at, std::size_t{1} << 30));
-    MPI_Send(values.data() + at, count, MPI_DOUBLE, to, 0, MPI_COMM_WORLD);
-    if (values.empty()) break;
-  }
+  if (values.size() > 0x7FFFFFFFu) throw Error("mpi: a message over 2^31 - 1 values");  // MPI counts are int
+  MPI_Send(values.data(), static_cast<int>(values.size()), MPI_DOUBLE, to, 0, MPI_COMM_WORLD);
 #else
   (void)to, (void)values;
   throw Error("mpi: this build has no MPI");
@@ -105,17 +100,15 @@ void mpi_send(int to, std::span<const double> values) {
 void mpi_receive(int from, std::span<double> values) {
 #ifdef PUSHGN_WITH_MPI
   if (!g_joined) throw Error("mpi: receive outside an MPI job");
-  for (std::size_t at = 0; at < values.size() || at == 0; at += std::size_t{1} << 30) {
-    const int count = static_cast<int>(std::min<std::size_t>(values.size() - at, std::size_t{1} << 30));
-    MPI_Status status;
-    MPI_Recv(values.data() + at, count, MPI_DOUBLE, from, 0, MPI_COMM_WORLD, &status);
-    int got = 0;
-    MPI_Get_count(&status, MPI_DOUBLE, &got);
-    if (got != count) {
-      throw Error("mpi: rank " + std::to_string(from) + " sent " + std::to_string(got) + " values, " +
-                  std::to_string(count) + " expected");
-    }
-    if (values.empty()) break;
+  if (values.size() > 0x7FFFFFFFu) throw Error("mpi: a message over 2^31 - 1 values");
+  const int count = static_cast<int>(values.size());
+  MPI_Status status;
+  MPI_Recv(values.data(), count, MPI_DOUBLE, from, 0, MPI_COMM_WORLD, &status);
+  int got = 0;
+  MPI_Get_count(&status, MPI_DOUBLE, &got);
+  if (got != count) {
+    throw Error("mpi: rank " + std::to_string(from) + " sent " + std::to_string(got) + " values, " +
+                std::to_string(count) + " expected");
   }
 #else
   (void)from, (void)values;
